@@ -1,0 +1,12 @@
+# The `styleerd` command. Each subcommand lives in its own cmd_<name>.cpp and is listed once
+# in commands.h / main.cpp.
+add_executable(styleerd
+  main.cpp
+  cli_args.cpp
+  cmd_info.cpp
+  cmd_convert.cpp
+)
+target_link_libraries(styleerd PRIVATE styleerd_core styleerd_warnings)
+if(TARGET styleerd_train)
+  target_link_libraries(styleerd PRIVATE styleerd_train)
+endif()

@@ -1,0 +1,64 @@
+// styleerd convert IN OUT: BVH <-> glTF/GLB, formats chosen by extension.
+#include <cstdio>
+
+#include "app/cli/cli_args.h"
+#include "app/cli/commands.h"
+#include "core/io/motion_file.h"
+#include "core/motion/resample.h"
+
+namespace styleerd::cli {
+
+namespace {
+
+constexpr const char* kHelp =
+    "usage: styleerd convert IN OUT [--fps N] [--animation I]\n"
+    "\n"
+    "Converts a motion file between BVH, glTF (.gltf) and binary glTF (.glb); formats\n"
+    "follow the extensions. OUT is written only when the whole conversion succeeds.\n"
+    "\n"
+    "  --fps N        output frame rate (default: the input's; glTF input sampled at 30)\n"
+    "  --animation I  which glTF animation to convert (default 0)\n";
+
+}  // namespace
+
+int run_convert(const std::vector<std::string>& argv) {
+  Args args(argv, {"fps", "animation"}, {});
+  if (args.has("help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (!args.ok() || args.positional().size() != 2) {
+    std::fprintf(stderr, "styleerd convert: %s\n\n%s",
+                 args.ok() ? "expected IN and OUT" : args.error().c_str(), kHelp);
+    return 2;
+  }
+  std::string error;
+  const double fps = args.number_or("fps", 0.0, &error);
+  ReadOptions options;
+  options.sample_fps = fps;
+  options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
+  if (error.empty() && args.has("fps") && !(fps > 0.0 && fps <= 1000.0)) {
+    error = "--fps must be between 0 and 1000";
+  }
+  if (!error.empty()) {
+    std::fprintf(stderr, "styleerd convert: %s\n", error.c_str());
+    return 2;
+  }
+  const std::string& in = args.positional()[0];
+  const std::string& out = args.positional()[1];
+  Result<Clip> clip = read_motion(in, options);
+  if (!clip) {
+    std::fprintf(stderr, "styleerd convert: %s\n", clip.error().c_str());
+    return 1;
+  }
+  if (fps > 0.0 && fps != clip->fps) *clip = resample(*clip, fps);
+  if (Status status = write_motion(*clip, out); !status) {
+    std::fprintf(stderr, "styleerd convert: %s\n", status.error().c_str());
+    return 1;
+  }
+  std::printf("%s -> %s (%d joints, %d frames at %g fps)\n", in.c_str(), out.c_str(),
+              clip->num_joints(), clip->num_frames(), clip->fps);
+  return 0;
+}
+
+}  // namespace styleerd::cli

@@ -1,0 +1,76 @@
+// styleerd info FILE: joints, frames, rate, duration, height and animations of a motion file.
+#include <cstdio>
+
+#include "app/cli/cli_args.h"
+#include "app/cli/commands.h"
+#include "core/io/motion_file.h"
+#include "core/motion/forward_kinematics.h"
+
+namespace styleerd::cli {
+
+namespace {
+
+constexpr const char* kHelp =
+    "usage: styleerd info FILE [--fps N] [--animation I] [--joints]\n"
+    "\n"
+    "Shows what a motion file (.bvh, .gltf, .glb) holds: joints, frames, frame rate,\n"
+    "duration, character height and, for glTF, every animation by name.\n"
+    "\n"
+    "  --fps N        rate to sample glTF animations at (default 30)\n"
+    "  --animation I  which glTF animation to describe (default 0)\n"
+    "  --joints       list every joint with its parent\n";
+
+}  // namespace
+
+int run_info(const std::vector<std::string>& argv) {
+  Args args(argv, {"fps", "animation"}, {"joints"});
+  if (args.has("help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (!args.ok() || args.positional().size() != 1) {
+    std::fprintf(stderr, "styleerd info: %s\n\n%s",
+                 args.ok() ? "expected exactly one FILE" : args.error().c_str(), kHelp);
+    return 2;
+  }
+  std::string error;
+  ReadOptions options;
+  options.sample_fps = args.number_or("fps", 0.0, &error);
+  options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
+  if (!error.empty()) {
+    std::fprintf(stderr, "styleerd info: %s\n", error.c_str());
+    return 2;
+  }
+  const std::string& path = args.positional()[0];
+  Result<MotionFileInfo> info = read_motion_info(path);
+  if (!info) {
+    std::fprintf(stderr, "styleerd info: %s\n", info.error().c_str());
+    return 1;
+  }
+  Result<Clip> clip = read_motion(path, options);
+  if (!clip) {
+    std::fprintf(stderr, "styleerd info: %s\n", clip.error().c_str());
+    return 1;
+  }
+  std::printf("file:       %s\n", path.c_str());
+  std::printf("joints:     %d\n", clip->num_joints());
+  std::printf("frames:     %d\n", clip->num_frames());
+  std::printf("fps:        %g\n", clip->fps);
+  std::printf("duration:   %.3f s\n", clip->duration_seconds());
+  std::printf("height:     %.3f m (rest pose)\n", rest_height_m(clip->skeleton));
+  std::printf("unit:       %g m per file unit\n", clip->source.metres_per_unit);
+  std::printf("animations: %zu\n", info->animation_names.size());
+  for (size_t i = 0; i < info->animation_names.size(); ++i) {
+    std::printf("  [%zu] %s\n", i, info->animation_names[i].c_str());
+  }
+  if (args.has("joints")) {
+    const Skeleton& s = clip->skeleton;
+    for (int j = 0; j < s.num_joints(); ++j) {
+      std::printf("  %3d %-32s parent %s\n", j, s.names[j].c_str(),
+                  s.parents[j] < 0 ? "-" : s.names[s.parents[j]].c_str());
+    }
+  }
+  return 0;
+}
+
+}  // namespace styleerd::cli

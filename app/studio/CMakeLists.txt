@@ -1,0 +1,1 @@
+# styleerd-studio: the editor work defines it here.

@@ -1,0 +1,6 @@
+target_sources(styleerd_core PRIVATE
+  atomic_file.cpp
+  motion_file.cpp
+  # bvh_reader.cpp bvh_writer.cpp: the BVH work adds them here.
+  # gltf_reader.cpp gltf_writer.cpp: the glTF work adds them here.
+)

@@ -1,0 +1,42 @@
+// Reading and writing motion files by extension: .bvh, .gltf, .glb (case-insensitive).
+//
+// Every failure is an Error whose message starts with the path ("path:line: problem" where a
+// line applies). Writers write to a temporary file beside the target and rename it, so a
+// failed write never leaves a partial file over an existing one.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/motion/clip.h"
+#include "core/motion/result.h"
+
+namespace styleerd {
+
+struct ReadOptions {
+  // Frame rate to sample glTF animations at (BVH keeps its own rate). 0: 30 fps.
+  double sample_fps = 0.0;
+  // glTF: which animation to read (index into the file's list); -1: the first.
+  int animation_index = -1;
+  // Metres per file unit; 0: the reader decides (BVH: from the skeleton's height).
+  float metres_per_unit = 0.0f;
+};
+
+// What a file holds, without the whole motion: used by `styleerd info`.
+struct MotionFileInfo {
+  std::vector<std::string> animation_names;  // glTF: every animation; BVH: one, the file stem
+};
+
+// Reads a clip from a .bvh, .gltf or .glb file.
+Result<Clip> read_motion(const std::string& path, const ReadOptions& options = {});
+
+// Lists the animations a file holds (glTF) or the single clip (BVH).
+Result<MotionFileInfo> read_motion_info(const std::string& path);
+
+// Writes a clip as .bvh, .gltf or .glb, chosen by the extension of path.
+Status write_motion(const Clip& clip, const std::string& path);
+
+// Lower-case extension with the dot (".bvh"), or "" when there is none.
+std::string file_extension(const std::string& path);
+
+}  // namespace styleerd

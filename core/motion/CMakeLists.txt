@@ -1,0 +1,6 @@
+target_sources(styleerd_core PRIVATE
+  skeleton.cpp
+  clip.cpp
+  forward_kinematics.cpp
+  resample.cpp
+)

@@ -1,0 +1,77 @@
+#include "core/motion/forward_kinematics.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace styleerd {
+
+namespace {
+
+// Scales are tracked per joint so that a parent's scale stretches its children's offsets.
+void accumulate(const Skeleton& skeleton, int joint, glm::vec3 translation, glm::quat rotation,
+                glm::vec3 scale, std::span<glm::vec3> positions, std::span<glm::quat> rotations,
+                std::span<glm::vec3> scales) {
+  const int parent = skeleton.parents[joint];
+  if (parent == kNoParent) {
+    positions[joint] = translation;
+    rotations[joint] = rotation;
+    scales[joint] = scale;
+    return;
+  }
+  positions[joint] = positions[parent] + rotations[parent] * (scales[parent] * translation);
+  rotations[joint] = glm::normalize(rotations[parent] * rotation);
+  scales[joint] = scales[parent] * scale;
+}
+
+}  // namespace
+
+void forward_kinematics(const Clip& clip, int frame, std::span<glm::vec3> world_positions,
+                        std::span<glm::quat> world_rotations) {
+  const int n = clip.num_joints();
+  assert(static_cast<int>(world_positions.size()) >= n);
+  assert(static_cast<int>(world_rotations.size()) >= n);
+  assert(frame >= 0 && frame < clip.num_frames());
+  std::vector<glm::vec3> scales(n);
+  const std::span<const glm::quat> local = clip.rotations(frame);
+  for (int j = 0; j < n; ++j) {
+    accumulate(clip.skeleton, j, clip.translation(frame, j), local[j], clip.scale(frame, j),
+               world_positions, world_rotations, scales);
+  }
+}
+
+void rest_pose_kinematics(const Skeleton& skeleton, std::span<glm::vec3> world_positions,
+                          std::span<glm::quat> world_rotations) {
+  const int n = skeleton.num_joints();
+  std::vector<glm::vec3> scales(n);
+  for (int j = 0; j < n; ++j) {
+    accumulate(skeleton, j, skeleton.rest_offsets[j], skeleton.rest_rotations[j],
+               skeleton.rest_scales[j], world_positions, world_rotations, scales);
+  }
+}
+
+std::vector<glm::vec3> world_positions_all_frames(const Clip& clip) {
+  const int n = clip.num_joints();
+  std::vector<glm::vec3> result(static_cast<size_t>(n) * clip.num_frames());
+  std::vector<glm::quat> rotations(n);
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    forward_kinematics(clip, f, std::span(result).subspan(static_cast<size_t>(f) * n, n),
+                       rotations);
+  }
+  return result;
+}
+
+float rest_height_m(const Skeleton& skeleton) {
+  const int n = skeleton.num_joints();
+  if (n == 0) return 0.0f;
+  std::vector<glm::vec3> positions(n);
+  std::vector<glm::quat> rotations(n);
+  rest_pose_kinematics(skeleton, positions, rotations);
+  float lo = positions[0].y, hi = positions[0].y;
+  for (const glm::vec3& p : positions) {
+    lo = std::min(lo, p.y);
+    hi = std::max(hi, p.y);
+  }
+  return hi - lo;
+}
+
+}  // namespace styleerd

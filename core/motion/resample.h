@@ -1,0 +1,14 @@
+// Resampling a clip to another frame rate: linear interpolation of translations and scales,
+// slerp of rotations (shortest path). The resampled clip covers the same duration; its last
+// frame is at or before the source's last frame time.
+#pragma once
+
+#include "core/motion/clip.h"
+
+namespace styleerd {
+
+// fps_out must be positive. A clip with fewer than two frames is returned unchanged apart
+// from its rate.
+Clip resample(const Clip& clip, double fps_out);
+
+}  // namespace styleerd

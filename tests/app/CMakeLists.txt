@@ -1,0 +1,1 @@
+# app_cli_tests: tests that run the styleerd binary.

@@ -1,0 +1,11 @@
+styleerd_add_test(core_motion_tests
+  SOURCES
+    motion/skeleton_tests.cpp
+    motion/clip_tests.cpp
+    motion/forward_kinematics_tests.cpp
+    motion/resample_tests.cpp
+  LIBS styleerd_core)
+
+add_subdirectory(io)
+add_subdirectory(model)
+add_subdirectory(train)

@@ -1,0 +1,1 @@
+# core_io_tests: the BVH and glTF work define it here.

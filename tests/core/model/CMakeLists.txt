@@ -1,0 +1,1 @@
+# core_model_tests: the model work defines it here.

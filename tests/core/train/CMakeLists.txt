@@ -1,0 +1,1 @@
+# core_train_tests: the training work defines it here.
