@@ -1,1 +1,9 @@
-# styleerd_train is defined here once core/train has sources (see core/CMakeLists.txt).
+# styleerd_train: offline tooling (datasets, discriminator, classifiers, losses, trainer,
+# evaluation). The editor never links it.
+add_library(styleerd_train STATIC
+  labels.cpp
+)
+target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(styleerd_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_link_libraries(styleerd_train PUBLIC styleerd_model PRIVATE styleerd_warnings)
+target_precompile_headers(styleerd_train REUSE_FROM styleerd_model)

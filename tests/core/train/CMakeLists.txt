@@ -1,1 +1,4 @@
-# core_train_tests: the training work defines it here.
+styleerd_add_test(core_train_tests
+  SOURCES
+    labels_tests.cpp
+  LIBS styleerd_train)
