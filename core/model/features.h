@@ -1,0 +1,109 @@
+// Per-frame features of the Style-ERD model (paper section 3.1, DESIGN.md "The model").
+//
+// The model works on the 21-joint skeleton of the training data (bandai2 without its
+// always-zero `joint_Root`; `Hips` is the root). Every clip the model sees is first put on
+// that skeleton (bandai2 clips by to_model_skeleton, other skeletons by retargeting).
+//
+// Frame vector x_t (frame_dim = 10 J + 4 floats, J = num_joints), in this order:
+//   rotations  [0, 4J)      local joint rotations as unit quaternions (w, x, y, z); the root's
+//                           with the heading (yaw) removed; sign kept continuous in time
+//   positions  [4J, 7J)     joint positions minus the root position, in the root's heading
+//                           frame (x right, y up, z forward), metres
+//   velocities [7J, 10J)    joint world velocities in the heading frame, metres per second
+//   contacts   [10J, +4)    foot contacts 0/1: left heel, left toe, right heel, right toe
+//                           (from height above the clip's floor and speed)
+// Root trajectory (trajectory_dim = 4 floats per frame), carried from input to output:
+//   planar root velocity in the heading frame (x, z, m/s), turning rate (rad/s, + = left,
+//   about +Y), root height (m).
+// Nothing here is normalized; Normalizer does that with statistics from the training data.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/motion/clip.h"
+#include "core/motion/result.h"
+
+namespace styleerd {
+
+struct FeatureLayout {
+  int num_joints = 21;
+  int rotation_offset() const { return 0; }
+  int position_offset() const { return 4 * num_joints; }
+  int velocity_offset() const { return 7 * num_joints; }
+  int contact_offset() const { return 10 * num_joints; }
+  int frame_dim() const { return 10 * num_joints + 4; }
+  static constexpr int kTrajectoryDim = 4;
+  static constexpr int kNumContacts = 4;
+};
+
+// Which model-skeleton joints are the feet (for contacts and foot lock).
+struct FootJoints {
+  int left_heel = -1, left_toe = -1, right_heel = -1, right_toe = -1;
+  bool valid() const {
+    return left_heel >= 0 && left_toe >= 0 && right_heel >= 0 && right_toe >= 0;
+  }
+};
+
+// Finds Foot_L/Toes_L/Foot_R/Toes_R (bandai2 names) in a model skeleton.
+FootJoints find_foot_joints(const Skeleton& model_skeleton);
+
+struct ClipFeatures {
+  FeatureLayout layout;
+  double fps = 30.0;
+  int num_frames = 0;
+  std::vector<float> frames;      // num_frames * frame_dim
+  std::vector<float> trajectory;  // num_frames * kTrajectoryDim
+  // World placement of frame 0: root position (metres) and heading (radians about +Y, 0 when
+  // the root faces +Z), so features_to_clip can put the result back where the input was.
+  glm::vec3 start_position{0};
+  float start_heading_rad = 0.0f;
+
+  std::span<const float> frame(int k) const {
+    return {frames.data() + static_cast<size_t>(k) * layout.frame_dim(),
+            static_cast<size_t>(layout.frame_dim())};
+  }
+  std::span<float> frame(int k) {
+    return {frames.data() + static_cast<size_t>(k) * layout.frame_dim(),
+            static_cast<size_t>(layout.frame_dim())};
+  }
+};
+
+// Thresholds for contact detection.
+struct ContactOptions {
+  float max_height_m = 0.06f;   // above the clip's lowest foot height
+  float max_speed_m_s = 0.45f;  // horizontal+vertical speed
+};
+
+// Features of a clip already on the model skeleton (rest offsets of the model). Fails with a
+// message when the clip has fewer than 2 frames or does not match the layout.
+Result<ClipFeatures> extract_features(const Clip& model_clip, const ContactOptions& contacts = {});
+
+// The inverse: rotations from the frame vectors (normalized again), root path integrated from
+// the trajectory starting at start_position / start_heading_rad. Positions and velocities in
+// the frames are not used (the skeleton's offsets define the bones).
+Clip features_to_clip(const ClipFeatures& features, const Skeleton& model_skeleton);
+
+// Puts a bandai2 clip (22 joints, joint_Root first) on the model skeleton: drops joint_Root,
+// Hips becomes the root (its translation the root translation). Clips already without
+// joint_Root pass through. Fails when the skeleton is not the bandai2 one.
+Result<Clip> to_model_skeleton(const Clip& bandai_clip);
+
+// Heading of a root rotation: the yaw (radians about +Y) of its forward (+Z) axis.
+float heading_of(const glm::quat& root_rotation);
+
+// Per-dimension mean and standard deviation of training features.
+struct Normalizer {
+  std::vector<float> mean;
+  std::vector<float> std;  // never below kMinStd
+
+  static constexpr float kMinStd = 1e-3f;
+  int dim() const { return static_cast<int>(mean.size()); }
+  // Statistics of frames (rows of `dim` floats).
+  static Normalizer fit(std::span<const float> rows, int dim);
+  void normalize(std::span<float> row) const;
+  void denormalize(std::span<float> row) const;
+};
+
+}  // namespace styleerd
