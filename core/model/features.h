@@ -6,7 +6,7 @@
 //
 // Frame vector x_t (frame_dim = 10 J + 4 floats, J = num_joints), in this order:
 //   rotations  [0, 4J)      local joint rotations as unit quaternions (w, x, y, z); the root's
-//                           with the heading (yaw) removed; sign kept continuous in time
+//                           relative to the heading frame (yaw removed); sign continuous
 //   positions  [4J, 7J)     joint positions minus the root position, in the root's heading
 //                           frame (x right, y up, z forward), metres
 //   velocities [7J, 10J)    joint world velocities in the heading frame, metres per second
@@ -90,8 +90,13 @@ Clip features_to_clip(const ClipFeatures& features, const Skeleton& model_skelet
 // joint_Root pass through. Fails when the skeleton is not the bandai2 one.
 Result<Clip> to_model_skeleton(const Clip& bandai_clip);
 
-// Heading of a root rotation: the yaw (radians about +Y) of its forward (+Z) axis.
-float heading_of(const glm::quat& root_rotation);
+// Heading of a posed model skeleton: the yaw (radians about +Y, 0 facing +Z, positive
+// turning left) of the forward direction cross(left - right, up), where left - right is the
+// sum of the hip (UpperLeg) and shoulder (UpperArm) across vectors. The rest pose of a
+// skeleton need not face +Z (bandai2 lies along X at rest), so heading comes from geometry,
+// not from the root rotation.
+float heading_from_positions(const Skeleton& model_skeleton,
+                             std::span<const glm::vec3> world_positions);
 
 // Per-dimension mean and standard deviation of training features.
 struct Normalizer {
