@@ -1,6 +1,7 @@
 # styleerd_model: what the editor and the CLI run (features, networks, model file, stylizer).
 # LibTorch is included only by .cpp files here and in core/train; headers stay torch-free.
 add_library(styleerd_model STATIC
+  features.cpp
   torch_util.cpp
 )
 target_include_directories(styleerd_model PUBLIC ${CMAKE_SOURCE_DIR})

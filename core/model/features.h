@@ -18,6 +18,7 @@
 // Nothing here is normalized; Normalizer does that with statistics from the training data.
 #pragma once
 
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -74,6 +75,9 @@ struct ClipFeatures {
 struct ContactOptions {
   float max_height_m = 0.06f;   // above the clip's lowest foot height
   float max_speed_m_s = 0.45f;  // horizontal+vertical speed
+  // Floor height in metres; NaN: the lowest foot joint height over the whole clip. A stream
+  // (online mode) gives it explicitly, so streaming and whole-clip features agree.
+  float floor_height_m = std::numeric_limits<float>::quiet_NaN();
 };
 
 // Features of a clip already on the model skeleton (rest offsets of the model). Fails with a

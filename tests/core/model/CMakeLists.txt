@@ -1,1 +1,5 @@
-# core_model_tests: the model work defines it here.
+styleerd_add_test(core_model_tests
+  SOURCES
+    features_tests.cpp
+  LIBS styleerd_model)
+target_include_directories(core_model_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -1,0 +1,278 @@
+#include "core/model/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/gtc/constants.hpp>
+
+#include "core/motion/forward_kinematics.h"
+
+namespace styleerd {
+
+namespace {
+
+constexpr glm::vec3 kUp(0, 1, 0);
+
+glm::quat yaw_rotation(float heading_rad) { return glm::angleAxis(heading_rad, kUp); }
+
+float wrap_angle(float a) {
+  while (a > glm::pi<float>()) a -= glm::two_pi<float>();
+  while (a < -glm::pi<float>()) a += glm::two_pi<float>();
+  return a;
+}
+
+int find_any(const Skeleton& s, std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    if (int j = s.find(name); j >= 0) return j;
+  }
+  return -1;
+}
+
+struct AcrossJoints {
+  int left_hip = -1, right_hip = -1, left_shoulder = -1, right_shoulder = -1;
+};
+
+AcrossJoints find_across_joints(const Skeleton& s) {
+  AcrossJoints a;
+  a.left_hip = find_any(s, {"UpperLeg_L"});
+  a.right_hip = find_any(s, {"UpperLeg_R"});
+  a.left_shoulder = find_any(s, {"UpperArm_L"});
+  a.right_shoulder = find_any(s, {"UpperArm_R"});
+  return a;
+}
+
+void write_quat(float* out, const glm::quat& q) {
+  out[0] = q.w;
+  out[1] = q.x;
+  out[2] = q.y;
+  out[3] = q.z;
+}
+
+void write_vec3(float* out, const glm::vec3& v) {
+  out[0] = v.x;
+  out[1] = v.y;
+  out[2] = v.z;
+}
+
+}  // namespace
+
+FootJoints find_foot_joints(const Skeleton& s) {
+  FootJoints feet;
+  feet.left_heel = find_any(s, {"Foot_L"});
+  feet.left_toe = find_any(s, {"Toes_L"});
+  feet.right_heel = find_any(s, {"Foot_R"});
+  feet.right_toe = find_any(s, {"Toes_R"});
+  return feet;
+}
+
+float heading_from_positions(const Skeleton& s, std::span<const glm::vec3> p) {
+  const AcrossJoints a = find_across_joints(s);
+  glm::vec3 across(0);
+  if (a.left_hip >= 0 && a.right_hip >= 0) across += p[a.left_hip] - p[a.right_hip];
+  if (a.left_shoulder >= 0 && a.right_shoulder >= 0) {
+    across += p[a.left_shoulder] - p[a.right_shoulder];
+  }
+  glm::vec3 forward = glm::cross(across, kUp);
+  forward.y = 0;
+  if (glm::length(forward) < 1e-6f) return 0.0f;
+  return std::atan2(forward.x, forward.z);
+}
+
+Result<ClipFeatures> extract_features(const Clip& clip, const ContactOptions& contact_options) {
+  const std::string where = clip.name.empty() ? std::string("clip") : clip.name;
+  if (clip.num_frames() < 2) return Error{where + ": needs at least 2 frames for features"};
+  const AcrossJoints across = find_across_joints(clip.skeleton);
+  if (across.left_hip < 0 || across.right_hip < 0) {
+    return Error{where + ": not on the model skeleton (no UpperLeg_L / UpperLeg_R)"};
+  }
+  const FootJoints feet = find_foot_joints(clip.skeleton);
+  if (!feet.valid()) return Error{where + ": not on the model skeleton (feet not found)"};
+
+  ClipFeatures out;
+  out.layout.num_joints = clip.num_joints();
+  out.fps = clip.fps;
+  out.num_frames = clip.num_frames();
+  const int n = clip.num_joints();
+  const int frames = clip.num_frames();
+  const int dim = out.layout.frame_dim();
+  out.frames.assign(static_cast<size_t>(frames) * dim, 0.0f);
+  out.trajectory.assign(static_cast<size_t>(frames) * FeatureLayout::kTrajectoryDim, 0.0f);
+
+  const std::vector<glm::vec3> world = world_positions_all_frames(clip);
+  auto P = [&](int f, int j) { return world[static_cast<size_t>(f) * n + j]; };
+
+  std::vector<float> heading(frames);
+  for (int f = 0; f < frames; ++f) {
+    heading[f] = heading_from_positions(clip.skeleton,
+                                        std::span(world).subspan(static_cast<size_t>(f) * n, n));
+  }
+  out.start_position = P(0, 0);
+  out.start_heading_rad = heading[0];
+
+  float floor_y = contact_options.floor_height_m;
+  if (!std::isfinite(floor_y)) {
+    floor_y = std::numeric_limits<float>::max();
+    for (int f = 0; f < frames; ++f) {
+      for (int j : {feet.left_heel, feet.left_toe, feet.right_heel, feet.right_toe}) {
+        floor_y = std::min(floor_y, P(f, j).y);
+      }
+    }
+  }
+  const int contact_joints[4] = {feet.left_heel, feet.left_toe, feet.right_heel, feet.right_toe};
+  const float fps = static_cast<float>(clip.fps);
+
+  for (int f = 0; f < frames; ++f) {
+    const glm::quat inv_heading = glm::conjugate(yaw_rotation(heading[f]));
+    // Backward differences keep the features causal (online mode sees no future frame);
+    // frame 0 uses the forward difference.
+    const int a = f > 0 ? f - 1 : 0;
+    const int b = f > 0 ? f : 1;
+    float* row = out.frames.data() + static_cast<size_t>(f) * dim;
+    const std::span<const glm::quat> local = clip.rotations(f);
+    for (int j = 0; j < n; ++j) {
+      glm::quat q = j == 0 ? inv_heading * local[0] : local[j];
+      q = glm::normalize(q);
+      if (f > 0) {
+        const float* prev = row - dim + 4 * j;
+        const float d = prev[0] * q.w + prev[1] * q.x + prev[2] * q.y + prev[3] * q.z;
+        if (d < 0) q = -q;
+      } else if (q.w < 0) {
+        q = -q;
+      }
+      write_quat(row + out.layout.rotation_offset() + 4 * j, q);
+      write_vec3(row + out.layout.position_offset() + 3 * j, inv_heading * (P(f, j) - P(f, 0)));
+      write_vec3(row + out.layout.velocity_offset() + 3 * j,
+                 inv_heading * ((P(b, j) - P(a, j)) * fps));
+    }
+    for (int c = 0; c < FeatureLayout::kNumContacts; ++c) {
+      const int j = contact_joints[c];
+      const float speed = glm::length(P(b, j) - P(a, j)) * fps;
+      const bool planted = P(f, j).y < floor_y + contact_options.max_height_m &&
+                           speed < contact_options.max_speed_m_s;
+      row[out.layout.contact_offset() + c] = planted ? 1.0f : 0.0f;
+    }
+    float* traj = out.trajectory.data() + static_cast<size_t>(f) * FeatureLayout::kTrajectoryDim;
+    const glm::vec3 root_velocity = inv_heading * ((P(b, 0) - P(a, 0)) * fps);
+    traj[0] = root_velocity.x;
+    traj[1] = root_velocity.z;
+    traj[2] = wrap_angle(heading[b] - heading[a]) * fps;
+    traj[3] = P(f, 0).y;
+  }
+  return out;
+}
+
+Clip features_to_clip(const ClipFeatures& features, const Skeleton& model_skeleton) {
+  Clip clip;
+  clip.skeleton = model_skeleton;
+  clip.fps = features.fps;
+  clip.resize(features.num_frames);
+  const int n = model_skeleton.num_joints();
+  const int dim = features.layout.frame_dim();
+  const float dt = 1.0f / static_cast<float>(features.fps);
+  float heading = features.start_heading_rad;
+  glm::vec3 root = features.start_position;
+  for (int f = 0; f < features.num_frames; ++f) {
+    const float* row = features.frames.data() + static_cast<size_t>(f) * dim;
+    const float* traj =
+        features.trajectory.data() + static_cast<size_t>(f) * FeatureLayout::kTrajectoryDim;
+    if (f > 0) {
+      heading += traj[2] * dt;
+      root += yaw_rotation(heading) * glm::vec3(traj[0], 0, traj[1]) * dt;
+    }
+    root.y = traj[3];
+    clip.root_translations[f] = root;
+    std::span<glm::quat> local = clip.rotations(f);
+    for (int j = 0; j < n; ++j) {
+      const float* q = row + features.layout.rotation_offset() + 4 * j;
+      glm::quat r(q[0], q[1], q[2], q[3]);
+      const float len = glm::length(r);
+      r = len > 1e-8f ? r / len : glm::quat(1, 0, 0, 0);
+      local[j] = j == 0 ? glm::normalize(yaw_rotation(heading) * r) : r;
+    }
+  }
+  return clip;
+}
+
+Result<Clip> to_model_skeleton(const Clip& in) {
+  const std::string where = in.source.path.empty() ? in.name : in.source.path;
+  const Skeleton& s = in.skeleton;
+  const bool has_dummy_root = s.num_joints() == 22 && s.names[0] == "joint_Root" &&
+                              s.names[1] == "Hips" && s.parents[1] == 0;
+  const bool already_model = s.num_joints() == 21 && s.names[0] == "Hips";
+  if (!has_dummy_root && !already_model) {
+    return Error{where +
+                 ": not the bandai2 skeleton (expected joint_Root + Hips and 20 more joints); "
+                 "other skeletons need retargeting"};
+  }
+  for (const char* name : {"UpperLeg_L", "UpperLeg_R", "Foot_L", "Toes_L", "Foot_R", "Toes_R",
+                           "UpperArm_L", "UpperArm_R", "Spine", "Head"}) {
+    if (s.find(name) < 0) return Error{where + ": bandai2 joint '" + name + "' is missing"};
+  }
+  if (already_model) {
+    Clip out = in;
+    return out;
+  }
+  Clip out;
+  out.name = in.name;
+  out.fps = in.fps;
+  out.source = in.source;
+  for (int j = 1; j < s.num_joints(); ++j) {
+    out.skeleton.add_joint(s.names[j], j == 1 ? kNoParent : s.parents[j] - 1, s.rest_offsets[j],
+                           s.rest_rotations[j], s.rest_scales[j]);
+    out.skeleton.end_sites[j - 1] = s.end_sites[j];
+  }
+  out.skeleton.rest_offsets[0] = glm::vec3(0);
+  out.resize(in.num_frames());
+  // The 6-channel translations of bandai2's non-root joints equal their offsets; the model
+  // uses the rest offsets, so they are dropped. joint_Root is composed into Hips.
+  for (int f = 0; f < in.num_frames(); ++f) {
+    const glm::quat dummy_rotation = in.rotations(f)[0];
+    const glm::vec3 dummy_translation = in.translation(f, 0);
+    out.root_translations[f] = dummy_translation + dummy_rotation * in.translation(f, 1);
+    std::span<glm::quat> local = out.rotations(f);
+    const std::span<const glm::quat> source = in.rotations(f);
+    local[0] = glm::normalize(dummy_rotation * source[1]);
+    for (int j = 2; j < s.num_joints(); ++j) local[j - 1] = source[j];
+  }
+  if (!out.source.bvh_rotation_orders.empty()) {
+    out.source.bvh_rotation_orders.erase(out.source.bvh_rotation_orders.begin());
+  }
+  if (!out.source.bvh_channel_counts.empty()) {
+    out.source.bvh_channel_counts.erase(out.source.bvh_channel_counts.begin());
+  }
+  return out;
+}
+
+Normalizer Normalizer::fit(std::span<const float> rows, int dim) {
+  Normalizer norm;
+  norm.mean.assign(dim, 0.0f);
+  norm.std.assign(dim, 1.0f);
+  const size_t count = dim > 0 ? rows.size() / dim : 0;
+  if (count == 0) return norm;
+  std::vector<double> sum(dim, 0.0), sum_sq(dim, 0.0);
+  for (size_t r = 0; r < count; ++r) {
+    for (int d = 0; d < dim; ++d) {
+      const double v = rows[r * dim + d];
+      sum[d] += v;
+      sum_sq[d] += v * v;
+    }
+  }
+  for (int d = 0; d < dim; ++d) {
+    const double m = sum[d] / count;
+    const double var = std::max(0.0, sum_sq[d] / count - m * m);
+    norm.mean[d] = static_cast<float>(m);
+    norm.std[d] = std::max(kMinStd, static_cast<float>(std::sqrt(var)));
+  }
+  return norm;
+}
+
+void Normalizer::normalize(std::span<float> row) const {
+  for (int d = 0; d < dim(); ++d) row[d] = (row[d] - mean[d]) / std[d];
+}
+
+void Normalizer::denormalize(std::span<float> row) const {
+  for (int d = 0; d < dim(); ++d) row[d] = row[d] * std[d] + mean[d];
+}
+
+}  // namespace styleerd

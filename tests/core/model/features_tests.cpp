@@ -1,0 +1,148 @@
+#include "core/model/features.h"
+
+#include <catch2/catch.hpp>
+#include <glm/gtc/constants.hpp>
+
+#include "core/motion/forward_kinematics.h"
+#include "tests/core/model/model_skeleton_fixture.h"
+
+using namespace styleerd;
+
+TEST_CASE("extract_features rejects short clips and other skeletons", "[features]") {
+  Clip one = test::walking_fixture(1);
+  CHECK(extract_features(one).error().find("at least 2 frames") != std::string::npos);
+
+  Clip other;
+  other.name = "robot.bvh";
+  other.skeleton.add_joint("base", kNoParent, {0, 0, 0});
+  other.skeleton.add_joint("arm", 0, {0, 1, 0});
+  other.resize(10);
+  Result<ClipFeatures> f = extract_features(other);
+  REQUIRE_FALSE(f);
+  CHECK(f.error().find("robot.bvh") == 0);
+
+  CHECK_FALSE(to_model_skeleton(other));
+}
+
+TEST_CASE("Features round trip to the same world positions", "[features]") {
+  const Clip clip = test::walking_fixture(60);
+  Result<ClipFeatures> features = extract_features(clip);
+  REQUIRE(features);
+  CHECK(features->layout.frame_dim() == 214);
+  CHECK(features->frames.size() == 60u * 214u);
+  const Clip back = features_to_clip(*features, clip.skeleton);
+  REQUIRE(back.num_frames() == 60);
+  const std::vector<glm::vec3> a = world_positions_all_frames(clip);
+  const std::vector<glm::vec3> b = world_positions_all_frames(back);
+  float worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, glm::length(a[i] - b[i]));
+  CHECK(worst < 1e-4f);
+}
+
+TEST_CASE("Features do not depend on where the character is or which way it faces", "[features]") {
+  const Clip clip = test::walking_fixture(30);
+  Clip moved = clip;
+  const glm::quat turn = glm::angleAxis(1.7f, glm::vec3(0, 1, 0));
+  for (int f = 0; f < moved.num_frames(); ++f) {
+    moved.root_translations[f] = turn * clip.root_translations[f] + glm::vec3(3, 0, -2);
+    moved.rotations(f)[0] = turn * clip.rotations(f)[0];
+  }
+  Result<ClipFeatures> a = extract_features(clip);
+  Result<ClipFeatures> b = extract_features(moved);
+  REQUIRE(a);
+  REQUIRE(b);
+  float worst = 0;
+  for (size_t i = 0; i < a->frames.size(); ++i) {
+    worst = std::max(worst, std::abs(a->frames[i] - b->frames[i]));
+  }
+  for (size_t i = 0; i < a->trajectory.size(); ++i) {
+    worst = std::max(worst, std::abs(a->trajectory[i] - b->trajectory[i]));
+  }
+  CHECK(worst < 1e-4f);
+  CHECK(std::abs(std::remainder(b->start_heading_rad - a->start_heading_rad - 1.7f,
+                                glm::two_pi<float>())) < 1e-4f);
+}
+
+TEST_CASE("Feature quaternions are unit length and continuous in sign", "[features]") {
+  Clip clip = test::walking_fixture(20);
+  for (int f = 1; f < clip.num_frames(); f += 2) {
+    for (glm::quat& q : clip.rotations(f)) q = -q;  // same rotations, flipped sign
+  }
+  Result<ClipFeatures> features = extract_features(clip);
+  REQUIRE(features);
+  const int n = features->layout.num_joints;
+  for (int f = 1; f < features->num_frames; ++f) {
+    for (int j = 0; j < n; ++j) {
+      const float* q = features->frame(f).data() + 4 * j;
+      const float* p = features->frame(f - 1).data() + 4 * j;
+      CHECK(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] == Approx(1).margin(1e-5));
+      CHECK(q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] * p[3] > 0);
+    }
+  }
+}
+
+TEST_CASE("Foot contacts follow a planted and a lifted foot", "[features]") {
+  Clip clip = test::walking_fixture(30, 0.0f);
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    clip.root_translations[f] = {0, 0.93f, 0};  // standing still
+    for (glm::quat& q : clip.rotations(f)) q = glm::quat(1, 0, 0, 0);
+    // The right leg lifts forward from frame 10 on.
+    if (f >= 10) {
+      clip.rotations(f)[clip.skeleton.find("UpperLeg_R")] =
+          glm::angleAxis(-0.08f * (f - 9), glm::vec3(1, 0, 0));
+    }
+  }
+  Result<ClipFeatures> features = extract_features(clip);
+  REQUIRE(features);
+  const int c = features->layout.contact_offset();
+  CHECK(features->frame(20)[c + 0] == 1.0f);  // left heel planted
+  CHECK(features->frame(20)[c + 1] == 1.0f);  // left toe planted
+  CHECK(features->frame(5)[c + 2] == 1.0f);   // right heel before lifting
+  CHECK(features->frame(20)[c + 2] == 0.0f);  // right heel lifted and moving
+}
+
+TEST_CASE("Normalizer fits mean and std with a floor", "[features]") {
+  const std::vector<float> rows = {1, 5, 3, 5, 5, 5};  // 3 rows of 2
+  const Normalizer n = Normalizer::fit(rows, 2);
+  CHECK(n.mean[0] == Approx(3));
+  CHECK(n.std[0] == Approx(std::sqrt(8.0 / 3.0)));
+  CHECK(n.std[1] == Normalizer::kMinStd);
+  std::vector<float> row = {4, 5};
+  n.normalize(row);
+  n.denormalize(row);
+  CHECK(row[0] == Approx(4));
+  CHECK(row[1] == Approx(5));
+}
+
+TEST_CASE("to_model_skeleton drops the dummy root and keeps world positions", "[features]") {
+  const Clip model = test::walking_fixture(10);
+  Clip bandai;
+  bandai.name = "fixture";
+  bandai.fps = 30;
+  bandai.skeleton.add_joint("joint_Root", kNoParent, {0, 0, 0});
+  for (int j = 0; j < model.num_joints(); ++j) {
+    bandai.skeleton.add_joint(model.skeleton.names[j], model.skeleton.parents[j] + 1,
+                              model.skeleton.rest_offsets[j]);
+  }
+  bandai.resize(10);
+  for (int f = 0; f < 10; ++f) {
+    bandai.root_translations[f] = {0, 0, 0};
+    bandai.rotations(f)[0] = glm::quat(1, 0, 0, 0);
+    for (int j = 0; j < model.num_joints(); ++j) bandai.rotations(f)[j + 1] = model.rotations(f)[j];
+  }
+  // Hips carries the trajectory through its 6 channels, as in bandai2.
+  bandai.local_translations.assign(10 * 22, glm::vec3(0));
+  for (int f = 0; f < 10; ++f) {
+    for (int j = 1; j < 22; ++j)
+      bandai.local_translations[f * 22 + j] = bandai.skeleton.rest_offsets[j];
+    bandai.local_translations[f * 22 + 1] = model.root_translations[f];
+  }
+  Result<Clip> out = to_model_skeleton(bandai);
+  REQUIRE(out);
+  CHECK(out->num_joints() == 21);
+  CHECK(out->skeleton.names[0] == "Hips");
+  CHECK(out->skeleton.validate().empty());
+  const std::vector<glm::vec3> a = world_positions_all_frames(model);
+  const std::vector<glm::vec3> b = world_positions_all_frames(*out);
+  for (size_t i = 0; i < a.size(); ++i) CHECK(glm::length(a[i] - b[i]) < 1e-5f);
+}
