@@ -1,0 +1,145 @@
+// Stylizer: the Style-ERD generator at runtime (DESIGN.md "The model", "Why live sliders are
+// cheap"). What the editor and `styleerd stylize` run. Torch-free header; the networks live
+// behind a pimpl.
+//
+// Two ways to run the same weights:
+// - Online (streaming): reset(input_style, content) starts from the learned initial states;
+//   step() takes one frame vector and returns one stylized frame vector, carrying the LSTM
+//   states. Features are causal (backward differences), so there is no look-ahead.
+// - Whole clip (editor): prepare() retargets a clip on any humanoid skeleton to the model
+//   skeleton, extracts its features, runs the encoder and every recurrent branch once and
+//   caches their outputs; stylize() then re-runs only the weighted sum of the branches and the
+//   decoder for a StyleControl or a StyleCurve, and returns the clip on the source skeleton
+//   (retargeted back, foot lock applied).
+// Both give the training graph's output (within 1e-5) for the same inputs.
+//
+// Two backends compute the networks: LibTorch (Backend::kTorch) and a hand-written fast path
+// (Backend::kFast: weights laid out once at load, plain loops, no allocation per frame) that
+// matches LibTorch within 1e-4. kFast is the default.
+//
+// Style weights are over the whole style vocabulary and sum to 1 (networks.h):
+//   w = alpha * ((1 - mix) e_A + mix e_B) + (1 - alpha) e_neutral
+// so alpha = 0 gives the neutral branch alone and alpha = 1, mix = 0 plain transfer to A.
+//
+// Threading: a Stylizer is not thread-safe; use one per thread (they are small). No method
+// throws; bad input gives an Error naming the problem.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/model/features.h"
+#include "core/motion/clip.h"
+#include "core/motion/result.h"
+#include "core/motion/retarget.h"
+#include "core/motion/skeleton.h"
+
+namespace styleerd {
+
+// The target style of one frame.
+struct StyleControl {
+  int style_a = 0;     // index into Stylizer::styles()
+  float alpha = 1.0f;  // intensity; 0 = neutral, 1 = full style (values outside extrapolate)
+  int style_b = -1;    // second style for mixing, -1 for none
+  float mix = 0.0f;    // share of style_b in [0, 1]; ignored when style_b < 0
+
+  // The weight vector over num_styles styles (see the header comment). Indices out of range
+  // are the caller's mistake (Stylizer checks them and returns an Error).
+  std::vector<float> weights(int num_styles, int neutral_style) const;
+};
+
+// alpha over time as keyframes, piecewise linear, held constant before the first and after
+// the last key. The styles and the mix come from `control` (its alpha is ignored).
+struct AlphaKey {
+  double time_seconds = 0.0;
+  float alpha = 1.0f;
+};
+
+struct StyleCurve {
+  StyleControl control;
+  std::vector<AlphaKey> keys;  // sorted by time_seconds, at least one
+
+  float alpha_at(double time_seconds) const;
+  StyleControl at(double time_seconds) const;
+
+  // Keyframes from text: one "time_seconds alpha" pair per line, '#' starts a comment.
+  // Times must increase. `name` is used in messages ("curve.txt:3: ...").
+  static Result<std::vector<AlphaKey>> parse_keys(std::string_view text, const std::string& name);
+  static Result<std::vector<AlphaKey>> load_keys(const std::string& path);
+};
+
+enum class Backend { kTorch, kFast };
+
+struct StylizeOptions {
+  bool foot_lock = true;  // hold planted input feet in place in the output (foot_lock.h)
+};
+
+class Stylizer {
+ public:
+  // Reads a model file (model_file.h) and builds both backends. Errors name the file.
+  static Result<std::unique_ptr<Stylizer>> load(const std::string& path);
+  ~Stylizer();
+  Stylizer(const Stylizer&) = delete;
+  Stylizer& operator=(const Stylizer&) = delete;
+
+  // Vocabularies and the model skeleton, from the model file.
+  const std::vector<std::string>& styles() const;
+  const std::vector<std::string>& contents() const;
+  int neutral_style() const;
+  int find_style(std::string_view name) const;    // -1 if absent
+  int find_content(std::string_view name) const;  // -1 if absent
+  const Skeleton& model_skeleton() const;
+  const FeatureLayout& layout() const;
+  double fps() const;  // the frame rate the model was trained at
+
+  void set_backend(Backend backend);
+  Backend backend() const;
+  void set_options(const StylizeOptions& options);
+  const StylizeOptions& options() const;
+
+  // --- Online (streaming) -------------------------------------------------------------
+  // Starts a stream for input of the given style and content (indices into the
+  // vocabularies): LSTM states from the learned initial states.
+  Status reset(int input_style, int content);
+  // One raw (not normalized) frame vector in (layout().frame_dim() floats, as
+  // extract_features makes them), one stylized frame vector out (same layout: rotations
+  // normalized, positions by forward kinematics, velocities decoded, contacts copied from the
+  // input). Fails before reset() or on a size mismatch.
+  Status step(std::span<const float> frame, const StyleControl& control, std::span<float> out);
+
+  // --- Whole clip (editor) ------------------------------------------------------------
+  // Retargets `input` (any humanoid skeleton; `map` overrides the joint matching) to the
+  // model skeleton, resamples to fps() when needed, extracts features and runs the encoder
+  // and every branch once. Fails when the skeleton cannot be mapped (the Error lists the
+  // missing joints), on fewer than 2 frames, or bad indices.
+  Status prepare(const Clip& input, int input_style, int content, const JointMap* map = nullptr);
+  bool prepared() const;
+  int prepared_num_frames() const;          // frames at fps()
+  const Clip& prepared_input() const;       // the input as given
+  const Clip& prepared_model_clip() const;  // the input on the model skeleton, at fps()
+  const Retargeter& prepared_retargeter() const;
+
+  // Re-runs the weighted sum and the decoder over the prepared clip and returns the result
+  // on the source skeleton, at fps(), foot lock applied when options().foot_lock. The model
+  // skeleton version is kept as last_model_clip().
+  Result<Clip> stylize(const StyleControl& control);
+  Result<Clip> stylize(const StyleCurve& curve);
+  const Clip& last_model_clip() const;
+
+  // The network part alone (weighted sum and decoder, no clip rebuild), into `out`
+  // (prepared_num_frames() * frame_dim floats, raw); for benchmarks and tests.
+  Status stylize_features(const StyleCurve& curve, std::span<float> out);
+
+  // The prepared input's features (raw), prepared_num_frames() * frame_dim floats.
+  std::span<const float> prepared_features() const;
+
+ private:
+  struct Impl;
+  explicit Stylizer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace styleerd
