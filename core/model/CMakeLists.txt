@@ -2,10 +2,13 @@
 # LibTorch is included only by .cpp files here and in core/train; headers stay torch-free.
 add_library(styleerd_model STATIC
   features.cpp
+  model_file.cpp
+  networks.cpp
   torch_util.cpp
 )
 target_include_directories(styleerd_model PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(styleerd_model SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(styleerd_model PUBLIC styleerd_core ${TORCH_LIBRARIES} PRIVATE styleerd_warnings)
+target_link_libraries(styleerd_model PUBLIC styleerd_core ${TORCH_LIBRARIES} PRIVATE styleerd_warnings
+  nlohmann_json::nlohmann_json)
 # <torch/torch.h> costs ~20 s per file; compile it once.
 target_precompile_headers(styleerd_model PRIVATE <torch/torch.h>)
