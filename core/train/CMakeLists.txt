@@ -1,7 +1,10 @@
 # styleerd_train: offline tooling (datasets, discriminator, classifiers, losses, trainer,
 # evaluation). The editor never links it.
 add_library(styleerd_train STATIC
+  content_classifier.cpp
+  discriminator.cpp
   labels.cpp
+  losses.cpp
 )
 target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(styleerd_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -1,0 +1,43 @@
+// Losses of the Style-ERD objective (paper section 3.3, DESIGN.md "Losses").
+//
+// Internal to core/train: includes LibTorch. Every function returns a scalar tensor that keeps
+// the autograd graph of its inputs; weights (w_adv = 1, w_per = 0.1, w_gp = 128) are applied by
+// the trainer.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <vector>
+
+namespace styleerd {
+
+// L_quat = mean over quaternions of (acos |r . r''|)^2 (paper Eq. 2): the squared rotation
+// angle between them, halved, i.e. in [0, (pi/2)^2]. pred and target are [..., 4] unit
+// quaternions of the same shape; q and -q count as equal. |r . r''| is clamped below 1 so the
+// gradient stays finite where the quaternions agree.
+torch::Tensor quat_angle_loss(const torch::Tensor& pred, const torch::Tensor& target);
+
+// LSGAN with targets real -> +1, fake -> -1 and the generator aiming at 0, the midpoint
+// (Mao et al.'s a = -1, b = 1, c = 0, which minimizes the Pearson chi^2 divergence):
+//   generator: L_adv = mean D(fake)^2
+//   critic:    L_cri = mean (D(real) - 1)^2 + mean (D(fake) + 1)^2
+// Scores are [B] (any shape; means over all elements). The critic's fake scores should come
+// from detached generator output.
+torch::Tensor lsgan_generator_loss(const torch::Tensor& fake_scores);
+torch::Tensor lsgan_critic_loss(const torch::Tensor& real_scores, const torch::Tensor& fake_scores);
+
+// R1 gradient penalty on real samples (Mescheder et al. 2018, paper Eq. 6):
+// mean over the batch of |d sum(D(real)) / d real_b|^2. real_inputs must require grad and
+// real_scores be computed from them; the gradient is built with create_graph so the penalty
+// trains the critic. A discriminator whose scores do not depend on its input gives 0.
+// Throws c10::Error when real_inputs does not require grad.
+torch::Tensor r1_penalty(const torch::Tensor& real_scores, const torch::Tensor& real_inputs);
+
+// L_per = |phi - phi'|^2 on the frozen content classifier's feature maps (paper Eq. 7):
+// the mean over layers of each layer's mean squared difference. Both lists must have the
+// same length and shapes. Gradients flow into both; detach the reference side if it is a
+// target.
+torch::Tensor perceptual_loss(const std::vector<torch::Tensor>& features_a,
+                              const std::vector<torch::Tensor>& features_b);
+
+}  // namespace styleerd

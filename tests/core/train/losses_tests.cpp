@@ -1,0 +1,95 @@
+#include "core/train/losses.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace styleerd;
+
+namespace {
+
+// Quaternion (w, x, y, z) of `angle` radians about the unit axis (x, y, z).
+torch::Tensor axis_angle(double angle, double x, double y, double z) {
+  const double s = std::sin(angle / 2.0);
+  return torch::tensor({static_cast<float>(std::cos(angle / 2.0)), static_cast<float>(s * x),
+                        static_cast<float>(s * y), static_cast<float>(s * z)});
+}
+
+}  // namespace
+
+TEST_CASE("Losses reject bad shapes", "[losses]") {
+  CHECK_THROWS_WITH(quat_angle_loss(torch::zeros({2, 3}), torch::zeros({2, 3})),
+                    Catch::Contains("[..., 4]"));
+  CHECK_THROWS_WITH(quat_angle_loss(torch::zeros({2, 4}), torch::zeros({3, 4})),
+                    Catch::Contains("shapes differ"));
+  CHECK_THROWS(lsgan_generator_loss(torch::zeros({0})));
+  CHECK_THROWS(lsgan_critic_loss(torch::zeros({0}), torch::zeros({2})));
+  CHECK_THROWS_WITH(r1_penalty(torch::zeros({2}), torch::zeros({2, 3})),
+                    Catch::Contains("require grad"));
+  CHECK_THROWS(perceptual_loss({}, {}));
+  CHECK_THROWS(perceptual_loss({torch::zeros({2, 3})}, {}));
+  CHECK_THROWS_WITH(perceptual_loss({torch::zeros({2, 3})}, {torch::zeros({2, 4})}),
+                    Catch::Contains("layer 0"));
+}
+
+TEST_CASE("Quaternion angle loss", "[losses]") {
+  // The clamp below |dot| = 1 leaves a floor of acos(1 - 1e-6)^2 = 2e-6; tolerance 1e-5.
+  auto q = torch::stack(
+      {axis_angle(0.3, 0, 1, 0), axis_angle(2.0, 0.6, 0.0, 0.8), axis_angle(-1.2, 1, 0, 0)});
+  CHECK(quat_angle_loss(q, q).item<double>() == Approx(0.0).margin(1e-5));
+  CHECK(quat_angle_loss(q, -q).item<double>() == Approx(0.0).margin(1e-5));
+
+  // A 90 degree difference: dot = cos(45 deg), loss = (pi/4)^2 (tolerance 1e-4).
+  auto a = axis_angle(0.0, 0, 1, 0).view({1, 4});
+  auto b = axis_angle(M_PI / 2.0, 0, 1, 0).view({1, 4});
+  CHECK(quat_angle_loss(a, b).item<double>() == Approx(M_PI * M_PI / 16.0).epsilon(1e-4));
+  CHECK(quat_angle_loss(a, -b).item<double>() == Approx(M_PI * M_PI / 16.0).epsilon(1e-4));
+  // Mean over quaternions: one equal pair and one 90 degree pair give half (1e-4).
+  CHECK(quat_angle_loss(torch::cat({a, a}), torch::cat({a, b})).item<double>() ==
+        Approx(M_PI * M_PI / 32.0).epsilon(1e-4));
+
+  // Gradient finite where the quaternions agree (|dot| = 1) and where they differ.
+  auto pred = torch::cat({q, b}).clone().requires_grad_(true);
+  quat_angle_loss(pred, torch::cat({q, a})).backward();
+  REQUIRE(pred.grad().defined());
+  CHECK(torch::isfinite(pred.grad()).all().item<bool>());
+  CHECK(pred.grad()[3].abs().sum().item<double>() > 0.0);
+}
+
+TEST_CASE("LSGAN losses follow real +1, fake -1, generator 0", "[losses]") {
+  auto plus = torch::ones({3});
+  auto minus = -torch::ones({3});
+  CHECK(lsgan_critic_loss(plus, minus).item<double>() == Approx(0.0).margin(1e-7));
+  CHECK(lsgan_critic_loss(minus, plus).item<double>() == Approx(8.0).epsilon(1e-6));
+  CHECK(lsgan_critic_loss(torch::zeros({3}), torch::zeros({3})).item<double>() ==
+        Approx(2.0).epsilon(1e-6));
+  CHECK(lsgan_generator_loss(torch::zeros({3})).item<double>() == Approx(0.0).margin(1e-7));
+  CHECK(lsgan_generator_loss(torch::tensor({0.5f, -0.5f})).item<double>() ==
+        Approx(0.25).epsilon(1e-6));
+}
+
+TEST_CASE("R1 penalty", "[losses]") {
+  auto x = torch::randn({4, 24, 6}).requires_grad_(true);
+  // A constant discriminator: zero, whether or not the graph reaches the input.
+  CHECK(r1_penalty((x * 0.0).sum({1, 2}) + 3.0, x).item<double>() == Approx(0.0).margin(1e-9));
+  CHECK(r1_penalty(torch::full({4}, 3.0), x).item<double>() == Approx(0.0).margin(1e-9));
+  CHECK(r1_penalty(torch::full({4}, 3.0).requires_grad_(true), x).item<double>() ==
+        Approx(0.0).margin(1e-9));
+
+  // A linear discriminator D(x) = sum(w o x): gradient w, penalty |w|^2 (relative 1e-5).
+  auto w = torch::randn({24, 6}).requires_grad_(true);
+  auto penalty = r1_penalty((x * w).sum({1, 2}), x);
+  CHECK(penalty.item<double>() == Approx(w.pow(2).sum().item<double>()).epsilon(1e-5));
+  // create_graph: the penalty trains the discriminator, d|w|^2/dw = 2w.
+  penalty.backward();
+  REQUIRE(w.grad().defined());
+  CHECK(torch::allclose(w.grad(), 2.0 * w.detach(), 1e-5, 1e-5));
+}
+
+TEST_CASE("Perceptual loss", "[losses]") {
+  auto a = std::vector<torch::Tensor>{torch::randn({2, 4, 8}), torch::randn({2, 6, 4})};
+  CHECK(perceptual_loss(a, a).item<double>() == Approx(0.0).margin(1e-9));
+  // Layer 0 differs by 1 everywhere, layer 1 by 2: mean of 1 and 4 (1e-6).
+  auto b = std::vector<torch::Tensor>{a[0] + 1.0, a[1] - 2.0};
+  CHECK(perceptual_loss(a, b).item<double>() == Approx(2.5).epsilon(1e-6));
+}
