@@ -3,4 +3,5 @@ target_sources(styleerd_core PRIVATE
   clip.cpp
   forward_kinematics.cpp
   resample.cpp
+  retarget.cpp
 )

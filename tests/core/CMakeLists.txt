@@ -4,6 +4,7 @@ styleerd_add_test(core_motion_tests
     motion/clip_tests.cpp
     motion/forward_kinematics_tests.cpp
     motion/resample_tests.cpp
+    motion/retarget_tests.cpp
   LIBS styleerd_core)
 
 add_subdirectory(io)

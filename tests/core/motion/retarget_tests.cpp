@@ -1,0 +1,292 @@
+#include "core/motion/retarget.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/motion/forward_kinematics.h"
+#include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/test_paths.h"
+
+using namespace styleerd;
+using namespace styleerd::test;
+
+namespace {
+
+// Largest distance between the same joint in two clips on the same skeleton, metres.
+float max_joint_distance(const Clip& a, const Clip& b) {
+  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+  REQUIRE(pa.size() == pb.size());
+  float worst = 0;
+  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
+  return worst;
+}
+
+Clip round_trip(const Clip& input, const Skeleton& model) {
+  Result<JointMap> map = match_joints(input.skeleton, model);
+  REQUIRE(map.ok());
+  Result<Retargeter> rt = Retargeter::create(input.skeleton, model, *map, &input);
+  REQUIRE(rt.ok());
+  Result<Clip> on_model = rt->to_model(input);
+  REQUIRE(on_model.ok());
+  REQUIRE(on_model->validate().empty());
+  Result<Clip> back = rt->to_source(*on_model, input);
+  REQUIRE(back.ok());
+  return *back;
+}
+
+glm::vec3 world_of(const Clip& clip, int frame, const std::string& joint) {
+  std::vector<glm::vec3> p(clip.num_joints());
+  std::vector<glm::quat> r(clip.num_joints());
+  forward_kinematics(clip, frame, p, r);
+  const int j = clip.skeleton.find(joint);
+  REQUIRE(j >= 0);
+  return p[j];
+}
+
+}  // namespace
+
+TEST_CASE("match_joints names the missing joints of a skeleton it cannot map") {
+  Skeleton torso;  // a spine and arms, no legs
+  const int hips = torso.add_joint("Hips", kNoParent, {0, 1, 0});
+  const int spine = torso.add_joint("Spine", hips, {0, 0.2f, 0});
+  torso.add_joint("Head", spine, {0, 0.3f, 0});
+  Result<JointMap> map = match_joints(torso, model_like_skeleton());
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::Contains("UpperLeg_L"));
+  CHECK_THAT(map.error(), Catch::Contains("Foot_R"));
+  CHECK_THAT(map.error(), Catch::Contains("Hand_L"));
+}
+
+TEST_CASE("match_joints rejects overrides naming joints that do not exist") {
+  JointMap overrides;
+  overrides.model_to_source["Hips"] = "NoSuchJoint";
+  overrides.model_to_source["Tail"] = "mixamorig:Hips";
+  Result<JointMap> map = match_joints(mixamo_like_skeleton(), model_like_skeleton(), &overrides);
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::Contains("NoSuchJoint"));
+  CHECK_THAT(map.error(), Catch::Contains("Tail"));
+}
+
+TEST_CASE("JointMap reports bad JSON with the file name") {
+  const auto dir = temp_dir("retarget-json");
+  const std::string path = (dir / "bad.json").string();
+  std::ofstream(path) << "{\"joints\": {\"Hips\": 3}}";
+  Result<JointMap> map = JointMap::load(path);
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::Contains("bad.json") && Catch::Contains("Hips"));
+
+  std::ofstream(path) << "{not json";
+  map = JointMap::load(path);
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::Contains("bad.json"));
+
+  map = JointMap::load((dir / "absent.json").string());
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::Contains("absent.json"));
+}
+
+TEST_CASE("Retargeter rejects clips on another skeleton and frame count mismatches") {
+  const Skeleton model = model_like_skeleton();
+  const Clip input = swinging_clip(mixamo_like_skeleton(), 5);
+  Result<JointMap> map = match_joints(input.skeleton, model);
+  REQUIRE(map.ok());
+  Result<Retargeter> rt = Retargeter::create(input.skeleton, model, *map, &input);
+  REQUIRE(rt.ok());
+  const Clip other = swinging_clip(cmu_like_skeleton(), 5);
+  CHECK_FALSE(rt->to_model(other).ok());
+  Result<Clip> on_model = rt->to_model(input);
+  REQUIRE(on_model.ok());
+  const Clip shorter = swinging_clip(input.skeleton, 4);
+  Result<Clip> back = rt->to_source(*on_model, shorter);
+  REQUIRE_FALSE(back.ok());
+  CHECK_THAT(back.error(), Catch::Contains("frames"));
+  CHECK_FALSE(rt->to_source(input, input).ok());
+}
+
+TEST_CASE("match_joints finds Mixamo, CMU and generic names") {
+  const Skeleton model = model_like_skeleton();
+  Result<JointMap> mixamo = match_joints(mixamo_like_skeleton(), model);
+  REQUIRE(mixamo.ok());
+  const auto& m = mixamo->model_to_source;
+  CHECK(m.at("Hips") == "mixamorig:Hips");
+  CHECK(m.at("Spine") == "mixamorig:Spine");
+  CHECK(m.at("Chest") == "mixamorig:Spine2");
+  CHECK(m.at("Neck") == "mixamorig:Neck");
+  CHECK(m.at("Shoulder_L") == "mixamorig:LeftShoulder");
+  CHECK(m.at("UpperArm_L") == "mixamorig:LeftArm");
+  CHECK(m.at("Hand_R") == "mixamorig:RightHand");
+  CHECK(m.at("UpperLeg_R") == "mixamorig:RightUpLeg");
+  CHECK(m.at("Toes_L") == "mixamorig:LeftToeBase");
+
+  Result<JointMap> cmu = match_joints(cmu_like_skeleton(), model);
+  REQUIRE(cmu.ok());
+  const auto& c = cmu->model_to_source;
+  CHECK(c.at("Spine") == "Spine");
+  CHECK(c.at("Chest") == "Spine1");
+  CHECK(c.at("Neck") == "Neck1");
+  CHECK(c.at("UpperLeg_L") == "LeftUpLeg");
+  CHECK(c.at("LowerArm_R") == "RightForeArm");
+
+  Result<JointMap> generic = match_joints(gltf_like_skeleton(), model);
+  REQUIRE(generic.ok());
+  const auto& g = generic->model_to_source;
+  CHECK(g.at("Hips") == "torso_joint_1");
+  CHECK(g.at("Chest") == "torso_joint_3");
+  CHECK(g.at("Head") == "neck_joint_2");
+  CHECK(g.at("Foot_L") == "leg_joint_L_3");
+  CHECK(g.at("Toes_R") == "leg_joint_R_5");
+  CHECK(g.at("Hand_L") == "arm_joint_L_3");
+  CHECK(g.count("Shoulder_L") == 0);
+
+  // cgspeed names: collar, shoulder = upper arm, elbow, wrist
+  Skeleton cg;
+  const int hips = cg.add_joint("Hips", kNoParent, {0, 0.9f, 0});
+  for (const char* side : {"Left", "Right"}) {
+    const float x = side[0] == 'L' ? 1.0f : -1.0f;
+    const int hip = cg.add_joint(std::string(side) + "Hip", hips, {0.1f * x, -0.05f, 0});
+    const int knee = cg.add_joint(std::string(side) + "Knee", hip, {0, -0.4f, 0});
+    const int ankle = cg.add_joint(std::string(side) + "Ankle", knee, {0, -0.4f, 0});
+    cg.add_joint(std::string(side) + "Toe", ankle, {0, -0.05f, 0.1f});
+  }
+  const int back = cg.add_joint("lowerback", hips, {0, 0, 0});
+  const int chest = cg.add_joint("Chest", back, {0, 0.2f, 0});
+  const int chest2 = cg.add_joint("Chest2", chest, {0, 0.2f, 0});
+  const int neck = cg.add_joint("Neck", chest2, {0, 0.15f, 0});
+  cg.add_joint("Head", neck, {0, 0.15f, 0});
+  for (const char* side : {"Left", "Right"}) {
+    const float x = side[0] == 'L' ? 1.0f : -1.0f;
+    const int collar = cg.add_joint(std::string(side) + "Collar", chest2, {0, 0, 0});
+    const int sh = cg.add_joint(std::string(side) + "Shoulder", collar, {0.18f * x, 0.1f, 0});
+    const int elbow = cg.add_joint(std::string(side) + "Elbow", sh, {0, -0.28f, 0});
+    const int wrist = cg.add_joint(std::string(side) + "Wrist", elbow, {0, -0.25f, 0});
+    cg.add_joint(side[0] == 'L' ? "lhand" : "rhand", wrist, {0, 0, 0});
+  }
+  Result<JointMap> cgm = match_joints(cg, model);
+  REQUIRE(cgm.ok());
+  CHECK(cgm->model_to_source.at("Spine") == "Chest");
+  CHECK(cgm->model_to_source.at("Chest") == "Chest2");
+  CHECK(cgm->model_to_source.at("Shoulder_L") == "LeftCollar");
+  CHECK(cgm->model_to_source.at("UpperArm_L") == "LeftShoulder");
+  CHECK(cgm->model_to_source.at("Hand_L") == "LeftWrist");
+  CHECK(cgm->model_to_source.at("Foot_R") == "RightAnkle");
+}
+
+TEST_CASE("JointMap overrides win and survive a save and load") {
+  const Skeleton model = model_like_skeleton();
+  JointMap overrides;
+  overrides.model_to_source["Chest"] = "mixamorig:Spine1";
+  overrides.model_to_source["Shoulder_L"] = "";  // undriven
+  Result<JointMap> map = match_joints(mixamo_like_skeleton(), model, &overrides);
+  REQUIRE(map.ok());
+  CHECK(map->model_to_source.at("Chest") == "mixamorig:Spine1");
+  CHECK(map->model_to_source.count("Shoulder_L") == 0);
+
+  const auto dir = temp_dir("retarget-map");
+  const std::string path = (dir / "map.json").string();
+  REQUIRE(map->save(path).ok());
+  Result<JointMap> loaded = JointMap::load(path);
+  REQUIRE(loaded.ok());
+  CHECK(loaded->model_to_source == map->model_to_source);
+}
+
+TEST_CASE("Round trip source -> model -> source keeps every joint within 1 cm") {
+  const Skeleton model = model_like_skeleton();
+  // Expected: float rounding only, far below the 1 cm the issue asks for.
+  constexpr float kToleranceM = 0.01f;
+  SECTION("Mixamo-like T-pose with fingers") {
+    const Clip input = swinging_clip(mixamo_like_skeleton(), 40);
+    CHECK(max_joint_distance(input, round_trip(input, model)) < kToleranceM);
+  }
+  SECTION("CMU-like A-pose with zero-length helpers") {
+    const Clip input = swinging_clip(cmu_like_skeleton(), 40);
+    CHECK(max_joint_distance(input, round_trip(input, model)) < kToleranceM);
+  }
+  SECTION("glTF-like Z-up armature with rest rotations") {
+    const Clip input = swinging_clip(gltf_like_skeleton(), 40);
+    CHECK(max_joint_distance(input, round_trip(input, model)) < kToleranceM);
+  }
+  SECTION("the model skeleton onto itself") {
+    const Clip input = swinging_clip(model, 40);
+    CHECK(max_joint_distance(input, round_trip(input, model)) < 1e-4f);
+  }
+}
+
+TEST_CASE("Retargeting a skeleton onto itself changes nothing") {
+  const Skeleton model = model_like_skeleton();
+  const Clip input = swinging_clip(model, 10);
+  Result<JointMap> map = match_joints(model, model);
+  REQUIRE(map.ok());
+  Result<Retargeter> rt = Retargeter::create(model, model, *map);
+  REQUIRE(rt.ok());
+  CHECK(rt->scale() == Approx(1.0f));
+  Result<Clip> out = rt->to_model(input);
+  REQUIRE(out.ok());
+  CHECK(max_joint_distance(input, *out) < 1e-5f);
+}
+
+TEST_CASE("Retargeted bones point where the source bones point, scaled by leg length") {
+  const Skeleton model = model_like_skeleton();
+  // Single bones only, each moved by the joint mapped to its start. (In the CMU skeleton the
+  // chest -> neck bone is moved by the zero-length Neck helper, not by the mapped Spine1.)
+  for (const Skeleton& source :
+       {mixamo_like_skeleton(), cmu_like_skeleton(), gltf_like_skeleton()}) {
+    const bool chest_moves_neck = source.find("Neck1") < 0;
+    const Clip input = swinging_clip(source, 12);
+    Result<JointMap> map = match_joints(source, model);
+    REQUIRE(map.ok());
+    Result<Retargeter> rt = Retargeter::create(source, model, *map);  // floor at y = 0
+    REQUIRE(rt.ok());
+    Result<Clip> out = rt->to_model(input);
+    REQUIRE(out.ok());
+    // Bone directions: upper arm -> forearm, thigh -> knee, foot -> toe, hips -> neck.
+    const std::vector<std::pair<std::string, std::string>> bones = {
+        {"UpperArm_L", "LowerArm_L"}, {"LowerArm_R", "Hand_R"}, {"UpperLeg_L", "LowerLeg_L"},
+        {"Foot_R", "Toes_R"},         {"Chest", "Neck"},        {"Neck", "Head"}};
+    for (int f : {0, 5, 11}) {
+      for (const auto& [a, b] : bones) {
+        if (a == "Chest" && !chest_moves_neck) continue;
+        const glm::vec3 dm = world_of(*out, f, b) - world_of(*out, f, a);
+        const glm::vec3 ds = world_of(input, f, map->model_to_source.at(b)) -
+                             world_of(input, f, map->model_to_source.at(a));
+        INFO(a << " -> " << b << " at frame " << f);
+        CHECK(glm::dot(glm::normalize(dm), glm::normalize(ds)) > 0.9999f);
+      }
+      // The root path is the source's hips path times the scale (floor at 0).
+      const glm::vec3 hips_s = world_of(input, f, map->model_to_source.at("Hips"));
+      const glm::vec3 hips_m = world_of(*out, f, "Hips");
+      CHECK(glm::length(hips_m - rt->scale() * hips_s) < 1e-5f);
+    }
+  }
+}
+
+TEST_CASE("The source floor comes from the reference clip's lowest foot") {
+  const Skeleton model = model_like_skeleton();
+  Clip input = swinging_clip(mixamo_like_skeleton(), 10);
+  for (glm::vec3& t : input.root_translations) t.y += 0.5f;  // standing on a floor at ~0.5
+  Result<JointMap> map = match_joints(input.skeleton, model);
+  REQUIRE(map.ok());
+  Result<Retargeter> rt = Retargeter::create(input.skeleton, model, *map, &input);
+  REQUIRE(rt.ok());
+  float lowest = 1e9f;
+  for (int f = 0; f < input.num_frames(); ++f) {
+    for (const char* j : {"mixamorig:LeftFoot", "mixamorig:LeftToeBase", "mixamorig:RightFoot",
+                          "mixamorig:RightToeBase"}) {
+      lowest = std::min(lowest, world_of(input, f, j).y);
+    }
+  }
+  CHECK(rt->source_floor_y_m() == Approx(lowest).margin(1e-6));
+  Result<Clip> out = rt->to_model(input);
+  REQUIRE(out.ok());
+  float model_lowest = 1e9f;
+  for (int f = 0; f < out->num_frames(); ++f) {
+    for (const char* j : {"Foot_L", "Toes_L", "Foot_R", "Toes_R"}) {
+      model_lowest = std::min(model_lowest, world_of(*out, f, j).y);
+    }
+  }
+  // Bone directions agree, so the model's feet come down to the floor too; within 5 cm, as
+  // foot proportions differ between the skeletons.
+  CHECK(std::abs(model_lowest) < 0.05f);
+}
