@@ -4,4 +4,5 @@ target_sources(styleerd_core PRIVATE
   forward_kinematics.cpp
   resample.cpp
   retarget.cpp
+  foot_lock.cpp
 )

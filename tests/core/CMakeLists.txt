@@ -5,6 +5,7 @@ styleerd_add_test(core_motion_tests
     motion/forward_kinematics_tests.cpp
     motion/resample_tests.cpp
     motion/retarget_tests.cpp
+    motion/foot_lock_tests.cpp
   LIBS styleerd_core)
 
 add_subdirectory(io)

@@ -1,0 +1,181 @@
+#include "core/motion/foot_lock.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <glm/gtx/quaternion.hpp>
+
+#include "core/motion/forward_kinematics.h"
+
+namespace styleerd {
+
+namespace {
+
+constexpr int kNumContacts = 4;
+
+bool is_chain(const Skeleton& s, const LegJoints& leg) {
+  const int n = s.num_joints();
+  if (!leg.valid() || leg.hip >= n || leg.knee >= n || leg.ankle >= n || leg.toe >= n) {
+    return false;
+  }
+  return s.parents[leg.knee] == leg.hip && s.parents[leg.ankle] == leg.knee &&
+         s.parents[leg.toe] == leg.ankle && leg.hip > 0;
+}
+
+// Lock weight and target per frame for one contact point: runs of planted frames, ramps of
+// `ramp` frames around them. Where two ramps overlap the nearer run wins.
+struct Lock {
+  std::vector<float> weight;
+  std::vector<glm::vec3> target;
+};
+
+Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ramp,
+               const std::vector<glm::vec3>& positions) {
+  Lock lock;
+  lock.weight.assign(frames, 0.0f);
+  lock.target.assign(frames, glm::vec3(0));
+  std::vector<int> distance(frames, 1 << 30);
+  int f = 0;
+  while (f < frames) {
+    if (contacts[static_cast<size_t>(f) * kNumContacts + channel] <= 0.5f) {
+      ++f;
+      continue;
+    }
+    const int start = f;
+    while (f < frames && contacts[static_cast<size_t>(f) * kNumContacts + channel] > 0.5f) ++f;
+    const int end = f;  // exclusive
+    const glm::vec3 target = positions[start];
+    for (int k = std::max(0, start - ramp); k < std::min(frames, end + ramp); ++k) {
+      const int d = k < start ? start - k : (k >= end ? k - end + 1 : 0);
+      if (d >= distance[k]) continue;
+      distance[k] = d;
+      // Smoothstep from 0 at `ramp + 1` frames away to 1 on the run.
+      const float x = 1.0f - static_cast<float>(d) / static_cast<float>(ramp + 1);
+      lock.weight[k] = x * x * (3.0f - 2.0f * x);
+      lock.target[k] = target;
+    }
+  }
+  return lock;
+}
+
+// Two-bone IK in world space: rotates the hip and knee so that the ankle reaches `target`
+// (or gets as near as the leg allows). `bend_axis` carries the last good knee axis.
+void solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm::quat& hip_world,
+               glm::quat& knee_world, glm::vec3& bend_axis) {
+  const float lab = glm::length(b - a), lcb = glm::length(c - b);
+  if (lab < 1e-6f || lcb < 1e-6f) return;
+  const float lat =
+      std::clamp(glm::length(target - a), std::abs(lab - lcb) + 1e-5f, (lab + lcb) * 0.9999f);
+  glm::vec3 n = glm::cross(a - b, c - b);
+  if (glm::length(n) > 1e-6f) {
+    n = glm::normalize(n);
+    bend_axis = n;
+  } else {
+    n = bend_axis;
+  }
+  auto angle = [](glm::vec3 u, glm::vec3 v) {
+    return std::acos(std::clamp(glm::dot(glm::normalize(u), glm::normalize(v)), -1.0f, 1.0f));
+  };
+  const float knee_now = angle(a - b, c - b);
+  const float knee_want =
+      std::acos(std::clamp((lab * lab + lcb * lcb - lat * lat) / (2 * lab * lcb), -1.0f, 1.0f));
+  const glm::quat bend = glm::angleAxis(knee_want - knee_now, n);
+  knee_world = glm::normalize(bend * knee_world);
+  const glm::vec3 c_bent = b + bend * (c - b);
+  const glm::vec3 from = c_bent - a, to = target - a;
+  if (glm::length(from) < 1e-6f || glm::length(to) < 1e-6f) return;
+  const glm::quat swing = glm::rotation(glm::normalize(from), glm::normalize(to));
+  hip_world = glm::normalize(swing * hip_world);
+  knee_world = glm::normalize(swing * knee_world);
+}
+
+}  // namespace
+
+Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right,
+                       std::span<const float> contacts, const FootLockOptions& options) {
+  const int frames = clip.num_frames();
+  const int n = clip.num_joints();
+  if (!is_chain(clip.skeleton, left) || !is_chain(clip.skeleton, right)) {
+    return Error{"foot lock: the leg joints are not hip -> knee -> ankle -> toe chains of '" +
+                 clip.name + "'"};
+  }
+  if (contacts.size() != static_cast<size_t>(frames) * kNumContacts) {
+    return Error{"foot lock: " + std::to_string(contacts.size()) + " contact values for " +
+                 std::to_string(frames) + " frames (expected 4 per frame)"};
+  }
+  if (frames == 0) return Status::Ok();
+  const int ramp = std::max(0, static_cast<int>(std::lround(options.blend_seconds * clip.fps)));
+
+  const std::vector<glm::vec3> world = world_positions_all_frames(clip);
+  std::vector<glm::quat> rot(n);
+  std::vector<glm::vec3> pos(n);
+  const LegJoints legs[2] = {left, right};
+  Lock heel[2], toe[2];
+  for (int side = 0; side < 2; ++side) {
+    std::vector<glm::vec3> ankle_path(frames), toe_path(frames);
+    for (int f = 0; f < frames; ++f) {
+      ankle_path[f] = world[static_cast<size_t>(f) * n + legs[side].ankle];
+      toe_path[f] = world[static_cast<size_t>(f) * n + legs[side].toe];
+    }
+    heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path);
+    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path);
+  }
+
+  // Until a bent knee shows its axis: the pelvis' left-to-right direction, about which a
+  // knee bends the shin backwards.
+  const glm::vec3 to_right =
+      world[static_cast<size_t>(right.hip)] - world[static_cast<size_t>(left.hip)];
+  const glm::vec3 default_axis =
+      glm::length(to_right) > 1e-6f ? glm::normalize(to_right) : glm::vec3(-1, 0, 0);
+  glm::vec3 bend_axis[2] = {default_axis, default_axis};
+  for (int f = 0; f < frames; ++f) {
+    forward_kinematics(clip, f, pos, rot);
+    std::span<glm::quat> local = clip.rotations(f);
+    for (int side = 0; side < 2; ++side) {
+      const LegJoints& leg = legs[side];
+      const float wh = heel[side].weight[f], wt = toe[side].weight[f];
+      if (wh <= 0.0f && wt <= 0.0f) continue;
+      const glm::vec3 ankle = pos[leg.ankle], toe_pos = pos[leg.toe];
+      const glm::vec3 shift =
+          wh * (heel[side].target[f] - ankle) + (1.0f - wh) * wt * (toe[side].target[f] - toe_pos);
+      const glm::quat parent_world = rot[clip.skeleton.parents[leg.hip]];
+      glm::quat hip_world = rot[leg.hip], knee_world = rot[leg.knee];
+      const glm::quat ankle_world = rot[leg.ankle];
+      solve_leg(pos[leg.hip], pos[leg.knee], ankle, ankle + shift, hip_world, knee_world,
+                bend_axis[side]);
+      local[leg.hip] = glm::normalize(glm::conjugate(parent_world) * hip_world);
+      local[leg.knee] = glm::normalize(glm::conjugate(hip_world) * knee_world);
+      local[leg.ankle] = glm::normalize(glm::conjugate(knee_world) * ankle_world);
+    }
+  }
+  return Status::Ok();
+}
+
+float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJoints& right,
+                             std::span<const float> contacts) {
+  const int frames = clip.num_frames();
+  const int n = clip.num_joints();
+  if (frames < 2 || contacts.size() != static_cast<size_t>(frames) * kNumContacts) return 0.0f;
+  const std::vector<glm::vec3> world = world_positions_all_frames(clip);
+  const int points[kNumContacts] = {left.ankle, left.toe, right.ankle, right.toe};
+  double total = 0.0;
+  int count = 0;
+  for (int f = 1; f < frames; ++f) {
+    for (int c = 0; c < kNumContacts; ++c) {
+      if (contacts[static_cast<size_t>(f) * kNumContacts + c] <= 0.5f ||
+          contacts[static_cast<size_t>(f - 1) * kNumContacts + c] <= 0.5f) {
+        continue;
+      }
+      glm::vec3 d = world[static_cast<size_t>(f) * n + points[c]] -
+                    world[static_cast<size_t>(f - 1) * n + points[c]];
+      d.y = 0;
+      total += glm::length(d) * clip.fps;
+      ++count;
+    }
+  }
+  return count > 0 ? static_cast<float>(total / count) : 0.0f;
+}
+
+}  // namespace styleerd

@@ -1,0 +1,44 @@
+// Foot lock: where the input's foot is planted, hold the output's foot in place with two-bone
+// leg IK, blended in and out, so that stylization adds no foot sliding.
+//
+// Contract:
+// - Contacts come from the input, per frame and per contact point, in the feature order of
+//   core/model/features.h: left heel, left toe, right heel, right toe (0 or 1; values > 0.5
+//   count as planted). `contacts` holds num_frames * 4 floats.
+// - For every run of planted frames the contact point's output position at the run's first
+//   frame becomes the target (heel point = the ankle joint, toe point = the toe joint); it is
+//   held through the run and released over blend_seconds on both sides. The heel wins over
+//   the toe where both are planted.
+// - The hip and knee rotations are changed (analytic two-bone IK, the knee staying in its
+//   bending plane); the foot keeps its world orientation, the rest of the body is untouched.
+//   Unreachable targets are approached as far as the leg reaches.
+// - Positions in metres.
+#pragma once
+
+#include <span>
+
+#include "core/motion/clip.h"
+#include "core/motion/result.h"
+
+namespace styleerd {
+
+struct LegJoints {
+  int hip = -1, knee = -1, ankle = -1, toe = -1;  // joint indices in the clip's skeleton
+  bool valid() const { return hip >= 0 && knee >= 0 && ankle >= 0 && toe >= 0; }
+};
+
+struct FootLockOptions {
+  float blend_seconds = 0.15f;  // ramp of the lock weight before and after a planted run
+};
+
+// Locks both feet of `clip` in place. Fails (clip untouched) when the joints are not a
+// hip -> knee -> ankle -> toe chain of the clip's skeleton or `contacts` has the wrong size.
+Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right,
+                       std::span<const float> contacts, const FootLockOptions& options = {});
+
+// Mean horizontal speed (m/s) of the contact points while planted according to `contacts`,
+// over both feet: the foot slide measure of DESIGN.md. 0 when nothing is planted.
+float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJoints& right,
+                             std::span<const float> contacts);
+
+}  // namespace styleerd

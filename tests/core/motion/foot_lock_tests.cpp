@@ -1,0 +1,143 @@
+#include "core/motion/foot_lock.h"
+
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "core/motion/forward_kinematics.h"
+#include "tests/core/motion/humanoid_fixtures.h"
+
+using namespace styleerd;
+using namespace styleerd::test;
+
+namespace {
+
+struct Legs {
+  LegJoints left, right;
+};
+
+Legs legs_of(const Skeleton& s) {
+  Legs legs;
+  legs.left = {s.find("UpperLeg_L"), s.find("LowerLeg_L"), s.find("Foot_L"), s.find("Toes_L")};
+  legs.right = {s.find("UpperLeg_R"), s.find("LowerLeg_R"), s.find("Foot_R"), s.find("Toes_R")};
+  return legs;
+}
+
+// The model-like skeleton stood up (its bones lie along X at rest), knees bent 30 degrees,
+// gliding forward 0.3 m over 30 frames with the legs still: both feet slide.
+Clip sliding_clip() {
+  Clip clip;
+  clip.name = "sliding";
+  clip.skeleton = model_like_skeleton();
+  clip.fps = 30.0;
+  clip.resize(30);
+  const Legs legs = legs_of(clip.skeleton);
+  const glm::quat stand = glm::angleAxis(1.5707964f, glm::vec3(0, 0, 1));  // +X -> +Y
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    std::span<glm::quat> local = clip.rotations(f);
+    local[0] = stand;
+    for (const LegJoints& leg : {legs.left, legs.right}) {
+      local[leg.hip] = glm::angleAxis(0.25f, glm::vec3(0, 0, 1));
+      local[leg.knee] = glm::angleAxis(-0.5f, glm::vec3(0, 0, 1));
+    }
+    clip.root_translations[f] = glm::vec3(0, 0.85f, 0) + glm::vec3(0.01f * f, 0, 0);
+  }
+  return clip;
+}
+
+glm::vec3 joint_at(const Clip& clip, int frame, int joint) {
+  std::vector<glm::vec3> p(clip.num_joints());
+  std::vector<glm::quat> r(clip.num_joints());
+  forward_kinematics(clip, frame, p, r);
+  return p[joint];
+}
+
+}  // namespace
+
+TEST_CASE("apply_foot_lock rejects bad leg joints and contact sizes, leaving the clip alone") {
+  Clip clip = sliding_clip();
+  const Clip before = clip;
+  const Legs legs = legs_of(clip.skeleton);
+  std::vector<float> contacts(static_cast<size_t>(clip.num_frames()) * 4, 1.0f);
+
+  LegJoints broken = legs.left;
+  broken.knee = clip.skeleton.find("LowerLeg_R");
+  Status s = apply_foot_lock(clip, broken, legs.right, contacts);
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error(), Catch::Contains("chain"));
+
+  LegJoints out_of_range = legs.left;
+  out_of_range.toe = 99;
+  CHECK_FALSE(apply_foot_lock(clip, out_of_range, legs.right, contacts).ok());
+
+  contacts.pop_back();
+  s = apply_foot_lock(clip, legs.left, legs.right, contacts);
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error(), Catch::Contains("contact"));
+  CHECK(clip.local_rotations == before.local_rotations);
+}
+
+TEST_CASE("A sliding planted foot is held in place; a free foot is unchanged") {
+  Clip clip = sliding_clip();
+  const Clip before = clip;
+  const Legs legs = legs_of(clip.skeleton);
+  const int frames = clip.num_frames();
+  // Left heel planted on frames 8..19, nothing else.
+  std::vector<float> contacts(static_cast<size_t>(frames) * 4, 0.0f);
+  for (int f = 8; f < 20; ++f) contacts[static_cast<size_t>(f) * 4 + 0] = 1.0f;
+
+  const float slide_before = mean_contact_slide_m_s(before, legs.left, legs.right, contacts);
+  CHECK(slide_before == Approx(0.3f).epsilon(0.01));  // 1 cm per frame at 30 fps
+
+  FootLockOptions options;
+  options.blend_seconds = 0.1f;  // 3 frames
+  REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts, options).ok());
+  REQUIRE(clip.validate().empty());
+
+  const glm::vec3 held = joint_at(before, 8, legs.left.ankle);
+  for (int f = 8; f < 20; ++f) {
+    INFO("frame " << f);
+    CHECK(glm::length(joint_at(clip, f, legs.left.ankle) - held) < 1e-4f);
+  }
+  CHECK(mean_contact_slide_m_s(clip, legs.left, legs.right, contacts) < 0.005f);
+
+  // The foot keeps its world orientation.
+  std::vector<glm::vec3> p(clip.num_joints());
+  std::vector<glm::quat> r0(clip.num_joints()), r1(clip.num_joints());
+  forward_kinematics(before, 12, p, r0);
+  forward_kinematics(clip, 12, p, r1);
+  CHECK(std::abs(glm::dot(r0[legs.left.ankle], r1[legs.left.ankle])) > 1.0f - 1e-5f);
+
+  // Blended out: far from the run nothing changes, in the ramp the foot is in between.
+  for (int f : {0, 1, 2, 3, 24, 29}) {
+    INFO("frame " << f);
+    CHECK(glm::length(joint_at(clip, f, legs.left.ankle) - joint_at(before, f, legs.left.ankle)) <
+          1e-6f);
+  }
+  const float ramp_shift =
+      glm::length(joint_at(clip, 21, legs.left.ankle) - joint_at(before, 21, legs.left.ankle));
+  const float full_shift = glm::length(joint_at(before, 21, legs.left.ankle) - held);
+  CHECK(ramp_shift > 0.05f * full_shift);
+  CHECK(ramp_shift < 0.95f * full_shift);
+
+  // The right foot had no contact: its leg is untouched on every frame.
+  for (int f = 0; f < frames; ++f) {
+    for (int j : {legs.right.hip, legs.right.knee, legs.right.ankle, legs.right.toe}) {
+      CHECK(clip.rotations(f)[j] == before.rotations(f)[j]);
+    }
+  }
+}
+
+TEST_CASE("A planted toe is held while the heel lifts") {
+  Clip clip = sliding_clip();
+  const Clip before = clip;
+  const Legs legs = legs_of(clip.skeleton);
+  std::vector<float> contacts(static_cast<size_t>(clip.num_frames()) * 4, 0.0f);
+  for (int f = 10; f < 16; ++f) contacts[static_cast<size_t>(f) * 4 + 3] = 1.0f;  // right toe
+  REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts).ok());
+  const glm::vec3 held = joint_at(before, 10, legs.right.toe);
+  for (int f = 10; f < 16; ++f) {
+    INFO("frame " << f);
+    CHECK(glm::length(joint_at(clip, f, legs.right.toe) - held) < 1e-4f);
+  }
+}
