@@ -37,6 +37,8 @@ struct ClipSource {
   // number of channels (0, 3 or 6). Empty when the clip did not come from a BVH file.
   std::vector<std::string> bvh_rotation_orders;
   std::vector<int> bvh_channel_counts;
+  // BVH: per joint, the name written after `End Site` (usually empty).
+  std::vector<std::string> bvh_end_site_names;
   // glTF: the parsed document (owned and interpreted only by core/io/gltf_*.cpp) and the
   // node index of each joint, so that meshes, materials and skin can be written back.
   std::shared_ptr<const void> gltf_document;

@@ -1,0 +1,305 @@
+#include "core/io/bvh_writer.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "core/io/atomic_file.h"
+#include "core/io/bvh_reader.h"
+#include "core/io/euler_angles.h"
+
+namespace styleerd {
+
+namespace {
+
+constexpr const char* kDefaultOrder = "ZXY";
+// Six decimals: 1e-6 of the unit for lengths, 1e-6 degree for angles, far inside the 1e-3 of
+// the unit that a round trip must keep.
+constexpr int kDecimals = 6;
+
+void append_number(std::string* out, double value) {
+  char buffer[64];
+  const auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::fixed, kDecimals);
+  if (ec != std::errc()) {
+    // Only for magnitudes past 1e50, which validate() has ruled out for real clips.
+    out->append("0.0");
+    return;
+  }
+  char* begin = buffer;
+  // "-0.000000" reads back as zero anyway; write it without the sign.
+  if (*begin == '-' && std::all_of(begin + 1, end, [](char c) { return c == '0' || c == '.'; })) {
+    ++begin;
+  }
+  out->append(begin, end);
+}
+
+struct JointLayout {
+  bool positions = false;
+  std::string rotation_order;  // "" (no rotation channels) or a full order
+  int channel_count() const {
+    return (positions ? 3 : 0) + static_cast<int>(rotation_order.size());
+  }
+};
+
+std::string safe_name(const std::string& name, int joint) {
+  if (name.empty()) return "joint" + std::to_string(joint);
+  std::string result = name;
+  for (char& c : result) {
+    if (c == '\n' || c == '\r' || c == '{' || c == '}') c = '_';
+  }
+  return result;
+}
+
+class Writer {
+ public:
+  explicit Writer(const Clip& clip) : clip_(clip), n_(clip.num_joints()) {}
+
+  Result<std::string> write() {
+    const std::string label = "clip '" + clip_.name + "'";
+    if (std::string problem = clip_.validate(); !problem.empty()) {
+      return Error{label + ": " + problem};
+    }
+    metres_per_unit_ = clip_.source.metres_per_unit;
+    if (!(metres_per_unit_ > 0.0f) || !std::isfinite(metres_per_unit_)) metres_per_unit_ = 1.0f;
+    compute_translations();
+    for (const glm::vec3& t : translations_) {
+      if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) {
+        return Error{label + ": a joint translation is not finite"};
+      }
+    }
+    choose_layout();
+    order_joints();
+    out_.reserve(static_cast<size_t>(clip_.num_frames()) * n_ * 6 * 12 + 4096);
+    write_hierarchy();
+    write_motion();
+    return std::move(out_);
+  }
+
+ private:
+  // Effective translations in file units, with any scale baked in: FK stretches a child's
+  // offset by its ancestors' accumulated scale, which BVH cannot store, so the stretched
+  // offset is written as a position channel instead.
+  void compute_translations() {
+    const Skeleton& s = clip_.skeleton;
+    const size_t frames = static_cast<size_t>(clip_.num_frames());
+    bool scaled = false;
+    for (const glm::vec3& v : s.rest_scales) scaled |= glm::any(glm::notEqual(v, glm::vec3(1)));
+    for (const glm::vec3& v : clip_.local_scales) {
+      scaled |= glm::any(glm::notEqual(v, glm::vec3(1)));
+    }
+    translations_.resize(frames * n_);
+    std::vector<glm::vec3> accumulated(n_);
+    for (size_t f = 0; f < frames; ++f) {
+      for (int j = 0; j < n_; ++j) {
+        glm::vec3 t = clip_.translation(static_cast<int>(f), j);
+        const int parent = s.parents[j];
+        if (scaled) {
+          const glm::vec3 scale = clip_.scale(static_cast<int>(f), j);
+          accumulated[j] = parent == kNoParent ? scale : accumulated[parent] * scale;
+          if (parent != kNoParent) t *= accumulated[parent];
+        }
+        translations_[f * n_ + j] = t / metres_per_unit_;
+      }
+    }
+  }
+
+  void choose_layout() {
+    const Skeleton& s = clip_.skeleton;
+    const ClipSource& source = clip_.source;
+    const bool from_bvh = source.format == SourceFormat::kBvh &&
+                          static_cast<int>(source.bvh_rotation_orders.size()) == n_ &&
+                          static_cast<int>(source.bvh_channel_counts.size()) == n_;
+    // A translation that departs from the rest offset by more than this (file units) needs
+    // position channels.
+    constexpr float kStill = 1e-5f;
+    layout_.resize(n_);
+    for (int j = 0; j < n_; ++j) {
+      JointLayout& layout = layout_[j];
+      const glm::vec3 rest = s.rest_offsets[j] / metres_per_unit_;
+      bool moves = false;
+      bool turns = false;
+      for (int f = 0; f < clip_.num_frames() && !(moves && turns); ++f) {
+        moves |= glm::any(glm::greaterThan(
+            glm::abs(translations_[static_cast<size_t>(f) * n_ + j] - rest), glm::vec3(kStill)));
+        const glm::quat q = clip_.rotations(f)[j];
+        turns |= glm::length(glm::vec3(q.x, q.y, q.z)) > 1e-6f;
+      }
+      if (from_bvh) {
+        const std::string& order = source.bvh_rotation_orders[j];
+        const int position_channels = source.bvh_channel_counts[j] - static_cast<int>(order.size());
+        layout.positions = position_channels > 0 || moves;
+        if (is_full_euler_order(order)) {
+          layout.rotation_order = order;
+        } else if (!order.empty() || turns) {
+          layout.rotation_order = kDefaultOrder;
+        }
+      } else {
+        layout.positions = j == 0 || moves;
+        layout.rotation_order = kDefaultOrder;
+      }
+    }
+  }
+
+  // BVH lists joints depth first; our skeleton need only be parents-before-children.
+  void order_joints() {
+    std::vector<std::vector<int>> children(n_);
+    for (int j = 1; j < n_; ++j) children[clip_.skeleton.parents[j]].push_back(j);
+    std::vector<int> stack = {0};
+    while (!stack.empty()) {
+      const int j = stack.back();
+      stack.pop_back();
+      file_order_.push_back(j);
+      for (auto it = children[j].rbegin(); it != children[j].rend(); ++it) stack.push_back(*it);
+    }
+    children_ = std::move(children);
+  }
+
+  void indent(int depth) { out_.append(static_cast<size_t>(depth), '\t'); }
+
+  void write_offset(int depth, const glm::vec3& offset) {
+    indent(depth);
+    out_ += "OFFSET";
+    for (int a = 0; a < 3; ++a) {
+      out_ += ' ';
+      append_number(&out_, offset[a]);
+    }
+    out_ += '\n';
+  }
+
+  void write_hierarchy() {
+    const Skeleton& s = clip_.skeleton;
+    out_ += "HIERARCHY\n";
+    // Iterative depth-first walk that closes blocks as it climbs back up.
+    struct Item {
+      int joint;
+      int depth;
+      bool close;
+    };
+    std::vector<Item> stack = {{0, 0, false}};
+    while (!stack.empty()) {
+      const Item item = stack.back();
+      stack.pop_back();
+      const int j = item.joint;
+      const int depth = item.depth;
+      if (item.close) {
+        if (s.end_sites[j] || children_[j].empty()) {
+          indent(depth + 1);
+          out_ += "End Site";
+          const auto& names = clip_.source.bvh_end_site_names;
+          if (clip_.source.format == SourceFormat::kBvh && static_cast<int>(names.size()) == n_ &&
+              !names[j].empty()) {
+            out_ += ' ';
+            out_ += safe_name(names[j], j);
+          }
+          out_ += '\n';
+          indent(depth + 1);
+          out_ += "{\n";
+          write_offset(depth + 2, s.end_sites[j].value_or(glm::vec3(0)) / metres_per_unit_);
+          indent(depth + 1);
+          out_ += "}\n";
+        }
+        indent(depth);
+        out_ += "}\n";
+        continue;
+      }
+      indent(depth);
+      out_ += j == 0 ? "ROOT " : "JOINT ";
+      out_ += safe_name(s.names[j], j);
+      out_ += '\n';
+      indent(depth);
+      out_ += "{\n";
+      write_offset(depth + 1, s.rest_offsets[j] / metres_per_unit_);
+      const JointLayout& layout = layout_[j];
+      indent(depth + 1);
+      out_ += "CHANNELS ";
+      out_ += std::to_string(layout.channel_count());
+      if (layout.positions) out_ += " Xposition Yposition Zposition";
+      for (char axis : layout.rotation_order) {
+        out_ += ' ';
+        out_ += axis;
+        out_ += "rotation";
+      }
+      out_ += '\n';
+      stack.push_back({j, depth, true});
+      for (auto it = children_[j].rbegin(); it != children_[j].rend(); ++it) {
+        stack.push_back({*it, depth + 1, false});
+      }
+    }
+  }
+
+  void write_frame_time() {
+    // Seven decimals is what most tools write and what the reader snaps back to the rate;
+    // a rate that would not survive that is written with twelve.
+    const double frame_time = 1.0 / clip_.fps;
+    for (int decimals : {7, 12}) {
+      char buffer[64];
+      const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), frame_time,
+                                           std::chars_format::fixed, decimals);
+      const std::string_view text(buffer, static_cast<size_t>(end - buffer));
+      double parsed = 0.0;
+      std::from_chars(text.data(), text.data() + text.size(), parsed);
+      if (decimals == 12 || (parsed > 0 && std::abs(BvhReader::snap_frame_rate(parsed, text) -
+                                                    clip_.fps) <= 1e-9 * clip_.fps)) {
+        out_ += "Frame Time: ";
+        out_ += text;
+        out_ += '\n';
+        return;
+      }
+    }
+  }
+
+  void write_motion() {
+    out_ += "MOTION\nFrames: ";
+    out_ += std::to_string(clip_.num_frames());
+    out_ += '\n';
+    write_frame_time();
+    std::vector<glm::dvec3> previous(n_);
+    for (int f = 0; f < clip_.num_frames(); ++f) {
+      bool first_value = true;
+      for (int j : file_order_) {
+        const JointLayout& layout = layout_[j];
+        if (layout.positions) {
+          const glm::vec3& t = translations_[static_cast<size_t>(f) * n_ + j];
+          for (int a = 0; a < 3; ++a) {
+            if (!first_value) out_ += ' ';
+            first_value = false;
+            append_number(&out_, t[a]);
+          }
+        }
+        if (layout.rotation_order.empty()) continue;
+        const glm::dquat q(clip_.rotations(f)[j]);
+        const glm::dvec3 angles =
+            quat_to_euler(q, layout.rotation_order, f == 0 ? nullptr : &previous[j]);
+        previous[j] = angles;
+        for (int a = 0; a < 3; ++a) {
+          if (!first_value) out_ += ' ';
+          first_value = false;
+          append_number(&out_, angles[a]);
+        }
+      }
+      out_ += '\n';
+    }
+  }
+
+  const Clip& clip_;
+  const int n_;
+  float metres_per_unit_ = 1.0f;
+  std::vector<glm::vec3> translations_;
+  std::vector<JointLayout> layout_;
+  std::vector<int> file_order_;
+  std::vector<std::vector<int>> children_;
+  std::string out_;
+};
+
+}  // namespace
+
+Result<std::string> BvhWriter::write_string(const Clip& clip) { return Writer(clip).write(); }
+
+Status BvhWriter::write_file(const Clip& clip, const std::string& path) {
+  Result<std::string> text = write_string(clip);
+  if (!text) return Error{path + ": " + text.error()};
+  return write_file_atomically(path, *text);
+}
+
+}  // namespace styleerd

@@ -1,0 +1,298 @@
+#include "core/io/bvh_writer.h"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/io/atomic_file.h"
+#include "core/io/bvh_reader.h"
+#include "core/io/euler_angles.h"
+#include "core/motion/forward_kinematics.h"
+#include "tests/test_paths.h"
+
+using namespace styleerd;
+using styleerd::test::shared_data;
+using styleerd::test::temp_dir;
+using styleerd::test::test_data;
+
+namespace {
+
+// read -> write -> read keeps every world joint position within this, in file units.
+constexpr float kRoundTripUnits = 1e-3f;
+
+// The largest distance, in file units, between the world positions of joints with the same
+// name in two clips.
+float max_joint_distance_units(const Clip& a, const Clip& b) {
+  REQUIRE(a.num_frames() == b.num_frames());
+  REQUIRE(a.num_joints() == b.num_joints());
+  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+  const int n = a.num_joints();
+  std::vector<int> b_index(n);
+  for (int j = 0; j < n; ++j) {
+    b_index[j] = b.skeleton.find(a.skeleton.names[j]);
+    REQUIRE(b_index[j] >= 0);
+  }
+  float worst = 0.0f;
+  for (int f = 0; f < a.num_frames(); ++f) {
+    for (int j = 0; j < n; ++j) {
+      worst = std::max(worst, glm::length(pa[static_cast<size_t>(f) * n + j] -
+                                          pb[static_cast<size_t>(f) * n + b_index[j]]));
+    }
+  }
+  return worst / a.source.metres_per_unit;
+}
+
+// Writes and reads back, with the clip's own unit or (guess) letting the reader decide.
+Clip round_trip(const Clip& clip, bool guess = false) {
+  Result<std::string> text = BvhWriter::write_string(clip);
+  REQUIRE(text.ok());
+  ReadOptions options;
+  options.metres_per_unit = guess ? 0.0f : clip.source.metres_per_unit;
+  Result<Clip> again = BvhReader::read_string(*text, "again.bvh", options);
+  REQUIRE(again.ok());
+  return std::move(again).value();
+}
+
+Clip read_fixture(const std::string& name) {
+  ReadOptions options;
+  options.metres_per_unit = 0.01f;
+  Result<Clip> clip = BvhReader::read_file(test_data("bvh/" + name), options);
+  REQUIRE(clip.ok());
+  return std::move(clip).value();
+}
+
+// A clip that did not come from a BVH file: a root spinning about Y, 10 degrees a frame for
+// three full turns, and one child.
+Clip spinning_clip() {
+  Clip clip;
+  clip.name = "spin";
+  clip.skeleton.add_joint("root", kNoParent, {0, 1, 0});
+  clip.skeleton.add_joint("arm", 0, {0.5f, 0, 0});
+  clip.resize(109);
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    clip.root_translations[f] = {0.01f * f, 1, 0};
+    clip.rotations(f)[0] = glm::angleAxis(glm::radians(10.0f * f), glm::vec3(0, 1, 0)) *
+                           glm::angleAxis(glm::radians(5.0f), glm::vec3(1, 0, 0));
+    clip.rotations(f)[1] = glm::angleAxis(glm::radians(-7.0f * f), glm::vec3(0, 0, 1));
+  }
+  return clip;
+}
+
+std::vector<std::vector<double>> motion_rows(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("Frame Time", 0) != 0) {
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::istringstream values(line);
+    std::vector<double> row;
+    double v;
+    while (values >> v) row.push_back(v);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+// ---- Invalid input ----------------------------------------------------------------------
+
+TEST_CASE("BVH writer: an invalid clip is an error naming it", "[bvh]") {
+  Clip clip = spinning_clip();
+  clip.local_rotations[5] = glm::quat(0, 0, 0, 0);
+  Result<std::string> text = BvhWriter::write_string(clip);
+  REQUIRE_FALSE(text.ok());
+  CHECK_THAT(text.error(), Catch::StartsWith("clip 'spin': rotation of joint"));
+  Clip empty;
+  CHECK_FALSE(BvhWriter::write_string(empty).ok());
+  Clip nan_offset = spinning_clip();
+  nan_offset.skeleton.rest_offsets[1].x = std::nanf("");
+  CHECK_THAT(BvhWriter::write_string(nan_offset).error(), Catch::Contains("not finite"));
+}
+
+TEST_CASE("BVH writer: a failed write leaves an existing file untouched", "[bvh]") {
+  const std::filesystem::path dir = temp_dir("bvh-writer-atomic");
+  const std::string path = (dir / "out.bvh").string();
+  REQUIRE(write_file_atomically(path, std::string_view("keep me")).ok());
+  Clip bad = spinning_clip();
+  bad.local_rotations[3] = glm::quat(2, 0, 0, 0);
+  const Status status = BvhWriter::write_file(bad, path);
+  REQUIRE_FALSE(status.ok());
+  CHECK_THAT(status.error(), Catch::StartsWith(path + ": clip 'spin'"));
+  CHECK(slurp(path) == "keep me");
+  // Nothing else left behind (no temporary file).
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 1);
+  const Status missing_folder =
+      BvhWriter::write_file(spinning_clip(), (dir / "no/such/out.bvh").string());
+  CHECK_THAT(missing_folder.error(), Catch::Contains("does not exist"));
+  REQUIRE(BvhWriter::write_file(spinning_clip(), path).ok());
+  CHECK(slurp(path).rfind("HIERARCHY\n", 0) == 0);
+}
+
+// ---- Values -------------------------------------------------------------------------------
+
+TEST_CASE("BVH writer: fixed-point numbers, default layout for a clip from elsewhere", "[bvh]") {
+  Clip clip = spinning_clip();
+  clip.root_translations[3].x = 1e-9f;  // would print as 1e-09 in general notation
+  Result<std::string> text = BvhWriter::write_string(clip);
+  REQUIRE(text.ok());
+  // No exponent anywhere in the numbers.
+  const std::string numbers = text->substr(text->find('\n', text->find("Frame Time")));
+  CHECK(numbers.find_first_of("eE") == std::string::npos);
+  CHECK_THAT(numbers, Catch::Contains(" 0.000000 "));
+  CHECK_THAT(*text, Catch::Contains("ROOT root\n{\n\tOFFSET 0.000000 1.000000 0.000000\n"
+                                    "\tCHANNELS 6 Xposition Yposition Zposition Zrotation "
+                                    "Xrotation Yrotation\n"));
+  CHECK_THAT(*text, Catch::Contains("\tJOINT arm\n\t{\n\t\tOFFSET 0.500000 0.000000 0.000000\n"
+                                    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+                                    "\t\tEnd Site\n"));
+  CHECK_THAT(*text, Catch::Contains("Frames: 109\nFrame Time: 0.0333333\n"));
+}
+
+TEST_CASE("BVH writer: a spinning clip has no 360-degree jumps", "[bvh]") {
+  const Clip clip = spinning_clip();
+  Result<std::string> text = BvhWriter::write_string(clip);
+  REQUIRE(text.ok());
+  const std::vector<std::vector<double>> rows = motion_rows(*text);
+  REQUIRE(rows.size() == 109);
+  double largest_step = 0.0;
+  for (size_t f = 1; f < rows.size(); ++f) {
+    REQUIRE(rows[f].size() == 9);
+    for (size_t c = 3; c < 9; ++c)
+      largest_step = std::max(largest_step, std::abs(rows[f][c] - rows[f - 1][c]));
+  }
+  // 10 degrees a frame is the fastest any angle needs to move.
+  CHECK(largest_step < 20.0);
+  // Three turns: the Y angle of the root has wound up past 1000 degrees instead of wrapping.
+  CHECK(std::abs(rows.back()[5]) > 1000.0);
+  // And the clip reads back the same (metres here: the spin's unit is 1).
+  Clip again = round_trip(clip, true);
+  CHECK(again.source.metres_per_unit == 1.0f);
+  CHECK(max_joint_distance_units(clip, again) < kRoundTripUnits);
+}
+
+TEST_CASE("BVH writer: keeps the source channel orders, counts and unit", "[bvh]") {
+  for (const char* name :
+       {"pose_zyx.bvh", "pose_yxz.bvh", "six_channels.bvh", "names_end_sites.bvh"}) {
+    const Clip clip = read_fixture(name);
+    const Clip again = round_trip(clip);
+    CHECK(again.source.bvh_rotation_orders == clip.source.bvh_rotation_orders);
+    CHECK(again.source.bvh_channel_counts == clip.source.bvh_channel_counts);
+    CHECK(again.source.bvh_end_site_names == clip.source.bvh_end_site_names);
+    CHECK(again.skeleton.names == clip.skeleton.names);
+    CHECK(again.fps == clip.fps);
+    // Written back in centimetres: the rest offsets read the same with the same unit.
+    ReadOptions cm;
+    cm.metres_per_unit = 0.01f;
+    Result<Clip> as_cm = BvhReader::read_string(*BvhWriter::write_string(clip), "cm.bvh", cm);
+    REQUIRE(as_cm.ok());
+    for (int j = 0; j < clip.num_joints(); ++j) {
+      CHECK(glm::length(as_cm->skeleton.rest_offsets[j] - clip.skeleton.rest_offsets[j]) < 1e-6f);
+    }
+  }
+}
+
+TEST_CASE("BVH writer: read -> write -> read keeps joint positions within 1e-3 of the unit",
+          "[bvh]") {
+  for (const char* name : {"pose_zxy.bvh", "pose_zyx.bvh", "pose_yxz.bvh", "six_channels.bvh",
+                           "names_end_sites.bvh"}) {
+    INFO(name);
+    const Clip clip = read_fixture(name);
+    const Clip again = round_trip(clip);
+    CHECK(max_joint_distance_units(clip, again) < kRoundTripUnits);
+    CHECK(again.has_local_translations() == clip.has_local_translations());
+  }
+}
+
+TEST_CASE("BVH writer: a clip from elsewhere gets channels where it needs them", "[bvh]") {
+  Clip clip = spinning_clip();
+  SECTION("animated translations give the joint 6 channels") {
+    clip.local_translations.assign(static_cast<size_t>(clip.num_frames()) * 2,
+                                   glm::vec3(0.5f, 0, 0));
+    for (int f = 0; f < clip.num_frames(); ++f) {
+      clip.local_translations[static_cast<size_t>(f) * 2] = clip.root_translations[f];
+      clip.local_translations[static_cast<size_t>(f) * 2 + 1].y = 0.001f * f;
+    }
+    const std::string text = *BvhWriter::write_string(clip);
+    CHECK_THAT(text, Catch::Contains("\t\tCHANNELS 6 Xposition"));
+    const Clip again = round_trip(clip);
+    CHECK(max_joint_distance_units(clip, again) < kRoundTripUnits);
+  }
+  SECTION("scales are baked into the children's translations") {
+    clip.local_scales.assign(static_cast<size_t>(clip.num_frames()) * 2, glm::vec3(1));
+    for (int f = 0; f < clip.num_frames(); ++f) {
+      clip.local_scales[static_cast<size_t>(f) * 2] = glm::vec3(1.0f + 0.01f * f);
+    }
+    const Clip again = round_trip(clip);
+    CHECK(max_joint_distance_units(clip, again) < kRoundTripUnits);
+  }
+  SECTION("a joint that never turns in a CHANNELS 0 source keeps no channels") {
+    const Clip fixture = read_fixture("names_end_sites.bvh");
+    CHECK_THAT(
+        *BvhWriter::write_string(fixture),
+        Catch::Contains("ROOT Root\n{\n\tOFFSET 0.000000 0.000000 0.000000\n\tCHANNELS 0\n"));
+    Clip turned = fixture;
+    turned.rotations(1)[0] = glm::angleAxis(0.5f, glm::vec3(0, 1, 0));
+    CHECK_THAT(
+        *BvhWriter::write_string(turned),
+        Catch::Contains("\tCHANNELS 3 Zrotation Xrotation Yrotation\n\tJOINT mixamorig:Hips"));
+    CHECK(max_joint_distance_units(turned, round_trip(turned)) < kRoundTripUnits);
+  }
+}
+
+TEST_CASE("BVH writer: the frame rate survives", "[bvh]") {
+  for (double fps : {24.0, 30.0, 60.0, 120.0, 30000.0 / 1001, 81.3}) {
+    Clip clip = spinning_clip();
+    clip.fps = fps;
+    CHECK(round_trip(clip).fps == Approx(fps).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("BVH writer: round trip of the shared BVH files", "[bvh][shared]") {
+  SKIP_WITHOUT_SHARED_DATA("interchange");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(shared_data() / "interchange")) {
+    if (entry.path().extension() != ".bvh") continue;
+    INFO(entry.path().string());
+    Result<Clip> clip = BvhReader::read_file(entry.path().string());
+    REQUIRE(clip.ok());
+    const Clip again = round_trip(*clip, true);
+    CHECK(again.source.metres_per_unit == clip->source.metres_per_unit);
+    CHECK(max_joint_distance_units(*clip, again) < kRoundTripUnits);
+    ++files;
+  }
+  CHECK(files == 5);
+}
+
+TEST_CASE("BVH writer: round trip of bandai2 files", "[bvh][shared]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2");
+  // Every 20th file of each split: 39 files, each content and style present.
+  std::vector<std::filesystem::path> paths;
+  for (const char* split : {"train", "test"}) {
+    for (const auto& entry :
+         std::filesystem::directory_iterator(shared_data() / "bandai2" / split)) {
+      if (entry.path().extension() == ".bvh") paths.push_back(entry.path());
+    }
+  }
+  std::sort(paths.begin(), paths.end());
+  for (size_t i = 0; i < paths.size(); i += 20) {
+    INFO(paths[i].string());
+    Result<Clip> clip = BvhReader::read_file(paths[i].string());
+    REQUIRE(clip.ok());
+    CHECK(clip->source.metres_per_unit == 0.01f);
+    const Clip again = round_trip(*clip, true);
+    CHECK(again.source.bvh_channel_counts == clip->source.bvh_channel_counts);
+    CHECK(max_joint_distance_units(*clip, again) < kRoundTripUnits);
+  }
+}
