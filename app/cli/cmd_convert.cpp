@@ -1,8 +1,10 @@
 // styleerd convert IN OUT: BVH <-> glTF/GLB, formats chosen by extension.
 #include <cstdio>
+#include <optional>
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "core/io/length_unit.h"
 #include "core/io/motion_file.h"
 #include "core/motion/resample.h"
 
@@ -11,18 +13,21 @@ namespace styleerd::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: styleerd convert IN OUT [--fps N] [--animation I]\n"
+    "usage: styleerd convert IN OUT [--fps N] [--animation I] [--unit U]\n"
     "\n"
     "Converts a motion file between BVH, glTF (.gltf) and binary glTF (.glb); formats\n"
     "follow the extensions. OUT is written only when the whole conversion succeeds.\n"
     "\n"
     "  --fps N        output frame rate (default: the input's; glTF input sampled at 30)\n"
-    "  --animation I  which glTF animation to convert (default 0)\n";
+    "  --animation I  which glTF animation to convert (default 0)\n"
+    "  --unit U       the BVH input's length unit: cm, m, mm, inch or a number of metres\n"
+    "                 per unit (default: guessed from the character's height). A BVH\n"
+    "                 output is written in the input's unit.\n";
 
 }  // namespace
 
 int run_convert(const std::vector<std::string>& argv) {
-  Args args(argv, {"fps", "animation"}, {});
+  Args args(argv, {"fps", "animation", "unit"}, {});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -39,6 +44,14 @@ int run_convert(const std::vector<std::string>& argv) {
   options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
   if (error.empty() && args.has("fps") && !(fps > 0.0 && fps <= 1000.0)) {
     error = "--fps must be between 0 and 1000";
+  }
+  if (std::optional<std::string> unit = args.value("unit"); unit && error.empty()) {
+    Result<float> metres = parse_length_unit(*unit);
+    if (metres) {
+      options.metres_per_unit = *metres;
+    } else {
+      error = "--unit: " + metres.error();
+    }
   }
   if (!error.empty()) {
     std::fprintf(stderr, "styleerd convert: %s\n", error.c_str());

@@ -1,8 +1,11 @@
 // styleerd info FILE: joints, frames, rate, duration, height and animations of a motion file.
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "core/io/length_unit.h"
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
 
@@ -11,19 +14,35 @@ namespace styleerd::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: styleerd info FILE [--fps N] [--animation I] [--joints]\n"
+    "usage: styleerd info FILE [--fps N] [--animation I] [--unit U] [--joints]\n"
     "\n"
     "Shows what a motion file (.bvh, .gltf, .glb) holds: joints, frames, frame rate,\n"
     "duration, character height and, for glTF, every animation by name.\n"
     "\n"
     "  --fps N        rate to sample glTF animations at (default 30)\n"
     "  --animation I  which glTF animation to describe (default 0)\n"
+    "  --unit U       the BVH file's length unit: cm, m, mm, inch or a number of metres\n"
+    "                 per unit (default: guessed from the character's height)\n"
     "  --joints       list every joint with its parent\n";
+
+// The vertical extent of the joints at one frame: the rest pose of some files (bandai2) lies
+// along X, so it says little about the character's size.
+float frame_height_m(const Clip& clip, int frame) {
+  std::vector<glm::vec3> positions(clip.num_joints());
+  std::vector<glm::quat> rotations(clip.num_joints());
+  forward_kinematics(clip, frame, positions, rotations);
+  float lo = positions[0].y, hi = positions[0].y;
+  for (const glm::vec3& p : positions) {
+    lo = std::min(lo, p.y);
+    hi = std::max(hi, p.y);
+  }
+  return hi - lo;
+}
 
 }  // namespace
 
 int run_info(const std::vector<std::string>& argv) {
-  Args args(argv, {"fps", "animation"}, {"joints"});
+  Args args(argv, {"fps", "animation", "unit"}, {"joints"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -37,6 +56,14 @@ int run_info(const std::vector<std::string>& argv) {
   ReadOptions options;
   options.sample_fps = args.number_or("fps", 0.0, &error);
   options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
+  if (std::optional<std::string> unit = args.value("unit"); unit && error.empty()) {
+    Result<float> metres = parse_length_unit(*unit);
+    if (metres) {
+      options.metres_per_unit = *metres;
+    } else {
+      error = "--unit: " + metres.error();
+    }
+  }
   if (!error.empty()) {
     std::fprintf(stderr, "styleerd info: %s\n", error.c_str());
     return 2;
@@ -57,8 +84,14 @@ int run_info(const std::vector<std::string>& argv) {
   std::printf("frames:     %d\n", clip->num_frames());
   std::printf("fps:        %g\n", clip->fps);
   std::printf("duration:   %.3f s\n", clip->duration_seconds());
-  std::printf("height:     %.3f m (rest pose)\n", rest_height_m(clip->skeleton));
-  std::printf("unit:       %g m per file unit\n", clip->source.metres_per_unit);
+  if (clip->num_frames() > 0) {
+    std::printf("height:     %.3f m (frame 0), %.3f m (rest pose)\n", frame_height_m(*clip, 0),
+                rest_height_m(clip->skeleton));
+  } else {
+    std::printf("height:     %.3f m (rest pose)\n", rest_height_m(clip->skeleton));
+  }
+  std::printf("unit:       %s (%g m per file unit)\n",
+              length_unit_name(clip->source.metres_per_unit).c_str(), clip->source.metres_per_unit);
   std::printf("animations: %zu\n", info->animation_names.size());
   for (size_t i = 0; i < info->animation_names.size(); ++i) {
     std::printf("  [%zu] %s\n", i, info->animation_names[i].c_str());
