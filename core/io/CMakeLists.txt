@@ -5,5 +5,6 @@ target_sources(styleerd_core PRIVATE
   bvh_writer.cpp
   euler_angles.cpp
   length_unit.cpp
-  # gltf_reader.cpp gltf_writer.cpp: the glTF work adds them here.
+  gltf_file.cpp  # GltfReader and GltfWriter: the one file that includes tinygltf
+  keyframe_track.cpp
 )
