@@ -110,16 +110,14 @@ Result<ClipFeatures> extract_features(const Clip& clip, const ContactOptions& co
   out.start_position = P(0, 0);
   out.start_heading_rad = heading[0];
 
-  float floor_y = contact_options.floor_height_m;
-  if (!std::isfinite(floor_y)) {
-    floor_y = std::numeric_limits<float>::max();
-    for (int f = 0; f < frames; ++f) {
-      for (int j : {feet.left_heel, feet.left_toe, feet.right_heel, feet.right_toe}) {
-        floor_y = std::min(floor_y, P(f, j).y);
-      }
-    }
-  }
   const int contact_joints[4] = {feet.left_heel, feet.left_toe, feet.right_heel, feet.right_toe};
+  std::array<float, 4> planted_y = contact_options.planted_heights_m;
+  for (int c = 0; c < 4; ++c) {
+    if (std::isfinite(planted_y[c])) continue;
+    planted_y[c] = std::numeric_limits<float>::max();
+    for (int f = 0; f < frames; ++f)
+      planted_y[c] = std::min(planted_y[c], P(f, contact_joints[c]).y);
+  }
   const float fps = static_cast<float>(clip.fps);
 
   for (int f = 0; f < frames; ++f) {
@@ -148,7 +146,7 @@ Result<ClipFeatures> extract_features(const Clip& clip, const ContactOptions& co
     for (int c = 0; c < FeatureLayout::kNumContacts; ++c) {
       const int j = contact_joints[c];
       const float speed = glm::length(P(b, j) - P(a, j)) * fps;
-      const bool planted = P(f, j).y < floor_y + contact_options.max_height_m &&
+      const bool planted = P(f, j).y < planted_y[c] + contact_options.max_height_m &&
                            speed < contact_options.max_speed_m_s;
       row[out.layout.contact_offset() + c] = planted ? 1.0f : 0.0f;
     }

@@ -18,6 +18,7 @@
 // Nothing here is normalized; Normalizer does that with statistics from the training data.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <span>
 #include <string>
@@ -75,9 +76,11 @@ struct ClipFeatures {
 struct ContactOptions {
   float max_height_m = 0.06f;   // above the clip's lowest foot height
   float max_speed_m_s = 0.45f;  // horizontal+vertical speed
-  // Floor height in metres; NaN: the lowest foot joint height over the whole clip. A stream
-  // (online mode) gives it explicitly, so streaming and whole-clip features agree.
-  float floor_height_m = std::numeric_limits<float>::quiet_NaN();
+  // Per contact joint (left heel, left toe, right heel, right toe): its height when planted,
+  // metres. NaN: the joint's lowest height over the whole clip. A stream (online mode) gives
+  // them explicitly, so streaming and whole-clip features agree.
+  std::array<float, 4> planted_heights_m = {kNaN, kNaN, kNaN, kNaN};
+  static constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 };
 
 // Features of a clip already on the model skeleton (rest offsets of the model). Fails with a

@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 #include <glm/gtc/constants.hpp>
 
+#include "core/io/bvh_reader.h"
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/model/model_skeleton_fixture.h"
+#include "tests/test_paths.h"
 
 using namespace styleerd;
 
@@ -145,4 +147,38 @@ TEST_CASE("to_model_skeleton drops the dummy root and keeps world positions", "[
   const std::vector<glm::vec3> a = world_positions_all_frames(model);
   const std::vector<glm::vec3> b = world_positions_all_frames(*out);
   for (size_t i = 0; i < a.size(); ++i) CHECK(glm::length(a[i] - b[i]) < 1e-5f);
+}
+
+TEST_CASE("Features of real bandai2 walks round trip and see foot contacts", "[features][shared]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/train");
+  const std::filesystem::path dir = test::shared_data() / "bandai2/train";
+  for (const char* name : {"dataset-2_walk_normal_001.bvh", "dataset-2_run_elderly_001.bvh",
+                           "dataset-2_walk-turn-left_youthful_001.bvh"}) {
+    const std::filesystem::path path = dir / name;
+    if (!std::filesystem::exists(path)) continue;
+    Result<Clip> source = BvhReader::read_file(path.string());
+    REQUIRE(source);
+    Result<Clip> clip = to_model_skeleton(*source);
+    REQUIRE(clip);
+    Result<ClipFeatures> features = extract_features(*clip);
+    REQUIRE(features);
+    const Clip back = features_to_clip(*features, clip->skeleton);
+    const std::vector<glm::vec3> a = world_positions_all_frames(*source);
+    const std::vector<glm::vec3> b = world_positions_all_frames(back);
+    float worst = 0;
+    for (int f = 0; f < clip->num_frames(); ++f) {
+      for (int j = 0; j < 21; ++j) {
+        worst = std::max(worst, glm::length(a[f * 22 + j + 1] - b[f * 21 + j]));
+      }
+    }
+    INFO(name);
+    CHECK(worst < 1e-3f);  // metres; float accumulation over a few hundred frames
+    // A walk or run plants each foot part of the time.
+    int planted = 0;
+    for (int f = 0; f < features->num_frames; ++f) {
+      planted += features->frame(f)[features->layout.contact_offset()] > 0.5f;
+    }
+    CHECK(planted > features->num_frames / 10);
+    CHECK(planted < features->num_frames);
+  }
 }
