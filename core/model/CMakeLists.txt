@@ -1,9 +1,11 @@
 # styleerd_model: what the editor and the CLI run (features, networks, model file, stylizer).
 # LibTorch is included only by .cpp files here and in core/train; headers stay torch-free.
 add_library(styleerd_model STATIC
+  fast_generator.cpp
   features.cpp
   model_file.cpp
   networks.cpp
+  stylizer.cpp
   torch_util.cpp
 )
 target_include_directories(styleerd_model PUBLIC ${CMAKE_SOURCE_DIR})

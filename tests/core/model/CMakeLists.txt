@@ -1,5 +1,6 @@
 styleerd_add_test(core_model_tests
   SOURCES
     features_tests.cpp
+    stylizer_tests.cpp
   LIBS styleerd_model)
 target_include_directories(core_model_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
