@@ -14,7 +14,8 @@
 namespace styleerd {
 
 struct ReadOptions {
-  // Frame rate to sample glTF animations at (BVH keeps its own rate). 0: 30 fps.
+  // Frame rate to sample glTF animations at (BVH keeps its own rate). 0: the rate our writer
+  // stores in the animation's extras ("fps"), else 30 fps.
   double sample_fps = 0.0;
   // glTF: which animation to read (index into the file's list); -1: the first.
   int animation_index = -1;
