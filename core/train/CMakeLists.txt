@@ -3,6 +3,10 @@
 add_library(styleerd_train STATIC
   content_classifier.cpp
   discriminator.cpp
+  eval_data.cpp
+  eval_metrics.cpp
+  evaluation.cpp
+  judges.cpp
   labels.cpp
   losses.cpp
 )

@@ -2,6 +2,10 @@ styleerd_add_test(core_train_tests
   SOURCES
     content_classifier_tests.cpp
     discriminator_tests.cpp
+    eval_data_tests.cpp
+    eval_metrics_tests.cpp
+    evaluation_tests.cpp
+    judges_tests.cpp
     labels_tests.cpp
     losses_tests.cpp
   LIBS styleerd_train)

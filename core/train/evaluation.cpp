@@ -1,0 +1,371 @@
+#include "core/train/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/train/eval_metrics.h"
+
+namespace styleerd {
+namespace {
+
+struct Counts {
+  int64_t hits = 0;
+  int64_t total = 0;
+  void add(const std::vector<int>& predicted, int expected) {
+    for (int p : predicted) hits += p == expected ? 1 : 0;
+    total += static_cast<int64_t>(predicted.size());
+  }
+  double share() const { return total > 0 ? static_cast<double>(hits) / total : 0.0; }
+};
+
+struct SlideSum {
+  double cm_s_steps = 0.0;
+  int64_t steps = 0;
+  void add(const FootSlide& s) {
+    cm_s_steps += s.slide_cm_s * s.contact_steps;
+    steps += s.contact_steps;
+  }
+  double mean() const { return steps > 0 ? cm_s_steps / steps : 0.0; }
+};
+
+// What the judges say about one clip's windows.
+struct Judged {
+  std::vector<int> styles, contents;
+  FeatureRows fmd;
+};
+
+Result<Judged> judge_clip(const Judges& judges, const ClipFeatures& features, int stride,
+                          bool with_fmd) {
+  const int length = window_length(features.num_frames, judges.window_frames());
+  const std::vector<int> starts = window_starts(features.num_frames, length, stride);
+  Judged out;
+  if (starts.empty()) return out;  // shorter than a judge window
+  auto styles = judges.classify(JudgeKind::kStyle, features, starts, length);
+  if (!styles) return Error{styles.error()};
+  auto contents = judges.classify(JudgeKind::kContent, features, starts, length);
+  if (!contents) return Error{contents.error()};
+  out.styles = std::move(*styles);
+  out.contents = std::move(*contents);
+  if (with_fmd) {
+    auto rows = judges.fmd_features(features, starts, length);
+    if (!rows) return Error{rows.error()};
+    out.fmd = std::move(*rows);
+  }
+  return out;
+}
+
+Result<int> judge_first_frames(const Judges& judges, const ClipFeatures& features, int frames) {
+  if (features.num_frames < frames) return -1;
+  auto styles = judges.classify(JudgeKind::kStyle, features, {0}, frames);
+  if (!styles) return Error{styles.error()};
+  return styles->front();
+}
+
+Result<double> fmd(const FeatureRows& a, const FeatureRows& b, const std::string& what) {
+  auto d = frechet_distance(a, b);
+  if (!d) return Error{what + ": " + d.error()};
+  return *d;
+}
+
+}  // namespace
+
+Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>& test,
+                            const TransferFn& transfer, const EvalOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  auto log = [&](const std::string& line) {
+    if (options.log) options.log(line);
+  };
+  if (test.empty()) return Error{"evaluation: no test clips"};
+  if (options.alphas.empty()) return Error{"evaluation: no alpha values"};
+  if (options.response_frames < Judges::kMinWindowFrames) {
+    return Error{"evaluation: responsiveness needs at least 10 frames"};
+  }
+  std::set<std::string> style_set;
+  for (const LabeledClip& c : test) {
+    if (judges.find_style(c.style) < 0) {
+      return Error{c.path + ": style '" + c.style + "' is unknown to the judges"};
+    }
+    if (judges.find_content(c.content) < 0) {
+      return Error{c.path + ": content '" + c.content + "' is unknown to the judges"};
+    }
+    style_set.insert(c.style);
+  }
+  if (!style_set.count(options.neutral_style)) {
+    return Error{"evaluation: no test clip has the neutral style '" + options.neutral_style + "'"};
+  }
+  const std::vector<std::string> styles(style_set.begin(), style_set.end());
+
+  EvalReport report;
+  report.test_clips = static_cast<int>(test.size());
+  report.window_frames = judges.window_frames();
+  report.stride_frames = options.stride_frames;
+  report.response_frames = options.response_frames;
+  report.judges_summary = judges.training_summary();
+  report.has_transfer = static_cast<bool>(transfer);
+
+  // --- The judges on real test clips, clean and perturbed ---------------------------------
+  struct Condition {
+    const char* name;
+    float noise_degrees;
+    int blur_frames;
+  };
+  const Condition conditions[] = {{"clean", 0.0f, 0},
+                                  {"rotation noise 1 deg", 1.0f, 0},
+                                  {"rotation noise 2 deg", 2.0f, 0},
+                                  {"5-frame blur", 0.0f, 5},
+                                  {"noise 2 deg + 5-frame blur", 2.0f, 5}};
+  std::map<std::string, FeatureRows> real_rows, real_half[2];
+  std::map<std::string, Counts> real_response, clean_per_style;
+  std::map<std::string, int> real_clips;
+  std::vector<FeatureRows> clean_rows(test.size());
+  for (const Condition& condition : conditions) {
+    Counts style_hits, content_hits;
+    for (size_t i = 0; i < test.size(); ++i) {
+      const LabeledClip& c = test[i];
+      const bool clean = condition.noise_degrees == 0.0f && condition.blur_frames == 0;
+      ClipFeatures perturbed;
+      if (!clean) {
+        Clip clip = c.model_clip;
+        if (condition.noise_degrees > 0.0f) {
+          clip = add_rotation_noise(clip, condition.noise_degrees, static_cast<uint32_t>(i + 1));
+        }
+        if (condition.blur_frames > 0) clip = blur_clip(clip, condition.blur_frames);
+        auto f = extract_features(clip);
+        if (!f) return Error{c.path + ": " + f.error()};
+        perturbed = std::move(*f);
+      }
+      auto judged =
+          judge_clip(judges, clean ? c.features : perturbed, options.stride_frames, clean);
+      if (!judged) return Error{c.path + ": " + judged.error()};
+      style_hits.add(judged->styles, judges.find_style(c.style));
+      content_hits.add(judged->contents, judges.find_content(c.content));
+      if (clean) {
+        clean_per_style[c.style].add(judged->styles, judges.find_style(c.style));
+        FeatureRows& all = real_rows[c.style];
+        all.dim = judged->fmd.dim;
+        all.append(judged->fmd);
+        FeatureRows& half = real_half[real_clips[c.style] % 2][c.style];
+        half.dim = judged->fmd.dim;
+        half.append(judged->fmd);
+        ++real_clips[c.style];
+        clean_rows[i] = judged->fmd;
+        auto first = judge_first_frames(judges, c.features, options.response_frames);
+        if (!first) return Error{c.path + ": " + first.error()};
+        if (*first >= 0) real_response[c.style].add({*first}, judges.find_style(c.style));
+      }
+    }
+    report.judges.push_back({condition.name, style_hits.share(), content_hits.share(),
+                             static_cast<int>(style_hits.total)});
+    log(std::string("judges on real test clips, ") + condition.name + ": style " +
+        std::to_string(style_hits.share()) + ", content " + std::to_string(content_hits.share()));
+  }
+  {
+    Counts first;
+    for (const auto& [style, counts] : real_response) {
+      first.hits += counts.hits;
+      first.total += counts.total;
+    }
+    report.judges.push_back(
+        {"clean, first " + std::to_string(options.response_frames) + " frames only (style)",
+         first.share(), 0.0, static_cast<int>(first.total)});
+  }
+  for (const std::string& s : styles) {
+    report.judges_per_style.push_back({"style: " + s, clean_per_style[s].share(), 0.0,
+                                       static_cast<int>(clean_per_style[s].total)});
+  }
+
+  // --- Floors: identity (inputs untouched) and real vs real --------------------------------
+  auto inputs_of = [&](const std::string& target) {
+    std::vector<size_t> inputs;
+    for (size_t i = 0; i < test.size(); ++i) {
+      const bool neutral = test[i].style == options.neutral_style;
+      if (target == options.neutral_style ? !neutral : neutral) inputs.push_back(i);
+    }
+    return inputs;
+  };
+  for (const std::string& s : styles) {
+    StyleResult r;
+    r.style = s;
+    r.real_clips = real_clips[s];
+    if (r.real_clips < 2) {
+      return Error{"evaluation: style '" + s + "' has fewer than 2 real test clips"};
+    }
+    const std::vector<size_t> inputs = inputs_of(s);
+    r.inputs = static_cast<int>(inputs.size());
+    if (inputs.empty()) return Error{"evaluation: no input clips to transfer to '" + s + "'"};
+    FeatureRows identity;
+    SlideSum slide;
+    for (size_t i : inputs) {
+      identity.dim = clean_rows[i].dim;
+      identity.append(clean_rows[i]);
+      auto fs = foot_slide(test[i].model_clip, options.contact_height_m);
+      if (!fs) return Error{test[i].path + ": " + fs.error()};
+      slide.add(*fs);
+    }
+    r.foot_slide_input_cm_s = slide.mean();
+    auto id = fmd(identity, real_rows[s], "identity FMD for '" + s + "'");
+    if (!id) return Error{id.error()};
+    r.fmd_identity = *id;
+    auto rr = fmd(real_half[0][s], real_half[1][s], "real-vs-real FMD for '" + s + "'");
+    if (!rr) return Error{rr.error()};
+    r.fmd_real_vs_real = *rr;
+    r.real_response_accuracy = real_response[s].share();
+    report.styles.push_back(std::move(r));
+  }
+
+  // --- Transferred clips -----------------------------------------------------------------
+  if (transfer) {
+    const size_t num_alphas = options.alphas.size();
+    std::map<std::string, std::vector<FeatureRows>> rows;
+    std::map<std::string, std::vector<Counts>> style_hits, content_hits;
+    std::map<std::string, Counts> response;
+    std::map<std::string, SlideSum> slide_out;
+    for (const std::string& s : styles) {
+      rows[s].resize(num_alphas);
+      style_hits[s].resize(num_alphas);
+      content_hits[s].resize(num_alphas);
+    }
+    int done = 0;
+    for (size_t i = 0; i < test.size(); ++i) {
+      const LabeledClip& input = test[i];
+      for (const std::string& target : styles) {
+        const bool neutral_input = input.style == options.neutral_style;
+        if (neutral_input ? target == options.neutral_style : target != options.neutral_style) {
+          continue;
+        }
+        for (size_t a = 0; a < num_alphas; ++a) {
+          auto out = transfer(input, target, options.alphas[a]);
+          if (!out) return Error{input.path + " -> " + target + ": " + out.error()};
+          auto features = extract_features(*out);
+          if (!features) return Error{input.path + " -> " + target + ": " + features.error()};
+          auto judged = judge_clip(judges, *features, options.stride_frames, true);
+          if (!judged) return Error{input.path + " -> " + target + ": " + judged.error()};
+          style_hits[target][a].add(judged->styles, judges.find_style(target));
+          content_hits[target][a].add(judged->contents, judges.find_content(input.content));
+          rows[target][a].dim = judged->fmd.dim;
+          rows[target][a].append(judged->fmd);
+          if (a == 0) {
+            auto first = judge_first_frames(judges, *features, options.response_frames);
+            if (!first) return Error{input.path + " -> " + target + ": " + first.error()};
+            if (*first >= 0) response[target].add({*first}, judges.find_style(target));
+            auto fs = foot_slide(*out, options.contact_height_m);
+            if (!fs) return Error{input.path + " -> " + target + ": " + fs.error()};
+            slide_out[target].add(*fs);
+          }
+        }
+      }
+      if (++done % 20 == 0)
+        log("transferred " + std::to_string(done) + " of " + std::to_string(test.size()) +
+            " test clips");
+    }
+    for (StyleResult& r : report.styles) {
+      for (size_t a = 0; a < num_alphas; ++a) {
+        AlphaResult ar;
+        ar.alpha = options.alphas[a];
+        auto d = fmd(rows[r.style][a], real_rows[r.style], "FMD for '" + r.style + "'");
+        if (!d) return Error{d.error()};
+        ar.fmd = *d;
+        ar.style_accuracy = style_hits[r.style][a].share();
+        ar.content_accuracy = content_hits[r.style][a].share();
+        ar.windows = static_cast<int>(style_hits[r.style][a].total);
+        r.alphas.push_back(ar);
+      }
+      r.response_accuracy = response[r.style].share();
+      r.foot_slide_output_cm_s = slide_out[r.style].mean();
+    }
+  }
+  report.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return report;
+}
+
+namespace {
+
+std::string fixed(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+std::string percent(double share) { return fixed(100.0 * share, 1) + "%"; }
+
+}  // namespace
+
+std::string format_markdown(const EvalReport& report) {
+  // A stream rather than chains of std::string + (GCC 12 warns falsely on those).
+  std::ostringstream md;
+  md << "### Judges on real test clips\n\n"
+     << "Windows of " << report.window_frames << " frames, stride " << report.stride_frames << ", "
+     << report.test_clips << " test clips. Judges " << report.judges_summary << ".\n\n"
+     << "| condition | windows | style accuracy | content accuracy |\n|---|---:|---:|---:|\n";
+  for (const JudgeAccuracy& j : report.judges) {
+    const bool style_only = j.condition.find("(style)") != std::string::npos;
+    md << "| " << j.condition << " | " << j.windows << " | " << percent(j.style_accuracy) << " | "
+       << (style_only ? std::string("-") : percent(j.content_accuracy)) << " |\n";
+  }
+  md << "\nStyle judge per real style (clean): ";
+  for (size_t i = 0; i < report.judges_per_style.size(); ++i) {
+    const JudgeAccuracy& j = report.judges_per_style[i];
+    md << (i ? ", " : "") << j.condition.substr(7) << " " << percent(j.style_accuracy);
+  }
+  md << ".\n\n### Per target style\n\n";
+
+  const size_t num_alphas =
+      report.has_transfer && !report.styles.empty() ? report.styles.front().alphas.size() : 0;
+  md << "| target | inputs | FMD real vs real | FMD identity |";
+  for (size_t a = 0; a < num_alphas; ++a) {
+    const std::string al = fixed(report.styles.front().alphas[a].alpha, 1);
+    md << " FMD a=" << al << " | style acc a=" << al << " | content acc a=" << al << " |";
+  }
+  md << " style acc first " << report.response_frames
+     << " frames (real / transferred) | foot slide cm/s (input / output) |\n|---|---:|---:|---:|";
+  for (size_t a = 0; a < num_alphas; ++a) md << "---:|---:|---:|";
+  md << "---:|---:|\n";
+
+  auto or_dash = [&](const std::string& text) {
+    return report.has_transfer ? text : std::string("-");
+  };
+  double sums[6] = {0, 0, 0, 0, 0, 0};
+  std::vector<double> alpha_sums(3 * num_alphas, 0.0);
+  for (const StyleResult& r : report.styles) {
+    md << "| " << r.style << " | " << r.inputs << " | " << fixed(r.fmd_real_vs_real, 2) << " | "
+       << fixed(r.fmd_identity, 2) << " |";
+    for (size_t a = 0; a < num_alphas; ++a) {
+      const AlphaResult& ar = r.alphas[a];
+      md << " " << fixed(ar.fmd, 2) << " | " << percent(ar.style_accuracy) << " | "
+         << percent(ar.content_accuracy) << " |";
+      alpha_sums[3 * a] += ar.fmd;
+      alpha_sums[3 * a + 1] += ar.style_accuracy;
+      alpha_sums[3 * a + 2] += ar.content_accuracy;
+    }
+    md << " " << percent(r.real_response_accuracy) << " / " << or_dash(percent(r.response_accuracy))
+       << " | " << fixed(r.foot_slide_input_cm_s, 2) << " / "
+       << or_dash(fixed(r.foot_slide_output_cm_s, 2)) << " |\n";
+    sums[0] += r.fmd_real_vs_real;
+    sums[1] += r.fmd_identity;
+    sums[2] += r.real_response_accuracy;
+    sums[3] += r.response_accuracy;
+    sums[4] += r.foot_slide_input_cm_s;
+    sums[5] += r.foot_slide_output_cm_s;
+  }
+  const double n = static_cast<double>(std::max<size_t>(1, report.styles.size()));
+  md << "| **mean** | | " << fixed(sums[0] / n, 2) << " | " << fixed(sums[1] / n, 2) << " |";
+  for (size_t a = 0; a < num_alphas; ++a) {
+    md << " " << fixed(alpha_sums[3 * a] / n, 2) << " | " << percent(alpha_sums[3 * a + 1] / n)
+       << " | " << percent(alpha_sums[3 * a + 2] / n) << " |";
+  }
+  md << " " << percent(sums[2] / n) << " / " << or_dash(percent(sums[3] / n)) << " | "
+     << fixed(sums[4] / n, 2) << " / " << or_dash(fixed(sums[5] / n, 2)) << " |\n";
+  md << "\nMeans are over target styles. FMD: Frechet distance of the autoencoder features of "
+        "judge windows against all real test windows of the target style; real vs real compares "
+        "two disjoint halves of those clips (half the samples each, so it carries more "
+        "small-sample bias). Accuracies are shares of windows. Foot slide: mean horizontal "
+        "speed of heel and toe joints within 2.5 cm of their lowest height. Evaluation took "
+     << fixed(report.seconds, 0) << " s.\n";
+  return md.str();
+}
+
+}  // namespace styleerd

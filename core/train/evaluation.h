@@ -1,0 +1,84 @@
+// The evaluation of issue 4 (DESIGN.md "Measures of quality"): judge accuracies on real test
+// clips (clean and perturbed), then per target style FMD beside its two floors, style and
+// content accuracy of transferred windows for each alpha, responsiveness and foot slide.
+// Torch-free header; `styleerd eval` drives it and supplies the generator as a callback.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/motion/clip.h"
+#include "core/motion/result.h"
+#include "core/train/eval_data.h"
+#include "core/train/judges.h"
+
+namespace styleerd {
+
+// Runs the generator on one test clip: `input` transferred to `target_style` at intensity
+// `alpha`, returned on the model skeleton. Called for every input in turn with all its
+// targets and alphas before the next input, so an implementation may cache per input.
+using TransferFn = std::function<Result<Clip>(const LabeledClip& input,
+                                              const std::string& target_style, float alpha)>;
+
+struct EvalOptions {
+  std::string neutral_style = "normal";
+  std::vector<float> alphas = {1.0f, 0.5f};
+  int stride_frames = 12;    // between judged windows (window length: the judges')
+  int response_frames = 10;  // responsiveness: the first frames only
+  float contact_height_m = 0.025f;
+  std::function<void(const std::string&)> log;  // progress lines; may be empty
+};
+
+// Accuracy of the judges on real test windows under one condition ("clean", "noise 1 deg", ...).
+struct JudgeAccuracy {
+  std::string condition;
+  double style_accuracy = 0.0;
+  double content_accuracy = 0.0;
+  int windows = 0;
+};
+
+struct AlphaResult {
+  float alpha = 1.0f;
+  double fmd = 0.0;               // transferred vs real windows of the target style
+  double style_accuracy = 0.0;    // share of transferred windows judged the target style
+  double content_accuracy = 0.0;  // share judged the input's content
+  int windows = 0;
+};
+
+struct StyleResult {
+  std::string style;  // the target style
+  int inputs = 0;     // clips transferred to it (neutral ones; styled ones for neutral)
+  int real_clips = 0;
+  double fmd_identity = 0.0;            // inputs untouched vs real target windows
+  double fmd_real_vs_real = 0.0;        // two disjoint halves of the real target clips
+  double real_response_accuracy = 0.0;  // the judge on the first frames of real target clips
+  std::vector<AlphaResult> alphas;      // empty without a generator
+  double response_accuracy = 0.0;       // first frames of transferred clips, alphas[0]
+  double foot_slide_input_cm_s = 0.0;   // over the inputs
+  double foot_slide_output_cm_s = 0.0;  // over the outputs at alphas[0]
+};
+
+struct EvalReport {
+  int test_clips = 0;
+  int window_frames = 0;
+  int stride_frames = 0;
+  int response_frames = 0;
+  std::string judges_summary;
+  std::vector<JudgeAccuracy> judges;
+  std::vector<JudgeAccuracy> judges_per_style;  // clean, per real style ("style: name")
+  bool has_transfer = false;
+  std::vector<StyleResult> styles;
+  double seconds = 0.0;
+};
+
+// Evaluates `transfer` (may be empty: judges and floors only) on `test`. Fails with a message
+// when a test clip's style or content is unknown to the judges, a style has fewer than 2 real
+// clips, or a transfer fails (the message names the clip).
+Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>& test,
+                            const TransferFn& transfer, const EvalOptions& options);
+
+// The report as Markdown tables (judges first, then one row per target style and the mean).
+std::string format_markdown(const EvalReport& report);
+
+}  // namespace styleerd

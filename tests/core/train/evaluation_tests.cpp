@@ -1,0 +1,80 @@
+#include "core/train/evaluation.h"
+
+#include <catch2/catch.hpp>
+
+#include "tests/test_paths.h"
+
+using namespace styleerd;
+
+TEST_CASE("Evaluation rejects unusable input", "[evaluation]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/train");
+  LoadOptions load;
+  load.max_per_group = 1;
+  auto train = load_labeled_clips((test::shared_data() / "bandai2/train").string(), load);
+  REQUIRE(train);
+  JudgeOptions options;
+  options.epochs = 1;
+  auto judges = Judges::train(*train, options, {});
+  REQUIRE(judges);
+  CHECK_FALSE(evaluate(**judges, {}, {}, {}));
+  std::vector<LabeledClip> odd = {train->front()};
+  odd.front().style = "unheard-of";
+  auto unknown = evaluate(**judges, odd, {}, {});
+  REQUIRE_FALSE(unknown);
+  CHECK(unknown.error().find("unheard-of") != std::string::npos);
+}
+
+TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluation]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/test");
+  LoadOptions load;
+  load.max_per_group = 1;  // one clip per (style, content): 70 of 606 / 171
+  auto train = load_labeled_clips((test::shared_data() / "bandai2/train").string(), load);
+  REQUIRE(train);
+  auto test_clips = load_labeled_clips((test::shared_data() / "bandai2/test").string(), load);
+  REQUIRE(test_clips);
+  JudgeOptions options;
+  options.epochs = 2;
+  auto judges = Judges::train(*train, options, {});
+  REQUIRE(judges);
+
+  // The identity as the generator: its FMD must equal the identity floor and its foot slide
+  // the input's, exactly (same features, same frames).
+  int calls = 0;
+  TransferFn identity = [&](const LabeledClip& input, const std::string&, float) -> Result<Clip> {
+    ++calls;
+    return input.model_clip;
+  };
+  EvalOptions eval_options;
+  auto report = evaluate(**judges, *test_clips, identity, eval_options);
+  REQUIRE(report);
+  CHECK(report->test_clips == static_cast<int>(test_clips->size()));
+  REQUIRE(report->styles.size() == 7);
+  int neutral = 0;
+  for (const LabeledClip& c : *test_clips) neutral += c.style == "normal" ? 1 : 0;
+  const int styled = static_cast<int>(test_clips->size()) - neutral;
+  CHECK(calls == 2 * (6 * neutral + styled));  // two alphas
+  for (const StyleResult& r : report->styles) {
+    INFO(r.style);
+    REQUIRE(r.alphas.size() == 2);
+    CHECK(r.alphas[0].fmd == Approx(r.fmd_identity).margin(1e-6));
+    CHECK(r.alphas[1].fmd == Approx(r.fmd_identity).margin(1e-6));
+    CHECK(r.foot_slide_output_cm_s == Approx(r.foot_slide_input_cm_s).margin(1e-9));
+    CHECK(r.fmd_real_vs_real >= 0.0);
+    CHECK(r.inputs == (r.style == "normal" ? styled : neutral));
+  }
+  REQUIRE(report->judges.size() == 6);
+  CHECK(report->judges[0].condition == "clean");
+  CHECK(report->judges[0].windows > 0);
+
+  const std::string md = format_markdown(*report);
+  CHECK(md.find("| clean |") != std::string::npos);
+  CHECK(md.find("| **mean** |") != std::string::npos);
+  CHECK(md.find("| elderly |") != std::string::npos);
+
+  // Without a generator: judges and floors only.
+  auto floors = evaluate(**judges, *test_clips, {}, eval_options);
+  REQUIRE(floors);
+  CHECK_FALSE(floors->has_transfer);
+  CHECK(floors->styles[0].alphas.empty());
+  CHECK(floors->styles[0].fmd_identity == Approx(report->styles[0].fmd_identity).margin(1e-9));
+}
