@@ -223,6 +223,63 @@ TEST_CASE("glTF reader: every truncation of a GLB is an error, never a crash", "
   CHECK(read_error(text).find("not a GLB file") != std::string::npos);
 }
 
+TEST_CASE("glTF reader: out-of-range indices, counts and offsets are errors, never a crash",
+          "[gltf]") {
+  Result<std::string> text = read_file_bytes(fixture("skinned.gltf"));
+  REQUIRE(text.ok());
+  const nlohmann::json original = nlohmann::json::parse(*text);
+  // Each mutation breaks one reference or size; the reader must either cope or say what is
+  // wrong, and whatever it reads must also write (the write-back path checks ranges too).
+  std::vector<std::pair<std::string, nlohmann::json>> mutations;
+  for (size_t i = 0; i < original["accessors"].size(); ++i) {
+    const std::string a = "/accessors/" + std::to_string(i);
+    mutations.push_back({a + "/count", 1000000000});
+    mutations.push_back({a + "/byteOffset", 1000000});
+    mutations.push_back({a + "/bufferView", 99});
+    mutations.push_back({a + "/type", "MAT4"});
+    mutations.push_back({a + "/componentType", 5125});
+  }
+  for (size_t i = 0; i < original["bufferViews"].size(); ++i) {
+    const std::string v = "/bufferViews/" + std::to_string(i);
+    mutations.push_back({v + "/byteOffset", 1000000});
+    mutations.push_back({v + "/byteLength", 1000000});
+    mutations.push_back({v + "/buffer", 3});
+  }
+  mutations.push_back({"/skins/0/joints/1", 99});
+  mutations.push_back({"/skins/0/inverseBindMatrices", 99});
+  mutations.push_back({"/nodes/0/children/0", 99});
+  mutations.push_back({"/nodes/2/children/0", 1});
+  mutations.push_back({"/nodes/4/skin", 5});
+  mutations.push_back({"/nodes/1/rotation", nlohmann::json::array({0, 0, 0, 0})});
+  mutations.push_back({"/nodes/1/translation", nlohmann::json::array({1, 2})});
+  mutations.push_back({"/meshes/0/primitives/0/attributes/POSITION", 99});
+  mutations.push_back({"/animations/0/channels/0/target/node", 99});
+  mutations.push_back({"/animations/0/samplers/0/input", 99});
+  mutations.push_back({"/animations/0/samplers/0/output", 0});
+  mutations.push_back({"/buffers/0/byteLength", 1000000});
+  const fs::path dir = temp_dir("gltf-mutations");
+  int errors = 0;
+  for (size_t m = 0; m < mutations.size(); ++m) {
+    nlohmann::json doc = original;
+    doc[nlohmann::json::json_pointer(mutations[m].first)] = mutations[m].second;
+    const std::string path = (dir / ("mutation_" + std::to_string(m) + ".gltf")).string();
+    REQUIRE(write_file_atomically(path, doc.dump()).ok());
+    INFO(mutations[m].first << " = " << mutations[m].second.dump());
+    Result<Clip> clip = GltfReader::read_file(path);
+    if (!clip.ok()) {
+      INFO(clip.error());
+      CHECK(clip.error().rfind(path + ": ", 0) == 0);
+      ++errors;
+      continue;
+    }
+    const std::string out = (dir / ("mutation_" + std::to_string(m) + "_out.glb")).string();
+    const Status written = GltfWriter::write_file(*clip, out);
+    if (!written.ok()) CHECK(written.error().rfind(out + ": ", 0) == 0);
+  }
+  // Most of them break data the reader needs.
+  CHECK(errors > static_cast<int>(mutations.size()) / 2);
+}
+
 TEST_CASE("glTF reader: bad options are errors", "[gltf]") {
   ReadOptions missing_animation;
   missing_animation.animation_index = 2;
