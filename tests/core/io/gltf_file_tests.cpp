@@ -460,6 +460,25 @@ TEST_CASE("glTF writer: write -> read keeps joints, skin, meshes and materials",
   }
 }
 
+TEST_CASE("glTF reader and writer: metres_per_unit scales lengths and is undone on write-back",
+          "[gltf]") {
+  ReadOptions centimetres;
+  centimetres.metres_per_unit = 0.01f;
+  const Clip clip = read_ok(fixture("skinned.gltf"), centimetres);
+  CHECK(clip.source.metres_per_unit == 0.01f);
+  CHECK(glm::length(world_position(clip, 0, "hips") - glm::vec3(0.01f, 0, 0.01f)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 15, "head") - glm::vec3(0.02f, 0, 0.015f)) < kTolerance);
+  const fs::path dir = temp_dir("gltf-units");
+  const std::string out = (dir / "cm.gltf").string();
+  REQUIRE(GltfWriter::write_file(clip, out).ok());
+  // Written in the file's unit again, so the meshes still fit the joints.
+  const nlohmann::json doc = document_json(out);
+  const nlohmann::json& spine = doc["nodes"][2]["translation"];
+  CHECK(std::abs(spine[1].get<double>() - 0.5) < 1e-6);
+  const Clip again = read_ok(out, centimetres);
+  CHECK(max_joint_distance_units(clip, again) < kRoundTripUnits);
+}
+
 TEST_CASE("glTF writer: clips from elsewhere get nodes, a skin and one animation each", "[gltf]") {
   Clip walk;
   walk.name = "walk";
