@@ -158,7 +158,11 @@ void check_gltf_round_trip(const Clip& clip, const std::string& tag) {
     const Status written = GltfWriter::write_file(clip, out);
     INFO(written.error());
     REQUIRE(written.ok());
-    if (validator_available()) check_validates(out);
+    if (validator_available()) {
+      check_validates(out);
+    } else {
+      WARN("validator not run on " << out << ": node or tools/node_modules/gltf-validator missing");
+    }
     ReadOptions options;
     options.sample_fps = clip.fps;
     const Clip again = read_ok(out, options);
