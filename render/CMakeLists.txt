@@ -1,1 +1,17 @@
-# styleerd_render: the editor work defines it here (OpenGL draws of core data, no ImGui).
+# styleerd_render: OpenGL 3.3 draws of core data (characters, ground, offscreen targets) and
+# image writers (PNG, OpenEXR). Never calls ImGui. Shaders are read at run time from shaders/.
+find_package(OpenGL REQUIRED)
+add_library(styleerd_render STATIC
+  shader_program.cpp
+  orbit_camera.cpp
+  scene_renderer.cpp
+  offscreen_target.cpp
+  png_writer.cpp
+  exr_writer.cpp
+)
+target_include_directories(styleerd_render PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(styleerd_render
+  PUBLIC styleerd_core OpenGL::GL
+  PRIVATE styleerd_warnings OpenEXR::OpenEXR stb)
+target_compile_definitions(styleerd_render PRIVATE
+  STYLEERD_SOURCE_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")

@@ -23,4 +23,7 @@ function(styleerd_add_test name)
 endfunction()
 
 add_subdirectory(core)
+if(STYLEERD_BUILD_STUDIO)
+  add_subdirectory(render)
+endif()
 add_subdirectory(app)

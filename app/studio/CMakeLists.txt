@@ -1,1 +1,39 @@
-# styleerd-studio: the editor work defines it here.
+# styleerd-studio: the editor. styleerd_studio_core holds what needs neither a window nor GL
+# (playback, alpha curve editing, demo walk, settings, scripts, labels, jobs) so unit tests
+# link it alone; the executable adds the Editor, the panels and main.cpp.
+add_library(styleerd_studio_core STATIC
+  playback.cpp
+  alpha_curve.cpp
+  demo_walk.cpp
+  settings.cpp
+  script.cpp
+  clip_labels.cpp
+  character.cpp
+  job_queue.cpp
+)
+target_include_directories(styleerd_studio_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(styleerd_studio_core
+  PUBLIC styleerd_model Threads::Threads
+  PRIVATE styleerd_warnings nlohmann_json::nlohmann_json)
+
+add_executable(styleerd-studio
+  main.cpp
+  editor.cpp
+  editor_stylize.cpp
+  editor_render.cpp
+  editor_script.cpp
+  panels/panels.cpp
+  panels/menu_bar.cpp
+  panels/keyboard_shortcuts.cpp
+  panels/viewport_overlay.cpp
+  panels/timeline_panel.cpp
+  panels/style_panel.cpp
+  panels/reference_panel.cpp
+  panels/file_browser_panel.cpp
+  panels/export_panel.cpp
+  panels/messages_panel.cpp
+)
+target_link_libraries(styleerd-studio PRIVATE
+  styleerd_studio_core styleerd_render imgui_backends styleerd_warnings
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(styleerd-studio PRIVATE STYLEERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,44 @@
+// Character: a clip prepared for display: world joint positions of every frame, computed once
+// when the clip arrives, so drawing a frame is a lookup.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/motion/clip.h"
+
+namespace styleerd::studio {
+
+constexpr int kHiddenJoint = -2;
+
+struct Character {
+  Clip clip;
+  std::string path;              // file it came from, "" for generated clips
+  std::vector<glm::vec3> world;  // [frame * num_joints + joint], metres
+  // Parents for drawing: the skeleton's, except that joints above the display root are
+  // hidden (kHiddenJoint) and the display root has no parent. The display root is the first
+  // joint with two or more children (the hips): a chain of helpers above it, such as
+  // bandai2's always-zero joint_Root, would otherwise draw a bone from the origin.
+  std::vector<int> parents;
+  int display_root = 0;
+  float bone_radius_m = 0.03f;
+  glm::vec3 offset_m{0.0f};  // added to every position when drawn (reference alignment)
+
+  bool empty() const { return clip.num_frames() == 0; }
+  int num_frames() const { return clip.num_frames(); }
+  // The frame shown at time t (seconds): frame k covers [k / fps, (k + 1) / fps); clamped,
+  // or wrapped around the clip's length when `wrap`.
+  int frame_at(double time_seconds, bool wrap) const;
+  std::span<const glm::vec3> positions(int frame) const;
+  glm::vec3 root_position(int frame) const;  // with offset_m
+  // Bounds of every joint over the frame, with offset_m.
+  void frame_bounds(int frame, glm::vec3& lo, glm::vec3& hi) const;
+};
+
+// Builds the display data for a clip (bone radius from the rest height).
+Character make_character(Clip clip, std::string path);
+
+}  // namespace styleerd::studio

@@ -1,0 +1,323 @@
+#include "app/studio/editor.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+#include "app/studio/clip_labels.h"
+#include "app/studio/demo_walk.h"
+#include "core/io/motion_file.h"
+#include "render/shader_program.h"
+
+namespace styleerd::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// First existing `relative` below the executable's folder or up to four folders above it,
+// then below the source tree.
+std::string find_beside_executable(const std::string& executable_path, const std::string& relative,
+                                   bool want_directory) {
+  std::error_code ec;
+  std::vector<fs::path> roots;
+  fs::path dir = fs::weakly_canonical(fs::path(executable_path), ec).parent_path();
+  for (int up = 0; up < 5 && !dir.empty(); ++up) {
+    roots.push_back(dir);
+    dir = dir.parent_path();
+  }
+  roots.emplace_back(STYLEERD_SOURCE_DIR);
+  for (const fs::path& root : roots) {
+    const fs::path candidate = (root / relative).lexically_normal();
+    if (want_directory ? fs::is_directory(candidate, ec) : fs::is_regular_file(candidate, ec))
+      return candidate.string();
+  }
+  return "";
+}
+
+bool is_motion_file(const fs::path& p) {
+  const std::string ext = file_extension(p.string());
+  return ext == ".bvh" || ext == ".gltf" || ext == ".glb";
+}
+
+}  // namespace
+
+void EditorState::info(std::string text) {
+  messages.push_back({Message::Level::kInfo, std::move(text)});
+  while (messages.size() > kMaxMessages) messages.pop_front();
+}
+
+void EditorState::error(std::string text) {
+  popup_error = text;
+  messages.push_back({Message::Level::kError, std::move(text)});
+  while (messages.size() > kMaxMessages) messages.pop_front();
+}
+
+Editor::Editor() = default;
+
+Editor::~Editor() = default;
+
+Status Editor::init(const EditorOptions& options) {
+  options_ = options;
+  fps_window_start_ = std::chrono::steady_clock::now();
+
+  const std::string dir = config_dir();
+  if (!dir.empty() && fs::exists(dir + "/settings.json")) {
+    Result<Settings> loaded = Settings::load(dir + "/settings.json");
+    if (loaded) {
+      state_.settings = *loaded;
+    } else {
+      state_.error(loaded.error() + " (using defaults)");
+    }
+  }
+  state_.follow_root = state_.settings.follow_root;
+  state_.overlay = state_.settings.overlay;
+
+  // Reference library: remembered, else the shared test split beside the checkout.
+  state_.reference_folder = state_.settings.reference_folder;
+  if (state_.reference_folder.empty() || !fs::is_directory(state_.reference_folder)) {
+    std::string found;
+    if (const char* env = std::getenv("STYLEERD_SHARED_DATA"); env && *env) {
+      const fs::path p = fs::path(env) / "bandai2" / "test";
+      if (fs::is_directory(p)) found = p.string();
+    }
+    if (found.empty()) {
+      found = find_beside_executable(options.executable_path, "../shared/data/bandai2/test", true);
+    }
+    if (!found.empty()) state_.reference_folder = found;
+  }
+  state_.browser.folder =
+      !state_.settings.browser_folder.empty() && fs::is_directory(state_.settings.browser_folder)
+          ? state_.settings.browser_folder
+          : fs::current_path().string();
+
+  const std::string shader_dir = render::find_shader_dir(options.executable_path);
+  if (shader_dir.empty()) {
+    return Error{"cannot find the shaders/ folder (looked beside " + options.executable_path +
+                 ", in the source tree and in $STYLEERD_SHADER_DIR)"};
+  }
+  if (Status s = renderer_.init(shader_dir); !s) return s;
+
+  if (!options.script_path.empty()) {
+    Result<std::vector<ScriptCommand>> script = load_script(options.script_path);
+    if (!script) return Error{script.error()};
+    script_ = std::move(script).value();
+  }
+
+  std::string model = options.model_path;
+  if (model.empty()) model = state_.settings.model_path;
+  if (model.empty()) {
+    model = find_beside_executable(options.executable_path, "assets/models/styleerd_default.model",
+                                   false);
+  }
+  load_model(model);
+
+  if (options.files.empty()) {
+    if (script_.empty()) open_demo();
+  } else {
+    for (const std::string& f : options.files) open_file(f);
+  }
+  return Status::Ok();
+}
+
+void Editor::begin_frame(double dt_seconds) {
+  const int applied = jobs_.drain();
+  pending_jobs_ = std::max(0, pending_jobs_ - applied);
+
+  if (script_play_frames_ > 0) {
+    // Scripts step one clip frame per rendered frame, so results do not depend on speed.
+    state_.playback.pause();
+    const int next = state_.playback.frame_index() + 1;
+    if (next >= state_.playback.num_frames() && state_.playback.loop()) {
+      state_.playback.seek_frame(0);
+    } else {
+      state_.playback.seek_frame(next);
+    }
+    --script_play_frames_;
+  } else {
+    state_.playback.advance(dt_seconds);
+  }
+  if (state_.style.online) run_online();
+  if (state_.follow_root && !state_.input.empty()) {
+    // The camera target follows the input's root on the ground plane; each viewport adds
+    // the offset of its own character when drawn.
+    const glm::vec3 root =
+        state_.input.root_position(state_.input.frame_at(state_.playback.time_seconds(), false));
+    state_.camera.target.x = root.x;
+    state_.camera.target.z = root.z;
+  }
+  if (frame_export_.active) continue_frame_export();
+  step_script();
+
+  // Render rate over the last second.
+  ++fps_window_frames_;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - fps_window_start_).count();
+  if (elapsed >= 1.0) {
+    state_.render_fps = fps_window_frames_ / elapsed;
+    fps_window_frames_ = 0;
+    fps_window_start_ = now;
+  }
+}
+
+void Editor::process_requests() {
+  Requests r = std::move(state_.requests);
+  state_.requests = Requests{};
+  if (r.open_demo) open_demo();
+  for (const std::string& path : r.open_files) open_file(path);
+  if (r.reprepare) request_prepare();
+  if (r.restylize) request_stylize();
+  if (r.online_changed) reset_online();
+  if (r.rescan_references) rescan_references();
+  if (r.load_reference) load_reference(*r.load_reference);
+  if (r.export_motion) export_motion(*r.export_motion);
+  if (r.export_frames_dir) start_frame_export(*r.export_frames_dir, r.export_frames_format);
+  if (r.screenshot) {
+    state_.requests.screenshot = r.screenshot;  // taken in end_frame, after ImGui drew
+  }
+  if (r.frame_camera) frame_camera();
+  if (r.quit) quit_ = true;
+}
+
+void Editor::open_file(const std::string& path) {
+  state_.loading = true;
+  ++pending_jobs_;
+  jobs_.submit([this, path] {
+    Result<Clip> clip = read_motion(path);
+    std::string error;
+    Character character;
+    if (!clip) {
+      error = clip.error();
+    } else if (clip->num_frames() < 2) {
+      error = path + ": the clip has " + std::to_string(clip->num_frames()) +
+              " frame(s); at least 2 are needed";
+    } else if (std::string problem = clip->validate(); !problem.empty()) {
+      error = path + ": " + problem;
+    } else {
+      character = make_character(std::move(clip).value(), path);
+    }
+    jobs_.post([this, path, error, c = std::move(character)]() mutable {
+      state_.loading = false;
+      if (!error.empty()) {
+        state_.error("Cannot open " + error);
+        return;
+      }
+      state_.settings.add_recent(path);
+      set_input(std::move(c), fs::path(path).stem().string());
+      state_.info("Opened " + path);
+    });
+  });
+}
+
+void Editor::open_demo() {
+  Character demo = make_character(make_demo_walk(), "");
+  set_input(std::move(demo), "demo_walk_normal");
+  state_.info("Built-in demo: a procedural neutral walk");
+}
+
+void Editor::set_input(Character input, const std::string& name) {
+  state_.input = std::move(input);
+  state_.input_name = name;
+  state_.stylized = Character{};
+  state_.online = Character{};
+  state_.model.prepared = false;
+  state_.playback.set_clip(state_.input.num_frames(), state_.input.clip.fps);
+  state_.playback.seek_frame(0);
+  state_.style.curve_keys.clear();
+  state_.style.use_curve = false;
+  guess_input_labels();
+  frame_camera();
+  request_prepare();
+  rescan_references();
+}
+
+void Editor::rescan_references() {
+  state_.reference_files.clear();
+  state_.reference_index = -1;
+  const std::string& folder = state_.reference_folder;
+  std::error_code ec;
+  if (folder.empty() || !fs::is_directory(folder, ec)) return;
+  const StyleSettings& s = state_.style;
+  std::vector<std::string> same_content, same_style;
+  for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+    if (!e.is_regular_file(ec) || !is_motion_file(e.path())) continue;
+    const GuessedLabels labels = guess_labels(e.path().string(), s.styles, s.contents);
+    if (s.style_a < 0 || labels.style != s.style_a) continue;
+    (labels.content == s.content && s.content >= 0 ? same_content : same_style)
+        .push_back(e.path().string());
+  }
+  std::sort(same_content.begin(), same_content.end());
+  std::sort(same_style.begin(), same_style.end());
+  // Same content first; other clips of the style after them, to pick by hand.
+  state_.reference_files = same_content;
+  state_.reference_files.insert(state_.reference_files.end(), same_style.begin(), same_style.end());
+  if (!state_.reference_files.empty()) {
+    state_.reference_index = 0;
+    if (state_.reference.path != state_.reference_files[0])
+      load_reference(state_.reference_files[0]);
+  } else {
+    state_.reference = Character{};
+  }
+}
+
+void Editor::load_reference(const std::string& path) {
+  ++pending_jobs_;
+  jobs_.submit([this, path] {
+    Result<Clip> clip = read_motion(path);
+    std::string error = clip ? "" : clip.error();
+    Character c;
+    if (clip && clip->num_frames() > 0) c = make_character(std::move(clip).value(), path);
+    jobs_.post([this, path, error, c = std::move(c)]() mutable {
+      if (!error.empty()) {
+        state_.error("Cannot open reference " + error);
+        return;
+      }
+      state_.reference = std::move(c);
+      auto it = std::find(state_.reference_files.begin(), state_.reference_files.end(), path);
+      if (it != state_.reference_files.end())
+        state_.reference_index = static_cast<int>(it - state_.reference_files.begin());
+    });
+  });
+}
+
+void Editor::export_motion(const std::string& path) {
+  if (state_.stylized.empty()) {
+    state_.error("Nothing to export: no stylized clip yet" +
+                 std::string(state_.model.loaded ? "" : " (no model is loaded)"));
+    ++script_failures_;
+    return;
+  }
+  state_.progress = {true, "Exporting " + fs::path(path).filename().string(), 0.0f};
+  ++pending_jobs_;
+  Clip clip = state_.stylized.clip;
+  clip.name = state_.input_name + "_stylized";
+  jobs_.submit([this, path, clip = std::move(clip)] {
+    Status status = write_motion(clip, path);
+    jobs_.post([this, path, status] {
+      state_.progress = {};
+      if (!status) {
+        state_.error("Export failed: " + status.error());
+        ++script_failures_;
+      } else {
+        state_.info("Exported " + path);
+      }
+    });
+  });
+}
+
+void Editor::shutdown(int window_width, int window_height) {
+  write_status_file();
+  state_.settings.reference_folder = state_.reference_folder;
+  state_.settings.browser_folder = state_.browser.folder;
+  state_.settings.follow_root = state_.follow_root;
+  state_.settings.overlay = state_.overlay;
+  state_.settings.window_width = window_width;
+  state_.settings.window_height = window_height;
+  const std::string dir = config_dir();
+  if (!dir.empty()) {
+    if (Status s = state_.settings.save(dir + "/settings.json"); !s)
+      std::fprintf(stderr, "styleerd-studio: %s\n", s.error().c_str());
+  }
+}
+
+}  // namespace styleerd::studio

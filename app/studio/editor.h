@@ -1,0 +1,148 @@
+// Editor: carries out what the panels ask for (EditorState::requests): loading files on the
+// worker thread, stylizing with the cached whole-clip decoder or online frame by frame,
+// finding references, exporting, drawing the viewports and running scripts.
+//
+// Threading: the worker thread (JobQueue) owns `worker_stylizer_`; the main thread owns
+// everything else, including `online_stylizer_` and every GL object. Results come back through
+// the queue and are applied in begin_frame().
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/studio/editor_state.h"
+#include "app/studio/job_queue.h"
+#include "app/studio/script.h"
+#include "core/model/stylizer.h"
+#include "render/offscreen_target.h"
+#include "render/scene_renderer.h"
+
+namespace styleerd::studio {
+
+struct EditorOptions {
+  std::string executable_path;
+  std::vector<std::string> files;  // to open at start; empty: the demo
+  std::string script_path;         // "" for interactive use
+  std::string model_path;          // "" for settings / the default model
+  std::string status_path;         // JSON written at exit (layout, model, counts), for tests
+};
+
+class Editor {
+ public:
+  Editor();
+  ~Editor();
+
+  // Needs the GL context current. Loads settings, shaders, the model (in the background) and
+  // the first files. Fails only when the shaders cannot be found or compiled, or the script
+  // has an error.
+  Status init(const EditorOptions& options);
+
+  EditorState& state() { return state_; }
+
+  // Start of a frame: applies finished background work, advances playback by dt_seconds (or
+  // one clip frame when a script plays), runs the online stream, and steps the script.
+  void begin_frame(double dt_seconds);
+  // After the panels: carries out state().requests.
+  void process_requests();
+  // Draws the viewports into the window's framebuffer (size in pixels; scale = framebuffer
+  // pixels per ImGui unit).
+  void render_viewports(int framebuffer_width, int framebuffer_height, float scale);
+  // After ImGui drew, before the swap: screenshots and frame exports read the framebuffer.
+  void end_frame(int framebuffer_width, int framebuffer_height, float scale);
+
+  bool should_quit() const { return quit_; }
+  int exit_code() const { return exit_code_; }
+  // Saves settings (and writes the status file when asked for).
+  void shutdown(int window_width, int window_height);
+
+ private:
+  // Files and references (editor.cpp).
+  void open_file(const std::string& path);
+  void open_demo();
+  void set_input(Character input, const std::string& name);
+  void rescan_references();
+  void load_reference(const std::string& path);
+  void export_motion(const std::string& path);
+  // Model and stylization (editor_stylize.cpp).
+  void load_model(const std::string& path);
+  void apply_vocabulary(const std::vector<std::string>& styles,
+                        const std::vector<std::string>& contents, int neutral);
+  void guess_input_labels();
+  void request_prepare();
+  void request_stylize();
+  StyleCurve current_curve() const;
+  void reset_online();
+  void run_online();
+  // Drawing (editor_render.cpp).
+  void draw_scene(int x, int y, int width, int height, bool export_mode);
+  void start_frame_export(const std::string& folder, const std::string& format);
+  void continue_frame_export();
+  void write_screenshot(const std::string& path, int width, int height);
+  void frame_camera();
+  // Scripts (editor_script.cpp).
+  void step_script();
+  bool script_waiting() const;
+  bool busy() const;
+  void write_status_file() const;
+
+  EditorState state_;
+  EditorOptions options_;
+  render::SceneRenderer renderer_;
+  render::OffscreenTarget offscreen_;
+
+  // Worker-thread objects (touched only inside jobs).
+  std::unique_ptr<Stylizer> worker_stylizer_;
+  // Main-thread objects.
+  std::shared_ptr<Stylizer> online_stylizer_;
+  int neutral_style_ = -1;
+  std::vector<float> prepared_features_;  // raw, model fps
+  Clip prepared_model_clip_;              // the input on the model skeleton
+  Skeleton model_skeleton_;
+  int frame_dim_ = 0;
+  std::vector<float> online_out_;
+  std::vector<glm::vec3> fk_positions_;
+  std::vector<glm::quat> fk_rotations_;
+  Clip online_pose_;
+
+  std::atomic<int> stylize_generation_{0};
+  std::atomic<int> prepare_generation_{0};
+  int pending_jobs_ = 0;
+  bool restylize_after_prepare_ = false;  // jobs whose results have not been applied yet
+
+  // Frame export.
+  struct FrameExport {
+    bool active = false;
+    std::string folder, format;
+    int next = 0, total = 0, written = 0;
+    int width = 0, height = 0;
+    std::string error;
+  } frame_export_;
+  std::vector<float> export_rgba_, export_depth_;
+
+  // Script.
+  std::vector<ScriptCommand> script_;
+  size_t script_pc_ = 0;
+  int script_play_frames_ = 0;
+  int frames_rendered_ = 0;
+  int script_failures_ = 0;
+  bool screenshot_pending_ = false;
+  int measure_frames_ = 0;
+  std::chrono::steady_clock::time_point measure_start_;
+  int measure_total_ = 0;
+  double measured_fps_ = 0.0;
+
+  // Frame-rate meter.
+  std::chrono::steady_clock::time_point fps_window_start_;
+  int fps_window_frames_ = 0;
+
+  bool quit_ = false;
+  int exit_code_ = 0;
+
+  // Last, so it is destroyed first: the worker stops before anything its jobs touch goes.
+  JobQueue jobs_;
+};
+
+}  // namespace styleerd::studio

@@ -1,0 +1,171 @@
+// The Editor's script runner (script.h) and the status file that tests read.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "app/studio/alpha_curve.h"
+#include "app/studio/editor.h"
+#include "core/io/atomic_file.h"
+
+namespace styleerd::studio {
+
+namespace {
+
+int find_name(const std::vector<std::string>& names, const std::string& name) {
+  auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+}  // namespace
+
+bool Editor::busy() const {
+  return pending_jobs_ > 0 || state_.loading || state_.model.preparing || state_.model.stylizing ||
+         frame_export_.active || screenshot_pending_ || script_play_frames_ > 0 ||
+         measure_frames_ > 0;
+}
+
+bool Editor::script_waiting() const { return busy() || frames_rendered_ < 3; }
+
+void Editor::step_script() {
+  if (measure_frames_ > 0 && --measure_frames_ == 0) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - measure_start_).count();
+    measured_fps_ = seconds > 0 ? measure_total_ / seconds : 0.0;
+    std::printf("render rate: %.1f fps over %d frames (window %dx%d, 3 viewports)\n", measured_fps_,
+                measure_total_, state_.settings.window_width, state_.settings.window_height);
+    std::fflush(stdout);
+  }
+  if (script_.empty() || quit_) return;
+  // One command per frame at most, once earlier work has finished, so every command sees the
+  // results of the one before it on screen.
+  if (script_waiting()) return;
+  if (script_pc_ >= script_.size()) {
+    quit_ = true;
+    exit_code_ = script_failures_ > 0 ? 1 : 0;
+    return;
+  }
+  const ScriptCommand& c = script_[script_pc_++];
+  const std::string where = options_.script_path + ":" + std::to_string(c.line) + ": ";
+  auto fail = [&](const std::string& message) {
+    state_.error(where + message);
+    std::fprintf(stderr, "styleerd-studio: %s%s\n", where.c_str(), message.c_str());
+    ++script_failures_;
+  };
+  StyleSettings& s = state_.style;
+  const std::string arg = c.args.empty() ? "" : c.args[0];
+  const bool on = arg == "on";
+  if (c.verb == "open") {
+    open_file(arg);
+  } else if (c.verb == "demo") {
+    open_demo();
+  } else if (c.verb == "input-style" || c.verb == "style" || c.verb == "style-b") {
+    const int index = find_name(s.styles, arg);
+    if (index < 0 && !(c.verb == "style-b" && arg == "none")) {
+      fail("unknown style '" + arg + "'");
+      return;
+    }
+    if (c.verb == "input-style") {
+      s.input_style = index;
+      state_.requests.reprepare = true;
+    } else if (c.verb == "style") {
+      s.style_a = index;
+      state_.requests.restylize = true;
+      state_.requests.rescan_references = true;
+    } else {
+      s.style_b = index;
+      state_.requests.restylize = true;
+    }
+  } else if (c.verb == "content") {
+    const int index = find_name(s.contents, arg);
+    if (index < 0) {
+      fail("unknown content '" + arg + "'");
+      return;
+    }
+    s.content = index;
+    state_.requests.reprepare = true;
+    state_.requests.rescan_references = true;
+  } else if (c.verb == "alpha") {
+    s.alpha = std::clamp(static_cast<float>(c.number(0)), 0.0f, 1.0f);
+    state_.requests.restylize = true;
+  } else if (c.verb == "mix") {
+    s.mix = std::clamp(static_cast<float>(c.number(0)), 0.0f, 1.0f);
+    state_.requests.restylize = true;
+  } else if (c.verb == "curve-key") {
+    add_key(s.curve_keys, c.number(0), static_cast<float>(c.number(1)));
+    s.use_curve = true;
+    state_.requests.restylize = true;
+  } else if (c.verb == "curve") {
+    s.use_curve = on;
+    state_.requests.restylize = true;
+  } else if (c.verb == "online") {
+    s.online = on;
+    state_.requests.online_changed = true;
+  } else if (c.verb == "overlay") {
+    state_.overlay = on;
+  } else if (c.verb == "follow") {
+    state_.follow_root = on;
+  } else if (c.verb == "loop") {
+    state_.playback.set_loop(on);
+  } else if (c.verb == "speed") {
+    state_.playback.set_speed(static_cast<float>(c.number(0)));
+  } else if (c.verb == "reference-folder") {
+    state_.reference_folder = arg;
+    state_.requests.rescan_references = true;
+  } else if (c.verb == "reference") {
+    state_.requests.load_reference = arg;
+  } else if (c.verb == "seek") {
+    state_.playback.seek_frame(static_cast<int>(c.number(0)));
+  } else if (c.verb == "play") {
+    script_play_frames_ = static_cast<int>(c.number(0));
+  } else if (c.verb == "wait") {
+    // Nothing: the next command waits for idle anyway.
+  } else if (c.verb == "screenshot") {
+    state_.requests.screenshot = arg;
+    screenshot_pending_ = true;
+  } else if (c.verb == "export") {
+    state_.requests.export_motion = arg;
+  } else if (c.verb == "export-frames") {
+    state_.requests.export_frames_dir = arg;
+    state_.requests.export_frames_format = c.args[1];
+  } else if (c.verb == "measure-fps") {
+    measure_total_ = std::max(1, static_cast<int>(c.number(0)));
+    measure_frames_ = measure_total_ + 1;
+    measure_start_ = std::chrono::steady_clock::now();
+    state_.playback.play();
+  } else if (c.verb == "quit") {
+    quit_ = true;
+    exit_code_ = script_failures_ > 0 ? 1 : 0;
+  }
+}
+
+void Editor::write_status_file() const {
+  if (options_.status_path.empty()) return;
+  nlohmann::json j;
+  j["model_loaded"] = state_.model.loaded;
+  j["model_message"] = state_.model.message;
+  j["input_frames"] = state_.input.num_frames();
+  j["stylized_frames"] = state_.stylized.num_frames();
+  j["online_frames"] = state_.online_frames_done;
+  j["reference"] = state_.reference.path;
+  j["reference_folder"] = state_.reference_folder;
+  j["measured_fps"] = measured_fps_;
+  j["script_failures"] = script_failures_;
+  j["last_stylize_ms"] = state_.model.last_stylize_ms;
+  j["online_mean_ms"] = state_.model.online_mean_ms;
+  // Viewport rectangles in window pixels, origin top-left, as in a screenshot.
+  const ViewportLayout& l = state_.layout;
+  const int width = static_cast<int>(l.width), gap = 2;
+  const int column = std::max(1, (width - 2 * gap) / 3);
+  nlohmann::json rects = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    rects.push_back({static_cast<int>(l.x) + i * (column + gap), static_cast<int>(l.y), column,
+                     static_cast<int>(l.height)});
+  }
+  j["viewports"] = rects;
+  if (Status s = write_file_atomically(options_.status_path, j.dump(2) + "\n"); !s)
+    std::fprintf(stderr, "styleerd-studio: %s\n", s.error().c_str());
+}
+
+}  // namespace styleerd::studio

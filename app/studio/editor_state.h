@@ -1,0 +1,135 @@
+// EditorState: everything the panels read and write (STYLE.md "UI"). Panels change values and
+// raise requests; the Editor (editor.h) carries the requests out (loading, stylizing,
+// exporting) and fills in the results. Panels own neither clips nor GL objects.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/studio/character.h"
+#include "app/studio/playback.h"
+#include "app/studio/settings.h"
+#include "core/model/stylizer.h"
+#include "render/orbit_camera.h"
+
+namespace styleerd::studio {
+
+struct Message {
+  enum class Level { kInfo, kError };
+  Level level = Level::kInfo;
+  std::string text;
+};
+
+// What a panel asks the Editor to do this frame.
+struct Requests {
+  std::vector<std::string> open_files;  // load as input, in order (the last one stays)
+  bool open_demo = false;
+  bool restylize = false;                     // style values changed: run the cached decoder again
+  bool reprepare = false;                     // input style or content changed
+  std::optional<std::string> load_reference;  // a file for the Reference viewport
+  bool rescan_references = false;             // the reference folder or style A changed
+  std::optional<std::string> export_motion;   // .bvh / .gltf / .glb
+  std::optional<std::string> export_frames_dir;
+  std::string export_frames_format = "png";  // "png" or "exr"
+  std::optional<std::string> screenshot;     // .png of the whole window
+  bool frame_camera = false;
+  bool online_changed = false;
+  bool quit = false;
+};
+
+// The file browser's state (panels/file_browser_panel.cpp).
+struct FileBrowser {
+  enum class Purpose { kOpenMotion, kChooseReferenceFolder, kExportMotion, kExportFrames };
+  bool open = false;
+  Purpose purpose = Purpose::kOpenMotion;
+  std::string folder;
+  char file_name[256] = "";
+  std::string frames_format = "png";  // for kExportFrames
+  std::string error;
+};
+
+struct StyleSettings {
+  std::vector<std::string> styles;  // the model's vocabulary (or the dataset's when no model)
+  std::vector<std::string> contents;
+  int input_style = -1;  // indices into styles / contents
+  int content = -1;
+  bool labels_from_file_name = false;  // input_style / content came from the file name
+  int style_a = -1;
+  float alpha = 1.0f;
+  int style_b = -1;  // -1: no mixing
+  float mix = 0.5f;
+  bool use_curve = false;
+  std::vector<AlphaKey> curve_keys;  // seconds, alpha
+  bool online = false;
+  bool foot_lock = true;
+};
+
+struct ModelStatus {
+  bool loaded = false;
+  std::string path;
+  std::string message;     // why no model is loaded, or what was loaded
+  bool preparing = false;  // prepare() running for the current input
+  bool prepared = false;   // the cache is ready: sliders are live
+  bool stylizing = false;
+  double last_stylize_ms = 0.0;  // whole-clip decoder pass, wall time
+  double last_prepare_ms = 0.0;
+  double online_step_ms = 0.0;  // last online step
+  double online_mean_ms = 0.0;  // running mean over the stream
+  long long online_steps = 0;
+  std::string error;  // last stylization error, shown in the style panel
+};
+
+struct ExportProgress {
+  bool active = false;
+  std::string label;
+  float fraction = 0.0f;
+};
+
+struct ViewportLayout {
+  // Window areas in ImGui coordinates (pixels, origin top-left).
+  float menu_height = 0.0f;
+  float x = 0, y = 0, width = 0, height = 0;  // the three viewports together
+};
+
+struct EditorState {
+  // Documents.
+  Character input;
+  std::string input_name;  // shown in labels and used for export names
+  Character stylized;      // on the input's source skeleton, from the cached decoder
+  Character online;        // online mode: model skeleton, filled frame by frame
+  int online_frames_done = 0;
+  Character reference;
+  bool loading = false;
+
+  Playback playback;
+  render::OrbitCamera camera;
+  bool follow_root = true;
+  bool overlay = false;
+  bool show_log = false;
+  bool show_export = false;
+
+  StyleSettings style;
+  ModelStatus model;
+
+  std::string reference_folder;
+  std::vector<std::string> reference_files;  // matching content and style A, full paths
+  int reference_index = -1;
+
+  Settings settings;
+  FileBrowser browser;
+  ExportProgress progress;
+  std::deque<Message> messages;  // newest last, at most kMaxMessages
+  static constexpr size_t kMaxMessages = 200;
+  std::string popup_error;  // shown in a modal until dismissed
+
+  ViewportLayout layout;
+  double render_fps = 0.0;  // measured over the last second
+  Requests requests;
+
+  void info(std::string text);
+  void error(std::string text);  // also raises the popup
+};
+
+}  // namespace styleerd::studio

@@ -1,0 +1,157 @@
+// styleerd-studio: creates the window and runs the loop in the order of Dear ImGui's
+// example_glfw_opengl3: poll, new frame, panels, render, swap. Everything else is the
+// Editor's (editor.h) and the panels' (panels/panels.h).
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include "app/studio/editor.h"
+#include "app/studio/panels/panels.h"
+
+namespace {
+
+void print_usage() {
+  std::printf(
+      "usage: styleerd-studio [--script FILE] [--model FILE] [--status FILE] [FILE...]\n"
+      "  FILE            motion files to open (.bvh, .gltf, .glb); none: the demo walk\n"
+      "  --script FILE   drive the editor with a script (see app/studio/script.h), then quit\n"
+      "  --model FILE    the model to load instead of assets/models/styleerd_default.model\n"
+      "  --status FILE   write a JSON status (layout, model, counts) when quitting\n");
+}
+
+void on_drop(GLFWwindow* window, int count, const char** paths) {
+  auto* editor = static_cast<styleerd::studio::Editor*>(glfwGetWindowUserPointer(window));
+  for (int i = 0; i < count; ++i) editor->state().requests.open_files.emplace_back(paths[i]);
+}
+
+void on_glfw_error(int code, const char* description) {
+  std::fprintf(stderr, "styleerd-studio: GLFW error %d: %s\n", code, description);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  styleerd::studio::EditorOptions options;
+  options.executable_path = argv[0];
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "styleerd-studio: %s needs a value\n", flag);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      print_usage();
+      return 0;
+    } else if (arg == "--script") {
+      options.script_path = value("--script");
+    } else if (arg == "--model") {
+      options.model_path = value("--model");
+    } else if (arg == "--status") {
+      options.status_path = value("--status");
+    } else if (arg.starts_with("--")) {
+      std::fprintf(stderr, "styleerd-studio: unknown option %s\n", arg.c_str());
+      print_usage();
+      return 2;
+    } else {
+      options.files.push_back(arg);
+    }
+  }
+
+  glfwSetErrorCallback(on_glfw_error);
+  if (!glfwInit()) {
+    std::fprintf(stderr, "styleerd-studio: cannot initialise GLFW (no display?)\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_SAMPLES, 4);
+  // A script's screenshots must have the documented size whatever the saved layout says.
+  GLFWwindow* window = glfwCreateWindow(1280, 800, "StyleERD Studio", nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "styleerd-studio: cannot create an OpenGL 3.3 core window\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window);
+  // Scripts render as fast as they can; interactive use follows the display.
+  glfwSwapInterval(options.script_path.empty() ? 1 : 0);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  const std::string ini_dir = styleerd::studio::config_dir();
+  static std::string ini_path;  // ImGui keeps the pointer
+  if (!ini_dir.empty()) {
+    ini_path = ini_dir + "/imgui.ini";
+    io.IniFilename = ini_path.c_str();
+  }
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  styleerd::studio::Editor editor;
+  glfwSetWindowUserPointer(window, &editor);
+  glfwSetDropCallback(window, on_drop);
+  if (styleerd::Status s = editor.init(options); !s) {
+    std::fprintf(stderr, "styleerd-studio: %s\n", s.error().c_str());
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return 1;
+  }
+  if (options.script_path.empty()) {
+    const auto& s = editor.state().settings;
+    glfwSetWindowSize(window, s.window_width, s.window_height);
+  }
+
+  auto last = std::chrono::steady_clock::now();
+  while (!glfwWindowShouldClose(window) && !editor.should_quit()) {
+    glfwPollEvents();
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    last = now;
+    editor.begin_frame(dt);
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    styleerd::studio::draw_panels(editor.state());
+    editor.process_requests();
+    ImGui::Render();
+
+    int fb_width = 0, fb_height = 0, win_width = 0, win_height = 0;
+    glfwGetFramebufferSize(window, &fb_width, &fb_height);
+    glfwGetWindowSize(window, &win_width, &win_height);
+    const float scale = win_width > 0 ? static_cast<float>(fb_width) / win_width : 1.0f;
+    editor.render_viewports(fb_width, fb_height, scale);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    editor.end_frame(fb_width, fb_height, scale);
+    glfwSwapBuffers(window);
+  }
+
+  int win_width = 0, win_height = 0;
+  glfwGetWindowSize(window, &win_width, &win_height);
+  editor.shutdown(win_width, win_height);
+  const int code = editor.exit_code();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return code;
+}

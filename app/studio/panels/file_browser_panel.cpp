@@ -1,0 +1,151 @@
+// A file browser inside the editor (no native dialog library): open a motion file, choose
+// the reference folder, or pick where an export goes.
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <imgui.h>
+
+#include "app/studio/panels/panels.h"
+
+namespace styleerd::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool is_motion(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext == ".bvh" || ext == ".gltf" || ext == ".glb";
+}
+
+const char* title(FileBrowser::Purpose purpose) {
+  switch (purpose) {
+    case FileBrowser::Purpose::kOpenMotion:
+      return "Open motion file###browser";
+    case FileBrowser::Purpose::kChooseReferenceFolder:
+      return "Choose reference folder###browser";
+    case FileBrowser::Purpose::kExportMotion:
+      return "Export stylized motion###browser";
+    case FileBrowser::Purpose::kExportFrames:
+      return "Export frames to folder###browser";
+  }
+  return "Files###browser";
+}
+
+}  // namespace
+
+void open_file_browser(EditorState& state, FileBrowser::Purpose purpose) {
+  FileBrowser& b = state.browser;
+  b.open = true;
+  b.purpose = purpose;
+  b.error.clear();
+  if (purpose == FileBrowser::Purpose::kChooseReferenceFolder && !state.reference_folder.empty())
+    b.folder = state.reference_folder;
+  if (purpose == FileBrowser::Purpose::kExportMotion && b.file_name[0] == '\0') {
+    const std::string name = state.input_name + "_stylized.bvh";
+    std::snprintf(b.file_name, sizeof(b.file_name), "%s", name.c_str());
+  }
+}
+
+void draw_file_browser_panel(EditorState& state) {
+  FileBrowser& b = state.browser;
+  ImGui::SetNextWindowSize(ImVec2(560, 440), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(200, 120), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin(title(b.purpose), &b.open)) {
+    ImGui::End();
+    return;
+  }
+  std::error_code ec;
+  if (!fs::is_directory(b.folder, ec)) b.folder = fs::current_path(ec).string();
+  if (ImGui::Button("Up")) b.folder = fs::path(b.folder).parent_path().string();
+  ImGui::SameLine();
+  ImGui::TextUnformatted(b.folder.c_str());
+
+  std::vector<fs::directory_entry> folders, files;
+  for (const fs::directory_entry& e : fs::directory_iterator(b.folder, ec)) {
+    std::error_code e2;
+    if (e.path().filename().string().starts_with(".")) continue;
+    if (e.is_directory(e2)) {
+      folders.push_back(e);
+    } else if (e.is_regular_file(e2) && is_motion(e.path())) {
+      files.push_back(e);
+    }
+  }
+  if (ec) b.error = b.folder + ": " + ec.message();
+  auto by_name = [](const fs::directory_entry& a, const fs::directory_entry& c) {
+    return a.path().filename() < c.path().filename();
+  };
+  std::sort(folders.begin(), folders.end(), by_name);
+  std::sort(files.begin(), files.end(), by_name);
+
+  const float footer = ImGui::GetFrameHeightWithSpacing() * 2.5f;
+  ImGui::BeginChild("entries", ImVec2(0, -footer), true);
+  std::string enter;
+  for (const fs::directory_entry& e : folders) {
+    std::string label(1, '[');
+    label += e.path().filename().string();
+    label += ']';
+    if (ImGui::Selectable(label.c_str(), false, ImGuiSelectableFlags_AllowDoubleClick) &&
+        ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+      enter = e.path().string();
+    }
+  }
+  for (const fs::directory_entry& e : files) {
+    const std::string name = e.path().filename().string();
+    const bool selected = name == b.file_name;
+    if (ImGui::Selectable(name.c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick)) {
+      std::snprintf(b.file_name, sizeof(b.file_name), "%s", name.c_str());
+      if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
+          b.purpose == FileBrowser::Purpose::kOpenMotion) {
+        state.requests.open_files.push_back(e.path().string());
+        b.open = false;
+      }
+    }
+  }
+  ImGui::EndChild();
+  if (!enter.empty()) b.folder = enter;
+
+  const fs::path chosen = fs::path(b.folder) / b.file_name;
+  switch (b.purpose) {
+    case FileBrowser::Purpose::kOpenMotion:
+    case FileBrowser::Purpose::kExportMotion: {
+      ImGui::SetNextItemWidth(-120);
+      ImGui::InputText("##name", b.file_name, sizeof(b.file_name));
+      ImGui::SameLine();
+      const bool open = b.purpose == FileBrowser::Purpose::kOpenMotion;
+      if (ImGui::Button(open ? "Open" : "Export", ImVec2(-1, 0)) && b.file_name[0] != '\0') {
+        if (open) {
+          state.requests.open_files.push_back(chosen.string());
+        } else {
+          state.requests.export_motion = chosen.string();
+        }
+        b.open = false;
+      }
+      if (!open) ImGui::TextDisabled("The extension picks the format: .bvh, .gltf or .glb");
+      break;
+    }
+    case FileBrowser::Purpose::kChooseReferenceFolder:
+      if (ImGui::Button("Use this folder", ImVec2(-1, 0))) {
+        state.reference_folder = b.folder;
+        state.requests.rescan_references = true;
+        b.open = false;
+      }
+      break;
+    case FileBrowser::Purpose::kExportFrames:
+      if (ImGui::Button("Export every frame here", ImVec2(-1, 0))) {
+        state.requests.export_frames_dir = b.folder;
+        state.requests.export_frames_format = b.frames_format;
+        b.open = false;
+      }
+      break;
+  }
+  if (!b.error.empty()) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", b.error.c_str());
+  ImGui::End();
+}
+
+}  // namespace styleerd::studio

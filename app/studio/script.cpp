@@ -1,0 +1,142 @@
+#include "app/studio/script.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "core/io/atomic_file.h"
+
+namespace styleerd::studio {
+
+namespace {
+
+enum class Args { kNone, kPath, kWord, kNumber, kTwoNumbers, kOnOff, kPathAndWord };
+
+const std::map<std::string, Args>& verbs() {
+  static const std::map<std::string, Args> kVerbs = {
+      {"open", Args::kPath},
+      {"demo", Args::kNone},
+      {"input-style", Args::kWord},
+      {"content", Args::kWord},
+      {"style", Args::kWord},
+      {"style-b", Args::kWord},
+      {"alpha", Args::kNumber},
+      {"mix", Args::kNumber},
+      {"curve-key", Args::kTwoNumbers},
+      {"curve", Args::kOnOff},
+      {"online", Args::kOnOff},
+      {"overlay", Args::kOnOff},
+      {"follow", Args::kOnOff},
+      {"loop", Args::kOnOff},
+      {"speed", Args::kNumber},
+      {"reference-folder", Args::kPath},
+      {"reference", Args::kPath},
+      {"seek", Args::kNumber},
+      {"play", Args::kNumber},
+      {"wait", Args::kNone},
+      {"screenshot", Args::kPath},
+      {"export", Args::kPath},
+      {"export-frames", Args::kPathAndWord},
+      {"measure-fps", Args::kNumber},
+      {"quit", Args::kNone},
+  };
+  return kVerbs;
+}
+
+bool parse_number(const std::string& s, double& value) {
+  char* end = nullptr;
+  value = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && !s.empty() && std::isfinite(value);
+}
+
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  const size_t b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
+}  // namespace
+
+double ScriptCommand::number(size_t i) const {
+  return i < args.size() ? std::strtod(args[i].c_str(), nullptr) : 0.0;
+}
+
+Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const std::string& name) {
+  std::vector<ScriptCommand> commands;
+  std::istringstream in(text);
+  std::string raw;
+  int line_number = 0;
+  while (std::getline(in, raw)) {
+    ++line_number;
+    const size_t hash = raw.find('#');
+    const std::string line = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
+    if (line.empty()) continue;
+    const size_t space = line.find_first_of(" \t");
+    ScriptCommand c;
+    c.line = line_number;
+    c.verb = line.substr(0, space);
+    const std::string rest = space == std::string::npos ? "" : trim(line.substr(space));
+    const std::string where = name + ":" + std::to_string(line_number) + ": ";
+    auto it = verbs().find(c.verb);
+    if (it == verbs().end()) return Error{where + "unknown command '" + c.verb + "'"};
+    std::istringstream words(rest);
+    std::vector<std::string> tokens;
+    for (std::string w; words >> w;) tokens.push_back(w);
+    double number = 0.0;
+    switch (it->second) {
+      case Args::kNone:
+        if (!tokens.empty()) return Error{where + "'" + c.verb + "' takes no argument"};
+        break;
+      case Args::kPath:
+        if (rest.empty()) return Error{where + "'" + c.verb + "' needs a path"};
+        c.args = {rest};
+        break;
+      case Args::kWord:
+        if (tokens.size() != 1) return Error{where + "'" + c.verb + "' needs one name"};
+        c.args = tokens;
+        break;
+      case Args::kNumber:
+      case Args::kTwoNumbers: {
+        const size_t want = it->second == Args::kNumber ? 1 : 2;
+        if (tokens.size() != want) {
+          return Error{where + "'" + c.verb + "' needs " + std::to_string(want) + " number(s)"};
+        }
+        for (const std::string& t : tokens) {
+          if (!parse_number(t, number)) return Error{where + "'" + t + "' is not a number"};
+        }
+        c.args = tokens;
+        break;
+      }
+      case Args::kOnOff:
+        if (tokens.size() != 1 || (tokens[0] != "on" && tokens[0] != "off")) {
+          return Error{where + "'" + c.verb + "' needs 'on' or 'off'"};
+        }
+        c.args = tokens;
+        break;
+      case Args::kPathAndWord: {
+        const size_t last = rest.find_last_of(" \t");
+        const std::string word = last == std::string::npos ? "" : rest.substr(last + 1);
+        if (word != "png" && word != "exr") {
+          return Error{where + "'" + c.verb + "' needs a folder and 'png' or 'exr'"};
+        }
+        c.args = {trim(rest.substr(0, last)), word};
+        break;
+      }
+    }
+    if ((c.verb == "play" || c.verb == "measure-fps" || c.verb == "seek") && c.number(0) < 0) {
+      return Error{where + "'" + c.verb + "' needs a count >= 0"};
+    }
+    commands.push_back(std::move(c));
+  }
+  return commands;
+}
+
+Result<std::vector<ScriptCommand>> load_script(const std::string& path) {
+  Result<std::string> text = read_file_bytes(path);
+  if (!text) return Error{text.error()};
+  return parse_script(*text, path);
+}
+
+}  // namespace styleerd::studio

@@ -1,0 +1,43 @@
+// Editor scripts (`styleerd-studio --script FILE`): the real editor driven line by line, for
+// tests under Xvfb and for batch work. One command per line, '#' starts a comment:
+//
+//   open PATH               load a motion file (waits until loaded)
+//   demo                    load the built-in demo walk
+//   input-style NAME        style of the input clip     content NAME   its content
+//   style NAME              target style A              style-b NAME|none
+//   alpha X                 intensity in [0, 1]         mix X          share of style B
+//   curve-key SECONDS X     add an alpha key (turns the curve on)   curve off
+//   online on|off           stream frame by frame while playing
+//   overlay on|off          follow on|off               loop on|off     speed X
+//   reference-folder PATH   reference PATH (a clip for the Reference viewport)
+//   seek FRAME              play N                      (N clip frames, one per rendered frame)
+//   wait                    until background work (load, stylize, export) is done
+//   screenshot PATH.png     the whole window
+//   export PATH             the stylized clip on its source skeleton (.bvh, .gltf, .glb)
+//   export-frames DIR png|exr   every frame of the viewports as images in DIR
+//   measure-fps N           render N frames as fast as possible and print the rate
+//   quit
+//
+// Commands that take a path use the rest of the line, so paths may contain spaces.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/motion/result.h"
+
+namespace styleerd::studio {
+
+struct ScriptCommand {
+  std::string verb;
+  std::vector<std::string> args;
+  int line = 0;                   // 1-based, for messages
+  double number(size_t i) const;  // args[i] as a number (validated by parse_script)
+};
+
+// Checks every line before anything runs: unknown commands, missing or extra arguments and
+// bad numbers are errors "name:line: problem".
+Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const std::string& name);
+Result<std::vector<ScriptCommand>> load_script(const std::string& path);
+
+}  // namespace styleerd::studio

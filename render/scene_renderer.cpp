@@ -1,0 +1,211 @@
+#include "render/scene_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/gl.h"
+
+namespace styleerd::render {
+
+namespace {
+
+constexpr int kStacks = 12;
+constexpr int kSlices = 20;
+constexpr int kMaxShadowSegments = 96;  // matches ground.frag
+constexpr float kJointRadiusScale = 1.35f;
+
+}  // namespace
+
+SceneRenderer::~SceneRenderer() {
+  const unsigned buffers[] = {vbo_sphere_, ibo_sphere_, vbo_instances_, vbo_ground_};
+  for (unsigned b : buffers)
+    if (b) glDeleteBuffers(1, &b);
+  if (vao_sphere_) glDeleteVertexArrays(1, &vao_sphere_);
+  if (vao_ground_) glDeleteVertexArrays(1, &vao_ground_);
+}
+
+Status SceneRenderer::init(const std::string& shader_dir) {
+  if (Status s = bones_.load(shader_dir + "/bones.vert", shader_dir + "/bones.frag"); !s) return s;
+  if (Status s = ground_.load(shader_dir + "/ground.vert", shader_dir + "/ground.frag"); !s)
+    return s;
+
+  // Unit sphere; the vertex shader stretches it into a capsule along the bone.
+  std::vector<float> vertices;  // position xyz, normal xyz (equal on a unit sphere)
+  for (int i = 0; i <= kStacks; ++i) {
+    const float theta = static_cast<float>(M_PI) * static_cast<float>(i) / kStacks;
+    for (int j = 0; j <= kSlices; ++j) {
+      const float phi = 2.0f * static_cast<float>(M_PI) * static_cast<float>(j) / kSlices;
+      const glm::vec3 p(std::sin(theta) * std::cos(phi), std::cos(theta),
+                        std::sin(theta) * std::sin(phi));
+      vertices.insert(vertices.end(), {p.x, p.y, p.z, p.x, p.y, p.z});
+    }
+  }
+  std::vector<unsigned> indices;
+  for (int i = 0; i < kStacks; ++i) {
+    for (int j = 0; j < kSlices; ++j) {
+      const unsigned a = static_cast<unsigned>(i * (kSlices + 1) + j);
+      const unsigned b = a + kSlices + 1;
+      indices.insert(indices.end(), {a, a + 1, b, b, a + 1, b + 1});
+    }
+  }
+  sphere_index_count_ = static_cast<int>(indices.size());
+
+  glGenVertexArrays(1, &vao_sphere_);
+  glBindVertexArray(vao_sphere_);
+  glGenBuffers(1, &vbo_sphere_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_sphere_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)),
+               vertices.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                        reinterpret_cast<void*>(3 * sizeof(float)));
+  glGenBuffers(1, &ibo_sphere_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_sphere_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)),
+               indices.data(), GL_STATIC_DRAW);
+
+  glGenBuffers(1, &vbo_instances_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_instances_);
+  const GLsizei stride = sizeof(Instance);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(Instance, start)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(Instance, end)));
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(Instance, radius)));
+  glEnableVertexAttribArray(5);
+  glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(Instance, color)));
+  for (GLuint a = 2; a <= 5; ++a) glVertexAttribDivisor(a, 1);
+  glBindVertexArray(0);
+
+  const float corners[] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
+  glGenVertexArrays(1, &vao_ground_);
+  glBindVertexArray(vao_ground_);
+  glGenBuffers(1, &vbo_ground_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_ground_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(corners), corners, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  glBindVertexArray(0);
+  instances_.reserve(256);
+  segments_.reserve(2 * kMaxShadowSegments);
+  return Status::Ok();
+}
+
+void SceneRenderer::append_character(const CharacterDraw& character) {
+  const size_t n = std::min(character.world_positions.size(), character.parents.size());
+  for (size_t j = 0; j < n; ++j) {
+    if (character.parents[j] < -1) continue;  // hidden helper joint
+    const glm::vec3 p = character.world_positions[j];
+    instances_.push_back({p, p, character.bone_radius_m * kJointRadiusScale, character.color});
+    const int parent = character.parents[j];
+    if (parent >= 0 && static_cast<size_t>(parent) < n) {
+      instances_.push_back({character.world_positions[static_cast<size_t>(parent)], p,
+                            character.bone_radius_m,
+                            character.color * glm::vec4(0.85f, 0.85f, 0.85f, 1.0f)});
+    }
+  }
+}
+
+void SceneRenderer::draw_instances(const OrbitCamera& camera, const glm::mat4& view_projection) {
+  if (instances_.empty()) return;
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_instances_);
+  const size_t bytes = instances_.size() * sizeof(Instance);
+  if (instances_.size() > instance_capacity_) {
+    instance_capacity_ = std::max(instances_.size(), 2 * instance_capacity_);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_capacity_ * sizeof(Instance)),
+                 nullptr, GL_STREAM_DRAW);
+  }
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), instances_.data());
+  bones_.use();
+  bones_.set("u_view_projection", view_projection);
+  bones_.set("u_light_dir", glm::normalize(glm::vec3(0.4f, 0.85f, 0.35f)));
+  bones_.set("u_camera_pos", camera.eye());
+  glBindVertexArray(vao_sphere_);
+  glDrawElementsInstanced(GL_TRIANGLES, sphere_index_count_, GL_UNSIGNED_INT, nullptr,
+                          static_cast<GLsizei>(instances_.size()));
+  triangles_ +=
+      static_cast<long long>(sphere_index_count_ / 3) * static_cast<long long>(instances_.size());
+  glBindVertexArray(0);
+}
+
+void SceneRenderer::draw(const ViewportDraw& viewport) {
+  if (!ready()) return;
+  glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
+  glClearColor(viewport.background.r, viewport.background.g, viewport.background.b,
+               viewport.background.a);
+  glClearDepth(1.0);
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+
+  const float aspect =
+      static_cast<float>(viewport.width_px) / static_cast<float>(std::max(viewport.height_px, 1));
+  const glm::mat4 view_projection = viewport.camera.projection(aspect) * viewport.camera.view();
+
+  // Shadow segments: every bone of every opaque character, up to the shader's limit.
+  segments_.clear();
+  for (const CharacterDraw& c : viewport.characters) {
+    if (c.color.a < 1.0f) continue;
+    const size_t n = std::min(c.world_positions.size(), c.parents.size());
+    for (size_t j = 0; j < n && segments_.size() < 2 * kMaxShadowSegments; ++j) {
+      const int parent = c.parents[j];
+      if (parent < 0) continue;
+      const glm::vec3 a = c.world_positions[static_cast<size_t>(parent)];
+      segments_.emplace_back(a, c.bone_radius_m);
+      segments_.emplace_back(c.world_positions[j], 0.0f);
+    }
+  }
+  ground_.use();
+  ground_.set("u_view_projection", view_projection);
+  ground_.set("u_centre", viewport.ground_centre);
+  ground_.set("u_half_size", viewport.ground_half_size_m);
+  ground_.set("u_ground_color", glm::vec3(0.30f, 0.31f, 0.33f));
+  ground_.set("u_line_color", glm::vec3(0.52f, 0.54f, 0.57f));
+  ground_.set("u_num_segments", static_cast<int>(segments_.size() / 2));
+  if (!segments_.empty()) {
+    glUniform4fv(ground_.location("u_segments"), static_cast<GLsizei>(segments_.size()),
+                 glm::value_ptr(segments_[0]));
+  }
+  glBindVertexArray(vao_ground_);
+  // Pushed back a little so that a foot resting on the floor is never cut by it.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(2.0f, 2.0f);
+  glDrawArrays(GL_TRIANGLES, 0, 6);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  triangles_ += 2;
+
+  instances_.clear();
+  for (const CharacterDraw& c : viewport.characters)
+    if (c.color.a >= 1.0f) append_character(c);
+  draw_instances(viewport.camera, view_projection);
+
+  instances_.clear();
+  for (const CharacterDraw& c : viewport.characters)
+    if (c.color.a < 1.0f) append_character(c);
+  if (!instances_.empty()) {
+    glDepthMask(GL_FALSE);
+    draw_instances(viewport.camera, view_projection);
+    glDepthMask(GL_TRUE);
+  }
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glDisable(GL_SCISSOR_TEST);
+}
+
+}  // namespace styleerd::render

@@ -1,0 +1,51 @@
+#include "app/studio/script.h"
+
+#include <catch2/catch.hpp>
+
+using namespace styleerd;
+using namespace styleerd::studio;
+
+TEST_CASE("Scripts: every bad line is an error with file and line", "[script]") {
+  auto error_of = [](const std::string& text) {
+    Result<std::vector<ScriptCommand>> r = parse_script(text, "t.script");
+    return r.ok() ? std::string() : r.error();
+  };
+  CHECK(error_of("demo\nfly away\n") == "t.script:2: unknown command 'fly'");
+  CHECK(error_of("alpha\n").find("t.script:1:") == 0);
+  CHECK(error_of("alpha high\n").find("not a number") != std::string::npos);
+  CHECK(error_of("alpha 0.5 0.6\n").find("needs 1 number") != std::string::npos);
+  CHECK(error_of("open\n").find("needs a path") != std::string::npos);
+  CHECK(error_of("online maybe\n").find("'on' or 'off'") != std::string::npos);
+  CHECK(error_of("play -3\n").find("count >= 0") != std::string::npos);
+  CHECK(error_of("quit now\n").find("takes no argument") != std::string::npos);
+  CHECK(error_of("export-frames /tmp/out jpg\n").find("'png' or 'exr'") != std::string::npos);
+  CHECK(error_of("curve-key 1\n").find("needs 2 number") != std::string::npos);
+  Result<std::vector<ScriptCommand>> missing = load_script("/nonexistent/a.script");
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().find("/nonexistent/a.script") != std::string::npos);
+}
+
+TEST_CASE("Scripts: commands, arguments, comments and paths with spaces", "[script]") {
+  Result<std::vector<ScriptCommand>> r = parse_script(
+      "# a comment\n"
+      "open /tmp/my clips/walk.bvh   \n"
+      "\n"
+      "style elderly  # trailing comment\n"
+      "curve-key 1.5 0.25\n"
+      "export-frames /tmp/out dir exr\n"
+      "quit\n",
+      "t.script");
+  REQUIRE(r.ok());
+  const std::vector<ScriptCommand>& c = *r;
+  REQUIRE(c.size() == 5);
+  CHECK(c[0].verb == "open");
+  CHECK(c[0].args[0] == "/tmp/my clips/walk.bvh");
+  CHECK(c[0].line == 2);
+  CHECK(c[1].args[0] == "elderly");
+  CHECK(c[2].number(0) == 1.5);
+  CHECK(c[2].number(1) == 0.25);
+  CHECK(c[3].args[0] == "/tmp/out dir");
+  CHECK(c[3].args[1] == "exr");
+  CHECK(c[4].verb == "quit");
+  CHECK(c[4].line == 7);
+}

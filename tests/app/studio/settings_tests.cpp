@@ -1,0 +1,54 @@
+#include "app/studio/settings.h"
+
+#include <filesystem>
+
+#include <catch2/catch.hpp>
+
+#include "tests/test_paths.h"
+
+using namespace styleerd;
+using namespace styleerd::studio;
+
+TEST_CASE("Settings reject bad JSON and wrong types, naming the file", "[settings]") {
+  Result<Settings> broken = Settings::parse("{ not json", "settings.json");
+  REQUIRE_FALSE(broken.ok());
+  CHECK(broken.error().find("settings.json") != std::string::npos);
+  CHECK_FALSE(Settings::parse("[1, 2]", "s.json").ok());
+  Result<Settings> wrong = Settings::parse(R"({"recent_files": 3})", "s.json");
+  REQUIRE_FALSE(wrong.ok());
+  CHECK(wrong.error().find("recent_files") != std::string::npos);
+  Result<Settings> missing = Settings::load("/nonexistent/folder/settings.json");
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().find("/nonexistent/folder/settings.json") != std::string::npos);
+}
+
+TEST_CASE("Settings keep defaults for missing keys and clamp sizes", "[settings]") {
+  Result<Settings> s = Settings::parse(R"({"window_width": 10, "unknown": true})", "s.json");
+  REQUIRE(s.ok());
+  CHECK(s->window_width == 640);
+  CHECK(s->window_height == 800);
+  CHECK(s->follow_root);
+}
+
+TEST_CASE("Settings round-trip through a file and keep recent files in order", "[settings]") {
+  Settings s;
+  s.reference_folder = "/data/refs";
+  for (int i = 0; i < 12; ++i) s.add_recent("/clips/" + std::to_string(i) + ".bvh");
+  s.add_recent("/clips/5.bvh");  // moves to the front, once
+  REQUIRE(s.recent_files.size() == Settings::kMaxRecentFiles);
+  CHECK(s.recent_files[0] == "/clips/5.bvh");
+  CHECK(s.recent_files[1] == "/clips/11.bvh");
+  CHECK(std::count(s.recent_files.begin(), s.recent_files.end(), "/clips/5.bvh") == 1);
+  s.side_panel_width = 400.0f;
+  s.overlay = true;
+
+  const std::filesystem::path dir = test::temp_dir("studio-settings") / "nested";
+  const std::string path = (dir / "settings.json").string();
+  REQUIRE(s.save(path).ok());
+  Result<Settings> back = Settings::load(path);
+  REQUIRE(back.ok());
+  CHECK(back->reference_folder == "/data/refs");
+  CHECK(back->recent_files == s.recent_files);
+  CHECK(back->side_panel_width == 400.0f);
+  CHECK(back->overlay);
+}

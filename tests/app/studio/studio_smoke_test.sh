@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The editor's GUI smoke test: runs the real styleerd-studio under Xvfb with a script, then
+# checks what it left behind with studio_smoke_check.
+# Usage: studio_smoke_test.sh STUDIO CHECKER WORKDIR
+# Exit 77 (CTest: skipped) when xvfb-run is absent.
+set -euo pipefail
+studio=$1 checker=$2 work=$3
+if ! command -v xvfb-run >/dev/null 2>&1; then
+  echo "skipped: xvfb-run is not installed (apt-get install xvfb xauth)"
+  exit 77
+fi
+rm -rf "$work"
+mkdir -p "$work/config"
+# A private config folder: the test neither reads nor changes the user's settings.
+export STYLEERD_STUDIO_CONFIG_DIR="$work/config"
+
+# The model-dependent steps (stylized export, online mode) run when the editor finds a model;
+# the first run reports that in its status file.
+cat >"$work/probe.script" <<SCRIPT
+demo
+play 12
+screenshot $work/demo.png
+export-frames $work/frames png
+quit
+SCRIPT
+xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/probe.script" \
+  --status "$work/probe.json"
+model_loaded=$(grep -c '"model_loaded": true' "$work/probe.json" || true)
+
+if [ "$model_loaded" = 1 ]; then
+  cat >"$work/main.script" <<SCRIPT
+demo
+style elderly
+alpha 0.8
+play 15
+export $work/demo_stylized.bvh
+open $work/demo_stylized.bvh
+input-style normal
+content walk
+style active
+curve-key 0 0.3
+curve-key 3 1
+online on
+play 25
+screenshot $work/studio.png
+export $work/stylized.glb
+export $work/stylized.gltf
+export-frames $work/exr exr
+quit
+SCRIPT
+  xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/main.script" \
+    --status "$work/main.json"
+  "$checker" --status "$work/main.json" --screenshot "$work/studio.png" \
+    --motion "$work/demo_stylized.bvh" --motion "$work/stylized.glb" \
+    --motion "$work/stylized.gltf" --frames "$work/exr" exr
+else
+  echo "note: no model found; checking the input and reference viewports and the frame export"
+fi
+"$checker" --status "$work/probe.json" --screenshot "$work/demo.png" --frames "$work/frames" png
+# Settings persisted beside the private config.
+test -s "$work/config/settings.json"
+echo "smoke test passed"

@@ -1,0 +1,5 @@
+# render_tests: the parts of render/ that need no GL context (cameras). Drawing itself is
+# covered by the editor's smoke test under Xvfb (tests/app/studio).
+styleerd_add_test(render_tests
+  SOURCES orbit_camera_tests.cpp
+  LIBS styleerd_render)
