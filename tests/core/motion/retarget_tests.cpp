@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/test_paths.h"
@@ -289,4 +290,34 @@ TEST_CASE("The source floor comes from the reference clip's lowest foot") {
   // Bone directions agree, so the model's feet come down to the floor too; within 5 cm, as
   // foot proportions differ between the skeletons.
   CHECK(std::abs(model_lowest) < 0.05f);
+}
+
+TEST_CASE("Round trip keeps every joint within 1 cm on the interchange files") {
+  SKIP_WITHOUT_SHARED_DATA("interchange");
+  const Skeleton model = model_like_skeleton();
+  for (const char* name : {"131_01.bvh", "neutral_01_000.bvh", "old_13_000.bvh",
+                           "strutting_01_000.bvh", "m21_walk.bvh", "CesiumMan.gltf"}) {
+    INFO(name);
+    Result<Clip> input = read_motion((shared_data() / "interchange" / name).string());
+    REQUIRE(input.ok());
+    const Clip back = round_trip(*input, model);
+    CHECK(max_joint_distance(*input, back) < 0.01f);
+    // On the model the character stands at the model's size: hips at leg height over the
+    // floor, feet on it (sane scale and up axis).
+    Result<JointMap> map = match_joints(input->skeleton, model);
+    REQUIRE(map.ok());
+    Result<Retargeter> rt = Retargeter::create(input->skeleton, model, *map, &*input);
+    REQUIRE(rt.ok());
+    Result<Clip> on_model = rt->to_model(*input);
+    REQUIRE(on_model.ok());
+    const glm::vec3 hips = world_of(*on_model, 0, "Hips");
+    CHECK(hips.y > 0.6f);
+    CHECK(hips.y < 1.1f);
+    float lowest = 1e9f;
+    for (const char* foot : {"Toes_L", "Toes_R", "Foot_L", "Foot_R"}) {
+      lowest = std::min(lowest, world_of(*on_model, 0, foot).y);
+    }
+    CHECK(lowest > -0.05f);
+    CHECK(lowest < 0.2f);
+  }
 }
