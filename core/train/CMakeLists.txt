@@ -2,6 +2,7 @@
 # evaluation). The editor never links it.
 add_library(styleerd_train STATIC
   content_classifier.cpp
+  dataset.cpp
   discriminator.cpp
   eval_data.cpp
   eval_metrics.cpp
@@ -9,6 +10,7 @@ add_library(styleerd_train STATIC
   judges.cpp
   labels.cpp
   losses.cpp
+  trainer.cpp
 )
 target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(styleerd_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -1,0 +1,199 @@
+#include "core/train/dataset.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "core/io/atomic_file.h"
+#include "core/io/motion_file.h"
+#include "core/motion/resample.h"
+#include "core/train/labels.h"
+
+namespace styleerd {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LoadedFile {
+  std::string error;
+  Clip clip;  // on the model skeleton, resampled later if needed
+  ClipLabels labels;
+};
+
+// Read and put on the model skeleton; features come after the frame rate is known.
+LoadedFile load_one(const std::string& path, const std::map<std::string, ClipLabels>* csv) {
+  LoadedFile out;
+  const std::string file_name = fs::path(path).filename().string();
+  if (csv != nullptr) {
+    const auto it = csv->find(file_name);
+    if (it == csv->end()) {
+      out.error = path + ": not listed in labels.csv";
+      return out;
+    }
+    out.labels = it->second;
+  } else if (std::optional<ClipLabels> labels = labels_from_file_name(path)) {
+    out.labels = *labels;
+  } else {
+    out.error = path +
+                ": no labels (name is neither dataset-2_{content}_{style}_{id} nor "
+                "{style}_{code}_{take}, and the folder has no labels.csv)";
+    return out;
+  }
+  Result<Clip> clip = read_motion(path);
+  if (!clip) {
+    out.error = clip.error();
+    return out;
+  }
+  Result<Clip> model_clip = to_model_skeleton(*clip);
+  if (!model_clip) {
+    out.error = model_clip.error();
+    return out;
+  }
+  out.clip = std::move(model_clip).value();
+  return out;
+}
+
+bool same_skeleton(const Skeleton& a, const Skeleton& b) {
+  if (a.names != b.names || a.parents != b.parents) return false;
+  for (int j = 1; j < a.num_joints(); ++j) {  // the root's offset is replaced by translations
+    if (glm::length(a.rest_offsets[j] - b.rest_offsets[j]) > 1e-4f) return false;
+  }
+  return true;
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+}  // namespace
+
+Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& options) {
+  if (options.window_frames < 2 || options.stride_frames < 1) {
+    return Error{folder + ": window must be at least 2 frames and stride at least 1"};
+  }
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return Error{folder + ": not a folder"};
+
+  std::vector<std::string> paths;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    if (lower(entry.path().extension().string()) != ".bvh") continue;
+    if (!options.name_filters.empty() &&
+        std::none_of(options.name_filters.begin(), options.name_filters.end(),
+                     [&](const std::string& f) { return name.find(f) != std::string::npos; })) {
+      continue;
+    }
+    paths.push_back(entry.path().string());
+  }
+  if (ec) return Error{folder + ": cannot list the folder: " + ec.message()};
+  std::sort(paths.begin(), paths.end());
+  if (options.max_files > 0 && static_cast<int>(paths.size()) > options.max_files) {
+    paths.resize(options.max_files);
+  }
+  if (paths.empty()) return Error{folder + ": no .bvh files"};
+
+  std::optional<std::map<std::string, ClipLabels>> csv;
+  const fs::path csv_path = fs::path(folder) / "labels.csv";
+  if (fs::is_regular_file(csv_path)) {
+    Result<std::string> text = read_file_bytes(csv_path.string());
+    if (!text) return Error{text.error()};
+    auto parsed = parse_labels_csv(*text, csv_path.string());
+    if (!parsed) return Error{parsed.error()};
+    csv = std::move(parsed).value();
+  }
+
+  // Read in parallel: BVH parsing dominates loading.
+  std::vector<LoadedFile> loaded(paths.size());
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i = next++; i < paths.size(); i = next++) {
+      loaded[i] = load_one(paths[i], csv ? &*csv : nullptr);
+    }
+  };
+  const int num_threads = std::max(1, std::min<int>(options.num_threads, paths.size()));
+  std::vector<std::thread> threads;
+  for (int t = 1; t < num_threads; ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : threads) t.join();
+  for (const LoadedFile& f : loaded) {
+    if (!f.error.empty()) return Error{f.error};
+  }
+
+  Dataset data;
+  data.neutral_style = options.neutral_style;
+  data.window_frames = options.window_frames;
+  data.skeleton = loaded[0].clip.skeleton;
+  data.fps = loaded[0].clip.fps;
+  data.layout.num_joints = data.skeleton.num_joints();
+  std::vector<std::string> styles, contents;
+  for (const LoadedFile& f : loaded) {
+    styles.push_back(f.labels.style);
+    contents.push_back(f.labels.content);
+  }
+  data.styles = vocabulary(styles);
+  data.contents = vocabulary(contents);
+  const auto neutral = std::find(data.styles.begin(), data.styles.end(), options.neutral_style);
+  if (neutral == data.styles.end()) {
+    return Error{folder + ": the neutral style '" + options.neutral_style +
+                 "' does not occur in the data"};
+  }
+  if (data.styles.size() < 2) return Error{folder + ": the data has only one style"};
+  data.neutral_index = static_cast<int>(neutral - data.styles.begin());
+
+  const int dim = data.layout.frame_dim();
+  for (size_t i = 0; i < loaded.size(); ++i) {
+    LoadedFile& f = loaded[i];
+    if (!same_skeleton(f.clip.skeleton, data.skeleton)) {
+      return Error{paths[i] + ": its skeleton differs from " + paths[0] + "'s"};
+    }
+    if (std::abs(f.clip.fps - data.fps) > 1e-6) f.clip = resample(f.clip, data.fps);
+    if (f.clip.num_frames() < options.window_frames) {
+      ++data.skipped;
+      continue;
+    }
+    Result<ClipFeatures> features = extract_features(f.clip);
+    if (!features) return Error{features.error()};
+    DatasetClip clip;
+    clip.path = paths[i];
+    clip.style = static_cast<int>(
+        std::find(data.styles.begin(), data.styles.end(), f.labels.style) - data.styles.begin());
+    clip.content =
+        static_cast<int>(std::find(data.contents.begin(), data.contents.end(), f.labels.content) -
+                         data.contents.begin());
+    clip.first_frame = data.num_frames();
+    clip.num_frames = features->num_frames;
+    data.frames.insert(data.frames.end(), features->frames.begin(), features->frames.end());
+    const int clip_index = static_cast<int>(data.clips.size());
+    const int last_start = clip.num_frames - options.window_frames;
+    int start = 0;
+    for (; start <= last_start; start += options.stride_frames) {
+      data.windows.push_back({clip_index, clip.first_frame + start});
+    }
+    if (start - options.stride_frames < last_start) {
+      data.windows.push_back({clip_index, clip.first_frame + last_start});
+    }
+    data.clips.push_back(clip);
+    f.clip = Clip{};  // free the motion as we go
+  }
+  if (data.clips.empty()) {
+    return Error{folder + ": every clip is shorter than a window of " +
+                 std::to_string(options.window_frames) + " frames"};
+  }
+  data.normalizer =
+      options.fixed_normalizer ? *options.fixed_normalizer : Normalizer::fit(data.frames, dim);
+  if (data.normalizer.dim() != dim) {
+    return Error{folder + ": the given normalization statistics have " +
+                 std::to_string(data.normalizer.dim()) + " values, the features " +
+                 std::to_string(dim)};
+  }
+  return data;
+}
+
+}  // namespace styleerd

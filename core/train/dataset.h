@@ -1,0 +1,74 @@
+// Training data: a folder of BVH files -> clips on the model skeleton -> frame features,
+// labels, windows and normalization statistics (paper section 3.2; DESIGN.md "Training data").
+//
+// - Labels come from labels.csv in the folder when present ("file,style,content"), otherwise
+//   from file names (labels.h). A file with neither is an error naming it.
+// - Vocabularies (styles, contents) are the sorted distinct labels seen; the neutral style
+//   (default "normal") must be among them.
+// - Every clip is resampled to the first clip's frame rate when its own differs.
+// - Windows are `window_frames` long starting every `stride_frames` frames, plus one window
+//   ending at the clip's last frame when the stride does not reach it. Clips shorter than a
+//   window are left out (and counted in `skipped`).
+// - Normalization statistics are fitted on every frame of every loaded clip (the training
+//   data), unless `fixed_normalizer` is given (evaluation data uses the model's).
+// Torch-free: the trainer turns the float arrays into tensors.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/features.h"
+#include "core/motion/result.h"
+#include "core/motion/skeleton.h"
+
+namespace styleerd {
+
+struct DatasetOptions {
+  std::string neutral_style = "normal";
+  int window_frames = 24;
+  int stride_frames = 8;
+  int num_threads = 2;  // files are read and featurized in parallel
+  int max_files = 0;    // 0: all; otherwise the first max_files in name order
+  // Only files whose name contains one of these strings (empty: all), e.g. for tests.
+  std::vector<std::string> name_filters;
+  std::optional<Normalizer> fixed_normalizer;
+};
+
+struct DatasetClip {
+  std::string path;
+  int style = 0;        // index into Dataset::styles
+  int content = 0;      // index into Dataset::contents
+  int first_frame = 0;  // row of its first frame in Dataset::frames
+  int num_frames = 0;
+};
+
+struct DatasetWindow {
+  int clip = 0;
+  int first_frame = 0;  // row in Dataset::frames
+};
+
+struct Dataset {
+  std::vector<std::string> styles;
+  std::vector<std::string> contents;
+  std::string neutral_style;
+  int neutral_index = -1;
+  Skeleton skeleton;  // the model skeleton (that of the first clip)
+  FeatureLayout layout;
+  double fps = 30.0;
+  int window_frames = 24;
+  std::vector<DatasetClip> clips;
+  std::vector<float> frames;  // every clip's feature rows, raw (not normalized), frame_dim each
+  std::vector<DatasetWindow> windows;
+  Normalizer normalizer;
+  int skipped = 0;  // clips shorter than a window
+
+  int num_frames() const {
+    return layout.frame_dim() == 0 ? 0 : static_cast<int>(frames.size() / layout.frame_dim());
+  }
+};
+
+// Loads every .bvh file (case-insensitive extension) of `folder`, not recursing.
+Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& options = {});
+
+}  // namespace styleerd

@@ -1,0 +1,621 @@
+#include "core/train/trainer.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/model/model_file.h"
+#include "core/model/networks.h"
+#include "core/model/torch_util.h"
+#include "core/train/content_classifier.h"
+#include "core/train/discriminator.h"
+#include "core/train/losses.h"
+
+namespace styleerd {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string format_duration(double seconds) {
+  const int s = static_cast<int>(std::max(0.0, seconds));
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%02d:%02d:%02d", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+// The training data as tensors, plus the slices of the frame vector the losses use.
+struct Tensors {
+  torch::Tensor raw;             // [N, F]
+  torch::Tensor norm;            // [N, F]
+  torch::Tensor window_start;    // [W] int64, row of the first frame
+  torch::Tensor window_style;    // [W] int64
+  torch::Tensor window_content;  // [W] int64
+  torch::Tensor mean, std;       // [F]
+  int J = 0, F = 0, T = 0, nS = 0, nC = 0, neutral = 0;
+};
+
+Tensors make_tensors(const Dataset& data) {
+  Tensors t;
+  t.J = data.layout.num_joints;
+  t.F = data.layout.frame_dim();
+  t.T = data.window_frames;
+  t.nS = static_cast<int>(data.styles.size());
+  t.nC = static_cast<int>(data.contents.size());
+  t.neutral = data.neutral_index;
+  const int64_t n = data.num_frames();
+  t.raw =
+      torch::from_blob(const_cast<float*>(data.frames.data()), {n, t.F}, torch::kFloat32).clone();
+  t.mean = torch::from_blob(const_cast<float*>(data.normalizer.mean.data()), {t.F}).clone();
+  t.std = torch::from_blob(const_cast<float*>(data.normalizer.std.data()), {t.F}).clone();
+  t.norm = (t.raw - t.mean) / t.std;
+  const int64_t w = static_cast<int64_t>(data.windows.size());
+  t.window_start = torch::empty({w}, torch::kInt64);
+  t.window_style = torch::empty({w}, torch::kInt64);
+  t.window_content = torch::empty({w}, torch::kInt64);
+  auto start = t.window_start.accessor<int64_t, 1>();
+  auto style = t.window_style.accessor<int64_t, 1>();
+  auto content = t.window_content.accessor<int64_t, 1>();
+  for (int64_t i = 0; i < w; ++i) {
+    const DatasetWindow& win = data.windows[i];
+    start[i] = win.first_frame;
+    style[i] = data.clips[win.clip].style;
+    content[i] = data.clips[win.clip].content;
+  }
+  return t;
+}
+
+// One batch of windows.
+struct Batch {
+  torch::Tensor x_raw, x_norm;   // [B, T, F]
+  torch::Tensor style, content;  // [B] int64
+  torch::Tensor style_onehot, content_onehot;
+};
+
+Batch make_batch(const Tensors& t, const torch::Tensor& window_indices) {
+  Batch b;
+  const int64_t batch = window_indices.size(0);
+  const torch::Tensor starts = t.window_start.index_select(0, window_indices);
+  const torch::Tensor rows =
+      (starts.unsqueeze(1) + torch::arange(t.T, torch::kInt64).unsqueeze(0)).reshape({-1});
+  b.x_raw = t.raw.index_select(0, rows).reshape({batch, t.T, t.F});
+  b.x_norm = t.norm.index_select(0, rows).reshape({batch, t.T, t.F});
+  b.style = t.window_style.index_select(0, window_indices);
+  b.content = t.window_content.index_select(0, window_indices);
+  b.style_onehot = torch::one_hot(b.style, t.nS).to(torch::kFloat32);
+  b.content_onehot = torch::one_hot(b.content, t.nC).to(torch::kFloat32);
+  return b;
+}
+
+// Slices of normalized frame vectors [..., F].
+torch::Tensor rotations_part(const Tensors& t, const torch::Tensor& x) {
+  return x.slice(-1, 0, 4 * t.J);
+}
+torch::Tensor positions_part(const Tensors& t, const torch::Tensor& x) {
+  return x.slice(-1, 4 * t.J, 7 * t.J);
+}
+torch::Tensor velocities_part(const Tensors& t, const torch::Tensor& x) {
+  return x.slice(-1, 7 * t.J, 10 * t.J);
+}
+
+// Normalizes generator output with the training statistics of the matching slice.
+torch::Tensor normalize_slice(const Tensors& t, const torch::Tensor& values, int begin, int end) {
+  return (values - t.mean.slice(0, begin, end)) / t.std.slice(0, begin, end);
+}
+
+struct GeneratorPass {
+  GeneratorOutput rec, transfer;
+  torch::Tensor target;  // [B] int64
+  torch::Tensor target_onehot;
+  torch::Tensor rec_positions_norm, transfer_positions_norm;  // [B, T, 3J]
+};
+
+// Targets: neutral inputs get a random other style, styled inputs the neutral one.
+torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style) {
+  const torch::Tensor r = torch::randint(0, t.nS - 1, style.sizes(), torch::kInt64);
+  const torch::Tensor other = r + (r >= t.neutral).to(torch::kInt64);
+  return torch::where(style == t.neutral, other, torch::full_like(style, t.neutral));
+}
+
+GeneratorPass run_generator(StyleErd& g, const Tensors& t, const Batch& b, bool routed,
+                            bool with_transfer) {
+  GeneratorPass pass;
+  const int64_t batch = b.style.size(0);
+  pass.target = with_transfer ? transfer_targets(t, b.style) : b.style;
+  pass.target_onehot = torch::one_hot(pass.target, t.nS).to(torch::kFloat32);
+  const torch::Tensor z = g->encoder(b.x_norm, b.style_onehot, b.content_onehot);
+  const torch::Tensor r0 = g->neutral_branch(z, g->neutral_branch->initial_state(b.content)).output;
+  torch::Tensor z_rec = r0, z_tr = r0;
+  const GeneratorShape& shape = g->shape();
+  for (int br = 0; br < shape.num_branches(); ++br) {
+    const int s = shape.style_of_branch(br);
+    RecurrentBranch branch = g->style_branch(br);
+    const torch::Tensor uses_rec = b.style == s;
+    const torch::Tensor uses_tr = pass.target == s;
+    if (!routed) {
+      // Baseline: the branch on the whole batch, weighted by the one-hot target weights.
+      const torch::Tensor out =
+          branch(z, branch->initial_state(torch::zeros({batch}, torch::kInt64))).output;
+      z_rec = z_rec + out * uses_rec.to(torch::kFloat32).view({batch, 1, 1});
+      if (with_transfer) z_tr = z_tr + out * uses_tr.to(torch::kFloat32).view({batch, 1, 1});
+      continue;
+    }
+    const torch::Tensor members =
+        (with_transfer ? (uses_rec | uses_tr) : uses_rec).nonzero().reshape({-1});
+    const int64_t count = members.size(0);
+    if (count == 0) continue;
+    const torch::Tensor out = branch(z.index_select(0, members),
+                                     branch->initial_state(torch::zeros({count}, torch::kInt64)))
+                                  .output;
+    const torch::Tensor rec_w =
+        uses_rec.index_select(0, members).to(torch::kFloat32).view({count, 1, 1});
+    z_rec = z_rec.index_add(0, members, out * rec_w);
+    if (with_transfer) {
+      const torch::Tensor tr_w =
+          uses_tr.index_select(0, members).to(torch::kFloat32).view({count, 1, 1});
+      z_tr = z_tr.index_add(0, members, out * tr_w);
+    }
+  }
+  const int J = t.J;
+  pass.rec = g->decode(z_rec, b.style_onehot);
+  pass.rec_positions_norm =
+      normalize_slice(t, pass.rec.positions_m.reshape({batch, t.T, 3 * J}), 4 * J, 7 * J);
+  if (with_transfer) {
+    pass.transfer = g->decode(z_tr, pass.target_onehot);
+    pass.transfer_positions_norm =
+        normalize_slice(t, pass.transfer.positions_m.reshape({batch, t.T, 3 * J}), 4 * J, 7 * J);
+  }
+  return pass;
+}
+
+struct RecLoss {
+  torch::Tensor total, quat, pos, vel;
+};
+
+RecLoss reconstruction_loss(const Tensors& t, const Batch& b, const GeneratorPass& pass) {
+  RecLoss l;
+  const int64_t batch = b.style.size(0);
+  const torch::Tensor target_rot = rotations_part(t, b.x_raw).reshape({batch, t.T, t.J, 4});
+  l.quat = quat_angle_loss(pass.rec.rotations, target_rot);
+  l.pos = (pass.rec_positions_norm - positions_part(t, b.x_norm)).pow(2).mean();
+  l.vel = (pass.rec.velocities_norm - velocities_part(t, b.x_norm)).pow(2).mean();
+  l.total = l.quat + 0.5 * l.pos + l.vel;
+  return l;
+}
+
+// The transferred frames for the content classifier: rotations, positions, velocities, all
+// normalized, [B, T, 10J].
+torch::Tensor classifier_input(const Tensors& t, const GeneratorOutput& out,
+                               const torch::Tensor& positions_norm) {
+  const int64_t batch = out.rotations.size(0);
+  const torch::Tensor rot =
+      normalize_slice(t, out.rotations.reshape({batch, t.T, 4 * t.J}), 0, 4 * t.J);
+  return torch::cat({rot, positions_norm, out.velocities_norm}, -1);
+}
+
+void set_requires_grad(torch::nn::Module& m, bool on) {
+  for (torch::Tensor& p : m.parameters()) p.set_requires_grad(on);
+}
+
+// Mean L_rec over fixed windows, eval mode.
+double evaluate_rec(StyleErd& g, const Tensors& t, const torch::Tensor& windows, int batch_size) {
+  torch::NoGradGuard no_grad;
+  g->eval();
+  double total = 0.0;
+  int64_t count = 0;
+  for (int64_t i = 0; i < windows.size(0); i += batch_size) {
+    const torch::Tensor idx =
+        windows.slice(0, i, std::min<int64_t>(i + batch_size, windows.size(0)));
+    const Batch b = make_batch(t, idx);
+    const GeneratorPass pass = run_generator(g, t, b, true, false);
+    total += reconstruction_loss(t, b, pass).total.item<double>() * idx.size(0);
+    count += idx.size(0);
+  }
+  g->train();
+  return count > 0 ? total / count : 0.0;
+}
+
+// Prints a progress line: rewritten in place on a terminal, every 30 s otherwise.
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled), tty_(isatty(fileno(stderr)) != 0) {}
+  void update(const std::string& line, bool force = false) {
+    if (!enabled_) return;
+    const double since = seconds_since(last_);
+    if (!force && since < (tty_ ? 0.5 : 30.0)) return;
+    last_ = Clock::now();
+    if (tty_) {
+      std::fprintf(stderr, "\r%-130s", line.c_str());
+      if (force) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_, tty_;
+  Clock::time_point last_ = Clock::now() - std::chrono::hours(1);
+};
+
+const char* kCsvHeader =
+    "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
+    "score_fake,cls_loss,cls_accuracy\n";
+
+std::string csv_row(const EpochLog& e) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf),
+                "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f\n",
+                e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos,
+                e.vel, e.adv, e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss,
+                e.cls_accuracy);
+  return buf;
+}
+
+Status append_csv(const std::string& path, const EpochLog& e) {
+  const bool fresh = !fs::exists(path) || fs::file_size(path) == 0;
+  std::ofstream out(path, std::ios::app);
+  if (!out) return Error{path + ": cannot write the loss log"};
+  if (fresh) out << kCsvHeader;
+  out << csv_row(e);
+  return out ? Status::Ok() : Status(Error{path + ": write failed"});
+}
+
+struct CheckpointState {
+  int classifier_epochs_done = 0;
+  int generator_epochs_done = 0;
+};
+
+Result<CheckpointState> read_state(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "state.txt");
+  if (!in) return Error{dir + ": not a checkpoint (no state.txt)"};
+  CheckpointState s;
+  std::string key;
+  int value = 0;
+  while (in >> key >> value) {
+    if (key == "classifier_epochs") s.classifier_epochs_done = value;
+    if (key == "generator_epochs") s.generator_epochs_done = value;
+  }
+  return s;
+}
+
+ModelFile model_metadata(const Dataset& data, const TrainOptions& options) {
+  ModelFile file;
+  file.styles = data.styles;
+  file.contents = data.contents;
+  file.neutral_style = data.neutral_style;
+  file.skeleton = data.skeleton;
+  file.layout = data.layout;
+  file.fps = data.fps;
+  file.normalizer = data.normalizer;
+  file.network.learned_initial_states = options.learned_initial_states;
+  return file;
+}
+
+}  // namespace
+
+Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* preloaded) {
+  const Clock::time_point run_start = Clock::now();
+  if (options.out_path.empty()) return Error{"train: no output model path"};
+  if (options.batch_size < 2) return Error{"train: the batch size must be at least 2"};
+  if (options.epochs < 0 || options.classifier_epochs < 0) {
+    return Error{"train: epochs must not be negative"};
+  }
+  set_torch_threads(options.num_threads);
+  torch::manual_seed(options.seed);
+
+  Dataset loaded;
+  if (preloaded == nullptr) {
+    Result<Dataset> data = load_dataset(options.data_dir, options.dataset);
+    if (!data) return Error{data.error()};
+    loaded = std::move(data).value();
+    preloaded = &loaded;
+  }
+  const Dataset& data = *preloaded;
+  if (options.progress) {
+    std::fprintf(
+        stderr,
+        "data: %zu clips, %d frames, %zu windows of %d, %zu styles, %zu contents (%.1f s)\n",
+        data.clips.size(), data.num_frames(), data.windows.size(), data.window_frames,
+        data.styles.size(), data.contents.size(), seconds_since(run_start));
+  }
+  const std::string csv_path =
+      options.csv_path.empty() ? options.out_path + ".csv" : options.csv_path;
+  const std::string ckpt_dir =
+      options.checkpoint_dir.empty() ? options.out_path + ".ckpt" : options.checkpoint_dir;
+  const bool use_adv = options.adversarial && !options.reconstruction_only;
+  const bool use_per = options.perceptual && !options.reconstruction_only;
+
+  TrainSummary summary;
+  ModelFile metadata = model_metadata(data, options);
+  metadata.notes = options.command_line;
+  const Tensors t = make_tensors(data);
+
+  StyleErd generator{nullptr};
+  FTAttDiscriminator discriminator{nullptr};
+  ContentClassifier classifier{nullptr};
+  std::unique_ptr<torch::optim::Adam> opt_g, opt_d, opt_c;
+  CheckpointState state;
+
+  Status built = guard_torch("train", [&] {
+    generator = StyleErd(metadata);
+    DiscriminatorOptions d_opts;
+    d_opts.input_dim = 6 * t.J;
+    d_opts.window_frames = t.T;
+    d_opts.num_styles = t.nS;
+    d_opts.num_contents = t.nC;
+    d_opts.attention = options.attention;
+    discriminator = FTAttDiscriminator(d_opts);
+    ContentClassifierOptions c_opts;
+    c_opts.input_dim = 10 * t.J;
+    c_opts.num_contents = t.nC;
+    classifier = ContentClassifier(c_opts);
+    opt_g = std::make_unique<torch::optim::Adam>(generator->parameters(),
+                                                 torch::optim::AdamOptions(options.lr_generator));
+    opt_d = std::make_unique<torch::optim::Adam>(
+        discriminator->parameters(), torch::optim::AdamOptions(options.lr_discriminator));
+    opt_c = std::make_unique<torch::optim::Adam>(classifier->parameters(),
+                                                 torch::optim::AdamOptions(options.lr_classifier));
+  });
+  if (!built) return Error{built.error()};
+
+  if (!options.resume_dir.empty()) {
+    Result<CheckpointState> s = read_state(options.resume_dir);
+    if (!s) return Error{s.error()};
+    state = *s;
+    const fs::path dir = options.resume_dir;
+    Status resumed = guard_torch(options.resume_dir, [&] {
+      torch::load(generator, (dir / "generator.pt").string());
+      torch::load(discriminator, (dir / "discriminator.pt").string());
+      torch::load(classifier, (dir / "classifier.pt").string());
+      torch::load(*opt_g, (dir / "opt_generator.pt").string());
+      torch::load(*opt_d, (dir / "opt_discriminator.pt").string());
+      torch::load(*opt_c, (dir / "opt_classifier.pt").string());
+    });
+    if (!resumed) return Error{resumed.error()};
+    // The learning rates of this run apply, not those saved with the optimizers.
+    auto set_lr = [](torch::optim::Adam& opt, double lr) {
+      for (auto& group : opt.param_groups()) {
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      }
+    };
+    set_lr(*opt_g, options.lr_generator);
+    set_lr(*opt_d, options.lr_discriminator);
+    set_lr(*opt_c, options.lr_classifier);
+    // A resumed run draws fresh but reproducible batches.
+    torch::manual_seed(options.seed + 1000003ull * (state.generator_epochs_done + 1));
+    if (options.progress) {
+      std::fprintf(stderr, "resumed %s: classifier %d epochs, generator %d epochs\n",
+                   options.resume_dir.c_str(), state.classifier_epochs_done,
+                   state.generator_epochs_done);
+    }
+  }
+
+  auto save_all = [&]() -> Status {
+    Status saved = save_model(metadata, generator, options.out_path);
+    if (!saved) return saved;
+    const fs::path tmp = ckpt_dir + ".tmp";
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    fs::create_directories(tmp, ec);
+    if (ec) return Error{tmp.string() + ": " + ec.message()};
+    Status written = guard_torch(ckpt_dir, [&] {
+      torch::save(generator, (tmp / "generator.pt").string());
+      torch::save(discriminator, (tmp / "discriminator.pt").string());
+      torch::save(classifier, (tmp / "classifier.pt").string());
+      torch::save(*opt_g, (tmp / "opt_generator.pt").string());
+      torch::save(*opt_d, (tmp / "opt_discriminator.pt").string());
+      torch::save(*opt_c, (tmp / "opt_classifier.pt").string());
+      std::ofstream st(tmp / "state.txt");
+      st << "classifier_epochs " << state.classifier_epochs_done << "\n"
+         << "generator_epochs " << state.generator_epochs_done << "\n";
+      if (!st) throw std::runtime_error("cannot write state.txt");
+    });
+    if (!written) return written;
+    fs::remove_all(ckpt_dir, ec);
+    fs::rename(tmp, ckpt_dir, ec);
+    if (ec) return Error{ckpt_dir + ": " + ec.message()};
+    return Status::Ok();
+  };
+
+  const int64_t num_windows = t.window_start.size(0);
+  const int64_t batch_size = std::min<int64_t>(options.batch_size, num_windows);
+  int64_t batches_per_epoch = num_windows / batch_size;
+  if (options.max_batches_per_epoch > 0) {
+    batches_per_epoch = std::min<int64_t>(batches_per_epoch, options.max_batches_per_epoch);
+  }
+  const double limit_s = options.time_limit_minutes > 0 ? options.time_limit_minutes * 60.0 : 1e30;
+  auto out_of_time = [&](double margin_s) { return seconds_since(run_start) + margin_s > limit_s; };
+
+  // Fixed windows for the before/after reconstruction measure.
+  const torch::Tensor eval_windows =
+      torch::randperm(num_windows, torch::kInt64).slice(0, 0, std::min<int64_t>(512, num_windows));
+  Progress progress(options.progress);
+
+  Status trained = guard_torch("train", [&] {
+    summary.initial_rec = evaluate_rec(generator, t, eval_windows, 256);
+    // ---- Stage 1: the content classifier.
+    const bool need_classifier = use_per;
+    while (need_classifier && state.classifier_epochs_done < options.classifier_epochs &&
+           !out_of_time(0)) {
+      const Clock::time_point epoch_start = Clock::now();
+      const torch::Tensor order = torch::randperm(num_windows, torch::kInt64);
+      EpochLog e;
+      e.stage = "classifier";
+      e.epoch = state.classifier_epochs_done + 1;
+      int64_t correct = 0, seen = 0;
+      for (int64_t k = 0; k < batches_per_epoch; ++k) {
+        const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
+        const torch::Tensor x = b.x_norm.slice(-1, 0, 10 * t.J);
+        const ContentClassifierOutput out = classifier(x);
+        const torch::Tensor loss = torch::cross_entropy_loss(out.logits, b.content);
+        opt_c->zero_grad();
+        loss.backward();
+        opt_c->step();
+        e.cls_loss += loss.item<double>() / batches_per_epoch;
+        correct += out.logits.argmax(1).eq(b.content).sum().item<int64_t>();
+        seen += b.content.size(0);
+        progress.update("classifier epoch " + std::to_string(e.epoch) + "/" +
+                        std::to_string(options.classifier_epochs) + " batch " +
+                        std::to_string(k + 1) + "/" + std::to_string(batches_per_epoch) + " loss " +
+                        std::to_string(loss.item<double>()));
+      }
+      e.cls_accuracy = seen > 0 ? static_cast<double>(correct) / seen : 0.0;
+      e.seconds = seconds_since(epoch_start);
+      e.windows_per_second = seen / std::max(e.seconds, 1e-9);
+      summary.classifier_accuracy = e.cls_accuracy;
+      ++state.classifier_epochs_done;
+      summary.log.push_back(e);
+      Status logged = append_csv(csv_path, e);
+      if (!logged) throw std::runtime_error(logged.error());
+      char line[200];
+      std::snprintf(line, sizeof(line), "classifier epoch %d: loss %.4f accuracy %.3f (%.0f win/s)",
+                    e.epoch, e.cls_loss, e.cls_accuracy, e.windows_per_second);
+      progress.update(line, true);
+    }
+    classifier->eval();
+    set_requires_grad(*classifier, false);
+
+    // ---- Stage 2: generator and discriminator.
+    Clock::time_point last_checkpoint = Clock::now();
+    double generator_seconds = 0.0;
+    int64_t generator_windows = 0;
+    double last_epoch_s = 0.0;
+    while (state.generator_epochs_done < options.epochs && !out_of_time(last_epoch_s + 30.0)) {
+      const Clock::time_point epoch_start = Clock::now();
+      const torch::Tensor order = torch::randperm(num_windows, torch::kInt64);
+      EpochLog e;
+      e.stage = "generator";
+      e.epoch = state.generator_epochs_done + 1;
+      int64_t done = 0;
+      for (int64_t k = 0; k < batches_per_epoch; ++k) {
+        if (out_of_time(30.0)) break;  // leave time to save
+        const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
+        const bool transfer = use_adv || use_per;
+        const GeneratorPass pass = run_generator(generator, t, b, options.routed, transfer);
+        const RecLoss rec = reconstruction_loss(t, b, pass);
+        torch::Tensor loss_g = rec.total;
+        torch::Tensor fake;
+        double adv_value = 0, per_value = 0;
+        if (use_adv) {
+          fake = torch::cat({pass.transfer_positions_norm, pass.transfer.velocities_norm}, -1);
+          set_requires_grad(*discriminator, false);
+          const torch::Tensor adv =
+              lsgan_generator_loss(discriminator(fake, pass.target_onehot, b.content_onehot));
+          set_requires_grad(*discriminator, true);
+          loss_g = loss_g + options.w_adv * adv;
+          adv_value = adv.item<double>();
+        }
+        if (use_per) {
+          std::vector<torch::Tensor> reference;
+          {
+            torch::NoGradGuard no_grad;
+            reference = classifier(b.x_norm.slice(-1, 0, 10 * t.J)).features;
+          }
+          const torch::Tensor per = perceptual_loss(
+              classifier(classifier_input(t, pass.transfer, pass.transfer_positions_norm)).features,
+              reference);
+          loss_g = loss_g + options.w_per * per;
+          per_value = per.item<double>();
+        }
+        opt_g->zero_grad();
+        loss_g.backward();
+        opt_g->step();
+
+        double cri_value = 0, gp_value = 0, real_value = 0, fake_value = 0;
+        if (use_adv) {
+          const torch::Tensor real =
+              torch::cat({positions_part(t, b.x_norm), velocities_part(t, b.x_norm)}, -1)
+                  .detach()
+                  .requires_grad_(true);
+          const torch::Tensor real_scores = discriminator(real, b.style_onehot, b.content_onehot);
+          const torch::Tensor gp = r1_penalty(real_scores, real);
+          const torch::Tensor fake_scores =
+              discriminator(fake.detach(), pass.target_onehot, b.content_onehot);
+          const torch::Tensor cri = lsgan_critic_loss(real_scores, fake_scores);
+          const torch::Tensor loss_d = cri + options.w_gp * gp;
+          opt_d->zero_grad();
+          loss_d.backward();
+          opt_d->step();
+          cri_value = cri.item<double>();
+          gp_value = gp.item<double>();
+          real_value = real_scores.mean().item<double>();
+          fake_value = fake_scores.mean().item<double>();
+        }
+        done += b.style.size(0);
+        const double n = static_cast<double>(k + 1);
+        auto running = [n](double& mean, double value) { mean += (value - mean) / n; };
+        running(e.rec, rec.total.item<double>());
+        running(e.quat, rec.quat.item<double>());
+        running(e.pos, rec.pos.item<double>());
+        running(e.vel, rec.vel.item<double>());
+        running(e.adv, adv_value);
+        running(e.per, per_value);
+        running(e.cri, cri_value);
+        running(e.gp, gp_value);
+        running(e.score_real, real_value);
+        running(e.score_fake, fake_value);
+
+        const double elapsed = seconds_since(epoch_start);
+        const double rate = done / std::max(elapsed, 1e-9);
+        const double epoch_eta = (batches_per_epoch - k - 1) * batch_size / std::max(rate, 1e-9);
+        const double run_eta = epoch_eta + (options.epochs - e.epoch) * batches_per_epoch *
+                                               batch_size / std::max(rate, 1e-9);
+        const double eta = std::min(run_eta, limit_s - seconds_since(run_start));
+        char line[256];
+        std::snprintf(line, sizeof(line),
+                      "epoch %d/%d %3d%% %.0f win/s ETA %s | rec %.4f adv %.3f per %.4f cri %.3f "
+                      "gp %.4f",
+                      e.epoch, options.epochs, static_cast<int>(100 * (k + 1) / batches_per_epoch),
+                      rate, format_duration(eta).c_str(), e.rec, e.adv, e.per, e.cri, e.gp);
+        progress.update(line);
+      }
+      e.seconds = seconds_since(epoch_start);
+      e.windows_per_second = done / std::max(e.seconds, 1e-9);
+      last_epoch_s = e.seconds;
+      generator_seconds += e.seconds;
+      generator_windows += done;
+      if (done < batches_per_epoch * batch_size) {
+        // Stopped inside the epoch by the time limit: log it, but it is not a whole epoch.
+        e.stage = "generator-partial";
+      } else {
+        ++state.generator_epochs_done;
+      }
+      summary.log.push_back(e);
+      Status logged = append_csv(csv_path, e);
+      if (!logged) throw std::runtime_error(logged.error());
+      char line[256];
+      std::snprintf(line, sizeof(line),
+                    "epoch %d done in %.1f s (%.0f win/s): rec %.4f (quat %.4f pos %.4f vel %.4f) "
+                    "adv %.3f per %.4f cri %.3f gp %.4f D(real) %.2f D(fake) %.2f",
+                    e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
+                    e.per, e.cri, e.gp, e.score_real, e.score_fake);
+      progress.update(line, true);
+      if (seconds_since(last_checkpoint) > options.checkpoint_minutes * 60.0) {
+        Status saved = save_all();
+        if (!saved) throw std::runtime_error(saved.error());
+        last_checkpoint = Clock::now();
+      }
+    }
+    summary.windows_per_second = generator_windows / std::max(generator_seconds, 1e-9);
+    summary.generator_epochs = state.generator_epochs_done;
+    summary.final_rec = evaluate_rec(generator, t, eval_windows, 256);
+  });
+  if (!trained) return Error{trained.error()};
+  Status saved = save_all();
+  if (!saved) return Error{saved.error()};
+  summary.wall_seconds = seconds_since(run_start);
+  return summary;
+}
+
+}  // namespace styleerd

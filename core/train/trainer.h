@@ -1,0 +1,89 @@
+// Training of the Style-ERD generator with the paper's objective (section 3.2; DESIGN.md
+// "The model", "Losses"), driven by `styleerd train`.
+//
+// Stages: (1) the content classifier D_C is trained on real windows (cross-entropy on the
+// content label) and frozen; (2) generator and FT-Att discriminator are trained together:
+//   L_gen = L_rec + w_adv L_adv + w_per L_per,  L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
+//   L_dis = L_cri + w_gp L_gp (R1 on real samples)
+// Reconstruction targets the input style; the transfer targets a random non-neutral style
+// for neutral inputs and the neutral style for styled inputs. Positions and velocities enter
+// the losses and the discriminator normalized with the training statistics.
+//
+// Each sample runs through the neutral branch once and through at most one style branch
+// (that of its input style, for the reconstruction, or of its target, for the transfer):
+// the batch is grouped by branch ("routing"), instead of running every branch on every sample.
+//
+// Outputs: the model file (written at each checkpoint and at the end), a CSV with one row per
+// epoch and stage holding every loss, and a checkpoint folder with models and optimizers.
+// Torch-free header.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/motion/result.h"
+#include "core/train/dataset.h"
+
+namespace styleerd {
+
+struct TrainOptions {
+  std::string data_dir;  // folder of BVH files
+  std::string out_path;  // the model file
+  // Derived from out_path when empty: out_path + ".csv" and out_path + ".ckpt".
+  std::string csv_path;
+  std::string checkpoint_dir;
+  std::string resume_dir;  // a checkpoint folder to continue from
+
+  int epochs = 100;
+  double time_limit_minutes = 0.0;  // 0: none; otherwise stop (and save) before it passes
+  int batch_size = 64;
+  uint64_t seed = 1;
+  int classifier_epochs = 4;
+  double checkpoint_minutes = 5.0;
+  int num_threads = 2;
+  int max_batches_per_epoch = 0;  // 0: the whole epoch (tests and benchmarks use fewer)
+
+  // Loss weights and learning rates (paper section 3.2, supplementary A).
+  double w_adv = 1.0, w_per = 0.1, w_gp = 128.0;
+  double lr_generator = 1e-4, lr_discriminator = 5e-5, lr_classifier = 1e-3;
+
+  // Ablations (paper Table 1).
+  bool adversarial = true;             // --no-adv
+  bool perceptual = true;              // --no-per
+  bool attention = true;               // --no-attention: plain multi-head discriminator
+  bool learned_initial_states = true;  // --no-init-states
+  bool reconstruction_only = false;    // --rec-only: L_rec alone
+  bool routed = true;                  // false: every branch on every sample (the slow baseline)
+
+  bool progress = true;      // progress bar on stderr
+  std::string command_line;  // recorded in the model's notes
+  DatasetOptions dataset;
+};
+
+struct EpochLog {
+  std::string stage;  // "classifier" or "generator"
+  int epoch = 0;      // 1-based within its stage
+  double seconds = 0.0;
+  double windows_per_second = 0.0;
+  // Generator stage (means over the epoch's batches).
+  double rec = 0, quat = 0, pos = 0, vel = 0, adv = 0, per = 0, cri = 0, gp = 0;
+  double score_real = 0, score_fake = 0;
+  // Classifier stage.
+  double cls_loss = 0, cls_accuracy = 0;
+};
+
+struct TrainSummary {
+  int generator_epochs = 0;         // completed, including those before a resume
+  double wall_seconds = 0.0;        // this run
+  double windows_per_second = 0.0;  // generator stage, this run
+  // L_rec (eval mode) on the same fixed windows before and after this run.
+  double initial_rec = 0.0, final_rec = 0.0;
+  double classifier_accuracy = 0.0;  // on the training windows, last classifier epoch
+  std::vector<EpochLog> log;         // this run's epochs
+};
+
+// Trains on options.data_dir (or on `data` when given, already loaded with the same options).
+Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* data = nullptr);
+
+}  // namespace styleerd
