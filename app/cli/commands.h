@@ -9,5 +9,6 @@ namespace styleerd::cli {
 
 int run_info(const std::vector<std::string>& args);
 int run_convert(const std::vector<std::string>& args);
+int run_train(const std::vector<std::string>& args);
 
 }  // namespace styleerd::cli
