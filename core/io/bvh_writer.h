@@ -1,4 +1,21 @@
-// BVH writer (owned by the BVH work; see issue 2).
+// BVH writer (issue 2).
+//
+// Contract:
+// - Lengths are written in the clip's source unit (ClipSource::metres_per_unit; metres when
+//   it is not positive), numbers in fixed point with six decimals (1e-6 of the unit, 1e-6
+//   degree), so read -> write -> read keeps world joint positions within 1e-3 of the unit.
+// - Channel layout per joint: a clip read from BVH keeps each joint's rotation order and
+//   position channels (a joint gains channels only where the clip now needs them: rotations on
+//   a CHANNELS 0 joint, translations that leave the rest offset). Any other clip gets 6
+//   channels on the root and 3 (ZXY) elsewhere, plus position channels on joints whose
+//   local_translations move. Scales, which BVH cannot hold, are baked into the children's
+//   translations so that world positions are kept.
+// - Euler angles are unwrapped frame to frame (core/io/euler_angles.h): a spinning joint
+//   winds past 180 degrees instead of jumping by 360.
+// - Joints are written depth first; End Site blocks come back from Skeleton::end_sites (and
+//   their names from ClipSource::bvh_end_site_names); a leaf without one gets a zero End Site.
+// - Frame Time has seven decimals when BvhReader snaps that back to the clip's rate, twelve
+//   otherwise.
 #pragma once
 
 #include <string>
@@ -10,9 +27,11 @@ namespace styleerd {
 
 class BvhWriter {
  public:
-  // BVH text for the clip, in the clip's source unit and channel orders (ZXY otherwise).
+  // BVH text for the clip. Errors ("clip 'name': problem") for clips that fail
+  // Clip::validate() or hold non-finite translations.
   static Result<std::string> write_string(const Clip& clip);
-  // Writes atomically (core/io/atomic_file.h).
+  // Writes atomically (core/io/atomic_file.h): on any error an existing file is untouched.
+  // Errors start with the path.
   static Status write_file(const Clip& clip, const std::string& path);
 };
 
