@@ -11,17 +11,31 @@ namespace styleerd {
 
 namespace {
 
-// y = b + sum_i x[i] * W[i, :]. The inner loop runs over contiguous outputs, which the
-// compiler vectorizes without reassociating any sum.
-void dense(const DenseWeights& d, const float* x, float* y) {
-  std::copy(d.b.begin(), d.b.end(), y);
-  const float* w = d.w.data();
-  const int out = d.out;
-  for (int i = 0; i < d.in; ++i, w += out) {
+// The hot loops are compiled twice, for AVX2 machines and for any x86-64, and the loader
+// picks one (GCC function multi-versioning). Floating-point contraction stays off (ISO C++
+// mode), so both versions give the same numbers.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define STYLEERD_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define STYLEERD_MULTIVERSION
+#endif
+
+// y += sum_i x[i] * W[i, :] over `in` rows of `out` floats. The inner loop runs over
+// contiguous outputs, which the compiler vectorizes without reassociating any sum. Zero
+// inputs (ReLU outputs) add nothing and are skipped.
+STYLEERD_MULTIVERSION
+void accumulate(const float* w, const float* x, int in, int out, float* y) {
+  for (int i = 0; i < in; ++i, w += out) {
     const float xi = x[i];
-    if (xi == 0.0f) continue;  // ReLU outputs and one-hots are often exactly zero
+    if (xi == 0.0f) continue;
     for (int o = 0; o < out; ++o) y[o] += xi * w[o];
   }
+}
+
+// y = b + W x.
+void dense(const DenseWeights& d, const float* x, float* y) {
+  std::copy(d.b.begin(), d.b.end(), y);
+  accumulate(d.w.data(), x, d.in, d.out, y);
 }
 
 void relu(float* x, int n) {
@@ -53,6 +67,18 @@ inline float fast_exp(float x) {
 
 inline float sigmoid(float x) { return 1.0f / (1.0f + fast_exp(-x)); }
 inline float fast_tanh(float x) { return 2.0f / (1.0f + fast_exp(-2.0f * x)) - 1.0f; }
+
+// LSTM gates (i, f, g, o pre-activations, 4H) -> new cell and hidden state, in place.
+STYLEERD_MULTIVERSION
+void lstm_update(float* g, float* c, float* h, int H) {
+  for (int o = 0; o < 2 * H; ++o) g[o] = sigmoid(g[o]);        // input, forget
+  for (int o = 2 * H; o < 3 * H; ++o) g[o] = fast_tanh(g[o]);  // cell candidate
+  for (int o = 3 * H; o < 4 * H; ++o) g[o] = sigmoid(g[o]);    // output
+  for (int k = 0; k < H; ++k) {
+    c[k] = g[H + k] * c[k] + g[k] * g[2 * H + k];
+    h[k] = g[3 * H + k] * fast_tanh(c[k]);
+  }
+}
 
 }  // namespace
 
@@ -87,11 +113,7 @@ void FastGenerator::encode(const float* x_norm, float* z) {
   const DenseWeights& e1 = w_.encoder1;
   float* h = hidden_a_.data();
   std::copy(encoder_bias_.begin(), encoder_bias_.end(), h);
-  const float* w = e1.w.data();
-  for (int i = 0; i < w_.frame_dim; ++i, w += e1.out) {
-    const float xi = x_norm[i];
-    for (int o = 0; o < e1.out; ++o) h[o] += xi * w[o];
-  }
+  accumulate(e1.w.data(), x_norm, w_.frame_dim, e1.out, h);
   relu(h, e1.out);
   dense(w_.encoder2, h, z);
 }
@@ -123,22 +145,9 @@ void FastGenerator::branch_step(int branch, const float* z, BranchState& state, 
     float* h = state.h.data() + layer * H;
     float* c = state.c.data() + layer * H;
     std::copy(l.b.begin(), l.b.end(), g);
-    const float* w = l.w.data();
-    for (int i = 0; i < l.in; ++i, w += G) {
-      const float xi = x[i];
-      for (int o = 0; o < G; ++o) g[o] += xi * w[o];
-    }
-    for (int i = 0; i < H; ++i, w += G) {
-      const float hi = h[i];
-      for (int o = 0; o < G; ++o) g[o] += hi * w[o];
-    }
-    for (int o = 0; o < 2 * H; ++o) g[o] = sigmoid(g[o]);        // input, forget
-    for (int o = 2 * H; o < 3 * H; ++o) g[o] = fast_tanh(g[o]);  // cell candidate
-    for (int o = 3 * H; o < G; ++o) g[o] = sigmoid(g[o]);        // output
-    for (int k = 0; k < H; ++k) {
-      c[k] = g[H + k] * c[k] + g[k] * g[2 * H + k];
-      h[k] = g[3 * H + k] * fast_tanh(c[k]);
-    }
+    accumulate(l.w.data(), x, l.in, G, g);
+    accumulate(l.w.data() + static_cast<size_t>(l.in) * G, h, H, G, g);
+    lstm_update(g, c, h, H);
     x = h;
   }
   const int H = b.layers.empty() ? 0 : b.layers.back().hidden;

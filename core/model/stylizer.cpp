@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <sstream>
 
@@ -176,6 +177,7 @@ struct Stylizer::Impl {
 
   // Whole-clip state.
   bool prepared = false;
+  int input_style = -1, content = -1;
   Clip input, source_at_fps, model_clip, last_model_clip;
   std::optional<Retargeter> retargeter;
   ClipFeatures features;
@@ -250,7 +252,11 @@ struct Stylizer::Impl {
   }
 
   Status run_stylize_features(const StyleCurve& curve, std::span<float> out);
+  // `stylized` frames -> clip on the model skeleton (trajectory of the input), foot lock,
+  // back onto the source skeleton.
+  Result<Clip> finish_clip();
 };
+
 
 Stylizer::Stylizer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Stylizer::~Stylizer() = default;
@@ -469,6 +475,8 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   }
   // The fast encoder's label bias belongs to the stream, if one runs.
   if (m.stream_ready) m.fast.set_labels(m.stream_style, m.stream_content);
+  m.input_style = input_style;
+  m.content = content;
   m.frame_weights.assign(static_cast<size_t>(T) * m.file.styles.size(), 0.0f);
   m.stylized.assign(static_cast<size_t>(T) * F, 0.0f);
   m.prepared = true;
@@ -556,6 +564,24 @@ Result<Clip> Stylizer::stylize(const StyleControl& control) {
 Result<Clip> Stylizer::stylize(const StyleCurve& curve) {
   Impl& m = *impl_;
   if (Status s = m.run_stylize_features(curve, m.stylized); !s) return Error{s.error()};
+  return m.finish_clip();
+}
+
+Result<Clip> Stylizer::stylize_online(const StyleCurve& curve) {
+  Impl& m = *impl_;
+  if (!m.prepared) return Error{"stylizer: stylize_online() before prepare()"};
+  if (Status s = reset(m.input_style, m.content); !s) return Error{s.error()};
+  const int F = m.frame_dim;
+  for (int f = 0; f < m.features.num_frames; ++f) {
+    Status s = step(m.features.frame(f), curve.at(f / m.features.fps),
+                    std::span(m.stylized).subspan(static_cast<size_t>(f) * F, F));
+    if (!s) return Error{s.error()};
+  }
+  return m.finish_clip();
+}
+
+Result<Clip> Stylizer::Impl::finish_clip() {
+  Impl& m = *this;
   ClipFeatures out = m.features;
   out.frames = m.stylized;
   Clip model_clip = features_to_clip(out, m.file.skeleton);

@@ -77,6 +77,10 @@ struct StylizeOptions {
   bool foot_lock = true;  // hold planted input feet in place in the output (foot_lock.h)
 };
 
+// The model a command or the editor loads when given none: $STYLEERD_MODEL when set, else
+// assets/models/styleerd_default.model in the source tree this was built from.
+std::string default_model_path();
+
 class Stylizer {
  public:
   // Reads a model file (model_file.h) and builds both backends. Errors name the file.
@@ -128,6 +132,10 @@ class Stylizer {
   Result<Clip> stylize(const StyleControl& control);
   Result<Clip> stylize(const StyleCurve& curve);
   const Clip& last_model_clip() const;
+
+  // The same result as stylize(curve), computed by streaming the prepared frames through
+  // reset() and step() (online mode) instead of the cached branches. Resets the stream.
+  Result<Clip> stylize_online(const StyleCurve& curve);
 
   // The network part alone (weighted sum and decoder, no clip rebuild), into `out`
   // (prepared_num_frames() * frame_dim floats, raw); for benchmarks and tests.
