@@ -5,6 +5,7 @@ add_executable(styleerd
   cli_args.cpp
   cmd_info.cpp
   cmd_convert.cpp
+  cmd_eval.cpp
   cmd_train.cpp
 )
 target_link_libraries(styleerd PRIVATE styleerd_core styleerd_warnings)

@@ -17,6 +17,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"info", styleerd::cli::run_info, "show what a motion file holds"},
     {"convert", styleerd::cli::run_convert, "convert between BVH, glTF and GLB"},
+    {"eval", styleerd::cli::run_eval, "evaluate a Style-ERD model (FMD, style/content accuracy)"},
     {"train", styleerd::cli::run_train, "train a Style-ERD model on a folder of BVH files"},
 };
 
