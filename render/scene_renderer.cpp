@@ -12,8 +12,8 @@ namespace styleerd::render {
 
 namespace {
 
-constexpr int kStacks = 12;
-constexpr int kSlices = 20;
+constexpr int kStacks = 8;
+constexpr int kSlices = 12;
 constexpr int kMaxShadowSegments = 96;  // matches ground.frag
 constexpr float kJointRadiusScale = 1.35f;
 
@@ -119,13 +119,10 @@ void SceneRenderer::append_character(const CharacterDraw& character) {
 void SceneRenderer::draw_instances(const OrbitCamera& camera, const glm::mat4& view_projection) {
   if (instances_.empty()) return;
   glBindBuffer(GL_ARRAY_BUFFER, vbo_instances_);
+  // Fresh storage for every draw (buffer orphaning): updating a buffer that earlier draws of
+  // this frame still read would make the driver wait for them (llvmpipe finishes the frame).
   const size_t bytes = instances_.size() * sizeof(Instance);
-  if (instances_.size() > instance_capacity_) {
-    instance_capacity_ = std::max(instances_.size(), 2 * instance_capacity_);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(instance_capacity_ * sizeof(Instance)),
-                 nullptr, GL_STREAM_DRAW);
-  }
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), instances_.data());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), instances_.data(), GL_STREAM_DRAW);
   bones_.use();
   bones_.set("u_view_projection", view_projection);
   bones_.set("u_light_dir", glm::normalize(glm::vec3(0.4f, 0.85f, 0.35f)));
@@ -178,6 +175,20 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
   ground_.set("u_ground_color", glm::vec3(0.30f, 0.31f, 0.33f));
   ground_.set("u_line_color", glm::vec3(0.52f, 0.54f, 0.57f));
   ground_.set("u_num_segments", static_cast<int>(segments_.size() / 2));
+  // A circle around every segment's shadow: spread = radius + 0.05 + 0.25 * height, and
+  // shadows fade out by 1.2 m height (ground.frag).
+  glm::vec2 lo(1e9f), hi(-1e9f);
+  float reach = 0.0f;
+  for (size_t i = 0; i < segments_.size(); i += 2) {
+    for (size_t e = i; e < i + 2; ++e) {
+      lo = glm::min(lo, glm::vec2(segments_[e].x, segments_[e].z));
+      hi = glm::max(hi, glm::vec2(segments_[e].x, segments_[e].z));
+    }
+    reach = std::max(reach, segments_[i].w + 0.05f + 0.25f * 1.2f);
+  }
+  const glm::vec2 centre = segments_.empty() ? glm::vec2(0.0f) : 0.5f * (lo + hi);
+  const float radius = segments_.empty() ? 0.0f : 0.5f * glm::length(hi - lo) + reach;
+  ground_.set("u_shadow_bounds", glm::vec3(centre, radius));
   if (!segments_.empty()) {
     glUniform4fv(ground_.location("u_segments"), static_cast<GLsizei>(segments_.size()),
                  glm::value_ptr(segments_[0]));

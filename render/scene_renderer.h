@@ -67,7 +67,6 @@ class SceneRenderer {
   unsigned vao_sphere_ = 0, vbo_sphere_ = 0, ibo_sphere_ = 0, vbo_instances_ = 0;
   unsigned vao_ground_ = 0, vbo_ground_ = 0;
   int sphere_index_count_ = 0;
-  size_t instance_capacity_ = 0;
   std::vector<Instance> instances_;
   std::vector<glm::vec4> segments_;
   long long triangles_ = 0;

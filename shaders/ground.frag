@@ -10,6 +10,7 @@ uniform vec3 u_centre;
 uniform float u_half_size;
 uniform vec3 u_ground_color;
 uniform vec3 u_line_color;
+uniform vec3 u_shadow_bounds;  // xz centre and radius of every segment's shadow, metres
 
 out vec4 frag_color;
 
@@ -32,7 +33,9 @@ void main() {
   vec3 color = mix(u_ground_color, u_line_color, max(major, minor));
 
   float shadow = 0.0;
-  for (int i = 0; i < u_num_segments; ++i) {
+  // Most of the floor is far from any bone: skip the loop there (it dominates on software GL).
+  int count = length(p - u_shadow_bounds.xy) < u_shadow_bounds.z ? u_num_segments : 0;
+  for (int i = 0; i < count; ++i) {
     vec4 a = u_segments[2 * i];
     vec4 b = u_segments[2 * i + 1];
     float height = max(min(a.y, b.y), 0.0);

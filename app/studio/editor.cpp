@@ -171,7 +171,8 @@ void Editor::process_requests() {
   if (r.rescan_references) rescan_references();
   if (r.load_reference) load_reference(*r.load_reference);
   if (r.export_motion) export_motion(*r.export_motion);
-  if (r.export_frames_dir) start_frame_export(*r.export_frames_dir, r.export_frames_format);
+  if (r.export_frames_dir)
+    start_frame_export(*r.export_frames_dir, r.export_frames_format, r.export_frames_count);
   if (r.screenshot) {
     state_.requests.screenshot = r.screenshot;  // taken in end_frame, after ImGui drew
   }

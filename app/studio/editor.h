@@ -78,7 +78,7 @@ class Editor {
   void run_online();
   // Drawing (editor_render.cpp).
   void draw_scene(int x, int y, int width, int height, bool export_mode);
-  void start_frame_export(const std::string& folder, const std::string& format);
+  void start_frame_export(const std::string& folder, const std::string& format, int count);
   void continue_frame_export();
   void write_screenshot(const std::string& path, int width, int height);
   void frame_camera();

@@ -138,7 +138,7 @@ void Editor::frame_camera() {
   state_.camera.distance_m *= 1.15f;
 }
 
-void Editor::start_frame_export(const std::string& folder, const std::string& format) {
+void Editor::start_frame_export(const std::string& folder, const std::string& format, int count) {
   if (state_.input.empty()) {
     state_.error("Nothing to export: no clip is open");
     ++script_failures_;
@@ -156,7 +156,8 @@ void Editor::start_frame_export(const std::string& folder, const std::string& fo
   frame_export_.active = true;
   frame_export_.folder = folder;
   frame_export_.format = format;
-  frame_export_.total = state_.playback.num_frames();
+  frame_export_.total =
+      count > 0 ? std::min(count, state_.playback.num_frames()) : state_.playback.num_frames();
   frame_export_.width = std::max(64, static_cast<int>(state_.layout.width * scale));
   frame_export_.height = std::max(64, static_cast<int>(state_.layout.height * scale));
   if (Status s = offscreen_.resize(frame_export_.width, frame_export_.height); !s) {

@@ -129,6 +129,7 @@ void Editor::step_script() {
   } else if (c.verb == "export-frames") {
     state_.requests.export_frames_dir = arg;
     state_.requests.export_frames_format = c.args[1];
+    state_.requests.export_frames_count = c.args.size() > 2 ? static_cast<int>(c.number(2)) : 0;
   } else if (c.verb == "measure-fps") {
     measure_total_ = std::max(1, static_cast<int>(c.number(0)));
     measure_frames_ = measure_total_ + 1;

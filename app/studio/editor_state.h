@@ -33,6 +33,7 @@ struct Requests {
   std::optional<std::string> export_motion;   // .bvh / .gltf / .glb
   std::optional<std::string> export_frames_dir;
   std::string export_frames_format = "png";  // "png" or "exr"
+  int export_frames_count = 0;               // 0: every frame, else the first N
   std::optional<std::string> screenshot;     // .png of the whole window
   bool frame_camera = false;
   bool online_changed = false;

@@ -77,7 +77,9 @@ int main(int argc, char** argv) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_SAMPLES, 4);
+  // No multisampling: on software GL (Mesa llvmpipe under Xvfb) it costs more than the whole
+  // scene; capsules shaded per pixel read well without it.
+  glfwWindowHint(GLFW_SAMPLES, 0);
   // A script's screenshots must have the documented size whatever the saved layout says.
   GLFWwindow* window = glfwCreateWindow(1280, 800, "StyleERD Studio", nullptr, nullptr);
   if (!window) {

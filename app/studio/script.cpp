@@ -116,12 +116,22 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
         c.args = tokens;
         break;
       case Args::kPathAndWord: {
-        const size_t last = rest.find_last_of(" \t");
-        const std::string word = last == std::string::npos ? "" : rest.substr(last + 1);
-        if (word != "png" && word != "exr") {
-          return Error{where + "'" + c.verb + "' needs a folder and 'png' or 'exr'"};
+        // FOLDER FORMAT [COUNT]: the folder may contain spaces, so read from the end.
+        std::string head = rest, count;
+        size_t last = head.find_last_of(" \t");
+        if (last != std::string::npos && parse_number(head.substr(last + 1), number)) {
+          count = head.substr(last + 1);
+          head = trim(head.substr(0, last));
+          last = head.find_last_of(" \t");
+          if (number < 1) return Error{where + "'" + c.verb + "' needs a frame count >= 1"};
         }
-        c.args = {trim(rest.substr(0, last)), word};
+        const std::string word = last == std::string::npos ? "" : head.substr(last + 1);
+        if (word != "png" && word != "exr") {
+          return Error{where + "'" + c.verb +
+                       "' needs a folder, 'png' or 'exr' and an optional count"};
+        }
+        c.args = {trim(head.substr(0, last)), word};
+        if (!count.empty()) c.args.push_back(count);
         break;
       }
     }

@@ -14,7 +14,8 @@
 //   wait                    until background work (load, stylize, export) is done
 //   screenshot PATH.png     the whole window
 //   export PATH             the stylized clip on its source skeleton (.bvh, .gltf, .glb)
-//   export-frames DIR png|exr   every frame of the viewports as images in DIR
+//   export-frames DIR png|exr [N]   frames of the viewports as images in DIR (all, or the
+//                           first N)
 //   measure-fps N           render N frames as fast as possible and print the rate
 //   quit
 //

@@ -35,11 +35,16 @@ void draw_viewport_overlay(EditorState& state) {
     labels[1] = buf;
   } else {
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "Stylized  %s, alpha %.2f%s", style_name(s, s.style_a).c_str(),
-                  s.alpha, s.use_curve ? " (curve)" : "");
+    if (s.use_curve) {
+      std::snprintf(buf, sizeof(buf), "Stylized  %s, alpha curve",
+                    style_name(s, s.style_a).c_str());
+    } else {
+      std::snprintf(buf, sizeof(buf), "Stylized  %s, alpha %.2f", style_name(s, s.style_a).c_str(),
+                    s.alpha);
+    }
     labels[1] = buf;
   }
-  if (s.online) labels[1] += "  [online]";
+  if (s.online) labels[1] += ", online";
   labels[2] = "Reference  " + (state.reference.empty()
                                    ? std::string("(none)")
                                    : std::filesystem::path(state.reference.path).stem().string());
@@ -48,10 +53,15 @@ void draw_viewport_overlay(EditorState& state) {
   for (int i = 0; i < 3; ++i) {
     const ImVec2 origin(l.x + i * (column + gap) + 8.0f, l.y + 6.0f);
     draw->AddRectFilled(ImVec2(origin.x - 4, origin.y - 2),
-                        ImVec2(origin.x + ImGui::CalcTextSize(labels[i].c_str()).x + 4,
+                        ImVec2(std::min(origin.x + ImGui::CalcTextSize(labels[i].c_str()).x + 4,
+                                        l.x + i * (column + gap) + column - 4),
                                origin.y + ImGui::GetTextLineHeight() + 2),
                         IM_COL32(0, 0, 0, 140), 3.0f);
+    // Clipped to its own viewport, so a long label never runs into the next one.
+    draw->PushClipRect(ImVec2(l.x + i * (column + gap), l.y),
+                       ImVec2(l.x + i * (column + gap) + column - 4, l.y + l.height), true);
     draw->AddText(origin, colors[i], labels[i].c_str());
+    draw->PopClipRect();
   }
   // Say plainly why a viewport is empty.
   auto centre_text = [&](int i, const std::string& text) {

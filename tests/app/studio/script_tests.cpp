@@ -19,6 +19,7 @@ TEST_CASE("Scripts: every bad line is an error with file and line", "[script]") 
   CHECK(error_of("play -3\n").find("count >= 0") != std::string::npos);
   CHECK(error_of("quit now\n").find("takes no argument") != std::string::npos);
   CHECK(error_of("export-frames /tmp/out jpg\n").find("'png' or 'exr'") != std::string::npos);
+  CHECK(error_of("export-frames /tmp/out png 0\n").find("count >= 1") != std::string::npos);
   CHECK(error_of("curve-key 1\n").find("needs 2 number") != std::string::npos);
   Result<std::vector<ScriptCommand>> missing = load_script("/nonexistent/a.script");
   REQUIRE_FALSE(missing.ok());
@@ -33,11 +34,12 @@ TEST_CASE("Scripts: commands, arguments, comments and paths with spaces", "[scri
       "style elderly  # trailing comment\n"
       "curve-key 1.5 0.25\n"
       "export-frames /tmp/out dir exr\n"
+      "export-frames /tmp/out png 12\n"
       "quit\n",
       "t.script");
   REQUIRE(r.ok());
   const std::vector<ScriptCommand>& c = *r;
-  REQUIRE(c.size() == 5);
+  REQUIRE(c.size() == 6);
   CHECK(c[0].verb == "open");
   CHECK(c[0].args[0] == "/tmp/my clips/walk.bvh");
   CHECK(c[0].line == 2);
@@ -46,6 +48,8 @@ TEST_CASE("Scripts: commands, arguments, comments and paths with spaces", "[scri
   CHECK(c[2].number(1) == 0.25);
   CHECK(c[3].args[0] == "/tmp/out dir");
   CHECK(c[3].args[1] == "exr");
-  CHECK(c[4].verb == "quit");
-  CHECK(c[4].line == 7);
+  CHECK(c[3].args.size() == 2);
+  CHECK(c[4].args == std::vector<std::string>{"/tmp/out", "png", "12"});
+  CHECK(c[5].verb == "quit");
+  CHECK(c[5].line == 8);
 }

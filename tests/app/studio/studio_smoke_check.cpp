@@ -4,10 +4,11 @@
 //                        pixel statistics (saturated pixels: the characters are coloured,
 //                        the floor and background grey), not by comparing to a golden image
 //   --motion FILE        an exported clip that must load again (repeatable)
-//   --frames DIR FORMAT  exported frames (png or exr) that must be complete files
+//   --frames DIR FORMAT N  N exported frames (png or exr) that must be complete files
 // Prints what it measured; exit 1 on the first failed check.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -45,6 +46,7 @@ long count_character_pixels(const unsigned char* rgb, int width, int x0, int y0,
 
 int main(int argc, char** argv) {
   std::string status_path, screenshot_path, frames_dir, frames_format;
+  int frames_expected = 0;
   std::vector<std::string> motions;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -54,9 +56,10 @@ int main(int argc, char** argv) {
       screenshot_path = argv[++i];
     } else if (a == "--motion" && i + 1 < argc) {
       motions.emplace_back(argv[++i]);
-    } else if (a == "--frames" && i + 2 < argc) {
+    } else if (a == "--frames" && i + 3 < argc) {
       frames_dir = argv[++i];
       frames_format = argv[++i];
+      frames_expected = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr, "studio_smoke_check: bad argument '%s'\n", a.c_str());
       return 2;
@@ -143,8 +146,8 @@ int main(int argc, char** argv) {
         }
       }
     }
-    const int expected = status.value("input_frames", 1);
-    check(count >= expected, frames_dir + ": " + std::to_string(count) + " " + frames_format +
+    const int expected = frames_expected;
+    check(count == expected, frames_dir + ": " + std::to_string(count) + " " + frames_format +
                                  " frames (expected " + std::to_string(expected) + ")");
     check(bad == 0, frames_dir + ": every frame is a complete " + frames_format + " file");
     check(partial == 0, frames_dir + ": no partial files left behind");

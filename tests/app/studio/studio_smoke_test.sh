@@ -20,7 +20,7 @@ cat >"$work/probe.script" <<SCRIPT
 demo
 play 12
 screenshot $work/demo.png
-export-frames $work/frames png
+export-frames $work/frames png 8
 quit
 SCRIPT
 xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/probe.script" \
@@ -45,18 +45,18 @@ play 25
 screenshot $work/studio.png
 export $work/stylized.glb
 export $work/stylized.gltf
-export-frames $work/exr exr
+export-frames $work/exr exr 8
 quit
 SCRIPT
   xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/main.script" \
     --status "$work/main.json"
   "$checker" --status "$work/main.json" --screenshot "$work/studio.png" \
     --motion "$work/demo_stylized.bvh" --motion "$work/stylized.glb" \
-    --motion "$work/stylized.gltf" --frames "$work/exr" exr
+    --motion "$work/stylized.gltf" --frames "$work/exr" exr 8
 else
   echo "note: no model found; checking the input and reference viewports and the frame export"
 fi
-"$checker" --status "$work/probe.json" --screenshot "$work/demo.png" --frames "$work/frames" png
+"$checker" --status "$work/probe.json" --screenshot "$work/demo.png" --frames "$work/frames" png 8
 # Settings persisted beside the private config.
 test -s "$work/config/settings.json"
 echo "smoke test passed"
