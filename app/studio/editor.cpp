@@ -201,6 +201,7 @@ void Editor::open_file(const std::string& path) {
       state_.loading = false;
       if (!error.empty()) {
         state_.error("Cannot open " + error);
+        ++script_failures_;  // counts only when a script runs
         return;
       }
       state_.settings.add_recent(path);

@@ -33,6 +33,13 @@ void draw_menu_bar(EditorState& state) {
     ImGui::MenuItem("Follow root", "R", &state.follow_root);
     if (ImGui::MenuItem("Frame character", "F")) state.requests.frame_camera = true;
     ImGui::Separator();
+    ImGui::SetNextItemWidth(140);
+    ImGui::SliderFloat("Inspector width", &state.settings.side_panel_width, 220.0f, 640.0f,
+                       "%.0f px");
+    ImGui::SetNextItemWidth(140);
+    ImGui::SliderFloat("Timeline height", &state.settings.timeline_height, 120.0f, 400.0f,
+                       "%.0f px");
+    ImGui::Separator();
     ImGui::MenuItem("Export window", nullptr, &state.show_export);
     ImGui::MenuItem("Log", nullptr, &state.show_log);
     ImGui::EndMenu();
