@@ -62,10 +62,11 @@ Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ram
 
 // Two-bone IK in world space: rotates the hip and knee so that the ankle reaches `target`
 // (or gets as near as the leg allows). `bend_axis` carries the last good knee axis.
-void solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm::quat& hip_world,
-               glm::quat& knee_world, glm::vec3& bend_axis) {
+// Returns where the ankle ends up.
+glm::vec3 solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm::quat& hip_world,
+                    glm::quat& knee_world, glm::vec3& bend_axis) {
   const float lab = glm::length(b - a), lcb = glm::length(c - b);
-  if (lab < 1e-6f || lcb < 1e-6f) return;
+  if (lab < 1e-6f || lcb < 1e-6f) return c;
   const float lat =
       std::clamp(glm::length(target - a), std::abs(lab - lcb) + 1e-5f, (lab + lcb) * 0.9999f);
   glm::vec3 n = glm::cross(a - b, c - b);
@@ -85,10 +86,11 @@ void solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm::qua
   knee_world = glm::normalize(bend * knee_world);
   const glm::vec3 c_bent = b + bend * (c - b);
   const glm::vec3 from = c_bent - a, to = target - a;
-  if (glm::length(from) < 1e-6f || glm::length(to) < 1e-6f) return;
+  if (glm::length(from) < 1e-6f || glm::length(to) < 1e-6f) return c_bent;
   const glm::quat swing = glm::rotation(glm::normalize(from), glm::normalize(to));
   hip_world = glm::normalize(swing * hip_world);
   knee_world = glm::normalize(swing * knee_world);
+  return a + swing * from;
 }
 
 }  // namespace
@@ -120,6 +122,11 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       toe_path[f] = world[static_cast<size_t>(f) * n + legs[side].toe];
     }
     heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path);
+    // A toe run that starts while the heel is held takes its target where the held foot
+    // puts the toe, so the two locks agree.
+    for (int f = 0; f < frames; ++f) {
+      toe_path[f] += heel[side].weight[f] * (heel[side].target[f] - ankle_path[f]);
+    }
     toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path);
   }
 
@@ -142,9 +149,16 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
           wh * (heel[side].target[f] - ankle) + (1.0f - wh) * wt * (toe[side].target[f] - toe_pos);
       const glm::quat parent_world = rot[clip.skeleton.parents[leg.hip]];
       glm::quat hip_world = rot[leg.hip], knee_world = rot[leg.knee];
-      const glm::quat ankle_world = rot[leg.ankle];
-      solve_leg(pos[leg.hip], pos[leg.knee], ankle, ankle + shift, hip_world, knee_world,
-                bend_axis[side]);
+      glm::quat ankle_world = rot[leg.ankle];
+      const glm::vec3 reached = solve_leg(pos[leg.hip], pos[leg.knee], ankle, ankle + shift,
+                                          hip_world, knee_world, bend_axis[side]);
+      // Heel and toe both planted: also turn the foot so the toe points at its target.
+      const glm::vec3 toe_dir = toe_pos - ankle, toe_want = toe[side].target[f] - reached;
+      if (wh > 0.0f && wt > 0.0f && glm::length(toe_dir) > 1e-6f && glm::length(toe_want) > 1e-6f) {
+        const glm::quat turn = glm::rotation(glm::normalize(toe_dir), glm::normalize(toe_want));
+        ankle_world =
+            glm::normalize(glm::slerp(glm::quat(1, 0, 0, 0), turn, wh * wt) * ankle_world);
+      }
       local[leg.hip] = glm::normalize(glm::conjugate(parent_world) * hip_world);
       local[leg.knee] = glm::normalize(glm::conjugate(hip_world) * knee_world);
       local[leg.ankle] = glm::normalize(glm::conjugate(knee_world) * ankle_world);

@@ -7,10 +7,13 @@
 //   count as planted). `contacts` holds num_frames * 4 floats.
 // - For every run of planted frames the contact point's output position at the run's first
 //   frame becomes the target (heel point = the ankle joint, toe point = the toe joint); it is
-//   held through the run and released over blend_seconds on both sides. The heel wins over
-//   the toe where both are planted.
+//   held through the run and released over blend_seconds on both sides (a toe run starting
+//   while the heel is held takes the toe's place on the held foot). The heel wins over the
+//   toe where both are planted.
 // - The hip and knee rotations are changed (analytic two-bone IK, the knee staying in its
-//   bending plane); the foot keeps its world orientation, the rest of the body is untouched.
+//   bending plane); the foot keeps its world orientation, except where heel and toe are both
+//   planted: then it turns so the toe points at its target too. The rest of the body is
+//   untouched.
 //   Unreachable targets are approached as far as the leg reaches.
 // - Positions in metres.
 #pragma once

@@ -141,3 +141,27 @@ TEST_CASE("A planted toe is held while the heel lifts") {
     CHECK(glm::length(joint_at(clip, f, legs.right.toe) - held) < 1e-4f);
   }
 }
+
+TEST_CASE("With heel and toe planted the whole foot is held, even when the output foot turns") {
+  Clip clip = sliding_clip();
+  const Legs legs = legs_of(clip.skeleton);
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    clip.rotations(f)[legs.left.ankle] = glm::angleAxis(0.02f * f, glm::vec3(0, 1, 0));
+  }
+  const Clip before = clip;
+  std::vector<float> contacts(static_cast<size_t>(clip.num_frames()) * 4, 0.0f);
+  for (int f = 8; f < 20; ++f) {
+    contacts[static_cast<size_t>(f) * 4 + 0] = 1.0f;
+    contacts[static_cast<size_t>(f) * 4 + 1] = 1.0f;
+  }
+  CHECK(mean_contact_slide_m_s(before, legs.left, legs.right, contacts) > 0.2f);
+  REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts).ok());
+  const glm::vec3 ankle = joint_at(before, 8, legs.left.ankle);
+  const glm::vec3 toe = joint_at(before, 8, legs.left.toe);
+  for (int f = 8; f < 20; ++f) {
+    INFO("frame " << f);
+    CHECK(glm::length(joint_at(clip, f, legs.left.ankle) - ankle) < 1e-4f);
+    CHECK(glm::length(joint_at(clip, f, legs.left.toe) - toe) < 1e-4f);
+  }
+  CHECK(mean_contact_slide_m_s(clip, legs.left, legs.right, contacts) < 0.005f);
+}
