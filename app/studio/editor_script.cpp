@@ -135,6 +135,16 @@ void Editor::step_script() {
     measure_frames_ = measure_total_ + 1;
     measure_start_ = std::chrono::steady_clock::now();
     state_.playback.play();
+  } else if (c.verb == "show") {
+    if (arg == "browser") {
+      state_.browser.open = true;
+    } else if (arg == "export") {
+      state_.show_export = true;
+    } else if (arg == "log") {
+      state_.show_log = true;
+    } else {
+      fail("unknown window '" + arg + "' (browser, export or log)");
+    }
   } else if (c.verb == "quit") {
     quit_ = true;
     exit_code_ = script_failures_ > 0 ? 1 : 0;

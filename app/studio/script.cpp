@@ -39,6 +39,7 @@ const std::map<std::string, Args>& verbs() {
       {"export", Args::kPath},
       {"export-frames", Args::kPathAndWord},
       {"measure-fps", Args::kNumber},
+      {"show", Args::kWord},
       {"quit", Args::kNone},
   };
   return kVerbs;

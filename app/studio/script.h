@@ -17,6 +17,7 @@
 //   export-frames DIR png|exr [N]   frames of the viewports as images in DIR (all, or the
 //                           first N)
 //   measure-fps N           render N frames as fast as possible and print the rate
+//   show browser|export|log open a window (for screenshots of the panels)
 //   quit
 //
 // Commands that take a path use the rest of the line, so paths may contain spaces.

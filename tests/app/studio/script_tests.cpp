@@ -20,6 +20,7 @@ TEST_CASE("Scripts: every bad line is an error with file and line", "[script]") 
   CHECK(error_of("quit now\n").find("takes no argument") != std::string::npos);
   CHECK(error_of("export-frames /tmp/out jpg\n").find("'png' or 'exr'") != std::string::npos);
   CHECK(error_of("export-frames /tmp/out png 0\n").find("count >= 1") != std::string::npos);
+  CHECK(error_of("show\n").find("needs one name") != std::string::npos);
   CHECK(error_of("curve-key 1\n").find("needs 2 number") != std::string::npos);
   Result<std::vector<ScriptCommand>> missing = load_script("/nonexistent/a.script");
   REQUIRE_FALSE(missing.ok());
