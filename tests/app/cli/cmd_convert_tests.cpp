@@ -1,0 +1,108 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/io/bvh_reader.h"
+#include "core/motion/forward_kinematics.h"
+#include "tests/app/cli/run_cli.h"
+#include "tests/test_paths.h"
+
+using namespace styleerd;
+using styleerd::test::run_styleerd;
+using styleerd::test::shared_data;
+using styleerd::test::temp_dir;
+using styleerd::test::test_data;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Largest world-position distance between same-named joints, in the first clip's file unit.
+float max_distance_units(const Clip& a, const Clip& b) {
+  REQUIRE(a.num_frames() == b.num_frames());
+  REQUIRE(a.num_joints() == b.num_joints());
+  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+  const int n = a.num_joints();
+  float worst = 0.0f;
+  for (int j = 0; j < n; ++j) {
+    const int k = b.skeleton.find(a.skeleton.names[j]);
+    REQUIRE(k >= 0);
+    for (int f = 0; f < a.num_frames(); ++f) {
+      worst = std::max(worst, glm::length(pa[static_cast<size_t>(f) * n + j] -
+                                          pb[static_cast<size_t>(f) * n + k]));
+    }
+  }
+  return worst / a.source.metres_per_unit;
+}
+
+void check_bvh_round_trip(const std::string& in, const std::string& tag) {
+  const std::filesystem::path out = temp_dir(tag) / "out.bvh";
+  const auto run = run_styleerd({"convert", in, out.string()});
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  Result<Clip> original = BvhReader::read_file(in);
+  Result<Clip> converted = BvhReader::read_file(out.string());
+  REQUIRE(original.ok());
+  REQUIRE(converted.ok());
+  CHECK(converted->source.metres_per_unit == original->source.metres_per_unit);
+  CHECK(converted->fps == original->fps);
+  CHECK(max_distance_units(*original, *converted) < 1e-3f);
+}
+
+}  // namespace
+
+TEST_CASE("styleerd convert: a failed convert leaves an existing OUT untouched", "[cli]") {
+  const std::filesystem::path dir = temp_dir("cli-convert-fail");
+  const std::filesystem::path out = dir / "out.bvh";
+  std::ofstream(out) << "precious";
+  const std::filesystem::path broken = dir / "broken.bvh";
+  std::ofstream(broken) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n";
+  const auto run = run_styleerd({"convert", broken.string(), out.string()});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains(broken.string() + ":4: unexpected end of file"));
+  CHECK(slurp(out) == "precious");
+  const auto missing = run_styleerd({"convert", (dir / "missing.bvh").string(), out.string()});
+  CHECK(missing.exit_code == 1);
+  CHECK_THAT(missing.output, Catch::Contains("missing.bvh"));
+  CHECK(slurp(out) == "precious");
+  const auto bad_type =
+      run_styleerd({"convert", test_data("bvh/six_channels.bvh"), (dir / "out.txt").string()});
+  CHECK(bad_type.exit_code == 1);
+  CHECK_THAT(bad_type.output, Catch::Contains("unknown file type '.txt'"));
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 2);
+}
+
+TEST_CASE("styleerd convert: usage errors exit 2", "[cli]") {
+  CHECK(run_styleerd({"convert", "only-one.bvh"}).exit_code == 2);
+  CHECK(run_styleerd({"convert", "a.bvh", "b.bvh", "--unit", "0"}).exit_code == 2);
+}
+
+TEST_CASE("styleerd convert: BVH -> BVH round trips a fixture", "[cli]") {
+  check_bvh_round_trip(test_data("bvh/pose_zyx.bvh"), "cli-convert-fixture");
+}
+
+TEST_CASE("styleerd convert: BVH -> BVH round trips the shared BVH files", "[cli][shared]") {
+  SKIP_WITHOUT_SHARED_DATA("interchange");
+  SKIP_WITHOUT_SHARED_DATA("bandai2");
+  for (const char* file : {"131_01.bvh", "neutral_01_000.bvh", "m21_walk.bvh"}) {
+    check_bvh_round_trip((shared_data() / "interchange" / file).string(), "cli-convert-shared");
+  }
+  check_bvh_round_trip(
+      (shared_data() / "bandai2" / "train" / "dataset-2_walk_normal_001.bvh").string(),
+      "cli-convert-bandai2");
+}
+
+TEST_CASE("styleerd convert --unit: the output is in the input's unit", "[cli]") {
+  const std::filesystem::path out = temp_dir("cli-convert-unit") / "out.bvh";
+  const auto run =
+      run_styleerd({"convert", test_data("bvh/six_channels.bvh"), out.string(), "--unit", "cm"});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(slurp(out), Catch::Contains("OFFSET 0.000000 10.000000 0.000000"));
+}

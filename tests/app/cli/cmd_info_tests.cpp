@@ -1,0 +1,60 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "tests/app/cli/run_cli.h"
+#include "tests/test_paths.h"
+
+using styleerd::test::run_styleerd;
+using styleerd::test::temp_dir;
+using styleerd::test::test_data;
+
+TEST_CASE("styleerd info: a missing file exits 1 naming it", "[cli]") {
+  const std::string path = test_data("bvh/no_such_file.bvh");
+  const auto run = run_styleerd({"info", path});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains(path));
+}
+
+TEST_CASE("styleerd info: a malformed file exits 1 with file and line", "[cli]") {
+  const std::filesystem::path path = temp_dir("cli-info-malformed") / "broken.bvh";
+  std::ofstream(path)
+      << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition "
+         "Yposition Zposition\n}\nMOTION\nFrames: 2\nFrame Time: 0.04\n0 0 0\n1 1\n";
+  const auto run = run_styleerd({"info", path.string()});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains(path.string() + ":11: frame 1 has 2 values, expected 3"));
+}
+
+TEST_CASE("styleerd info: usage errors exit 2", "[cli]") {
+  CHECK(run_styleerd({"info"}).exit_code == 2);
+  const auto unit = run_styleerd({"info", test_data("bvh/six_channels.bvh"), "--unit", "furlong"});
+  CHECK(unit.exit_code == 2);
+  CHECK_THAT(unit.output, Catch::Contains("--unit: unit 'furlong' is not one of"));
+}
+
+TEST_CASE("styleerd info: joints, frames, fps, duration, height and unit of a BVH", "[cli]") {
+  const auto run = run_styleerd({"info", test_data("bvh/six_channels.bvh"), "--unit", "cm"});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("joints:     4\n"));
+  CHECK_THAT(run.output, Catch::Contains("frames:     2\n"));
+  CHECK_THAT(run.output, Catch::Contains("fps:        30\n"));
+  CHECK_THAT(run.output, Catch::Contains("duration:   0.033 s\n"));
+  // Hips at 1 m, head 0.35 m above (frame 0); rest pose from 0 to 0.35 m.
+  CHECK_THAT(run.output, Catch::Contains("height:     0.350 m (frame 0), 0.350 m (rest pose)\n"));
+  CHECK_THAT(run.output, Catch::Contains("unit:       cm (0.01 m per file unit)\n"));
+  // The same file read as metres is a hundred times taller.
+  const auto metres = run_styleerd({"info", test_data("bvh/six_channels.bvh"), "--unit=m"});
+  REQUIRE(metres.exit_code == 0);
+  CHECK_THAT(metres.output, Catch::Contains("height:     35.000 m (frame 0)"));
+}
+
+TEST_CASE("styleerd info --joints lists every joint with its parent", "[cli]") {
+  const auto run = run_styleerd({"info", test_data("bvh/names_end_sites.bvh"), "--joints"});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("fps:        24\n"));
+  CHECK_THAT(run.output, Catch::Matches(R"([\s\S]*\n +0 Root +parent -\n[\s\S]*)"));
+  CHECK_THAT(run.output,
+             Catch::Matches(R"([\s\S]*\n +2 Left Up Leg\.001 +parent mixamorig:Hips\n[\s\S]*)"));
+  CHECK_THAT(run.output, Catch::Matches(R"([\s\S]*\n +4 Spine +parent mixamorig:Hips\n[\s\S]*)"));
+}

@@ -1,0 +1,58 @@
+// The `styleerd` command table: every subcommand listed in app/cli/main.cpp answers --help.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "tests/app/cli/run_cli.h"
+
+using styleerd::test::run_styleerd;
+
+namespace {
+
+// Subcommand names as main.cpp's kCommands lists them: {"info", styleerd::cli::run_info, ...}.
+std::vector<std::string> commands_in_main_cpp() {
+  std::ifstream in(std::string(STYLEERD_SOURCE_DIR) + "/app/cli/main.cpp");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string source = text.str();
+  const std::regex entry(R"re(\{\s*"([a-z0-9-]+)"\s*,\s*styleerd::cli::run_)re");
+  std::vector<std::string> names;
+  for (auto it = std::sregex_iterator(source.begin(), source.end(), entry);
+       it != std::sregex_iterator(); ++it) {
+    names.push_back((*it)[1]);
+  }
+  return names;
+}
+
+}  // namespace
+
+TEST_CASE("styleerd: no command and an unknown command are usage errors", "[cli]") {
+  const auto none = run_styleerd({});
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.output, Catch::Contains("usage: styleerd COMMAND"));
+  const auto unknown = run_styleerd({"frobnicate"});
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.output, Catch::Contains("unknown command 'frobnicate'"));
+  const auto bad_flag = run_styleerd({"info", "--no-such-flag"});
+  CHECK(bad_flag.exit_code == 2);
+  CHECK_THAT(bad_flag.output, Catch::Contains("unknown option --no-such-flag"));
+}
+
+TEST_CASE("styleerd: --help on every subcommand in main.cpp prints its usage", "[cli]") {
+  const std::vector<std::string> commands = commands_in_main_cpp();
+  REQUIRE(commands.size() >= 2);
+  const auto help = run_styleerd({"--help"});
+  CHECK(help.exit_code == 0);
+  for (const std::string& name : commands) {
+    INFO(name);
+    CHECK_THAT(help.output, Catch::Contains("  " + name + " "));
+    const auto run = run_styleerd({name, "--help"});
+    CHECK(run.exit_code == 0);
+    CHECK_THAT(run.output, Catch::StartsWith("usage: styleerd " + name));
+  }
+  // -h is the same flag (parsed once, in cli_args.cpp): one command shows it.
+  const auto short_flag = run_styleerd({commands.front(), "-h"});
+  CHECK(short_flag.exit_code == 0);
+  CHECK_THAT(short_flag.output, Catch::StartsWith("usage: styleerd " + commands.front()));
+}
