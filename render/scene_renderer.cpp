@@ -16,6 +16,7 @@ constexpr int kStacks = 8;
 constexpr int kSlices = 12;
 constexpr int kMaxShadowSegments = 96;  // matches ground.frag
 constexpr float kJointRadiusScale = 1.35f;
+constexpr float kShadowFadeHeight_m = 1.2f;  // matches ground.frag
 
 }  // namespace
 
@@ -164,8 +165,12 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
       const int parent = c.parents[j];
       if (parent < 0) continue;
       const glm::vec3 a = c.world_positions[static_cast<size_t>(parent)];
+      const glm::vec3 b = c.world_positions[j];
+      // ground.frag fades a shadow out by 1.2 m above the floor: higher bones add nothing,
+      // and leaving them out halves the per-pixel loop.
+      if (std::min(a.y, b.y) >= kShadowFadeHeight_m) continue;
       segments_.emplace_back(a, c.bone_radius_m);
-      segments_.emplace_back(c.world_positions[j], 0.0f);
+      segments_.emplace_back(b, 0.0f);
     }
   }
   ground_.use();
@@ -184,7 +189,7 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
       lo = glm::min(lo, glm::vec2(segments_[e].x, segments_[e].z));
       hi = glm::max(hi, glm::vec2(segments_[e].x, segments_[e].z));
     }
-    reach = std::max(reach, segments_[i].w + 0.05f + 0.25f * 1.2f);
+    reach = std::max(reach, segments_[i].w + 0.05f + 0.25f * kShadowFadeHeight_m);
   }
   const glm::vec2 centre = segments_.empty() ? glm::vec2(0.0f) : 0.5f * (lo + hi);
   const float radius = segments_.empty() ? 0.0f : 0.5f * glm::length(hi - lo) + reach;
