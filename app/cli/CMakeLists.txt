@@ -5,10 +5,12 @@ add_executable(styleerd
   cli_args.cpp
   cmd_info.cpp
   cmd_convert.cpp
+  cmd_stylize.cpp
+  cmd_bench.cpp
   cmd_eval.cpp
   cmd_train.cpp
 )
-target_link_libraries(styleerd PRIVATE styleerd_core styleerd_warnings)
+target_link_libraries(styleerd PRIVATE styleerd_core styleerd_model styleerd_warnings)
 if(TARGET styleerd_train)
   target_link_libraries(styleerd PRIVATE styleerd_train)
 endif()

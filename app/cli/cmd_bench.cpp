@@ -1,0 +1,293 @@
+// styleerd bench: speed of the stylizer on this machine (docs/PERFORMANCE.md).
+#include <sys/resource.h>
+
+#include <time.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/cli/cli_args.h"
+#include "app/cli/commands.h"
+#include "core/io/motion_file.h"
+#include "core/model/stylizer.h"
+#include "core/model/torch_util.h"
+#include "core/motion/resample.h"
+
+namespace styleerd::cli {
+
+namespace {
+
+constexpr const char* kHelp =
+    "usage: styleerd bench [--model M] [--clip F] [--repeats N]\n"
+    "\n"
+    "Measures the stylizer on one thread: microseconds per frame online (LibTorch and the\n"
+    "fast path), whole-clip time for 60, 90, 120 and 300 frames (prepare = retarget,\n"
+    "features, encoder and every branch; stylize = weighted sum, decoder, clip rebuild,\n"
+    "foot lock, retarget back), the time to re-stylize a cached 300-frame clip after a\n"
+    "slider change, the largest difference between the two backends, and peak memory.\n"
+    "Times are wall-clock medians over the repeats (the minimum in brackets), and the\n"
+    "thread's CPU time (what one free core would take on a loaded machine).\n"
+    "\n"
+    "  --model M    model file (default: $STYLEERD_MODEL or the built-in default)\n"
+    "  --clip F     motion file to stylize, tiled to 300 frames (default: a synthetic\n"
+    "               swinging motion on the model skeleton)\n"
+    "  --repeats N  repetitions per measurement (default 9)\n";
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU time of this thread: on a loaded machine it shows what one free core would take.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Stat {
+  double median = 0, min = 0;
+};
+
+Stat stat_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v.front()};
+}
+
+// Joints of the model skeleton swinging about their rest pose, the root walking forward:
+// timing does not depend on what the motion looks like.
+Clip synthetic_clip(const Skeleton& skeleton, int frames, double fps) {
+  Clip clip;
+  clip.name = "synthetic";
+  clip.skeleton = skeleton;
+  clip.fps = fps;
+  clip.resize(frames);
+  for (int f = 0; f < frames; ++f) {
+    const float t = static_cast<float>(f / fps);
+    std::span<glm::quat> q = clip.rotations(f);
+    for (int j = 0; j < skeleton.num_joints(); ++j) {
+      q[j] = glm::normalize(
+          glm::quat(glm::vec3(0.3f * std::sin(6.0f * t + j), 0.2f * std::cos(4.0f * t + 0.5f * j),
+                              0.1f * std::sin(3.0f * t + 2.0f * j))));
+    }
+    clip.root_translations[f] = skeleton.rest_offsets[0] + glm::vec3(0, 0, 1.2f * t);
+  }
+  return clip;
+}
+
+// The first `frames` frames of `clip`, repeating it (root path continued) when shorter.
+Clip tiled(const Clip& clip, int frames) {
+  Clip out = clip;
+  out.local_translations.clear();
+  out.local_scales.clear();
+  out.resize(frames);
+  const int n = clip.num_frames(), J = clip.num_joints();
+  const glm::vec3 step = clip.root_translations[n - 1] - clip.root_translations[0];
+  for (int f = 0; f < frames; ++f) {
+    const int src = f % n;
+    std::copy_n(clip.rotations(src).begin(), J, out.rotations(f).begin());
+    const glm::vec3 shift = static_cast<float>(f / n) * glm::vec3(step.x, 0, step.z);
+    out.root_translations[f] = clip.root_translations[src] + shift;
+  }
+  if (clip.has_local_translations()) {
+    out.local_translations.resize(static_cast<size_t>(frames) * J);
+    for (int f = 0; f < frames; ++f) {
+      for (int j = 0; j < J; ++j) {
+        out.local_translations[static_cast<size_t>(f) * J + j] =
+            j == 0 ? out.root_translations[f] : clip.translation(f % n, j);
+      }
+    }
+  }
+  return out;
+}
+
+std::string cpu_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const size_t colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(colon + 2);
+    }
+  }
+  return "unknown CPU";
+}
+
+}  // namespace
+
+int run_bench(const std::vector<std::string>& argv) {
+  Args args(argv, {"model", "clip", "repeats"}, {});
+  if (args.has("help")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (!args.ok() || !args.positional().empty()) {
+    std::fprintf(stderr, "styleerd bench: %s\n\n%s",
+                 args.ok() ? "takes no positional arguments" : args.error().c_str(), kHelp);
+    return 2;
+  }
+  std::string error;
+  const int repeats = static_cast<int>(args.number_or("repeats", 9, &error));
+  if (error.empty() && (repeats < 1 || repeats > 1000)) error = "--repeats must be 1..1000";
+  if (!error.empty()) {
+    std::fprintf(stderr, "styleerd bench: %s\n", error.c_str());
+    return 2;
+  }
+  const std::string model_path = args.value_or("model", default_model_path());
+  Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(model_path);
+  if (!loaded) {
+    std::fprintf(stderr, "styleerd bench: %s\n", loaded.error().c_str());
+    return 1;
+  }
+  Stylizer& s = **loaded;
+  set_torch_threads(1);
+
+  Clip base;
+  if (std::optional<std::string> clip_path = args.value("clip")) {
+    Result<Clip> read = read_motion(*clip_path);
+    if (!read) {
+      std::fprintf(stderr, "styleerd bench: %s\n", read.error().c_str());
+      return 1;
+    }
+    base = std::abs(read->fps - s.fps()) > 1e-6 ? resample(*read, s.fps()) : *read;
+    base = tiled(base, 300);
+  } else {
+    base = synthetic_clip(s.model_skeleton(), 300, s.fps());
+  }
+  const int input_style = s.neutral_style();
+  const int content = std::max(0, s.find_content("walk"));
+  StyleControl control;
+  control.style_a = input_style == 0 ? 1 : 0;
+  control.alpha = 1.0f;
+
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  std::printf(
+      "styleerd bench, %s\nCPU: %s, 1 thread\nmodel: %s\nclip: %s (%d joints), %d "
+      "repeats\n\n",
+      date, cpu_name().c_str(), model_path.c_str(), args.value_or("clip", "synthetic").c_str(),
+      base.num_joints(), repeats);
+
+  // Online: one frame in, one out.
+  if (Status st = s.prepare(base, input_style, content); !st) {
+    std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
+    return 1;
+  }
+  const int F = s.layout().frame_dim();
+  const std::vector<float> frames(s.prepared_features().begin(), s.prepared_features().end());
+  const int T = s.prepared_num_frames();
+  std::vector<float> out(F);
+  std::vector<float> online_out[2];
+  std::printf("online, per frame (%d-frame stream):\n", T);
+  for (Backend backend : {Backend::kTorch, Backend::kFast}) {
+    s.set_backend(backend);
+    std::vector<double> per_frame_us, per_frame_cpu_us;
+    std::vector<float>& keep = online_out[backend == Backend::kFast];
+    keep.assign(frames.size(), 0.0f);
+    for (int r = 0; r < repeats + 1; ++r) {
+      if (Status st = s.reset(input_style, content); !st) return 1;
+      const auto t0 = Clock::now();
+      const double c0 = thread_cpu_seconds();
+      for (int f = 0; f < T; ++f) {
+        Status st = s.step(std::span(frames).subspan(static_cast<size_t>(f) * F, F), control,
+                           std::span(keep).subspan(static_cast<size_t>(f) * F, F));
+        if (!st) {
+          std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
+          return 1;
+        }
+      }
+      if (r > 0) {  // the first run warms up
+        per_frame_us.push_back(seconds_since(t0) * 1e6 / T);
+        per_frame_cpu_us.push_back((thread_cpu_seconds() - c0) * 1e6 / T);
+      }
+    }
+    const Stat st = stat_of(per_frame_us), cpu = stat_of(per_frame_cpu_us);
+    std::printf("  %-9s %9.1f us/frame [%.1f]   cpu %9.1f us/frame [%.1f]\n",
+                backend == Backend::kFast ? "fast path" : "LibTorch", st.median, st.min, cpu.median,
+                cpu.min);
+  }
+  float max_diff = 0;
+  for (int f = 0; f < T; ++f) {
+    for (int k = 0; k < s.layout().contact_offset(); ++k) {
+      const size_t i = static_cast<size_t>(f) * F + k;
+      max_diff = std::max(max_diff, std::abs(online_out[0][i] - online_out[1][i]));
+    }
+  }
+  std::printf("  largest |fast - LibTorch| over the stream's frame vectors: %.2e\n\n", max_diff);
+
+  std::printf("whole clip, ms (prepare + stylize = total):\n");
+  for (Backend backend : {Backend::kTorch, Backend::kFast}) {
+    s.set_backend(backend);
+    for (int n : {60, 90, 120, 300}) {
+      const Clip clip = tiled(base, n);
+      std::vector<double> prep, styl, total, cpu;
+      for (int r = 0; r < repeats; ++r) {
+        const double c0 = thread_cpu_seconds();
+        const auto t0 = Clock::now();
+        if (Status st = s.prepare(clip, input_style, content); !st) return 1;
+        const double p = seconds_since(t0);
+        const auto t1 = Clock::now();
+        Result<Clip> res = s.stylize(control);
+        if (!res) return 1;
+        const double q = seconds_since(t1);
+        prep.push_back(p * 1e3);
+        styl.push_back(q * 1e3);
+        total.push_back((p + q) * 1e3);
+        cpu.push_back((thread_cpu_seconds() - c0) * 1e3);
+      }
+      const Stat a = stat_of(prep), b = stat_of(styl), c = stat_of(total), d = stat_of(cpu);
+      std::printf("  %-9s %3d frames: %7.2f + %7.2f = %7.2f [%.2f]   cpu %7.2f [%.2f]\n",
+                  backend == Backend::kFast ? "fast path" : "LibTorch", n, a.median, b.median,
+                  c.median, c.min, d.median, d.min);
+    }
+  }
+
+  std::printf("\nslider change on the cached 300-frame clip, ms:\n");
+  for (Backend backend : {Backend::kTorch, Backend::kFast}) {
+    s.set_backend(backend);
+    if (Status st = s.prepare(base, input_style, content); !st) return 1;
+    std::vector<float> buffer(static_cast<size_t>(s.prepared_num_frames()) * F);
+    std::vector<double> network, full, network_cpu, full_cpu;
+    StyleCurve curve;
+    curve.control = control;
+    for (int r = 0; r < repeats; ++r) {
+      curve.control.alpha = 0.5f + 0.05f * r;  // a new slider value each time
+      curve.keys = {{0.0, curve.control.alpha}};
+      auto t0 = Clock::now();
+      double c0 = thread_cpu_seconds();
+      if (Status st = s.stylize_features(curve, buffer); !st) return 1;
+      network.push_back(seconds_since(t0) * 1e3);
+      network_cpu.push_back((thread_cpu_seconds() - c0) * 1e3);
+      t0 = Clock::now();
+      c0 = thread_cpu_seconds();
+      Result<Clip> res = s.stylize(curve);
+      if (!res) return 1;
+      full.push_back(seconds_since(t0) * 1e3);
+      full_cpu.push_back((thread_cpu_seconds() - c0) * 1e3);
+    }
+    const Stat a = stat_of(network), b = stat_of(full);
+    const Stat ac = stat_of(network_cpu), bc = stat_of(full_cpu);
+    const char* name = backend == Backend::kFast ? "fast path" : "LibTorch";
+    std::printf("  %-9s weighted sum + decoder: %6.2f [%.2f]   cpu %6.2f [%.2f]\n", name, a.median,
+                a.min, ac.median, ac.min);
+    std::printf(
+        "  %-9s stylize() with clip rebuild, foot lock, retarget back: %6.2f [%.2f]   "
+        "cpu %6.2f [%.2f]\n",
+        name, b.median, b.min, bc.median, bc.min);
+  }
+
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("\npeak memory (max resident set): %.1f MiB\n", usage.ru_maxrss / 1024.0);
+  return 0;
+}
+
+}  // namespace styleerd::cli
