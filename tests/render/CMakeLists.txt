@@ -1,5 +1,8 @@
-# render_tests: the parts of render/ that need no GL context (cameras). Drawing itself is
-# covered by the editor's smoke test under Xvfb (tests/app/studio).
+# render_tests: the parts of render/ that need no GL context (cameras, image writers). Drawing
+# itself is covered by the editor's smoke test under Xvfb (tests/app/studio).
 styleerd_add_test(render_tests
-  SOURCES orbit_camera_tests.cpp
-  LIBS styleerd_render)
+  SOURCES
+    orbit_camera_tests.cpp
+    png_writer_tests.cpp
+    exr_writer_tests.cpp
+  LIBS styleerd_render stb)
