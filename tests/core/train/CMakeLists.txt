@@ -1,6 +1,7 @@
 styleerd_add_test(core_train_tests
   SOURCES
     content_classifier_tests.cpp
+    dataset_tests.cpp
     discriminator_tests.cpp
     eval_data_tests.cpp
     eval_metrics_tests.cpp
@@ -8,6 +9,7 @@ styleerd_add_test(core_train_tests
     judges_tests.cpp
     labels_tests.cpp
     losses_tests.cpp
+    trainer_tests.cpp
   LIBS styleerd_train)
 target_include_directories(core_train_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_precompile_headers(core_train_tests REUSE_FROM styleerd_model)

@@ -1,0 +1,180 @@
+#include "core/train/trainer.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/io/motion_file.h"
+#include "core/model/model_file.h"
+#include "tests/core/model/model_skeleton_fixture.h"
+#include "tests/test_paths.h"
+
+namespace styleerd {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Six fixture walks in three styles, two contents.
+Dataset fixture_dataset(const fs::path& dir) {
+  const std::vector<std::pair<std::string, std::string>> takes = {
+      {"walk", "normal"}, {"run", "normal"}, {"walk", "proud"},
+      {"run", "proud"},   {"walk", "angry"}, {"run", "angry"}};
+  int id = 1;
+  for (const auto& [content, style] : takes) {
+    Clip clip = test::walking_fixture(48, 0.15f * id);
+    const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
+    REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
+  }
+  Result<Dataset> data = load_dataset(dir.string());
+  REQUIRE(data.ok());
+  return std::move(data).value();
+}
+
+int count_lines(const fs::path& path) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+TEST_CASE("Trainer: bad options and a missing checkpoint are errors") {
+  const fs::path dir = test::temp_dir("trainer-bad");
+  TrainOptions options;
+  options.progress = false;
+  options.data_dir = (dir / "nothing").string();
+  options.out_path = (dir / "m.model").string();
+  Result<TrainSummary> no_data = train_model(options);
+  REQUIRE_FALSE(no_data.ok());
+  CHECK_THAT(no_data.error(), Catch::Contains("not a folder"));
+
+  const fs::path data_dir = test::temp_dir("trainer-bad-data");
+  const Dataset data = fixture_dataset(data_dir);
+  options.out_path = "";
+  CHECK_FALSE(train_model(options, &data).ok());
+  options.out_path = (dir / "m.model").string();
+  options.batch_size = 1;
+  CHECK_FALSE(train_model(options, &data).ok());
+  options.batch_size = 4;
+  options.resume_dir = (dir / "no-such.ckpt").string();
+  Result<TrainSummary> resumed = train_model(options, &data);
+  REQUIRE_FALSE(resumed.ok());
+  CHECK_THAT(resumed.error(), Catch::Contains("no-such.ckpt") && Catch::Contains("checkpoint"));
+}
+
+TEST_CASE("Trainer: the full objective runs, logs, checkpoints and resumes") {
+  const fs::path data_dir = test::temp_dir("trainer-full-data");
+  const Dataset data = fixture_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-full");
+  TrainOptions options;
+  options.out_path = (dir / "m.model").string();
+  options.epochs = 2;
+  options.classifier_epochs = 1;
+  options.batch_size = 6;
+  options.progress = false;
+  Result<TrainSummary> summary = train_model(options, &data);
+  REQUIRE(summary.ok());
+  CHECK(summary->generator_epochs == 2);
+  REQUIRE(summary->log.size() == 3);  // 1 classifier + 2 generator epochs
+  const EpochLog& last = summary->log.back();
+  CHECK(last.stage == "generator");
+  CHECK(last.adv > 0.0);
+  CHECK(last.per > 0.0);
+  CHECK(last.cri > 0.0);
+  CHECK(last.rec == Approx(last.quat + 0.5 * last.pos + last.vel).epsilon(1e-3));
+  CHECK(count_lines(dir / "m.model.csv") == 1 + 3);
+  CHECK(fs::exists(dir / "m.model.ckpt" / "state.txt"));
+
+  Result<ModelFile> model = read_model_file(options.out_path);
+  REQUIRE(model.ok());
+  CHECK(model->styles == std::vector<std::string>{"angry", "normal", "proud"});
+  CHECK(model->contents == std::vector<std::string>{"run", "walk"});
+
+  // Resume for one more epoch: the epoch count continues and the CSV grows.
+  options.resume_dir = (dir / "m.model.ckpt").string();
+  options.epochs = 3;
+  Result<TrainSummary> resumed = train_model(options, &data);
+  REQUIRE(resumed.ok());
+  CHECK(resumed->generator_epochs == 3);
+  REQUIRE(resumed->log.size() == 1);  // the classifier is not trained again
+  CHECK(resumed->log[0].epoch == 3);
+  CHECK(count_lines(dir / "m.model.csv") == 1 + 4);
+}
+
+TEST_CASE("Trainer: ablations switch their losses off") {
+  const fs::path data_dir = test::temp_dir("trainer-ablation-data");
+  const Dataset data = fixture_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-ablation");
+  TrainOptions options;
+  options.out_path = (dir / "m.model").string();
+  options.epochs = 1;
+  options.batch_size = 6;
+  options.progress = false;
+  options.reconstruction_only = true;
+  Result<TrainSummary> rec_only = train_model(options, &data);
+  REQUIRE(rec_only.ok());
+  REQUIRE(rec_only->log.size() == 1);  // no classifier stage without the perceptual loss
+  CHECK(rec_only->log[0].adv == 0.0);
+  CHECK(rec_only->log[0].per == 0.0);
+  CHECK(rec_only->log[0].cri == 0.0);
+
+  options.reconstruction_only = false;
+  options.adversarial = false;
+  options.learned_initial_states = false;
+  options.classifier_epochs = 1;
+  Result<TrainSummary> no_adv = train_model(options, &data);
+  REQUIRE(no_adv.ok());
+  CHECK(no_adv->log.back().adv == 0.0);
+  CHECK(no_adv->log.back().per > 0.0);
+  Result<ModelFile> model = read_model_file(options.out_path);
+  REQUIRE(model.ok());
+  CHECK_FALSE(model->network.learned_initial_states);
+}
+
+TEST_CASE("Trainer: routing by branch gives the same losses as running every branch") {
+  const fs::path data_dir = test::temp_dir("trainer-routing-data");
+  const Dataset data = fixture_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-routing");
+  TrainOptions options;
+  options.out_path = (dir / "m.model").string();
+  options.epochs = 1;
+  options.classifier_epochs = 1;
+  options.batch_size = 12;
+  options.max_batches_per_epoch = 1;
+  options.progress = false;
+  Result<TrainSummary> routed = train_model(options, &data);
+  options.routed = false;
+  Result<TrainSummary> unrouted = train_model(options, &data);
+  REQUIRE(routed.ok());
+  REQUIRE(unrouted.ok());
+  const EpochLog& a = routed->log.back();
+  const EpochLog& b = unrouted->log.back();
+  CHECK(a.rec == Approx(b.rec).epsilon(1e-4));
+  CHECK(a.adv == Approx(b.adv).epsilon(1e-4));
+  CHECK(a.per == Approx(b.per).epsilon(1e-4));
+  CHECK(a.cri == Approx(b.cri).epsilon(1e-4));
+}
+
+TEST_CASE("Trainer: a short run on shared clips lowers the reconstruction loss") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/train");
+  TrainOptions options;
+  options.data_dir = (test::shared_data() / "bandai2/train").string();
+  options.dataset.name_filters = {"_walk_normal_0", "_walk_elderly_0", "_walk_feminine_0"};
+  const fs::path dir = test::temp_dir("trainer-shared");
+  options.out_path = (dir / "m.model").string();
+  options.epochs = 6;
+  options.batch_size = 32;
+  options.max_batches_per_epoch = 8;
+  options.reconstruction_only = true;
+  options.lr_generator = 1e-3;  // a few dozen steps must show progress
+  options.progress = false;
+  Result<TrainSummary> summary = train_model(options);
+  REQUIRE(summary.ok());
+  INFO("L_rec " << summary->initial_rec << " -> " << summary->final_rec);
+  // Measured: 1.58 -> 1.29 after these 48 steps.
+  CHECK(summary->final_rec < 0.9 * summary->initial_rec);
+}
+
+}  // namespace
+}  // namespace styleerd
