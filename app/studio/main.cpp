@@ -2,6 +2,7 @@
 // example_glfw_opengl3: poll, new frame, panels, render, swap. Everything else is the
 // Editor's (editor.h) and the panels' (panels/panels.h).
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -31,6 +32,10 @@ void on_drop(GLFWwindow* window, int count, const char** paths) {
   auto* editor = static_cast<styleerd::studio::Editor*>(glfwGetWindowUserPointer(window));
   for (int i = 0; i < count; ++i) editor->state().requests.open_files.emplace_back(paths[i]);
 }
+
+// Ctrl+C or a kill from the terminal closes the window normally, so settings are saved.
+volatile std::sig_atomic_t g_stop_requested = 0;
+void on_stop_signal(int) { g_stop_requested = 1; }
 
 void on_glfw_error(int code, const char* description) {
   std::fprintf(stderr, "styleerd-studio: GLFW error %d: %s\n", code, description);
@@ -68,6 +73,8 @@ int main(int argc, char** argv) {
     }
   }
 
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) {
     std::fprintf(stderr, "styleerd-studio: cannot initialise GLFW (no display?)\n");
@@ -122,7 +129,7 @@ int main(int argc, char** argv) {
   }
 
   auto last = std::chrono::steady_clock::now();
-  while (!glfwWindowShouldClose(window) && !editor.should_quit()) {
+  while (!glfwWindowShouldClose(window) && !editor.should_quit() && !g_stop_requested) {
     glfwPollEvents();
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
