@@ -118,7 +118,9 @@ struct Judges::Impl {
 
   void build() {
     style = WindowClassifier(7 * num_joints, static_cast<int>(styles.size()), false);
-    content = WindowClassifier(7 * num_joints, static_cast<int>(contents.size()), true);
+    // No InstanceNorm in the content judge: with mean pooling after it, a normalized last
+    // layer keeps too little (it stalled near chance on bandai2 in a first run).
+    content = WindowClassifier(7 * num_joints, static_cast<int>(contents.size()), false);
     dae = DenoisingAutoencoder(num_joints);
   }
   void eval() {

@@ -15,6 +15,8 @@
 //   encoder activations averaged over the window.
 // Classifiers pool over time, so they accept any window of at least 10 frames; they are
 // trained on full windows and 10-23 frame crops, with rotation noise and blur augmentation.
+// Neither classifier uses InstanceNorm (unlike the generator's content classifier D_C): they
+// judge, they do not supply style-free features.
 #pragma once
 
 #include <cstdint>
