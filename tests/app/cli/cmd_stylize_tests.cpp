@@ -1,0 +1,172 @@
+// styleerd stylize and styleerd bench, run as the real binary. The cases that stylize need a
+// trained model: $STYLEERD_MODEL or assets/models/styleerd_default.model; without one they
+// skip with a message.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "core/io/motion_file.h"
+#include "core/motion/forward_kinematics.h"
+#include "tests/app/cli/run_cli.h"
+#include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/test_paths.h"
+
+using namespace styleerd;
+using styleerd::test::run_styleerd;
+using styleerd::test::temp_dir;
+
+namespace {
+
+std::string model_for_tests() {
+  if (const char* env = std::getenv("STYLEERD_MODEL"); env && *env) return env;
+  return std::string(STYLEERD_SOURCE_DIR) + "/assets/models/styleerd_default.model";
+}
+
+#define SKIP_WITHOUT_MODEL()                                                           \
+  do {                                                                                 \
+    if (!std::filesystem::is_regular_file(model_for_tests())) {                        \
+      WARN("skipped: no model at '" << model_for_tests() << "' (set STYLEERD_MODEL)"); \
+      return;                                                                          \
+    }                                                                                  \
+  } while (0)
+
+// A CMU-like walk-ish clip written as BVH (fingers included), 30 fps.
+std::string write_input(const std::filesystem::path& dir) {
+  Clip clip = test::swinging_clip(test::cmu_like_skeleton(), 40);
+  clip.name = "walker";
+  const std::string path = (dir / "walker.bvh").string();
+  REQUIRE(write_motion(clip, path).ok());
+  return path;
+}
+
+float max_distance(const Clip& a, const Clip& b) {
+  REQUIRE(a.num_frames() == b.num_frames());
+  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+  REQUIRE(pa.size() == pb.size());
+  float worst = 0;
+  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("styleerd stylize: usage errors exit 2 and say what is wrong") {
+  auto run = run_styleerd({"stylize", "--help"});
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("--alpha-curve"));
+
+  run = run_styleerd({"stylize", "in.bvh", "--style", "elderly"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("-o OUT"));
+
+  run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("--style"));
+
+  run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--bogus"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("bogus"));
+
+  run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--alpha", "much"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("alpha"));
+}
+
+TEST_CASE("styleerd stylize and bench: a missing model file is named") {
+  auto run = run_styleerd(
+      {"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--model", "/nonexistent/m.model"});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains("/nonexistent/m.model"));
+
+  run = run_styleerd({"bench", "--model", "/nonexistent/m.model"});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains("/nonexistent/m.model"));
+
+  run = run_styleerd({"bench", "--repeats", "0"});
+  CHECK(run.exit_code == 2);
+  run = run_styleerd({"bench", "--help"});
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("slider"));
+}
+
+TEST_CASE("styleerd stylize: bad labels, mix, curve and map files") {
+  SKIP_WITHOUT_MODEL();
+  const auto dir = temp_dir("cli-stylize-errors");
+  const std::string in = write_input(dir);
+  const std::string out = (dir / "out.bvh").string();
+  const std::string model = model_for_tests();
+
+  auto run = run_styleerd({"stylize", in, "-o", out, "--style", "nosuch", "--model", model});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("nosuch") && Catch::Contains("normal"));
+
+  run = run_styleerd(
+      {"stylize", in, "-o", out, "--style", "normal", "--mix", "normal", "--model", model});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("STYLE:WEIGHT"));
+
+  run = run_styleerd(
+      {"stylize", in, "-o", out, "--style", "normal", "--content", "juggle", "--model", model});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("juggle"));
+
+  const std::string curve = (dir / "curve.txt").string();
+  std::ofstream(curve) << "0 0\n1 x\n";
+  run = run_styleerd(
+      {"stylize", in, "-o", out, "--style", "normal", "--alpha-curve", curve, "--model", model});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains("curve.txt:2"));
+
+  const std::string map = (dir / "map.json").string();
+  std::ofstream(map) << "{\"joints\": {\"Hips\": \"NoSuchJoint\"}}";
+  run =
+      run_styleerd({"stylize", in, "-o", out, "--style", "normal", "--map", map, "--model", model});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains("NoSuchJoint"));
+  CHECK_FALSE(std::filesystem::exists(out));
+}
+
+TEST_CASE("styleerd stylize writes the result on the input skeleton; online agrees") {
+  SKIP_WITHOUT_MODEL();
+  const auto dir = temp_dir("cli-stylize");
+  const std::string in = write_input(dir);
+  const std::string model = model_for_tests();
+  const std::string whole = (dir / "whole.bvh").string();
+  const std::string online = (dir / "online.bvh").string();
+  const std::string map = (dir / "used_map.json").string();
+  auto run = run_styleerd({"stylize", in, "-o", whole, "--style", "elderly", "--alpha", "0.8",
+                           "--save-map", map, "--model", model});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("foot slide"));
+  run = run_styleerd({"stylize", in, "-o", online, "--style", "elderly", "--alpha", "0.8",
+                      "--online", "--model", model});
+  REQUIRE(run.exit_code == 0);
+
+  Result<Clip> input = read_motion(in);
+  Result<Clip> a = read_motion(whole);
+  Result<Clip> b = read_motion(online);
+  REQUIRE(input.ok());
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  CHECK(a->skeleton.names == input->skeleton.names);
+  CHECK(a->num_frames() == input->num_frames());
+  CHECK(a->validate().empty());
+  // Both modes give the same motion (up to the BVH text's rounding, well below 1 mm).
+  CHECK(max_distance(*a, *b) < 1e-3f);
+  // The finger helper has no model counterpart and keeps its input rotation.
+  const int finger = input->skeleton.find("LeftFingerBase");
+  for (int f = 0; f < a->num_frames(); ++f) {
+    CHECK(std::abs(glm::dot(a->rotations(f)[finger], input->rotations(f)[finger])) > 0.9999f);
+  }
+  // The saved joint map loads back and reproduces the same result.
+  const std::string again = (dir / "again.bvh").string();
+  run = run_styleerd({"stylize", in, "-o", again, "--style", "elderly", "--alpha", "0.8", "--map",
+                      map, "--model", model});
+  REQUIRE(run.exit_code == 0);
+  Result<Clip> c = read_motion(again);
+  REQUIRE(c.ok());
+  CHECK(max_distance(*a, *c) < 1e-6f);
+}
