@@ -187,10 +187,15 @@ int run_bench(const std::vector<std::string>& argv) {
   std::vector<float> out(F);
   std::vector<float> online_out[2];
   std::printf("online, per frame (%d-frame stream):\n", T);
-  for (Backend backend : {Backend::kTorch, Backend::kFast}) {
+  std::vector<float> scratch(frames.size());
+  for (int config = 0; config < 4; ++config) {
+    // all branches advancing (exact style switching), then the active ones only
+    const Backend backend = config % 2 == 0 ? Backend::kTorch : Backend::kFast;
+    const bool active_only = config >= 2;
     s.set_backend(backend);
+    s.set_options({.foot_lock = true, .online_active_branches_only = active_only});
     std::vector<double> per_frame_us, per_frame_cpu_us;
-    std::vector<float>& keep = online_out[backend == Backend::kFast];
+    std::vector<float>& keep = active_only ? scratch : online_out[backend == Backend::kFast];
     keep.assign(frames.size(), 0.0f);
     for (int r = 0; r < repeats + 1; ++r) {
       if (Status st = s.reset(input_style, content); !st) return 1;
@@ -210,10 +215,12 @@ int run_bench(const std::vector<std::string>& argv) {
       }
     }
     const Stat st = stat_of(per_frame_us), cpu = stat_of(per_frame_cpu_us);
-    std::printf("  %-9s %9.1f us/frame [%.1f]   cpu %9.1f us/frame [%.1f]\n",
-                backend == Backend::kFast ? "fast path" : "LibTorch", st.median, st.min, cpu.median,
-                cpu.min);
+    std::printf("  %-9s %-22s %9.1f us/frame [%.1f]   cpu %9.1f us/frame [%.1f]\n",
+                backend == Backend::kFast ? "fast path" : "LibTorch",
+                active_only ? "active branches only" : "all branches", st.median, st.min,
+                cpu.median, cpu.min);
   }
+  s.set_options({});
   float max_diff = 0;
   for (int f = 0; f < T; ++f) {
     for (int k = 0; k < s.layout().contact_offset(); ++k) {

@@ -173,6 +173,7 @@ struct Stylizer::Impl {
   int stream_style = -1, stream_content = -1;
   std::vector<LstmState> torch_states;   // neutral first, then branches
   std::vector<BranchState> fast_states;  // same order
+  std::vector<char> branch_running;      // per branch: stepped on the previous frame
   std::vector<float> x_norm, z, z_prime, branch_out, weights, rotations, velocities;
 
   // Whole-clip state.
@@ -257,7 +258,6 @@ struct Stylizer::Impl {
   Result<Clip> finish_clip();
 };
 
-
 Stylizer::Stylizer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Stylizer::~Stylizer() = default;
 
@@ -328,6 +328,7 @@ Status Stylizer::reset(int input_style, int content) {
   m.stream_content = content;
   m.fast.set_labels(input_style, content);
   m.fast.init_state(-1, content, m.fast_states[0]);
+  m.branch_running.assign(m.num_branches, 1);
   for (int b = 0; b < m.num_branches; ++b) m.fast.init_state(b, 0, m.fast_states[1 + b]);
   Status s = guard_torch("stylizer", [&] {
     torch::NoGradGuard no_grad;
@@ -368,10 +369,20 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
   if (m.backend == Backend::kFast) {
     m.fast.encode(m.x_norm.data(), m.z.data());
     m.fast.branch_step(-1, m.z.data(), m.fast_states[0], m.z_prime.data());
-    // Every branch advances, so a style change later in the stream finds its state current.
+    // Every branch advances, so a style change later in the stream finds its state current
+    // (unless the options ask for active branches only).
     for (int b = 0; b < m.num_branches; ++b) {
-      m.fast.branch_step(b, m.z.data(), m.fast_states[1 + b], m.branch_out.data());
       const float w = m.weights[m.shape.style_of_branch(b)];
+      if (m.options.online_active_branches_only) {
+        const bool active = w != 0.0f;
+        if (!active) {
+          if (m.branch_running[b]) m.fast.init_state(b, 0, m.fast_states[1 + b]);
+          m.branch_running[b] = false;
+          continue;
+        }
+        m.branch_running[b] = true;
+      }
+      m.fast.branch_step(b, m.z.data(), m.fast_states[1 + b], m.branch_out.data());
       for (int k = 0; k < m.latent; ++k) m.z_prime[k] += w * m.branch_out[k];
     }
     m.fast.decode(m.z_prime.data(), m.weights.data(), m.rotations.data(), m.velocities.data());
@@ -387,6 +398,16 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
       m.torch_states[0] = n.state;
       torch::Tensor zp = n.output;
       for (int b = 0; b < m.num_branches; ++b) {
+        if (m.options.online_active_branches_only &&
+            m.weights[m.shape.style_of_branch(b)] == 0.0f) {
+          if (m.branch_running[b]) {
+            m.torch_states[1 + b] =
+                m.generator->style_branch(b)->initial_state(torch::zeros({1}, torch::kInt64));
+          }
+          m.branch_running[b] = false;
+          continue;
+        }
+        m.branch_running[b] = true;
         BranchOutput o = m.generator->style_branch(b)(z, m.torch_states[1 + b]);
         m.torch_states[1 + b] = o.state;
         zp = zp + m.weights[m.shape.style_of_branch(b)] * o.output;

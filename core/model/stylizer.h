@@ -75,6 +75,11 @@ enum class Backend { kTorch, kFast };
 
 struct StylizeOptions {
   bool foot_lock = true;  // hold planted input feet in place in the output (foot_lock.h)
+  // Online only: advance just the branches whose weight is not zero (about 3x faster for a
+  // single target style). A branch that gains weight later then starts from its learned
+  // initial state at that frame instead of having run from the stream's start, so the
+  // result differs from the whole-clip one after a style switch. Off by default.
+  bool online_active_branches_only = false;
 };
 
 // The model a command or the editor loads when given none: $STYLEERD_MODEL when set, else

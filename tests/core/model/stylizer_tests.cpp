@@ -290,3 +290,20 @@ TEST_CASE("stylize returns the clip on the source skeleton; foot lock is switcha
   }
   CHECK(head_diff < 1e-6f);
 }
+
+TEST_CASE("Online with active branches only equals all branches while the style stays") {
+  std::unique_ptr<Stylizer> s = load_tiny();
+  REQUIRE(s->prepare(test::walking_fixture(30), 1, 0).ok());
+  const std::vector<float> raw(s->prepared_features().begin(), s->prepared_features().end());
+  StyleCurve curve;
+  curve.control = {2, 0.9f, -1, 0.0f};
+  curve.keys = {{0.0, 0.9f}};
+  for (Backend backend : {Backend::kFast, Backend::kTorch}) {
+    s->set_backend(backend);
+    s->set_options({});
+    const std::vector<float> all = run_online(*s, raw, 1, 0, curve);
+    s->set_options({.foot_lock = true, .online_active_branches_only = true});
+    const std::vector<float> active = run_online(*s, raw, 1, 0, curve);
+    CHECK(max_diff_network_part(all, active, s->layout()) < 1e-6f);
+  }
+}
