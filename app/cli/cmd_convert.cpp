@@ -4,7 +4,7 @@
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
-#include "core/io/length_unit.h"
+#include "app/cli/motion_options.h"
 #include "core/io/motion_file.h"
 #include "core/motion/resample.h"
 
@@ -46,14 +46,7 @@ int run_convert(const std::vector<std::string>& argv) {
   if (error.empty() && args.has("fps") && !(fps > 0.0 && fps <= 1000.0)) {
     error = "--fps must be between 0 and 1000";
   }
-  if (std::optional<std::string> unit = args.value("unit"); unit && error.empty()) {
-    Result<float> metres = parse_length_unit(*unit);
-    if (metres) {
-      options.metres_per_unit = *metres;
-    } else {
-      error = "--unit: " + metres.error();
-    }
-  }
+  apply_unit_option(args, &options, &error);
   if (!error.empty()) {
     std::fprintf(stderr, "styleerd convert: %s\n", error.c_str());
     return 2;

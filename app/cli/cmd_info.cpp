@@ -5,7 +5,7 @@
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
-#include "core/io/length_unit.h"
+#include "app/cli/motion_options.h"
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
 
@@ -56,14 +56,7 @@ int run_info(const std::vector<std::string>& argv) {
   ReadOptions options;
   options.sample_fps = args.number_or("fps", 0.0, &error);
   options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
-  if (std::optional<std::string> unit = args.value("unit"); unit && error.empty()) {
-    Result<float> metres = parse_length_unit(*unit);
-    if (metres) {
-      options.metres_per_unit = *metres;
-    } else {
-      error = "--unit: " + metres.error();
-    }
-  }
+  apply_unit_option(args, &options, &error);
   if (!error.empty()) {
     std::fprintf(stderr, "styleerd info: %s\n", error.c_str());
     return 2;

@@ -1,0 +1,26 @@
+// Options shared by the subcommands that read motion files.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "app/cli/cli_args.h"
+#include "core/io/length_unit.h"
+#include "core/io/motion_file.h"
+
+namespace styleerd::cli {
+
+// Applies `--unit U` (cm, m, mm, inch or metres per unit) to options. On a bad unit sets
+// *error, unless an earlier error is already there.
+inline void apply_unit_option(const Args& args, ReadOptions* options, std::string* error) {
+  std::optional<std::string> unit = args.value("unit");
+  if (!unit || !error->empty()) return;
+  Result<float> metres = parse_length_unit(*unit);
+  if (metres) {
+    options->metres_per_unit = *metres;
+  } else {
+    *error = "--unit: " + metres.error();
+  }
+}
+
+}  // namespace styleerd::cli
