@@ -10,6 +10,7 @@
 #include "core/io/bvh_reader.h"
 #include "core/io/euler_angles.h"
 #include "core/motion/forward_kinematics.h"
+#include "tests/core/io/joint_distance.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -22,28 +23,7 @@ namespace {
 // read -> write -> read keeps every world joint position within this, in file units.
 constexpr float kRoundTripUnits = 1e-3f;
 
-// The largest distance, in file units, between the world positions of joints with the same
-// name in two clips.
-float max_joint_distance_units(const Clip& a, const Clip& b) {
-  REQUIRE(a.num_frames() == b.num_frames());
-  REQUIRE(a.num_joints() == b.num_joints());
-  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
-  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
-  const int n = a.num_joints();
-  std::vector<int> b_index(n);
-  for (int j = 0; j < n; ++j) {
-    b_index[j] = b.skeleton.find(a.skeleton.names[j]);
-    REQUIRE(b_index[j] >= 0);
-  }
-  float worst = 0.0f;
-  for (int f = 0; f < a.num_frames(); ++f) {
-    for (int j = 0; j < n; ++j) {
-      worst = std::max(worst, glm::length(pa[static_cast<size_t>(f) * n + j] -
-                                          pb[static_cast<size_t>(f) * n + b_index[j]]));
-    }
-  }
-  return worst / a.source.metres_per_unit;
-}
+using test::max_joint_distance_units;
 
 // Writes and reads back, with the clip's own unit or (guess) letting the reader decide.
 Clip round_trip(const Clip& clip, bool guess = false) {

@@ -21,6 +21,7 @@
 #include "core/io/gltf_reader.h"
 #include "core/io/gltf_writer.h"
 #include "core/motion/forward_kinematics.h"
+#include "tests/core/io/joint_distance.h"
 #include "tests/test_paths.h"
 
 namespace styleerd {
@@ -62,28 +63,7 @@ glm::vec3 world_position(const Clip& clip, int frame, const std::string& joint) 
 
 float same_rotation(const glm::quat& a, const glm::quat& b) { return std::abs(glm::dot(a, b)); }
 
-// The largest distance between the world positions of same-named joints of two clips, in
-// file units of a's source.
-float max_joint_distance_units(const Clip& a, const Clip& b) {
-  REQUIRE(a.num_frames() == b.num_frames());
-  REQUIRE(a.num_joints() == b.num_joints());
-  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
-  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
-  const int n = a.num_joints();
-  std::vector<int> b_index(n);
-  for (int j = 0; j < n; ++j) {
-    b_index[j] = b.skeleton.find(a.skeleton.names[j]);
-    REQUIRE(b_index[j] >= 0);
-  }
-  float worst = 0.0f;
-  for (int f = 0; f < a.num_frames(); ++f) {
-    for (int j = 0; j < n; ++j) {
-      worst = std::max(worst, glm::length(pa[static_cast<size_t>(f) * n + j] -
-                                          pb[static_cast<size_t>(f) * n + b_index[j]]));
-    }
-  }
-  return worst / a.source.metres_per_unit;
-}
+using test::max_joint_distance_units;
 
 // The JSON of a written .gltf, or the JSON chunk of a .glb.
 nlohmann::json document_json(const std::string& path) {
