@@ -5,6 +5,7 @@ add_library(styleerd_render STATIC
   shader_program.cpp
   orbit_camera.cpp
   scene_renderer.cpp
+  contact_shadows.cpp
   offscreen_target.cpp
   png_writer.cpp
   exr_writer.cpp

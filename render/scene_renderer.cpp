@@ -4,8 +4,6 @@
 #include <cmath>
 #include <cstddef>
 
-#include <glm/gtc/type_ptr.hpp>
-
 #include "render/gl.h"
 
 namespace styleerd::render {
@@ -14,23 +12,24 @@ namespace {
 
 constexpr int kStacks = 8;
 constexpr int kSlices = 12;
-constexpr int kMaxShadowSegments = 96;  // matches ground.frag
 constexpr float kJointRadiusScale = 1.35f;
-constexpr float kShadowFadeHeight_m = 1.2f;  // matches ground.frag
 
 }  // namespace
 
 SceneRenderer::~SceneRenderer() {
-  const unsigned buffers[] = {vbo_sphere_, ibo_sphere_, vbo_instances_, vbo_ground_};
+  const unsigned buffers[] = {vbo_sphere_, ibo_sphere_, vbo_instances_, vbo_ground_, vbo_shadows_};
   for (unsigned b : buffers)
     if (b) glDeleteBuffers(1, &b);
   if (vao_sphere_) glDeleteVertexArrays(1, &vao_sphere_);
   if (vao_ground_) glDeleteVertexArrays(1, &vao_ground_);
+  if (vao_shadows_) glDeleteVertexArrays(1, &vao_shadows_);
 }
 
 Status SceneRenderer::init(const std::string& shader_dir) {
   if (Status s = bones_.load(shader_dir + "/bones.vert", shader_dir + "/bones.frag"); !s) return s;
   if (Status s = ground_.load(shader_dir + "/ground.vert", shader_dir + "/ground.frag"); !s)
+    return s;
+  if (Status s = shadow_.load(shader_dir + "/shadow.vert", shader_dir + "/ground.frag"); !s)
     return s;
 
   // Unit sphere; the vertex shader stretches it into a capsule along the bone.
@@ -97,8 +96,26 @@ Status SceneRenderer::init(const std::string& shader_dir) {
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
   glBindVertexArray(0);
+
+  // The shadow rectangles: the same two triangles, one instance per bone.
+  glGenVertexArrays(1, &vao_shadows_);
+  glBindVertexArray(vao_shadows_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_ground_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  glGenBuffers(1, &vbo_shadows_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_shadows_);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(ShadowSegment),
+                        reinterpret_cast<void*>(offsetof(ShadowSegment, ends)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, sizeof(ShadowSegment),
+                        reinterpret_cast<void*>(offsetof(ShadowSegment, params)));
+  glVertexAttribDivisor(1, 1);
+  glVertexAttribDivisor(2, 1);
+  glBindVertexArray(0);
   instances_.reserve(256);
-  segments_.reserve(2 * kMaxShadowSegments);
+  shadows_.segments.reserve(kMaxShadowSegments);
   return Status::Ok();
 }
 
@@ -129,10 +146,16 @@ void SceneRenderer::draw_instances(const OrbitCamera& camera, const glm::mat4& v
   bones_.set("u_light_dir", glm::normalize(glm::vec3(0.4f, 0.85f, 0.35f)));
   bones_.set("u_camera_pos", camera.eye());
   glBindVertexArray(vao_sphere_);
+  // The sphere's triangles wind counter-clockwise seen from outside, and the capsule basis is
+  // right-handed, so back faces can go: on software GL they were half the shaded pixels.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   glDrawElementsInstanced(GL_TRIANGLES, sphere_index_count_, GL_UNSIGNED_INT, nullptr,
                           static_cast<GLsizei>(instances_.size()));
   triangles_ +=
       static_cast<long long>(sphere_index_count_ / 3) * static_cast<long long>(instances_.size());
+  glDisable(GL_CULL_FACE);
   glBindVertexArray(0);
 }
 
@@ -156,48 +179,17 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
       static_cast<float>(viewport.width_px) / static_cast<float>(std::max(viewport.height_px, 1));
   const glm::mat4 view_projection = viewport.camera.projection(aspect) * viewport.camera.view();
 
-  // Shadow segments: every bone of every opaque character, up to the shader's limit.
-  segments_.clear();
-  for (const CharacterDraw& c : viewport.characters) {
-    if (c.color.a < 1.0f) continue;
-    const size_t n = std::min(c.world_positions.size(), c.parents.size());
-    for (size_t j = 0; j < n && segments_.size() < 2 * kMaxShadowSegments; ++j) {
-      const int parent = c.parents[j];
-      if (parent < 0) continue;
-      const glm::vec3 a = c.world_positions[static_cast<size_t>(parent)];
-      const glm::vec3 b = c.world_positions[j];
-      // ground.frag fades a shadow out by 1.2 m above the floor: higher bones add nothing,
-      // and leaving them out halves the per-pixel loop.
-      if (std::min(a.y, b.y) >= kShadowFadeHeight_m) continue;
-      segments_.emplace_back(a, c.bone_radius_m);
-      segments_.emplace_back(b, 0.0f);
-    }
-  }
-  ground_.use();
-  ground_.set("u_view_projection", view_projection);
-  ground_.set("u_centre", viewport.ground_centre);
-  ground_.set("u_half_size", viewport.ground_half_size_m);
-  ground_.set("u_ground_color", glm::vec3(0.30f, 0.31f, 0.33f));
-  ground_.set("u_line_color", glm::vec3(0.52f, 0.54f, 0.57f));
-  ground_.set("u_num_segments", static_cast<int>(segments_.size() / 2));
-  // A circle around every segment's shadow: spread = radius + 0.05 + 0.25 * height, and
-  // shadows fade out by 1.2 m height (ground.frag).
-  glm::vec2 lo(1e9f), hi(-1e9f);
-  float reach = 0.0f;
-  for (size_t i = 0; i < segments_.size(); i += 2) {
-    for (size_t e = i; e < i + 2; ++e) {
-      lo = glm::min(lo, glm::vec2(segments_[e].x, segments_[e].z));
-      hi = glm::max(hi, glm::vec2(segments_[e].x, segments_[e].z));
-    }
-    reach = std::max(reach, segments_[i].w + 0.05f + 0.25f * kShadowFadeHeight_m);
-  }
-  const glm::vec2 centre = segments_.empty() ? glm::vec2(0.0f) : 0.5f * (lo + hi);
-  const float radius = segments_.empty() ? 0.0f : 0.5f * glm::length(hi - lo) + reach;
-  ground_.set("u_shadow_bounds", glm::vec3(centre, radius));
-  if (!segments_.empty()) {
-    glUniform4fv(ground_.location("u_segments"), static_cast<GLsizei>(segments_.size()),
-                 glm::value_ptr(segments_[0]));
-  }
+  auto set_floor_uniforms = [&](const ShaderProgram& program, int shadow_pass) {
+    program.use();
+    program.set("u_view_projection", view_projection);
+    program.set("u_centre", viewport.ground_centre);
+    program.set("u_half_size", viewport.ground_half_size_m);
+    program.set("u_ground_color", glm::vec3(0.30f, 0.31f, 0.33f));
+    program.set("u_line_color", glm::vec3(0.52f, 0.54f, 0.57f));
+    program.set("u_background", viewport.background);
+    program.set("u_shadow_pass", shadow_pass);
+  };
+  set_floor_uniforms(ground_, 0);
   glBindVertexArray(vao_ground_);
   // Pushed back a little so that a foot resting on the floor is never cut by it.
   glEnable(GL_POLYGON_OFFSET_FILL);
@@ -205,6 +197,24 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
   glDrawArrays(GL_TRIANGLES, 0, 6);
   glDisable(GL_POLYGON_OFFSET_FILL);
   triangles_ += 2;
+
+  // Contact shadows: one floor rectangle per bone, the darkest value kept per pixel. Nothing
+  // but the floor is drawn yet, so they need no depth test.
+  build_contact_shadows(viewport.characters, shadows_);
+  if (!shadows_.segments.empty()) {
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_shadows_);
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(shadows_.segments.size() * sizeof(ShadowSegment)),
+                 shadows_.segments.data(), GL_STREAM_DRAW);
+    set_floor_uniforms(shadow_, 1);
+    glBindVertexArray(vao_shadows_);
+    glDisable(GL_DEPTH_TEST);
+    glBlendEquation(GL_MIN);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, 6, static_cast<GLsizei>(shadows_.segments.size()));
+    glBlendEquation(GL_FUNC_ADD);
+    glEnable(GL_DEPTH_TEST);
+    triangles_ += 2 * static_cast<long long>(shadows_.segments.size());
+  }
 
   instances_.clear();
   for (const CharacterDraw& c : viewport.characters)

@@ -1,5 +1,5 @@
 // SceneRenderer: draws characters (a shaded capsule per bone, a sphere per joint) on a ground
-// grid with a soft contact shadow, into a rectangle of the current framebuffer. OpenGL 3.3
+// grid with soft contact shadows, into a rectangle of the current framebuffer. OpenGL 3.3
 // core; every call needs the context that init() ran in. Never calls ImGui.
 //
 // Per-frame draws allocate nothing once the buffers have grown to the largest scene seen.
@@ -12,17 +12,12 @@
 #include <glm/glm.hpp>
 
 #include "core/motion/result.h"
+#include "render/character_draw.h"
+#include "render/contact_shadows.h"
 #include "render/orbit_camera.h"
 #include "render/shader_program.h"
 
 namespace styleerd::render {
-
-struct CharacterDraw {
-  std::span<const glm::vec3> world_positions;  // metres, one per joint
-  std::span<const int> parents;                // parents[j] < j, root -1, -2: not drawn
-  glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f};     // linear RGB; alpha < 1 draws it as a ghost
-  float bone_radius_m = 0.03f;
-};
 
 struct ViewportDraw {
   // Rectangle in framebuffer pixels, origin bottom-left (glViewport convention).
@@ -41,7 +36,8 @@ class SceneRenderer {
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
-  // Loads bones.vert/.frag and ground.vert/.frag from shader_dir and builds the meshes.
+  // Loads bones.vert/.frag, ground.vert/.frag and shadow.vert from shader_dir and builds the
+  // meshes.
   Status init(const std::string& shader_dir);
   bool ready() const { return vao_sphere_ != 0; }
 
@@ -64,11 +60,13 @@ class SceneRenderer {
 
   ShaderProgram bones_;
   ShaderProgram ground_;
+  ShaderProgram shadow_;  // shadow.vert + ground.frag
   unsigned vao_sphere_ = 0, vbo_sphere_ = 0, ibo_sphere_ = 0, vbo_instances_ = 0;
   unsigned vao_ground_ = 0, vbo_ground_ = 0;
+  unsigned vao_shadows_ = 0, vbo_shadows_ = 0;
   int sphere_index_count_ = 0;
   std::vector<Instance> instances_;
-  std::vector<glm::vec4> segments_;
+  ContactShadows shadows_;
   long long triangles_ = 0;
 };
 

@@ -14,9 +14,17 @@ void main() {
   vec3 view = normalize(u_camera_pos - v_world);
   float key = max(dot(n, u_light_dir), 0.0);
   float sky = 0.5 + 0.5 * n.y;
-  float rim = pow(1.0 - max(dot(n, view), 0.0), 3.0);
+  float r = 1.0 - max(dot(n, view), 0.0);
+  float rim = r * r * r;
   vec3 h = normalize(u_light_dir + view);
-  float spec = pow(max(dot(n, h), 0.0), 32.0) * 0.25;
+  // s^32 by squaring: pow is an exp and a log per pixel on software GL.
+  float s = max(dot(n, h), 0.0);
+  s *= s;
+  s *= s;
+  s *= s;
+  s *= s;
+  s *= s;
+  float spec = 0.25 * s;
   vec3 base = v_color.rgb;
   vec3 color = base * (0.25 + 0.2 * sky + 0.65 * key) + vec3(spec) + 0.15 * rim * vec3(1.0);
   frag_color = vec4(color, v_color.a);

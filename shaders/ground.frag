@@ -1,52 +1,50 @@
 #version 330 core
-// Ground grid (1 m lines, 0.25 m minor lines, anti-aliased with screen derivatives) and a soft
-// contact shadow: each bone, projected straight down, darkens the floor by its distance.
+// Ground grid (1 m lines, 0.25 m minor lines, anti-aliased with screen derivatives), faded out
+// towards the square's edge over the viewport's background. Two passes share this shader:
+//  - the ground pass (ground.vert) draws the floor, blended over the cleared background;
+//  - the shadow pass (shadow.vert) draws one rectangle per bone near the floor and writes the
+//    same floor darkened by that bone's contact shadow, with blending MIN: where shadows
+//    overlap the darkest wins, so the floor gets the largest shadow (render/contact_shadows.h
+//    has the formula and its CPU twin).
 in vec3 v_world;
+flat in vec4 v_shadow_ends;    // a.xz, b.xz
+flat in vec4 v_shadow_params;  // 1/|ab|^2, 1/spread^2, strength, unused
 
-const int kMaxSegments = 96;
-uniform int u_num_segments;
-uniform vec4 u_segments[2 * kMaxSegments];  // (start.xyz, radius), (end.xyz, unused)
+uniform int u_shadow_pass;   // 0: ground pass, 1: shadow pass
+uniform vec4 u_background;   // the viewport's clear colour (what the ground pass blends over)
 uniform vec3 u_centre;
 uniform float u_half_size;
 uniform vec3 u_ground_color;
 uniform vec3 u_line_color;
-uniform vec3 u_shadow_bounds;  // xz centre and radius of every segment's shadow, metres
 
 out vec4 frag_color;
 
-float grid_line(vec2 p, float spacing, float width_px) {
-  vec2 q = p / spacing;
-  vec2 d = abs(fract(q - 0.5) - 0.5) / max(fwidth(q), vec2(1e-5));
+// 1 on a line of the grid with this spacing, fading to 0 width_px pixels away; p_per_px is
+// fwidth(p), shared by both grids.
+float grid_line(vec2 p, vec2 p_per_px, float spacing, float width_px) {
+  vec2 d = abs(fract(p / spacing - 0.5) - 0.5) * spacing / max(p_per_px, vec2(1e-5));
   return 1.0 - clamp(min(d.x, d.y) / width_px, 0.0, 1.0);
-}
-
-float segment_distance(vec2 p, vec2 a, vec2 b) {
-  vec2 ab = b - a;
-  float t = clamp(dot(p - a, ab) / max(dot(ab, ab), 1e-8), 0.0, 1.0);
-  return length(p - (a + t * ab));
 }
 
 void main() {
   vec2 p = v_world.xz;
-  float major = grid_line(p, 1.0, 1.2);
-  float minor = grid_line(p, 0.25, 0.8) * 0.35;
+  vec2 p_per_px = fwidth(p);
+  float major = grid_line(p, p_per_px, 1.0, 1.2);
+  float minor = grid_line(p, p_per_px, 0.25, 0.8) * 0.35;
   vec3 color = mix(u_ground_color, u_line_color, max(major, minor));
-
-  float shadow = 0.0;
-  // Most of the floor is far from any bone: skip the loop there (it dominates on software GL).
-  int count = length(p - u_shadow_bounds.xy) < u_shadow_bounds.z ? u_num_segments : 0;
-  for (int i = 0; i < count; ++i) {
-    vec4 a = u_segments[2 * i];
-    vec4 b = u_segments[2 * i + 1];
-    float height = max(min(a.y, b.y), 0.0);
-    float d = segment_distance(p, a.xz, b.xz);
-    float spread = a.w + 0.05 + 0.25 * height;
-    float s = (1.0 - smoothstep(0.0, spread, d)) * (1.0 - smoothstep(0.0, 1.2, height));
-    shadow = max(shadow, s);
-  }
-  color *= 1.0 - 0.55 * shadow;
-
   float edge = length(p - u_centre.xz) / u_half_size;
   float fade = 1.0 - smoothstep(0.6, 1.0, edge);
-  frag_color = vec4(color, fade);
+  if (u_shadow_pass == 0) {
+    frag_color = vec4(color, fade);
+    return;
+  }
+
+  vec2 pa = p - v_shadow_ends.xy;
+  vec2 ab = v_shadow_ends.zw - v_shadow_ends.xy;
+  vec2 d = pa - clamp(dot(pa, ab) * v_shadow_params.x, 0.0, 1.0) * ab;
+  float q = max(1.0 - dot(d, d) * v_shadow_params.y, 0.0);
+  float shadow = v_shadow_params.z * q * q;
+  color *= 1.0 - 0.55 * shadow;
+  // What the ground pass's blending (colour: src alpha, alpha: one) made of this pixel.
+  frag_color = vec4(mix(u_background.rgb, color, fade), fade + u_background.a * (1.0 - fade));
 }

@@ -3,6 +3,7 @@
 styleerd_add_test(render_tests
   SOURCES
     orbit_camera_tests.cpp
+    contact_shadows_tests.cpp
     png_writer_tests.cpp
     exr_writer_tests.cpp
   LIBS styleerd_render stb)
