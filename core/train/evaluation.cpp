@@ -119,7 +119,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
                                   {"5-frame blur", 0.0f, 5},
                                   {"noise 2 deg + 5-frame blur", 2.0f, 5}};
   std::map<std::string, FeatureRows> real_rows, real_half[2];
-  std::map<std::string, Counts> real_response, clean_per_style;
+  std::map<std::string, Counts> real_response, clean_per_style, clean_per_content;
   std::map<std::string, int> real_clips;
   std::vector<FeatureRows> clean_rows(test.size());
   for (const Condition& condition : conditions) {
@@ -145,6 +145,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
       content_hits.add(judged->contents, judges.find_content(c.content));
       if (clean) {
         clean_per_style[c.style].add(judged->styles, judges.find_style(c.style));
+        clean_per_content[c.content].add(judged->contents, judges.find_content(c.content));
         FeatureRows& all = real_rows[c.style];
         all.dim = judged->fmd.dim;
         all.append(judged->fmd);
@@ -224,6 +225,8 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     std::map<std::string, std::vector<Counts>> style_hits, content_hits;
     std::map<std::string, Counts> response;
     std::map<std::string, SlideSum> slide_out;
+    // Per input content, at the first alpha: windows judged each content.
+    std::map<std::string, std::vector<int64_t>> content_judged;
     for (const std::string& s : styles) {
       rows[s].resize(num_alphas);
       style_hits[s].resize(num_alphas);
@@ -249,6 +252,12 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
           rows[target][a].dim = judged->fmd.dim;
           rows[target][a].append(judged->fmd);
           if (a == 0) {
+            std::vector<int64_t>& counts = content_judged[input.content];
+            counts.resize(judges.contents().size(), 0);
+            for (int k : judged->contents) {
+              if (k >= 0 && static_cast<size_t>(k) < counts.size())
+                ++counts[static_cast<size_t>(k)];
+            }
             auto first = judge_first_frames(judges, *features, options.response_frames);
             if (!first) return Error{input.path + " -> " + target + ": " + first.error()};
             if (*first >= 0) response[target].add({*first}, judges.find_style(target));
@@ -276,6 +285,28 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
       }
       r.response_accuracy = response[r.style].share();
       r.foot_slide_output_cm_s = slide_out[r.style].mean();
+    }
+    for (const auto& [content, counts] : content_judged) {
+      ContentResult cr;
+      cr.content = content;
+      cr.real_windows = static_cast<int>(clean_per_content[content].total);
+      cr.real_accuracy = clean_per_content[content].share();
+      const int expected = judges.find_content(content);
+      int64_t total = 0, worst = 0;
+      for (size_t k = 0; k < counts.size(); ++k) {
+        total += counts[k];
+        if (static_cast<int>(k) == expected || counts[k] <= worst) continue;
+        worst = counts[k];
+        cr.most_confused = judges.contents()[k];
+      }
+      cr.transferred_windows = static_cast<int>(total);
+      if (total > 0) {
+        cr.transferred_accuracy =
+            expected >= 0 ? static_cast<double>(counts[static_cast<size_t>(expected)]) / total
+                          : 0.0;
+        cr.most_confused_share = static_cast<double>(worst) / static_cast<double>(total);
+      }
+      report.contents.push_back(cr);
     }
   }
   report.seconds =
@@ -365,6 +396,20 @@ std::string format_markdown(const EvalReport& report) {
         "small-sample bias). Accuracies are shares of windows. Foot slide: mean horizontal "
         "speed of heel and toe joints within 2.5 cm of their lowest height. Evaluation took "
      << fixed(report.seconds, 0) << " s.\n";
+  if (!report.contents.empty()) {
+    const std::string al = fixed(report.styles.front().alphas.front().alpha, 1);
+    md << "\n### Content kept, per input content (all targets, alpha " << al << ")\n\n"
+       << "| content | real windows | judge on real | transferred windows | content acc | "
+          "most often judged instead |\n|---|---:|---:|---:|---:|---|\n";
+    for (const ContentResult& c : report.contents) {
+      md << "| " << c.content << " | " << c.real_windows << " | " << percent(c.real_accuracy)
+         << " | " << c.transferred_windows << " | " << percent(c.transferred_accuracy) << " | "
+         << (c.most_confused.empty()
+                 ? std::string("-")
+                 : c.most_confused + " (" + percent(c.most_confused_share) + ")")
+         << " |\n";
+    }
+  }
   return md.str();
 }
 

@@ -59,6 +59,18 @@ struct StyleResult {
   double foot_slide_output_cm_s = 0.0;  // over the outputs at alphas[0]
 };
 
+// Content kept, per input content: how the content judge reads real clips of it and the
+// transferred clips made from them (all targets, the first alpha).
+struct ContentResult {
+  std::string content;
+  int real_windows = 0;
+  double real_accuracy = 0.0;
+  int transferred_windows = 0;
+  double transferred_accuracy = 0.0;
+  std::string most_confused;  // the most frequent wrong judgement of transferred windows
+  double most_confused_share = 0.0;
+};
+
 struct EvalReport {
   int test_clips = 0;
   int window_frames = 0;
@@ -69,6 +81,7 @@ struct EvalReport {
   std::vector<JudgeAccuracy> judges_per_style;  // clean, per real style ("style: name")
   bool has_transfer = false;
   std::vector<StyleResult> styles;
+  std::vector<ContentResult> contents;  // empty without a generator
   double seconds = 0.0;
 };
 

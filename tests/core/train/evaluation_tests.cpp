@@ -62,6 +62,21 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
     CHECK(r.fmd_real_vs_real >= 0.0);
     CHECK(r.inputs == (r.style == "normal" ? styled : neutral));
   }
+  // Per input content: every content of the test clips, each judged on real and transferred
+  // windows; with the identity as generator a content all of whose windows the judge reads
+  // right on real clips is kept in every transferred window too.
+  REQUIRE(report->contents.size() == 10);
+  for (const ContentResult& c : report->contents) {
+    INFO(c.content);
+    CHECK(c.real_windows > 0);
+    CHECK(c.transferred_windows > c.real_windows);  // neutral inputs go to six targets
+    CHECK(c.most_confused != c.content);
+    if (c.real_accuracy == 1.0) {
+      CHECK(c.transferred_accuracy == 1.0);
+      CHECK(c.most_confused.empty());
+    }
+    if (c.transferred_accuracy < 1.0) CHECK_FALSE(c.most_confused.empty());
+  }
   REQUIRE(report->judges.size() == 6);
   CHECK(report->judges[0].condition == "clean");
   CHECK(report->judges[0].windows > 0);
@@ -70,11 +85,14 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
   CHECK(md.find("| clean |") != std::string::npos);
   CHECK(md.find("| **mean** |") != std::string::npos);
   CHECK(md.find("| elderly |") != std::string::npos);
+  CHECK(md.find("### Content kept, per input content") != std::string::npos);
+  CHECK(md.find("| wave-left-hand |") != std::string::npos);
 
   // Without a generator: judges and floors only.
   auto floors = evaluate(**judges, *test_clips, {}, eval_options);
   REQUIRE(floors);
   CHECK_FALSE(floors->has_transfer);
   CHECK(floors->styles[0].alphas.empty());
+  CHECK(floors->contents.empty());
   CHECK(floors->styles[0].fmd_identity == Approx(report->styles[0].fmd_identity).margin(1e-9));
 }
