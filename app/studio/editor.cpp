@@ -180,6 +180,10 @@ void Editor::process_requests() {
   if (r.quit) quit_ = true;
 }
 
+void Editor::drop_files(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) state_.requests.open_files.push_back(path);
+}
+
 void Editor::open_file(const std::string& path) {
   state_.loading = true;
   ++pending_jobs_;

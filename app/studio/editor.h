@@ -41,6 +41,9 @@ class Editor {
   Status init(const EditorOptions& options);
 
   EditorState& state() { return state_; }
+  // Files dropped onto the window (the GLFW drop callback, and the script's `drop`): opened
+  // in order on the next frame, as from the file browser; the last one stays the input.
+  void drop_files(const std::vector<std::string>& paths);
 
   // Start of a frame: applies finished background work, advances playback by dt_seconds (or
   // one clip frame when a script plays), runs the online stream, and steps the script.

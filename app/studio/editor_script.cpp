@@ -21,9 +21,9 @@ int find_name(const std::vector<std::string>& names, const std::string& name) {
 }  // namespace
 
 bool Editor::busy() const {
-  return pending_jobs_ > 0 || state_.loading || state_.model.preparing || state_.model.stylizing ||
-         frame_export_.active || screenshot_pending_ || script_play_frames_ > 0 ||
-         measure_frames_ > 0;
+  return pending_jobs_ > 0 || !state_.requests.open_files.empty() || state_.loading ||
+         state_.model.preparing || state_.model.stylizing || frame_export_.active ||
+         screenshot_pending_ || script_play_frames_ > 0 || measure_frames_ > 0;
 }
 
 bool Editor::script_waiting() const { return busy() || frames_rendered_ < 3; }
@@ -58,6 +58,8 @@ void Editor::step_script() {
   const bool on = arg == "on";
   if (c.verb == "open") {
     open_file(arg);
+  } else if (c.verb == "drop") {
+    drop_files({arg});
   } else if (c.verb == "demo") {
     open_demo();
   } else if (c.verb == "input-style" || c.verb == "style" || c.verb == "style-b") {
@@ -157,6 +159,16 @@ void Editor::write_status_file() const {
   j["model_loaded"] = state_.model.loaded;
   j["model_message"] = state_.model.message;
   j["input_frames"] = state_.input.num_frames();
+  j["input_name"] = state_.input_name;
+  int errors = 0;
+  std::string last_error;
+  for (const Message& m : state_.messages) {
+    if (m.level != Message::Level::kError) continue;
+    ++errors;
+    last_error = m.text;
+  }
+  j["errors"] = errors;
+  j["last_error"] = last_error;
   j["stylized_frames"] = state_.stylized.num_frames();
   j["online_frames"] = state_.online_frames_done;
   j["reference"] = state_.reference.path;

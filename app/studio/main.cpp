@@ -30,7 +30,7 @@ void print_usage() {
 
 void on_drop(GLFWwindow* window, int count, const char** paths) {
   auto* editor = static_cast<styleerd::studio::Editor*>(glfwGetWindowUserPointer(window));
-  for (int i = 0; i < count; ++i) editor->state().requests.open_files.emplace_back(paths[i]);
+  editor->drop_files(std::vector<std::string>(paths, paths + count));
 }
 
 // Ctrl+C or a kill from the terminal closes the window normally, so settings are saved.

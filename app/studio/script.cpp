@@ -35,6 +35,7 @@ const std::map<std::string, Args>& verbs() {
       {"seek", Args::kNumber},
       {"play", Args::kNumber},
       {"wait", Args::kNone},
+      {"drop", Args::kPath},
       {"screenshot", Args::kPath},
       {"export", Args::kPath},
       {"export-frames", Args::kPathAndWord},

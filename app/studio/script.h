@@ -2,6 +2,8 @@
 // tests under Xvfb and for batch work. One command per line, '#' starts a comment:
 //
 //   open PATH               load a motion file (waits until loaded)
+//   drop PATH               as if the file were dropped onto the window (the drop callback's
+//                           path; several drops in a row open in order)
 //   demo                    load the built-in demo walk
 //   input-style NAME        style of the input clip     content NAME   its content
 //   style NAME              target style A              style-b NAME|none

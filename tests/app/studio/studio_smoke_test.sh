@@ -57,6 +57,35 @@ else
   echo "note: no model found; checking the input and reference viewports and the frame export"
 fi
 "$checker" --status "$work/probe.json" --screenshot "$work/demo.png" --frames "$work/frames" png 8
+
+# Drag and drop, through the drop callback's path: a file that does not exist is reported in
+# the editor (and counted as the script's one failure) and leaves the open clip alone; a real
+# file dropped next becomes the input. With a model the dropped file must be a humanoid (the
+# stylized demo exported above), else stylizing it would be a second error.
+if [ "$model_loaded" = 1 ]; then
+  fixture=$work/demo_stylized.bvh
+else
+  fixture=$(cd "$(dirname "$0")/../../data/bvh" && pwd)/six_channels.bvh
+fi
+cat >"$work/drop.script" <<SCRIPT
+demo
+drop $work/no such file.bvh
+wait
+drop $fixture
+wait
+play 3
+quit
+SCRIPT
+rc=0
+xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/drop.script" \
+  --status "$work/drop.json" || rc=$?
+test "$rc" = 1 || { echo "drop script: exit code $rc, expected 1 (one failed drop)"; exit 1; }
+grep -q '"script_failures": 1' "$work/drop.json" || { echo "drop: expected one failure"; exit 1; }
+grep -q '"errors": 1' "$work/drop.json" || { echo "drop: expected one error message"; exit 1; }
+grep -q '"last_error": "Cannot open .*no such file.bvh' "$work/drop.json" ||
+  { echo "drop: the error does not name the missing file"; cat "$work/drop.json"; exit 1; }
+grep -q "\"input_name\": \"$(basename "$fixture" .bvh)\"" "$work/drop.json" ||
+  { echo "drop: the dropped file is not the input"; cat "$work/drop.json"; exit 1; }
 # Settings persisted beside the private config.
 test -s "$work/config/settings.json"
 echo "smoke test passed"
