@@ -34,6 +34,6 @@ add_executable(styleerd-studio
   panels/messages_panel.cpp
 )
 target_link_libraries(styleerd-studio PRIVATE
-  styleerd_studio_core styleerd_render imgui_backends styleerd_warnings
+  styleerd_studio_core styleerd_train styleerd_render imgui_backends styleerd_warnings
   nlohmann_json::nlohmann_json)
 target_compile_definitions(styleerd-studio PRIVATE STYLEERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -165,6 +165,7 @@ void Editor::process_requests() {
   state_.requests = Requests{};
   if (r.open_demo) open_demo();
   for (const std::string& path : r.open_files) open_file(path);
+  if (r.use_detected_labels && apply_detected_labels()) r.reprepare = true;
   if (r.reprepare) request_prepare();
   if (r.restylize) request_stylize();
   if (r.online_changed) reset_online();
@@ -231,6 +232,10 @@ void Editor::set_input(Character input, const std::string& name) {
   state_.playback.seek_frame(0);
   state_.style.curve_keys.clear();
   state_.style.use_curve = false;
+  state_.style.detected_style.clear();
+  state_.style.detected_content.clear();
+  detect_pending_ = true;
+  ++input_generation_;
   guess_input_labels();
   frame_camera();
   request_prepare();

@@ -17,6 +17,7 @@
 #include "app/studio/job_queue.h"
 #include "app/studio/script.h"
 #include "core/model/stylizer.h"
+#include "core/train/judges.h"
 #include "render/offscreen_target.h"
 #include "render/scene_renderer.h"
 
@@ -74,6 +75,8 @@ class Editor {
   void apply_vocabulary(const std::vector<std::string>& styles,
                         const std::vector<std::string>& contents, int neutral);
   void guess_input_labels();
+  void request_detect();         // the judges read the prepared input (once per clip)
+  bool apply_detected_labels();  // true when they changed the input labels
   void request_prepare();
   void request_stylize();
   StyleCurve current_curve() const;
@@ -98,6 +101,7 @@ class Editor {
 
   // Worker-thread objects (touched only inside jobs).
   std::unique_ptr<Stylizer> worker_stylizer_;
+  std::unique_ptr<Judges> worker_judges_;  // null when judges.model is absent
   // Main-thread objects.
   std::shared_ptr<Stylizer> online_stylizer_;
   int neutral_style_ = -1;
@@ -114,6 +118,8 @@ class Editor {
   std::atomic<int> prepare_generation_{0};
   int pending_jobs_ = 0;
   bool restylize_after_prepare_ = false;  // jobs whose results have not been applied yet
+  bool detect_pending_ = false;           // the input changed since the judges read it
+  int input_generation_ = 0;              // bumped by set_input, to drop stale detections
 
   // Frame export.
   struct FrameExport {

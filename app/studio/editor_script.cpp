@@ -160,6 +160,15 @@ void Editor::write_status_file() const {
   j["model_message"] = state_.model.message;
   j["input_frames"] = state_.input.num_frames();
   j["input_name"] = state_.input_name;
+  const StyleSettings& labels = state_.style;
+  auto label = [](const std::vector<std::string>& names, int i) {
+    return i >= 0 && i < static_cast<int>(names.size()) ? names[static_cast<size_t>(i)]
+                                                        : std::string();
+  };
+  j["input_style"] = label(labels.styles, labels.input_style);
+  j["input_content"] = label(labels.contents, labels.content);
+  j["detected_style"] = labels.detected_style;
+  j["detected_content"] = labels.detected_content;
   int errors = 0;
   std::string last_error;
   for (const Message& m : state_.messages) {

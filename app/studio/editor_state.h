@@ -28,6 +28,7 @@ struct Requests {
   bool open_demo = false;
   bool restylize = false;                     // style values changed: run the cached decoder again
   bool reprepare = false;                     // input style or content changed
+  bool use_detected_labels = false;           // input labels from the judges' reading
   std::optional<std::string> load_reference;  // a file for the Reference viewport
   bool rescan_references = false;             // the reference folder or style A changed
   std::optional<std::string> export_motion;   // .bvh / .gltf / .glb
@@ -57,6 +58,10 @@ struct StyleSettings {
   int input_style = -1;  // indices into styles / contents
   int content = -1;
   bool labels_from_file_name = false;  // input_style / content came from the file name
+  // The evaluation judges' reading of the input (core/train/detect_labels.h), once per clip;
+  // empty names until it ran, or when assets/models/judges.model is absent.
+  std::string detected_style, detected_content;
+  double detected_style_share = 0.0, detected_content_share = 0.0;
   int style_a = -1;
   float alpha = 1.0f;
   int style_b = -1;  // -1: no mixing

@@ -2,12 +2,14 @@
 // decoder when a slider moves, and the online stream.
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "app/studio/alpha_curve.h"
 #include "app/studio/clip_labels.h"
 #include "app/studio/editor.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/train/detect_labels.h"
 
 namespace styleerd::studio {
 
@@ -83,9 +85,23 @@ void Editor::load_model(const std::string& path) {
       frame_dim = worker_stylizer_->layout().frame_dim();
     }
     std::string error = worker ? (online ? "" : online.error()) : worker.error();
+    // The label detector: the evaluation judges stored beside the model, when they are there.
+    std::string judges_note;
+    const std::filesystem::path judges_path =
+        std::filesystem::path(path).parent_path() / "judges.model";
+    if (error.empty() && std::filesystem::is_regular_file(judges_path)) {
+      Result<std::unique_ptr<Judges>> judges = Judges::load(judges_path.string());
+      if (judges) {
+        worker_judges_ = std::move(judges).value();
+      } else {
+        judges_note = "Label detector off: " + judges.error();
+      }
+    } else if (error.empty()) {
+      judges_note = "Label detector off: no " + judges_path.string();
+    }
     std::shared_ptr<Stylizer> online_shared(online ? std::move(online).value().release() : nullptr);
-    jobs_.post([this, path, error, styles, contents, neutral, skeleton, frame_dim,
-                online_shared]() mutable {
+    jobs_.post([this, path, error, styles, contents, neutral, skeleton, frame_dim, online_shared,
+                judges_note]() mutable {
       if (!error.empty()) {
         state_.model.message = "No model loaded: " + error;
         state_.error(state_.model.message);
@@ -100,6 +116,7 @@ void Editor::load_model(const std::string& path) {
       apply_vocabulary(styles, contents, neutral);
       guess_input_labels();
       state_.info("Loaded model " + path);
+      if (!judges_note.empty()) state_.info(judges_note);
       request_prepare();
       rescan_references();
     });
@@ -200,12 +217,75 @@ void Editor::request_prepare() {
           prepared_model_clip_ = std::move(model_clip);
           state_.stylized = std::move(result);
           reset_online();
+          if (detect_pending_) request_detect();
           if (restylize_after_prepare_) {
             restylize_after_prepare_ = false;
             request_stylize();
           }
         });
       });
+}
+
+void Editor::request_detect() {
+  detect_pending_ = false;
+  const int generation = input_generation_;
+  ++pending_jobs_;
+  jobs_.submit([this, clip = prepared_model_clip_, generation] {
+    std::string error;
+    DetectedLabels labels;
+    if (worker_judges_) {
+      Result<ClipFeatures> features = extract_features(clip);
+      Result<DetectedLabels> detected = features ? detect_labels(*worker_judges_, *features)
+                                                 : Result<DetectedLabels>(Error{features.error()});
+      if (detected) {
+        labels = std::move(detected).value();
+      } else {
+        error = detected.error();
+      }
+    }
+    const bool ran = worker_judges_ != nullptr;
+    jobs_.post([this, generation, ran, error, labels] {
+      if (!ran || generation != input_generation_) return;
+      if (!error.empty()) {
+        state_.info("Label detector: " + error);
+        return;
+      }
+      StyleSettings& s = state_.style;
+      s.detected_style = labels.style;
+      s.detected_style_share = labels.style_share;
+      s.detected_content = labels.content;
+      s.detected_content_share = labels.content_share;
+      char line[200];
+      std::snprintf(line, sizeof line, "Detected: %s (%.0f%% of %d windows), %s (%.0f%%)",
+                    labels.style.c_str(), 100.0 * labels.style_share, labels.windows,
+                    labels.content.c_str(), 100.0 * labels.content_share);
+      state_.info(line);
+      // A file name that carries the labels wins; otherwise the detector's reading is used.
+      if (!s.labels_from_file_name && apply_detected_labels()) request_prepare();
+    });
+  });
+}
+
+bool Editor::apply_detected_labels() {
+  StyleSettings& s = state_.style;
+  auto index_of = [](const std::vector<std::string>& names, const std::string& name) {
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return static_cast<int>(i);
+    return -1;
+  };
+  const int style = index_of(s.styles, s.detected_style);
+  const int content = index_of(s.contents, s.detected_content);
+  bool changed = false;
+  if (style >= 0 && style != s.input_style) {
+    s.input_style = style;
+    changed = true;
+  }
+  if (content >= 0 && content != s.content) {
+    s.content = content;
+    changed = true;
+    rescan_references();
+  }
+  return changed;
 }
 
 void Editor::request_stylize() {

@@ -1,8 +1,9 @@
 # styleerd_train: offline tooling (datasets, discriminator, classifiers, losses, trainer,
-# evaluation). The editor never links it.
+# evaluation, judges). The editor links it only for the judges' label detector.
 add_library(styleerd_train STATIC
   content_classifier.cpp
   dataset.cpp
+  detect_labels.cpp
   discriminator.cpp
   eval_data.cpp
   eval_metrics.cpp

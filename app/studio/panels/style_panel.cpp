@@ -65,7 +65,19 @@ void draw_style_panel(EditorState& state) {
     state.requests.rescan_references = true;
   }
   ImGui::TextDisabled(s.labels_from_file_name ? "(read from the file name)"
-                                              : "(not in the file name: check them)");
+                                              : "(not in the file name: detected or guessed)");
+  if (!s.detected_style.empty()) {
+    ImGui::TextDisabled("Detector: %s %.0f%%, %s %.0f%%", s.detected_style.c_str(),
+                        100.0 * s.detected_style_share, s.detected_content.c_str(),
+                        100.0 * s.detected_content_share);
+    const bool differs =
+        (s.input_style >= 0 && s.styles[static_cast<size_t>(s.input_style)] != s.detected_style) ||
+        (s.content >= 0 && s.contents[static_cast<size_t>(s.content)] != s.detected_content);
+    if (differs) {
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Use")) state.requests.use_detected_labels = true;
+    }
+  }
   ImGui::Separator();
   ImGui::TextUnformatted("Target");
   if (name_combo("Style A", s.style_a, s.styles)) {

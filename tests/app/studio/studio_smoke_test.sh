@@ -86,6 +86,15 @@ grep -q '"last_error": "Cannot open .*no such file.bvh' "$work/drop.json" ||
   { echo "drop: the error does not name the missing file"; cat "$work/drop.json"; exit 1; }
 grep -q "\"input_name\": \"$(basename "$fixture" .bvh)\"" "$work/drop.json" ||
   { echo "drop: the dropped file is not the input"; cat "$work/drop.json"; exit 1; }
+# With a model (and the judges beside it), the label detector read the dropped clip, whose
+# name carries no labels, and its reading became the input's labels.
+if [ "$model_loaded" = 1 ] && [ -f "$(dirname "$0")/../../../assets/models/judges.model" ]; then
+  grep -q '"detected_style": "[a-z]' "$work/drop.json" ||
+    { echo "drop: the label detector did not run"; cat "$work/drop.json"; exit 1; }
+  detected=$(sed -n 's/.*"detected_content": "\(.*\)".*/\1/p' "$work/drop.json")
+  grep -q "\"input_content\": \"$detected\"" "$work/drop.json" ||
+    { echo "drop: the detected content was not applied"; cat "$work/drop.json"; exit 1; }
+fi
 # Settings persisted beside the private config.
 test -s "$work/config/settings.json"
 echo "smoke test passed"
