@@ -308,6 +308,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   const Clock::time_point run_start = Clock::now();
   if (options.out_path.empty()) return Error{"train: no output model path"};
   if (options.batch_size < 2) return Error{"train: the batch size must be at least 2"};
+  if (!(options.ema_decay >= 0.0 && options.ema_decay < 1.0)) {
+    return Error{"train: the EMA decay must be in [0, 1)"};
+  }
   if (options.epochs < 0 || options.classifier_epochs < 0) {
     return Error{"train: epochs must not be negative"};
   }
@@ -342,6 +345,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   const Tensors t = make_tensors(data);
 
   StyleErd generator{nullptr};
+  StyleErd generator_ema{nullptr};  // the weights' moving average, when options.ema_decay > 0
+  const bool use_ema = options.ema_decay > 0.0;
   FTAttDiscriminator discriminator{nullptr};
   ContentClassifier classifier{nullptr};
   std::unique_ptr<torch::optim::Adam> opt_g, opt_d, opt_c;
@@ -383,6 +388,13 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       torch::load(*opt_c, (dir / "opt_classifier.pt").string());
     });
     if (!resumed) return Error{resumed.error()};
+    if (use_ema && fs::is_regular_file(dir / "generator_ema.pt")) {
+      Status ema_loaded = guard_torch(options.resume_dir, [&] {
+        generator_ema = StyleErd(metadata);
+        torch::load(generator_ema, (dir / "generator_ema.pt").string());
+      });
+      if (!ema_loaded) return Error{ema_loaded.error()};
+    }
     // The learning rates of this run apply, not those saved with the optimizers.
     auto set_lr = [](torch::optim::Adam& opt, double lr) {
       for (auto& group : opt.param_groups()) {
@@ -401,8 +413,36 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     }
   }
 
+  // The average starts from the current weights (a fresh run, or a checkpoint without one).
+  if (use_ema && !generator_ema) {
+    Status copied = guard_torch("train", [&] {
+      generator_ema = StyleErd(metadata);
+      torch::NoGradGuard no_grad;
+      auto from = generator->parameters();
+      auto to = generator_ema->parameters();
+      for (size_t i = 0; i < to.size(); ++i) to[i].copy_(from[i]);
+      auto from_b = generator->buffers();
+      auto to_b = generator_ema->buffers();
+      for (size_t i = 0; i < to_b.size(); ++i) to_b[i].copy_(from_b[i]);
+    });
+    if (!copied) return Error{copied.error()};
+  }
+  std::vector<torch::Tensor> ema_params, live_params;
+  if (use_ema) {
+    ema_params = generator_ema->parameters();
+    live_params = generator->parameters();
+    generator_ema->eval();
+  }
+  auto update_ema = [&] {
+    torch::NoGradGuard no_grad;
+    const double d = options.ema_decay;
+    for (size_t i = 0; i < ema_params.size(); ++i) {
+      ema_params[i].mul_(d).add_(live_params[i], 1.0 - d);
+    }
+  };
+
   auto save_all = [&]() -> Status {
-    Status saved = save_model(metadata, generator, options.out_path);
+    Status saved = save_model(metadata, use_ema ? generator_ema : generator, options.out_path);
     if (!saved) return saved;
     const fs::path tmp = ckpt_dir + ".tmp";
     std::error_code ec;
@@ -411,6 +451,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     if (ec) return Error{tmp.string() + ": " + ec.message()};
     Status written = guard_torch(ckpt_dir, [&] {
       torch::save(generator, (tmp / "generator.pt").string());
+      if (use_ema) torch::save(generator_ema, (tmp / "generator_ema.pt").string());
       torch::save(discriminator, (tmp / "discriminator.pt").string());
       torch::save(classifier, (tmp / "classifier.pt").string());
       torch::save(*opt_g, (tmp / "opt_generator.pt").string());
@@ -531,6 +572,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         opt_g->zero_grad();
         loss_g.backward();
         opt_g->step();
+        if (use_ema) update_ema();
 
         double cri_value = 0, gp_value = 0, real_value = 0, fake_value = 0;
         if (use_adv) {
@@ -609,7 +651,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     }
     summary.windows_per_second = generator_windows / std::max(generator_seconds, 1e-9);
     summary.generator_epochs = state.generator_epochs_done;
-    summary.final_rec = evaluate_rec(generator, t, eval_windows, 256);
+    summary.final_rec = evaluate_rec(use_ema ? generator_ema : generator, t, eval_windows, 256);
   });
   if (!trained) return Error{trained.error()};
   Status saved = save_all();

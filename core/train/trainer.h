@@ -47,6 +47,10 @@ struct TrainOptions {
   // Loss weights and learning rates (paper section 3.2, supplementary A).
   double w_adv = 1.0, w_per = 0.1, w_gp = 128.0;
   double lr_generator = 1e-4, lr_discriminator = 5e-5, lr_classifier = 1e-3;
+  // Exponential moving average of the generator's weights, updated after every generator
+  // step (0: off). When on, the model file holds the average, which smooths the adversarial
+  // game's step-to-step swings; the checkpoint keeps both.
+  double ema_decay = 0.0;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv

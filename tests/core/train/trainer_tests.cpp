@@ -102,6 +102,42 @@ TEST_CASE("Trainer: the full objective runs, logs, checkpoints and resumes") {
   CHECK(count_lines(dir / "m.model.csv") == 1 + 4);
 }
 
+TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
+  const fs::path data_dir = test::temp_dir("trainer-ema-data");
+  const Dataset data = fixture_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-ema");
+  TrainOptions options;
+  options.epochs = 2;
+  options.classifier_epochs = 1;
+  options.batch_size = 6;
+  options.progress = false;
+  options.seed = 3;
+  options.out_path = (dir / "plain.model").string();
+  REQUIRE(train_model(options, &data).ok());
+  options.out_path = (dir / "ema.model").string();
+  options.ema_decay = 0.5;
+  Result<TrainSummary> ema = train_model(options, &data);
+  REQUIRE(ema.ok());
+  CHECK(fs::exists(dir / "ema.model.ckpt" / "generator_ema.pt"));
+  CHECK_FALSE(fs::exists(dir / "plain.model.ckpt" / "generator_ema.pt"));
+  // Same seed, same batches: the live weights match the plain run's, the file holds their
+  // average, so the two model files differ.
+  Result<ModelFile> plain_file = read_model_file((dir / "plain.model").string());
+  Result<ModelFile> ema_file = read_model_file((dir / "ema.model").string());
+  REQUIRE(plain_file.ok());
+  REQUIRE(ema_file.ok());
+  CHECK(plain_file->weights != ema_file->weights);
+  // Resuming with EMA continues the stored average.
+  options.resume_dir = (dir / "ema.model.ckpt").string();
+  options.epochs = 3;
+  REQUIRE(train_model(options, &data).ok());
+
+  options.ema_decay = 1.0;
+  Result<TrainSummary> bad = train_model(options, &data);
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error(), Catch::Contains("EMA"));
+}
+
 TEST_CASE("Trainer: ablations switch their losses off") {
   const fs::path data_dir = test::temp_dir("trainer-ablation-data");
   const Dataset data = fixture_dataset(data_dir);
