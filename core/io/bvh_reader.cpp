@@ -291,6 +291,20 @@ class Parser {
     num_frames_ = static_cast<int>(frames);
     values_.reserve(frames * per_frame);
     if (per_frame == 0) return check_no_more_data(frames_line);
+    // One frame per line is the rule and gives the most precise messages. Some writers wrap
+    // long frames over several lines: when the lines do not hold one frame each but the data
+    // is exactly frames x channels numbers, it is read as one stream instead.
+    const Lexer data_start = lexer_;
+    if (read_frames_by_line(frames, per_frame, frames_line)) return true;
+    const std::string line_error = error_;
+    lexer_ = data_start;
+    values_.clear();
+    if (read_frames_as_stream(frames, per_frame)) return true;
+    error_ = line_error;
+    return false;
+  }
+
+  bool read_frames_by_line(uint64_t frames, uint64_t per_frame, int frames_line) {
     for (uint64_t f = 0; f < frames; ++f) {
       const std::optional<std::string_view> line = lexer_.next_nonblank_line();
       if (!line) {
@@ -324,6 +338,18 @@ class Parser {
       }
     }
     return check_no_more_data(frames_line);
+  }
+
+  // frames x per_frame numbers in any layout of lines, and nothing after them.
+  bool read_frames_as_stream(uint64_t frames, uint64_t per_frame) {
+    const uint64_t total = frames * per_frame;
+    for (uint64_t i = 0; i < total; ++i) {
+      const std::string_view token = lexer_.token();
+      double value = 0.0;
+      if (token.empty() || !parse_number(token, &value)) return false;
+      values_.push_back(static_cast<float>(value));
+    }
+    return lexer_.at_end();
   }
 
   bool check_no_more_data(int frames_line) {

@@ -95,6 +95,28 @@ TEST_CASE("BVH reader: a frame with too many values", "[bvh]") {
   CHECK(read_error(text) == "bad.bvh:19: frame 0 has more than 9 values, expected 9");
 }
 
+TEST_CASE("BVH reader: frames wrapped over several lines", "[bvh]") {
+  // Some writers wrap long frames; exactly Frames x channels numbers read as a stream.
+  const std::string wrapped = two_joints(
+      "Frames: 2\nFrame Time: 0.0333333\n0 100 0 0\n0 0 0 0 0\n1 100 0 0 0\n0 0 0\n90\n");
+  Result<Clip> a = BvhReader::read_string(wrapped, "wrapped.bvh", centimetres());
+  REQUIRE(a.ok());
+  Result<Clip> b = BvhReader::read_string(two_joints(kTwoFrames), "plain.bvh", centimetres());
+  REQUIRE(b.ok());
+  REQUIRE(a->num_frames() == 2);
+  for (int f = 0; f < 2; ++f) {
+    CHECK(near(world(*a, f, "Head"), world(*b, f, "Head")));
+    CHECK(near(world(*a, f, "Hips"), world(*b, f, "Hips")));
+  }
+  // One number short or one too many: the one-frame-per-line message, naming the frame.
+  const std::string short_by_one =
+      two_joints("Frames: 2\nFrame Time: 0.0333333\n0 100 0 0\n0 0 0 0 0\n1 100 0 0 0\n0 0 0\n");
+  CHECK(read_error(short_by_one) == "bad.bvh:19: frame 0 has 4 values, expected 9 (truncated?)");
+  const std::string one_too_many = two_joints(
+      "Frames: 2\nFrame Time: 0.0333333\n0 100 0 0\n0 0 0 0 0\n1 100 0 0 0\n0 0 0\n90 4\n");
+  CHECK(read_error(one_too_many) == "bad.bvh:19: frame 0 has 4 values, expected 9 (truncated?)");
+}
+
 TEST_CASE("BVH reader: Frames: not matching the data", "[bvh]") {
   SECTION("fewer frames than stated") {
     const std::string text = two_joints("Frames: 2\nFrame Time: 0.0333333\n0 100 0 0 0 0 0 0 0\n");
