@@ -740,11 +740,46 @@ const Model* source_document(const Clip& clip) {
   return model;
 }
 
+// What a write-back keeps of a clip's source animation besides the joints: morph weights, and
+// the channels of nodes that are neither joints nor above the root (props). Sampler indices
+// are this struct's own; accessor indices are the source's until repack_source remaps them.
+struct KeptChannels {
+  std::vector<tinygltf::AnimationSampler> samplers;
+  std::vector<tinygltf::AnimationChannel> channels;
+};
+
+KeptChannels kept_channels(const Model& source, int animation, const std::vector<int>& joint_nodes,
+                           const std::vector<int>& node_parents) {
+  KeptChannels kept;
+  if (animation < 0 || animation >= static_cast<int>(source.animations.size())) return kept;
+  std::vector<char> carried(source.nodes.size(), 0);
+  for (int node : joint_nodes) carried[static_cast<size_t>(node)] = 1;
+  if (!joint_nodes.empty()) {
+    for (int node : ancestors_of(node_parents, joint_nodes[0]))
+      carried[static_cast<size_t>(node)] = 1;
+  }
+  const tinygltf::Animation& anim = source.animations[static_cast<size_t>(animation)];
+  for (const tinygltf::AnimationChannel& channel : anim.channels) {
+    const int node = channel.target_node;
+    if (node < 0 || node >= static_cast<int>(source.nodes.size())) continue;
+    if (channel.sampler < 0 || channel.sampler >= static_cast<int>(anim.samplers.size())) continue;
+    const bool weights = channel.target_path == "weights";
+    if (!weights && (!is_trs_path(channel.target_path) || carried[static_cast<size_t>(node)])) {
+      continue;
+    }
+    kept.samplers.push_back(anim.samplers[static_cast<size_t>(channel.sampler)]);
+    tinygltf::AnimationChannel copy = channel;
+    copy.sampler = static_cast<int>(kept.samplers.size()) - 1;
+    kept.channels.push_back(copy);
+  }
+  return kept;
+}
+
 // Drops the source's animations and the accessors and buffer views only they used, and packs
 // every remaining buffer view and image into one buffer. Documents that use extensions keep
 // every accessor, view and buffer (extensions may point at them by index); our data is then
 // appended to buffer 0.
-Status repack_source(Model& out, const std::string& path) {
+Status repack_source(Model& out, const std::string& path, std::vector<KeptChannels>& kept) {
   const size_t num_accessors = out.accessors.size();
   std::vector<char> used(num_accessors, 0), animated(num_accessors, 0);
   auto mark = [&](std::vector<char>& flags, int index) {
@@ -760,6 +795,12 @@ Status repack_source(Model& out, const std::string& path) {
     }
   }
   for (const tinygltf::Skin& skin : out.skins) mark(used, skin.inverseBindMatrices);
+  for (const KeptChannels& k : kept) {
+    for (const tinygltf::AnimationSampler& sampler : k.samplers) {
+      mark(used, sampler.input);
+      mark(used, sampler.output);
+    }
+  }
   for (const tinygltf::Animation& animation : out.animations) {
     for (const tinygltf::AnimationSampler& sampler : animation.samplers) {
       mark(animated, sampler.input);
@@ -817,6 +858,12 @@ Status repack_source(Model& out, const std::string& path) {
             remap_accessor(out.skins[s].inverseBindMatrices, "skin " + std::to_string(s));
         !status) {
       return status;
+    }
+  }
+  for (KeptChannels& k : kept) {
+    for (tinygltf::AnimationSampler& sampler : k.samplers) {
+      if (Status s = remap_accessor(sampler.input, "a kept animation sampler"); !s) return s;
+      if (Status s = remap_accessor(sampler.output, "a kept animation sampler"); !s) return s;
     }
   }
 
@@ -923,7 +970,8 @@ void add_channel(tinygltf::Animation& animation, int input, int output, int node
 // One animation: keys at t = k / fps, a rotation channel per joint, translation and scale
 // channels where they differ from the node's rest value.
 void add_animation(Model& out, const Clip& clip, int index, const std::vector<Trs>& node_rests,
-                   const WriteTarget& target, std::map<std::pair<int, double>, int>& inputs) {
+                   const WriteTarget& target, std::map<std::pair<int, double>, int>& inputs,
+                   const KeptChannels& kept) {
   const int frames = clip.num_frames();
   tinygltf::Animation animation;
   animation.name = clip.name.empty() ? "animation_" + std::to_string(index) : clip.name;
@@ -975,6 +1023,12 @@ void add_animation(Model& out, const Clip& clip, int index, const std::vector<Tr
       add_channel(animation, input, add_float_accessor(out, scales, TINYGLTF_TYPE_VEC3, false),
                   node, "scale");
     }
+  }
+  const int first_kept = static_cast<int>(animation.samplers.size());
+  animation.samplers.insert(animation.samplers.end(), kept.samplers.begin(), kept.samplers.end());
+  for (tinygltf::AnimationChannel channel : kept.channels) {
+    channel.sampler += first_kept;
+    animation.channels.push_back(channel);
   }
   out.animations.push_back(std::move(animation));
 }
@@ -1152,6 +1206,7 @@ Result<Clip> GltfReader::read_file(const std::string& path, const ReadOptions& o
   clip.source.path = path;
   clip.source.metres_per_unit = metres_per_unit;
   clip.source.gltf_joint_nodes = layout.nodes;
+  clip.source.gltf_animation = animation;
   clip.source.gltf_document = std::shared_ptr<const void>(*document, document->get());
   if (std::string problem = clip.validate(); !problem.empty()) return file_error(path, problem);
   return clip;
@@ -1179,9 +1234,20 @@ Status GltfWriter::write_file(std::span<const Clip> clips, const std::string& pa
   WriteTarget target;
   std::vector<Trs> node_rests;
   const Skeleton& skeleton = first.skeleton;
+  std::vector<KeptChannels> kept(clips.size());
   if (const Model* source = source_document(first)) {
+    Result<std::vector<int>> source_parents = node_parents(*source, first.source.path);
+    if (!source_parents) return file_error(path, source_parents.error());
+    for (size_t i = 0; i < clips.size(); ++i) {
+      // Only clips of this same document carry its other channels along.
+      if (clips[i].source.gltf_document != first.source.gltf_document) continue;
+      kept[i] = kept_channels(*source, clips[i].source.gltf_animation,
+                              first.source.gltf_joint_nodes, *source_parents);
+    }
     out = *source;
-    if (Status s = repack_source(out, first.source.path); !s) return file_error(path, s.error());
+    if (Status s = repack_source(out, first.source.path, kept); !s) {
+      return file_error(path, s.error());
+    }
     target.joint_nodes = first.source.gltf_joint_nodes;
     target.metres_per_unit = first.source.metres_per_unit > 0 ? first.source.metres_per_unit : 1;
     Result<std::vector<int>> parents = node_parents(*source, first.source.path);
@@ -1205,7 +1271,7 @@ Status GltfWriter::write_file(std::span<const Clip> clips, const std::string& pa
   }
   std::map<std::pair<int, double>, int> inputs;
   for (size_t i = 0; i < clips.size(); ++i) {
-    add_animation(out, clips[i], static_cast<int>(i), node_rests, target, inputs);
+    add_animation(out, clips[i], static_cast<int>(i), node_rests, target, inputs, kept[i]);
   }
 
   const bool binary = ext == ".glb";

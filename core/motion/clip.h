@@ -43,6 +43,9 @@ struct ClipSource {
   // node index of each joint, so that meshes, materials and skin can be written back.
   std::shared_ptr<const void> gltf_document;
   std::vector<int> gltf_joint_nodes;
+  // glTF: the animation the clip was read from (-1: none), so that a write-back keeps what the
+  // clip does not carry (morph weights, props that are not joints).
+  int gltf_animation = -1;
 };
 
 struct Clip {

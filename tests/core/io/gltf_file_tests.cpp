@@ -444,6 +444,63 @@ TEST_CASE("glTF writer: write -> read keeps joints, skin, meshes and materials",
   }
 }
 
+TEST_CASE("glTF writer: a write-back keeps morph weights and props the clip does not carry",
+          "[gltf]") {
+  const Clip clip = read_ok(fixture("morph_prop.gltf"));
+  REQUIRE(clip.num_joints() == 2);  // hips, spine: body and lamp are not joints
+  const fs::path dir = temp_dir("gltf-morph-prop");
+  for (const char* name : {"back.gltf", "back.glb"}) {
+    const std::string out = (dir / name).string();
+    REQUIRE(GltfWriter::write_file(clip, out).ok());
+    const nlohmann::json doc = document_json(out);
+    REQUIRE(doc["animations"].size() == 1);
+    const nlohmann::json& animation = doc["animations"][0];
+    int weights = 0, lamp = 0;
+    for (const nlohmann::json& channel : animation["channels"]) {
+      const int node = channel["target"]["node"];
+      const std::string path = channel["target"]["path"];
+      const nlohmann::json& sampler = animation["samplers"][channel["sampler"].get<int>()];
+      const nlohmann::json& input = doc["accessors"][sampler["input"].get<int>()];
+      const nlohmann::json& output = doc["accessors"][sampler["output"].get<int>()];
+      if (path == "weights") {
+        ++weights;
+        CHECK(doc["nodes"][node]["name"] == "body");
+        CHECK(input["count"] == 3);  // the source's own keys, not resampled
+        CHECK(output["count"] == 3);
+        CHECK(std::abs(input["max"][0].get<double>() - 1.0) < 1e-6);
+      } else if (doc["nodes"][node]["name"] == "lamp") {
+        ++lamp;
+        CHECK(path == "translation");
+        CHECK(input["count"] == 2);
+        CHECK(output["type"] == "VEC3");
+      } else {
+        // Everything else animates a joint.
+        CHECK((doc["nodes"][node]["name"] == "hips" || doc["nodes"][node]["name"] == "spine"));
+      }
+    }
+    CHECK(weights == 1);
+    CHECK(lamp == 1);
+    CHECK(doc["meshes"][0]["primitives"][0]["targets"].size() == 1);
+    // Read again: the joints still move as before.
+    const Clip again = read_ok(out);
+    CHECK(again.num_frames() == clip.num_frames());
+    CHECK(max_joint_distance_units(clip, again) < 1e-5);
+    if (validator_available()) {
+      const ValidatorRun run = run_validator(out);
+      INFO(run.output);
+      CHECK(run.output.find(": 0 errors,") != std::string::npos);
+    }
+  }
+  // A clip from elsewhere (a BVH, or retargeted) carries none of them: written fresh.
+  Clip other = clip;
+  other.source = ClipSource{};
+  const std::string fresh = (dir / "fresh.gltf").string();
+  REQUIRE(GltfWriter::write_file(other, fresh).ok());
+  for (const nlohmann::json& channel : document_json(fresh)["animations"][0]["channels"]) {
+    CHECK(channel["target"]["path"] != "weights");
+  }
+}
+
 TEST_CASE("glTF reader and writer: metres_per_unit scales lengths and is undone on write-back",
           "[gltf]") {
   ReadOptions centimetres;

@@ -10,6 +10,10 @@ skinned.gltf (data URI), skinned_external.gltf + .bin, skinned.glb: one scene
   identity -> 90 degrees about +Y stored with a flipped sign (the long way unless aligned).
   animation 1 (unnamed, 2 s): hips rotation LINEAR identity -> 90 degrees about +Y.
 node_tree.gltf: no skin; root -> child, child rotation LINEAR over 1 s.
+morph_prop.gltf: Armature -> hips -> spine, a skinned triangle "body" with one morph target,
+  and a prop "lamp" under Armature that is not a joint. animation 0 "wave" (1 s): hips
+  translation LINEAR (0,1,0) -> (0,1,1); body morph weights LINEAR 0 -> 1 (keys 0, 0.5, 1 s:
+  0, 0.25, 1); lamp translation LINEAR (0.5,2,0) -> (0.5,2,3).
 Malformed: truncated.glb, bad_json.gltf, accessor_beyond_buffer.gltf, bad_sampler.gltf,
   unsupported_interpolation.gltf, no_nodes.gltf, node_cycle.gltf.
 """
@@ -122,6 +126,51 @@ def skinned_document():
     return doc, bytes(b.bin)
 
 
+def morph_prop_document():
+    b = Builder()
+    pos = b.add([0, 0, 0, 0.5, 0, 0, 0, 1.5, 0], "VEC3", 3, min_max=True, target=34962)
+    delta = b.add([0, 0, 0, 0, 0, 0, 0, 0, 0.5], "VEC3", 3, min_max=True, target=34962)
+    joints = b.add_bytes(bytes([0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0]), 5121, "VEC4", 3, 34962)
+    weights = b.add([1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0], "VEC4", 3, target=34962)
+    ibm = []
+    for y in (1.0, 1.5):
+        ibm += [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -y, 0, 1]
+    ibm_acc = b.add(ibm, "MAT4", 2)
+    t01 = b.add([0.0, 1.0], "SCALAR", 2, min_max=True)
+    t_morph = b.add([0.0, 0.5, 1.0], "SCALAR", 3, min_max=True)
+    hips_t = b.add([0, 1, 0, 0, 1, 1], "VEC3", 2)
+    morph_w = b.add([0, 0.25, 1], "SCALAR", 3)
+    lamp_t = b.add([0.5, 2, 0, 0.5, 2, 3], "VEC3", 2)
+    doc = {
+        "asset": {"version": "2.0", "generator": "make_fixtures.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [
+            {"name": "Armature", "children": [1, 3, 4]},
+            {"name": "hips", "translation": [0, 1, 0], "children": [2]},
+            {"name": "spine", "translation": [0, 0.5, 0]},
+            {"name": "body", "mesh": 0, "skin": 0},
+            {"name": "lamp", "translation": [0.5, 2, 0]},
+        ],
+        "meshes": [{"name": "triangle", "weights": [0], "primitives": [{
+            "attributes": {"POSITION": pos, "JOINTS_0": joints, "WEIGHTS_0": weights},
+            "targets": [{"POSITION": delta}]}]}],
+        "skins": [{"joints": [1, 2], "inverseBindMatrices": ibm_acc, "skeleton": 1}],
+        "animations": [
+            {"name": "wave",
+             "samplers": [{"input": t01, "output": hips_t},
+                          {"input": t_morph, "output": morph_w},
+                          {"input": t01, "output": lamp_t}],
+             "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}},
+                          {"sampler": 1, "target": {"node": 3, "path": "weights"}},
+                          {"sampler": 2, "target": {"node": 4, "path": "translation"}}]},
+        ],
+        "accessors": b.accessors,
+        "bufferViews": b.views,
+    }
+    return dict(doc, buffers=[{"byteLength": len(b.bin), "uri": data_uri(bytes(b.bin))}])
+
+
 def data_uri(data):
     return "data:application/octet-stream;base64," + base64.b64encode(data).decode()
 
@@ -185,6 +234,7 @@ def main():
         "buffers": [{"byteLength": len(b.bin), "uri": data_uri(bytes(b.bin))}],
     }
     write_json("node_tree.gltf", tree)
+    write_json("morph_prop.gltf", morph_prop_document())
 
 
 if __name__ == "__main__":
