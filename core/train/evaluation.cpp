@@ -227,6 +227,8 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     std::map<std::string, SlideSum> slide_out;
     // Per input content, at the first alpha: windows judged each content.
     std::map<std::string, std::vector<int64_t>> content_judged;
+    // Per target style, at the first alpha: windows judged each style.
+    std::map<std::string, std::vector<int64_t>> style_judged;
     for (const std::string& s : styles) {
       rows[s].resize(num_alphas);
       style_hits[s].resize(num_alphas);
@@ -252,6 +254,13 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
           rows[target][a].dim = judged->fmd.dim;
           rows[target][a].append(judged->fmd);
           if (a == 0) {
+            std::vector<int64_t>& judged_styles = style_judged[target];
+            judged_styles.resize(judges.styles().size(), 0);
+            for (int k : judged->styles) {
+              if (k >= 0 && static_cast<size_t>(k) < judged_styles.size()) {
+                ++judged_styles[static_cast<size_t>(k)];
+              }
+            }
             std::vector<int64_t>& counts = content_judged[input.content];
             counts.resize(judges.contents().size(), 0);
             for (int k : judged->contents) {
@@ -284,6 +293,18 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         r.alphas.push_back(ar);
       }
       r.response_accuracy = response[r.style].share();
+      {
+        const std::vector<int64_t>& counts = style_judged[r.style];
+        const int expected = judges.find_style(r.style);
+        int64_t total = 0, worst = 0;
+        for (size_t k = 0; k < counts.size(); ++k) {
+          total += counts[k];
+          if (static_cast<int>(k) == expected || counts[k] <= worst) continue;
+          worst = counts[k];
+          r.most_confused_style = judges.styles()[k];
+        }
+        if (total > 0) r.most_confused_style_share = static_cast<double>(worst) / total;
+      }
       r.foot_slide_output_cm_s = slide_out[r.style].mean();
     }
     for (const auto& [content, counts] : content_judged) {
@@ -292,9 +313,10 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
       cr.real_windows = static_cast<int>(clean_per_content[content].total);
       cr.real_accuracy = clean_per_content[content].share();
       const int expected = judges.find_content(content);
-      int64_t total = 0, worst = 0;
+      int64_t total = 0, worst = 0, family = 0;
       for (size_t k = 0; k < counts.size(); ++k) {
         total += counts[k];
+        if (content_family(judges.contents()[k]) == content_family(content)) family += counts[k];
         if (static_cast<int>(k) == expected || counts[k] <= worst) continue;
         worst = counts[k];
         cr.most_confused = judges.contents()[k];
@@ -305,6 +327,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
             expected >= 0 ? static_cast<double>(counts[static_cast<size_t>(expected)]) / total
                           : 0.0;
         cr.most_confused_share = static_cast<double>(worst) / static_cast<double>(total);
+        cr.family_accuracy = static_cast<double>(family) / static_cast<double>(total);
       }
       report.contents.push_back(cr);
     }
@@ -324,6 +347,20 @@ std::string fixed(double v, int digits) {
 std::string percent(double share) { return fixed(100.0 * share, 1) + "%"; }
 
 }  // namespace
+
+std::string content_family(const std::string& content) {
+  for (const char* prefix : {"raise-up-", "wave-"}) {
+    const std::string p = prefix;
+    if (content.size() > p.size() && content.compare(0, p.size(), p) == 0) {
+      return content.substr(p.size());
+    }
+  }
+  const std::string turn = "-turn-";
+  if (const size_t at = content.find(turn); at != std::string::npos && at > 0) {
+    return content.substr(0, at);
+  }
+  return content;
+}
 
 std::string format_markdown(const EvalReport& report) {
   // A stream rather than chains of std::string + (GCC 12 warns falsely on those).
@@ -396,14 +433,27 @@ std::string format_markdown(const EvalReport& report) {
         "small-sample bias). Accuracies are shares of windows. Foot slide: mean horizontal "
         "speed of heel and toe joints within 2.5 cm of their lowest height. Evaluation took "
      << fixed(report.seconds, 0) << " s.\n";
+  if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
+    md << "\nMost frequent wrong style judgement per target (alpha "
+       << fixed(report.styles.front().alphas.front().alpha, 1) << "): ";
+    bool first = true;
+    for (const StyleResult& r : report.styles) {
+      if (r.most_confused_style.empty()) continue;
+      md << (first ? "" : ", ") << r.style << " -> " << r.most_confused_style << " ("
+         << percent(r.most_confused_style_share) << ")";
+      first = false;
+    }
+    md << (first ? "none" : "") << ".\n";
+  }
   if (!report.contents.empty()) {
     const std::string al = fixed(report.styles.front().alphas.front().alpha, 1);
     md << "\n### Content kept, per input content (all targets, alpha " << al << ")\n\n"
        << "| content | real windows | judge on real | transferred windows | content acc | "
-          "most often judged instead |\n|---|---:|---:|---:|---:|---|\n";
+          "same family | most often judged instead |\n|---|---:|---:|---:|---:|---:|---|\n";
     for (const ContentResult& c : report.contents) {
       md << "| " << c.content << " | " << c.real_windows << " | " << percent(c.real_accuracy)
          << " | " << c.transferred_windows << " | " << percent(c.transferred_accuracy) << " | "
+         << percent(c.family_accuracy) << " | "
          << (c.most_confused.empty()
                  ? std::string("-")
                  : c.most_confused + " (" + percent(c.most_confused_share) + ")")

@@ -55,6 +55,8 @@ struct StyleResult {
   double real_response_accuracy = 0.0;  // the judge on the first frames of real target clips
   std::vector<AlphaResult> alphas;      // empty without a generator
   double response_accuracy = 0.0;       // first frames of transferred clips, alphas[0]
+  std::string most_confused_style;      // the most frequent wrong judgement at alphas[0]
+  double most_confused_style_share = 0.0;
   double foot_slide_input_cm_s = 0.0;   // over the inputs
   double foot_slide_output_cm_s = 0.0;  // over the outputs at alphas[0]
 };
@@ -69,7 +71,14 @@ struct ContentResult {
   double transferred_accuracy = 0.0;
   std::string most_confused;  // the most frequent wrong judgement of transferred windows
   double most_confused_share = 0.0;
+  // Share judged a content of the same family (content_family): the action kept, a finer
+  // distinction (waving or a held raise, straight or turning) lost.
+  double family_accuracy = 0.0;
 };
+
+// The family of a bandai2 content: "raise-up-left-hand" and "wave-left-hand" are "left-hand",
+// "walk-turn-left" is "walk"; any other name is its own family.
+std::string content_family(const std::string& content);
 
 struct EvalReport {
   int test_clips = 0;

@@ -6,6 +6,17 @@
 
 using namespace styleerd;
 
+TEST_CASE("Content families group a hand's raise and wave, and walks with turns", "[evaluation]") {
+  CHECK(content_family("raise-up-left-hand") == "left-hand");
+  CHECK(content_family("wave-left-hand") == "left-hand");
+  CHECK(content_family("wave-both-hands") == "both-hands");
+  CHECK(content_family("walk-turn-right") == "walk");
+  CHECK(content_family("walk") == "walk");
+  CHECK(content_family("run") == "run");
+  CHECK(content_family("wave-") == "wave-");  // nothing after the prefix: its own family
+  CHECK(content_family("-turn-left") == "-turn-left");
+}
+
 TEST_CASE("Evaluation rejects unusable input", "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai2/train");
   LoadOptions load;
@@ -61,6 +72,9 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
     CHECK(r.foot_slide_output_cm_s == Approx(r.foot_slide_input_cm_s).margin(1e-9));
     CHECK(r.fmd_real_vs_real >= 0.0);
     CHECK(r.inputs == (r.style == "normal" ? styled : neutral));
+    // Windows not judged the target have a most frequent wrong style, never the target.
+    CHECK(r.most_confused_style != r.style);
+    if (r.alphas[0].style_accuracy < 1.0) CHECK_FALSE(r.most_confused_style.empty());
   }
   // Per input content: every content of the test clips, each judged on real and transferred
   // windows; with the identity as generator a content all of whose windows the judge reads
@@ -76,6 +90,8 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
       CHECK(c.most_confused.empty());
     }
     if (c.transferred_accuracy < 1.0) CHECK_FALSE(c.most_confused.empty());
+    CHECK(c.family_accuracy >= c.transferred_accuracy);
+    CHECK(c.family_accuracy <= 1.0);
   }
   REQUIRE(report->judges.size() == 6);
   CHECK(report->judges[0].condition == "clean");
@@ -86,6 +102,7 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
   CHECK(md.find("| **mean** |") != std::string::npos);
   CHECK(md.find("| elderly |") != std::string::npos);
   CHECK(md.find("### Content kept, per input content") != std::string::npos);
+  CHECK(md.find("Most frequent wrong style judgement per target") != std::string::npos);
   CHECK(md.find("| wave-left-hand |") != std::string::npos);
 
   // Without a generator: judges and floors only.
