@@ -32,6 +32,8 @@ constexpr const char* kHelp =
     "  --max-batches N         at most N batches per epoch (for quick runs)\n"
     "  --lr-g R, --lr-d R      Adam learning rates of generator and discriminator\n"
     "                          (default 1e-4 and 5e-5, the paper's)\n"
+    "  --w-adv W, --w-per W    weights of the adversarial and perceptual losses\n"
+    "                          (default 1 and 0.1, the paper's)\n"
     "  --ema D                 write the moving average of the generator's weights (decay D\n"
     "                          per step, e.g. 0.999; default 0: the weights themselves)\n"
     "  --no-adv                ablation: no adversarial loss\n"
@@ -48,7 +50,8 @@ int run_train(const std::vector<std::string>& argv) {
   Args args(
       argv,
       {"data", "out", "epochs", "time-limit-min", "batch", "seed", "resume", "classifier-epochs",
-       "stride", "neutral", "threads", "checkpoint-min", "max-batches", "lr-g", "lr-d", "ema"},
+       "stride", "neutral", "threads", "checkpoint-min", "max-batches", "lr-g", "lr-d", "ema",
+       "w-adv", "w-per"},
       {"no-adv", "no-per", "no-attention", "no-init-states", "rec-only", "no-routing", "quiet"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -83,6 +86,8 @@ int run_train(const std::vector<std::string>& argv) {
   options.lr_generator = args.number_or("lr-g", options.lr_generator, &error);
   options.lr_discriminator = args.number_or("lr-d", options.lr_discriminator, &error);
   options.ema_decay = args.number_or("ema", 0.0, &error);
+  options.w_adv = args.number_or("w-adv", options.w_adv, &error);
+  options.w_per = args.number_or("w-per", options.w_per, &error);
   options.adversarial = !args.has("no-adv");
   options.perceptual = !args.has("no-per");
   options.attention = !args.has("no-attention");
@@ -94,6 +99,8 @@ int run_train(const std::vector<std::string>& argv) {
     if (options.epochs < 0 || options.classifier_epochs < 0) error = "epochs must be >= 0";
     if (options.batch_size < 2) error = "--batch must be at least 2";
     if (!(options.ema_decay >= 0 && options.ema_decay < 1)) error = "--ema must be in [0, 1)";
+    if (!(options.w_adv >= 0 && options.w_adv <= 100)) error = "--w-adv must be in [0, 100]";
+    if (!(options.w_per >= 0 && options.w_per <= 100)) error = "--w-per must be in [0, 100]";
     if (options.time_limit_minutes < 0) error = "--time-limit-min must be >= 0";
     if (options.dataset.stride_frames < 1) error = "--stride must be at least 1";
     if (options.num_threads < 1) error = "--threads must be at least 1";
