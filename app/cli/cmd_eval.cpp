@@ -29,7 +29,8 @@ constexpr const char* kHelp =
     "  --data DIR            labelled test clips\n"
     "  --model MODEL         Style-ERD model file to evaluate\n"
     "  --out FILE            also write the tables as Markdown to FILE\n"
-    "  --judges JUDGES       judges file (default assets/models/judges.model)\n"
+    "  --judges JUDGES       judges file (default: judges.model beside the default model,\n"
+    "                        assets/models/ in the source tree)\n"
     "  --train-judges        train the judges even when JUDGES exists\n"
     "  --train-data DIR      clips to train the judges on (default DIR/../train)\n"
     "  --judge-epochs N      judge training epochs (default 8)\n"
@@ -69,7 +70,10 @@ int run_eval(const std::vector<std::string>& argv) {
   }
   std::string error;
   const std::string data_dir = *args.value("data");
-  const std::string judges_path = args.value_or("judges", "assets/models/judges.model");
+  // Beside the default model (assets/models/ of the source tree), wherever eval is run from.
+  const std::string judges_path = args.value_or(
+      "judges",
+      (std::filesystem::path(default_model_path()).parent_path() / "judges.model").string());
   const std::string train_dir = args.value_or(
       "train-data",
       (std::filesystem::path(data_dir).lexically_normal().parent_path() / "train").string());
