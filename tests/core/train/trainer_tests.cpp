@@ -114,18 +114,24 @@ TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
   options.seed = 3;
   options.out_path = (dir / "plain.model").string();
   REQUIRE(train_model(options, &data).ok());
+  // Training is deterministic for a seed, so a difference below comes from the average.
+  options.out_path = (dir / "plain_again.model").string();
+  REQUIRE(train_model(options, &data).ok());
+  Result<ModelFile> plain_again = read_model_file(options.out_path);
+  REQUIRE(plain_again.ok());
   options.out_path = (dir / "ema.model").string();
   options.ema_decay = 0.5;
   Result<TrainSummary> ema = train_model(options, &data);
   REQUIRE(ema.ok());
   CHECK(fs::exists(dir / "ema.model.ckpt" / "generator_ema.pt"));
   CHECK_FALSE(fs::exists(dir / "plain.model.ckpt" / "generator_ema.pt"));
-  // Same seed, same batches: the live weights match the plain run's, the file holds their
-  // average, so the two model files differ.
+  // Same seed, same batches: the live weights match the plain runs', the file holds their
+  // average, so it differs from theirs.
   Result<ModelFile> plain_file = read_model_file((dir / "plain.model").string());
   Result<ModelFile> ema_file = read_model_file((dir / "ema.model").string());
   REQUIRE(plain_file.ok());
   REQUIRE(ema_file.ok());
+  REQUIRE(plain_file->weights == plain_again->weights);
   CHECK(plain_file->weights != ema_file->weights);
   // Resuming with EMA continues the stored average.
   options.resume_dir = (dir / "ema.model.ckpt").string();
