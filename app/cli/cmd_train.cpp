@@ -36,6 +36,9 @@ constexpr const char* kHelp =
     "                          (default 1 and 0.1, the paper's)\n"
     "  --ema D                 write the moving average of the generator's weights (decay D\n"
     "                          per step, e.g. 0.999; default 0: the weights themselves)\n"
+    "  --w-mismatch W          weight of mismatched pairs in the critic: real windows scored\n"
+    "                          under a style they do not have count as fakes, so the critic\n"
+    "                          must tell styles apart (default 0, the paper's objective)\n"
     "  --no-adv                ablation: no adversarial loss\n"
     "  --no-per                ablation: no perceptual loss\n"
     "  --no-attention          ablation: plain multi-head discriminator\n"
@@ -51,7 +54,7 @@ int run_train(const std::vector<std::string>& argv) {
       argv,
       {"data", "out", "epochs", "time-limit-min", "batch", "seed", "resume", "classifier-epochs",
        "stride", "neutral", "threads", "checkpoint-min", "max-batches", "lr-g", "lr-d", "ema",
-       "w-adv", "w-per"},
+       "w-adv", "w-per", "w-mismatch"},
       {"no-adv", "no-per", "no-attention", "no-init-states", "rec-only", "no-routing", "quiet"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -88,6 +91,7 @@ int run_train(const std::vector<std::string>& argv) {
   options.ema_decay = args.number_or("ema", 0.0, &error);
   options.w_adv = args.number_or("w-adv", options.w_adv, &error);
   options.w_per = args.number_or("w-per", options.w_per, &error);
+  options.w_mismatch = args.number_or("w-mismatch", options.w_mismatch, &error);
   options.adversarial = !args.has("no-adv");
   options.perceptual = !args.has("no-per");
   options.attention = !args.has("no-attention");
@@ -101,6 +105,9 @@ int run_train(const std::vector<std::string>& argv) {
     if (!(options.ema_decay >= 0 && options.ema_decay < 1)) error = "--ema must be in [0, 1)";
     if (!(options.w_adv >= 0 && options.w_adv <= 100)) error = "--w-adv must be in [0, 100]";
     if (!(options.w_per >= 0 && options.w_per <= 100)) error = "--w-per must be in [0, 100]";
+    if (!(options.w_mismatch >= 0 && options.w_mismatch <= 100)) {
+      error = "--w-mismatch must be in [0, 100]";
+    }
     if (options.time_limit_minutes < 0) error = "--time-limit-min must be >= 0";
     if (options.dataset.stride_frames < 1) error = "--stride must be at least 1";
     if (options.num_threads < 1) error = "--threads must be at least 1";

@@ -29,6 +29,11 @@ torch::Tensor lsgan_critic_loss(const torch::Tensor& real_scores,
   return (real_scores - 1.0).pow(2).mean() + (fake_scores + 1.0).pow(2).mean();
 }
 
+torch::Tensor lsgan_fake_loss(const torch::Tensor& scores) {
+  TORCH_CHECK(scores.numel() > 0, "lsgan_fake_loss: no scores");
+  return (scores + 1.0).pow(2).mean();
+}
+
 torch::Tensor r1_penalty(const torch::Tensor& real_scores, const torch::Tensor& real_inputs) {
   TORCH_CHECK(real_inputs.requires_grad(),
               "r1_penalty: real_inputs must require grad (call requires_grad_(true) before the "

@@ -25,6 +25,9 @@ torch::Tensor quat_angle_loss(const torch::Tensor& pred, const torch::Tensor& ta
 // from detached generator output.
 torch::Tensor lsgan_generator_loss(const torch::Tensor& fake_scores);
 torch::Tensor lsgan_critic_loss(const torch::Tensor& real_scores, const torch::Tensor& fake_scores);
+// The critic's fake term alone, mean (D(x) + 1)^2: for other negatives than generated
+// samples (real windows scored under a style they do not have).
+torch::Tensor lsgan_fake_loss(const torch::Tensor& scores);
 
 // R1 gradient penalty on real samples (Mescheder et al. 2018, paper Eq. 6):
 // mean over the batch of |d sum(D(real)) / d real_b|^2. real_inputs must require grad and

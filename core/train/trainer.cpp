@@ -127,6 +127,12 @@ torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style) {
   return torch::where(style == t.neutral, other, torch::full_like(style, t.neutral));
 }
 
+// For each window a uniformly drawn style other than its own (the mismatched pairs).
+torch::Tensor other_styles(const Tensors& t, const torch::Tensor& style) {
+  const torch::Tensor r = torch::randint(1, t.nS, style.sizes(), torch::kInt64);
+  return (style + r).remainder(t.nS);
+}
+
 GeneratorPass run_generator(StyleErd& g, const Tensors& t, const Batch& b, bool routed,
                             bool with_transfer) {
   GeneratorPass pass;
@@ -250,15 +256,15 @@ class Progress {
 
 const char* kCsvHeader =
     "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
-    "score_fake,cls_loss,cls_accuracy\n";
+    "score_fake,cls_loss,cls_accuracy,score_mismatch\n";
 
 std::string csv_row(const EpochLog& e) {
   char buf[512];
-  std::snprintf(buf, sizeof(buf),
-                "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f\n",
-                e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos,
-                e.vel, e.adv, e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss,
-                e.cls_accuracy);
+  std::snprintf(
+      buf, sizeof(buf),
+      "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f\n",
+      e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
+      e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss, e.cls_accuracy, e.score_mismatch);
   return buf;
 }
 
@@ -310,6 +316,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   if (options.batch_size < 2) return Error{"train: the batch size must be at least 2"};
   if (!(options.ema_decay >= 0.0 && options.ema_decay < 1.0)) {
     return Error{"train: the EMA decay must be in [0, 1)"};
+  }
+  if (!(options.w_mismatch >= 0.0 && options.w_mismatch <= 100.0)) {
+    return Error{"train: the mismatched-pair weight must be in [0, 100]"};
   }
   if (options.epochs < 0 || options.classifier_epochs < 0) {
     return Error{"train: epochs must not be negative"};
@@ -574,7 +583,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         opt_g->step();
         if (use_ema) update_ema();
 
-        double cri_value = 0, gp_value = 0, real_value = 0, fake_value = 0;
+        double cri_value = 0, gp_value = 0, real_value = 0, fake_value = 0, mismatch_value = 0;
         if (use_adv) {
           const torch::Tensor real =
               torch::cat({positions_part(t, b.x_norm), velocities_part(t, b.x_norm)}, -1)
@@ -584,7 +593,14 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           const torch::Tensor gp = r1_penalty(real_scores, real);
           const torch::Tensor fake_scores =
               discriminator(fake.detach(), pass.target_onehot, b.content_onehot);
-          const torch::Tensor cri = lsgan_critic_loss(real_scores, fake_scores);
+          torch::Tensor cri = lsgan_critic_loss(real_scores, fake_scores);
+          if (options.w_mismatch > 0) {
+            const torch::Tensor wrong = other_styles(t, b.style);
+            const torch::Tensor mismatch_scores = discriminator(
+                real.detach(), torch::one_hot(wrong, t.nS).to(torch::kFloat32), b.content_onehot);
+            cri = cri + options.w_mismatch * lsgan_fake_loss(mismatch_scores);
+            mismatch_value = mismatch_scores.mean().item<double>();
+          }
           const torch::Tensor loss_d = cri + options.w_gp * gp;
           opt_d->zero_grad();
           loss_d.backward();
@@ -607,6 +623,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         running(e.gp, gp_value);
         running(e.score_real, real_value);
         running(e.score_fake, fake_value);
+        running(e.score_mismatch, mismatch_value);
 
         const double elapsed = seconds_since(epoch_start);
         const double rate = done / std::max(elapsed, 1e-9);
@@ -636,12 +653,16 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       summary.log.push_back(e);
       Status logged = append_csv(csv_path, e);
       if (!logged) throw std::runtime_error(logged.error());
-      char line[256];
-      std::snprintf(line, sizeof(line),
-                    "epoch %d done in %.1f s (%.0f win/s): rec %.4f (quat %.4f pos %.4f vel %.4f) "
-                    "adv %.3f per %.4f cri %.3f gp %.4f D(real) %.2f D(fake) %.2f",
-                    e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
-                    e.per, e.cri, e.gp, e.score_real, e.score_fake);
+      char line[320];
+      int n = std::snprintf(
+          line, sizeof(line),
+          "epoch %d done in %.1f s (%.0f win/s): rec %.4f (quat %.4f pos %.4f vel %.4f) "
+          "adv %.3f per %.4f cri %.3f gp %.4f D(real) %.2f D(fake) %.2f",
+          e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv, e.per,
+          e.cri, e.gp, e.score_real, e.score_fake);
+      if (options.w_mismatch > 0 && n > 0 && n < static_cast<int>(sizeof(line))) {
+        std::snprintf(line + n, sizeof(line) - n, " D(mismatch) %.2f", e.score_mismatch);
+      }
       progress.update(line, true);
       if (seconds_since(last_checkpoint) > options.checkpoint_minutes * 60.0) {
         Status saved = save_all();

@@ -4,7 +4,8 @@
 // Stages: (1) the content classifier D_C is trained on real windows (cross-entropy on the
 // content label) and frozen; (2) generator and FT-Att discriminator are trained together:
 //   L_gen = L_rec + w_adv L_adv + w_per L_per,  L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
-//   L_dis = L_cri + w_gp L_gp (R1 on real samples)
+//   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch, off by default:
+//           real windows scored under a style they do not have, as fakes]
 // Reconstruction targets the input style; the transfer targets a random non-neutral style
 // for neutral inputs and the neutral style for styled inputs. Positions and velocities enter
 // the losses and the discriminator normalized with the training statistics.
@@ -51,6 +52,13 @@ struct TrainOptions {
   // step (0: off). When on, the model file holds the average, which smooths the adversarial
   // game's step-to-step swings; the checkpoint keeps both.
   double ema_decay = 0.0;
+  // Weight of mismatched pairs in the critic (0: off, the paper's objective). Each real window
+  // is also scored under a style it does not have and must score as a fake, so the heads
+  // must tell the styles apart instead of only spotting generated motion (as in
+  // matching-aware discriminators for conditional GANs). Without it nothing stops a
+  // discriminator from scoring a neutral walk as real under every style, and a generator that
+  // stays near its neutral input is not pushed away from it.
+  double w_mismatch = 0.0;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv
@@ -73,6 +81,7 @@ struct EpochLog {
   // Generator stage (means over the epoch's batches).
   double rec = 0, quat = 0, pos = 0, vel = 0, adv = 0, per = 0, cri = 0, gp = 0;
   double score_real = 0, score_fake = 0;
+  double score_mismatch = 0;  // real windows under another style (0 when w_mismatch is 0)
   // Classifier stage.
   double cls_loss = 0, cls_accuracy = 0;
 };

@@ -23,6 +23,7 @@ TEST_CASE("Losses reject bad shapes", "[losses]") {
   CHECK_THROWS_WITH(quat_angle_loss(torch::zeros({2, 4}), torch::zeros({3, 4})),
                     Catch::Contains("shapes differ"));
   CHECK_THROWS(lsgan_generator_loss(torch::zeros({0})));
+  CHECK_THROWS(lsgan_fake_loss(torch::zeros({0})));
   CHECK_THROWS(lsgan_critic_loss(torch::zeros({0}), torch::zeros({2})));
   CHECK_THROWS_WITH(r1_penalty(torch::zeros({2}), torch::zeros({2, 3})),
                     Catch::Contains("require grad"));
@@ -63,6 +64,8 @@ TEST_CASE("LSGAN losses follow real +1, fake -1, generator 0", "[losses]") {
   CHECK(lsgan_critic_loss(minus, plus).item<double>() == Approx(8.0).epsilon(1e-6));
   CHECK(lsgan_critic_loss(torch::zeros({3}), torch::zeros({3})).item<double>() ==
         Approx(2.0).epsilon(1e-6));
+  CHECK(lsgan_fake_loss(minus).item<double>() == Approx(0.0).margin(1e-7));
+  CHECK(lsgan_fake_loss(torch::tensor({1.0f, 0.0f})).item<double>() == Approx(2.5).epsilon(1e-6));
   CHECK(lsgan_generator_loss(torch::zeros({3})).item<double>() == Approx(0.0).margin(1e-7));
   CHECK(lsgan_generator_loss(torch::tensor({0.5f, -0.5f})).item<double>() ==
         Approx(0.25).epsilon(1e-6));

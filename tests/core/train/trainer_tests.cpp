@@ -32,6 +32,29 @@ Dataset fixture_dataset(const fs::path& dir) {
   return std::move(data).value();
 }
 
+// Like fixture_dataset, but each style bends the trunk its own way (proud leans back, angry
+// forward), so styles can be told apart by pose.
+Dataset leaning_dataset(const fs::path& dir) {
+  const std::vector<std::pair<std::string, float>> styles = {
+      {"normal", 0.0f}, {"proud", -0.5f}, {"angry", 0.7f}};
+  int id = 1;
+  for (const auto& [style, lean] : styles) {
+    for (const std::string content : {"walk", "run"}) {
+      Clip clip = test::walking_fixture(48, 0.15f * id);
+      const int spine = clip.skeleton.find("Spine");
+      for (int f = 0; f < clip.num_frames(); ++f) {
+        glm::quat& q = clip.rotations(f)[spine];
+        q = glm::angleAxis(lean, glm::vec3(1, 0, 0)) * q;
+      }
+      const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
+      REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
+    }
+  }
+  Result<Dataset> data = load_dataset(dir.string());
+  REQUIRE(data.ok());
+  return std::move(data).value();
+}
+
 int count_lines(const fs::path& path) {
   std::ifstream in(path);
   int n = 0;
@@ -142,6 +165,41 @@ TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
   Result<TrainSummary> bad = train_model(options, &data);
   REQUIRE_FALSE(bad.ok());
   CHECK_THAT(bad.error(), Catch::Contains("EMA"));
+}
+
+TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart") {
+  const fs::path data_dir = test::temp_dir("trainer-mismatch-data");
+  const Dataset data = leaning_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-mismatch");
+  TrainOptions options;
+  options.out_path = (dir / "plain.model").string();
+  options.epochs = 15;
+  options.classifier_epochs = 1;
+  options.batch_size = 6;
+  options.progress = false;
+  options.lr_discriminator = 2e-3;
+  Result<TrainSummary> plain = train_model(options, &data);
+  REQUIRE(plain.ok());
+  CHECK(plain->log.back().score_mismatch == 0.0);  // not computed when off
+
+  options.out_path = (dir / "mismatch.model").string();
+  options.w_mismatch = 1.0;
+  Result<TrainSummary> mismatch = train_model(options, &data);
+  REQUIRE(mismatch.ok());
+  const EpochLog& last = mismatch->log.back();
+  // Real windows score higher under their own style than under another one.
+  CHECK(last.score_mismatch != 0.0);
+  CHECK(last.score_real > last.score_mismatch + 0.1);
+  CHECK(last.cri > plain->log.back().cri);  // the critic has a third term
+  std::ifstream csv(dir / "mismatch.model.csv");
+  std::string header;
+  std::getline(csv, header);
+  CHECK_THAT(header, Catch::EndsWith(",score_mismatch"));
+
+  options.w_mismatch = -1.0;
+  Result<TrainSummary> bad = train_model(options, &data);
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error(), Catch::Contains("mismatched"));
 }
 
 TEST_CASE("Trainer: ablations switch their losses off") {
