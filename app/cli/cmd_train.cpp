@@ -39,6 +39,8 @@ constexpr const char* kHelp =
     "  --w-mismatch W          weight of mismatched pairs in the critic: real windows scored\n"
     "                          under a style they do not have count as fakes, so the critic\n"
     "                          must tell styles apart (default 0, the paper's objective)\n"
+    "  --w-mismatch-content W  the same for contents: the critic checks that the transfer\n"
+    "                          keeps the input's content (default 0)\n"
     "  --no-adv                ablation: no adversarial loss\n"
     "  --no-per                ablation: no perceptual loss\n"
     "  --no-attention          ablation: plain multi-head discriminator\n"
@@ -51,10 +53,11 @@ constexpr const char* kHelp =
 
 int run_train(const std::vector<std::string>& argv) {
   Args args(
-      argv,
-      {"data", "out", "epochs", "time-limit-min", "batch", "seed", "resume", "classifier-epochs",
-       "stride", "neutral", "threads", "checkpoint-min", "max-batches", "lr-g", "lr-d", "ema",
-       "w-adv", "w-per", "w-mismatch"},
+      argv, {"data",        "out",     "epochs",     "time-limit-min",
+             "batch",       "seed",    "resume",     "classifier-epochs",
+             "stride",      "neutral", "threads",    "checkpoint-min",
+             "max-batches", "lr-g",    "lr-d",       "ema",
+             "w-adv",       "w-per",   "w-mismatch", "w-mismatch-content"},
       {"no-adv", "no-per", "no-attention", "no-init-states", "rec-only", "no-routing", "quiet"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -92,6 +95,8 @@ int run_train(const std::vector<std::string>& argv) {
   options.w_adv = args.number_or("w-adv", options.w_adv, &error);
   options.w_per = args.number_or("w-per", options.w_per, &error);
   options.w_mismatch = args.number_or("w-mismatch", options.w_mismatch, &error);
+  options.w_mismatch_content =
+      args.number_or("w-mismatch-content", options.w_mismatch_content, &error);
   options.adversarial = !args.has("no-adv");
   options.perceptual = !args.has("no-per");
   options.attention = !args.has("no-attention");
@@ -107,6 +112,9 @@ int run_train(const std::vector<std::string>& argv) {
     if (!(options.w_per >= 0 && options.w_per <= 100)) error = "--w-per must be in [0, 100]";
     if (!(options.w_mismatch >= 0 && options.w_mismatch <= 100)) {
       error = "--w-mismatch must be in [0, 100]";
+    }
+    if (!(options.w_mismatch_content >= 0 && options.w_mismatch_content <= 100)) {
+      error = "--w-mismatch-content must be in [0, 100]";
     }
     if (options.time_limit_minutes < 0) error = "--time-limit-min must be >= 0";
     if (options.dataset.stride_frames < 1) error = "--stride must be at least 1";

@@ -127,10 +127,10 @@ torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style) {
   return torch::where(style == t.neutral, other, torch::full_like(style, t.neutral));
 }
 
-// For each window a uniformly drawn style other than its own (the mismatched pairs).
-torch::Tensor other_styles(const Tensors& t, const torch::Tensor& style) {
-  const torch::Tensor r = torch::randint(1, t.nS, style.sizes(), torch::kInt64);
-  return (style + r).remainder(t.nS);
+// For each window a uniformly drawn label in [0, n) other than its own (mismatched pairs).
+torch::Tensor other_labels(const torch::Tensor& label, int n) {
+  const torch::Tensor r = torch::randint(1, n, label.sizes(), torch::kInt64);
+  return (label + r).remainder(n);
 }
 
 GeneratorPass run_generator(StyleErd& g, const Tensors& t, const Batch& b, bool routed,
@@ -256,15 +256,16 @@ class Progress {
 
 const char* kCsvHeader =
     "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
-    "score_fake,cls_loss,cls_accuracy,score_mismatch\n";
+    "score_fake,cls_loss,cls_accuracy,score_mismatch,score_mismatch_content\n";
 
 std::string csv_row(const EpochLog& e) {
   char buf[512];
   std::snprintf(
       buf, sizeof(buf),
-      "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f\n",
+      "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f,%.5f\n",
       e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
-      e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss, e.cls_accuracy, e.score_mismatch);
+      e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss, e.cls_accuracy, e.score_mismatch,
+      e.score_mismatch_content);
   return buf;
 }
 
@@ -317,8 +318,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   if (!(options.ema_decay >= 0.0 && options.ema_decay < 1.0)) {
     return Error{"train: the EMA decay must be in [0, 1)"};
   }
-  if (!(options.w_mismatch >= 0.0 && options.w_mismatch <= 100.0)) {
-    return Error{"train: the mismatched-pair weight must be in [0, 100]"};
+  if (!(options.w_mismatch >= 0.0 && options.w_mismatch <= 100.0) ||
+      !(options.w_mismatch_content >= 0.0 && options.w_mismatch_content <= 100.0)) {
+    return Error{"train: the mismatched-pair weights must be in [0, 100]"};
   }
   if (options.epochs < 0 || options.classifier_epochs < 0) {
     return Error{"train: epochs must not be negative"};
@@ -583,7 +585,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         opt_g->step();
         if (use_ema) update_ema();
 
-        double cri_value = 0, gp_value = 0, real_value = 0, fake_value = 0, mismatch_value = 0;
+        double cri_value = 0, gp_value = 0, real_value = 0, fake_value = 0, mismatch_value = 0,
+               mismatch_content_value = 0;
         if (use_adv) {
           const torch::Tensor real =
               torch::cat({positions_part(t, b.x_norm), velocities_part(t, b.x_norm)}, -1)
@@ -595,11 +598,18 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
               discriminator(fake.detach(), pass.target_onehot, b.content_onehot);
           torch::Tensor cri = lsgan_critic_loss(real_scores, fake_scores);
           if (options.w_mismatch > 0) {
-            const torch::Tensor wrong = other_styles(t, b.style);
+            const torch::Tensor wrong = other_labels(b.style, t.nS);
             const torch::Tensor mismatch_scores = discriminator(
                 real.detach(), torch::one_hot(wrong, t.nS).to(torch::kFloat32), b.content_onehot);
             cri = cri + options.w_mismatch * lsgan_fake_loss(mismatch_scores);
             mismatch_value = mismatch_scores.mean().item<double>();
+          }
+          if (options.w_mismatch_content > 0 && t.nC > 1) {
+            const torch::Tensor wrong = other_labels(b.content, t.nC);
+            const torch::Tensor mismatch_scores = discriminator(
+                real.detach(), b.style_onehot, torch::one_hot(wrong, t.nC).to(torch::kFloat32));
+            cri = cri + options.w_mismatch_content * lsgan_fake_loss(mismatch_scores);
+            mismatch_content_value = mismatch_scores.mean().item<double>();
           }
           const torch::Tensor loss_d = cri + options.w_gp * gp;
           opt_d->zero_grad();
@@ -624,6 +634,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         running(e.score_real, real_value);
         running(e.score_fake, fake_value);
         running(e.score_mismatch, mismatch_value);
+        running(e.score_mismatch_content, mismatch_content_value);
 
         const double elapsed = seconds_since(epoch_start);
         const double rate = done / std::max(elapsed, 1e-9);
@@ -661,7 +672,11 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv, e.per,
           e.cri, e.gp, e.score_real, e.score_fake);
       if (options.w_mismatch > 0 && n > 0 && n < static_cast<int>(sizeof(line))) {
-        std::snprintf(line + n, sizeof(line) - n, " D(mismatch) %.2f", e.score_mismatch);
+        n += std::snprintf(line + n, sizeof(line) - n, " D(mismatch) %.2f", e.score_mismatch);
+      }
+      if (options.w_mismatch_content > 0 && n > 0 && n < static_cast<int>(sizeof(line))) {
+        n += std::snprintf(line + n, sizeof(line) - n, " D(mismatch content) %.2f",
+                           e.score_mismatch_content);
       }
       progress.update(line, true);
       if (seconds_since(last_checkpoint) > options.checkpoint_minutes * 60.0) {

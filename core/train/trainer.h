@@ -4,8 +4,9 @@
 // Stages: (1) the content classifier D_C is trained on real windows (cross-entropy on the
 // content label) and frozen; (2) generator and FT-Att discriminator are trained together:
 //   L_gen = L_rec + w_adv L_adv + w_per L_per,  L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
-//   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch, off by default:
-//           real windows scored under a style they do not have, as fakes]
+//   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch
+//           + w_mismatch_content L_mismatch_content, off by default: real windows scored
+//           under a style, or a content, they do not have, as fakes]
 // Reconstruction targets the input style; the transfer targets a random non-neutral style
 // for neutral inputs and the neutral style for styled inputs. Positions and velocities enter
 // the losses and the discriminator normalized with the training statistics.
@@ -59,6 +60,9 @@ struct TrainOptions {
   // discriminator from scoring a neutral walk as real under every style, and a generator that
   // stays near its neutral input is not pushed away from it.
   double w_mismatch = 0.0;
+  // The same for contents (0: off): real windows scored under a content they do not have
+  // count as fakes, so the critic checks that the transfer keeps the input's content.
+  double w_mismatch_content = 0.0;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv
@@ -81,7 +85,8 @@ struct EpochLog {
   // Generator stage (means over the epoch's batches).
   double rec = 0, quat = 0, pos = 0, vel = 0, adv = 0, per = 0, cri = 0, gp = 0;
   double score_real = 0, score_fake = 0;
-  double score_mismatch = 0;  // real windows under another style (0 when w_mismatch is 0)
+  double score_mismatch = 0;          // real windows under another style (0 when w_mismatch is 0)
+  double score_mismatch_content = 0;  // under another content (0 when w_mismatch_content is 0)
   // Classifier stage.
   double cls_loss = 0, cls_accuracy = 0;
 };

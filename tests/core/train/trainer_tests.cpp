@@ -194,12 +194,25 @@ TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart")
   std::ifstream csv(dir / "mismatch.model.csv");
   std::string header;
   std::getline(csv, header);
-  CHECK_THAT(header, Catch::EndsWith(",score_mismatch"));
+  CHECK_THAT(header, Catch::EndsWith(",score_mismatch,score_mismatch_content"));
+  CHECK(last.score_mismatch_content == 0.0);
+
+  // Contents: the fixture's walk and run windows differ only by name, so only that the term
+  // is computed and logged is checked here.
+  options.out_path = (dir / "mismatch_content.model").string();
+  options.w_mismatch_content = 1.0;
+  options.epochs = 2;
+  Result<TrainSummary> content = train_model(options, &data);
+  REQUIRE(content.ok());
+  CHECK(content->log.back().score_mismatch_content != 0.0);
 
   options.w_mismatch = -1.0;
   Result<TrainSummary> bad = train_model(options, &data);
   REQUIRE_FALSE(bad.ok());
   CHECK_THAT(bad.error(), Catch::Contains("mismatched"));
+  options.w_mismatch = 1.0;
+  options.w_mismatch_content = 101.0;
+  CHECK_FALSE(train_model(options, &data).ok());
 }
 
 TEST_CASE("Trainer: ablations switch their losses off") {
