@@ -123,6 +123,17 @@ TEST_CASE("Trainer: the full objective runs, logs, checkpoints and resumes") {
   REQUIRE(resumed->log.size() == 1);  // the classifier is not trained again
   CHECK(resumed->log[0].epoch == 3);
   CHECK(count_lines(dir / "m.model.csv") == 1 + 4);
+
+  // A larger classifier epoch count on resume trains the stored classifier on first.
+  options.classifier_epochs = 2;
+  options.epochs = 4;
+  Result<TrainSummary> more = train_model(options, &data);
+  REQUIRE(more.ok());
+  REQUIRE(more->log.size() == 2);
+  CHECK(more->log[0].stage == "classifier");
+  CHECK(more->log[0].epoch == 2);
+  CHECK(more->log[1].stage == "generator");
+  CHECK(more->log[1].epoch == 4);
 }
 
 TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
