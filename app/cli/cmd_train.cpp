@@ -24,7 +24,7 @@ constexpr const char* kHelp =
     "  --batch B               windows per batch (default 64)\n"
     "  --seed S                random seed (default 1)\n"
     "  --resume CKPT           continue from a checkpoint folder (MODEL.ckpt)\n"
-    "  --classifier-epochs N   content classifier epochs before the generator (default 4);\n"
+    "  --classifier-epochs N   content classifier epochs before the generator (default 40);\n"
     "                          with --resume, a larger N trains the checkpoint's classifier\n"
     "                          on to N epochs before the generator continues\n"
     "  --stride N              frames between window starts (default 8; windows are 24)\n"

@@ -41,7 +41,9 @@ struct TrainOptions {
   double time_limit_minutes = 0.0;  // 0: none; otherwise stop (and save) before it passes
   int batch_size = 64;
   uint64_t seed = 1;
-  int classifier_epochs = 4;
+  // 40 epochs take about 1.5 minutes on bandai2 and reach 97.5% training accuracy (8 epochs:
+  // 80%); the perceptual loss keeps content only as well as these features tell it apart.
+  int classifier_epochs = 40;
   double checkpoint_minutes = 5.0;
   int num_threads = 2;
   int max_batches_per_epoch = 0;  // 0: the whole epoch (tests and benchmarks use fewer)
