@@ -2,13 +2,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "core/io/atomic_file.h"
 #include "core/model/model_file.h"
 #include "core/model/networks.h"
 #include "core/model/torch_util.h"
@@ -269,8 +272,38 @@ std::string csv_row(const EpochLog& e) {
   return buf;
 }
 
+// A log written by an older trainer has fewer columns: rewrite it under the current header,
+// its rows padded with zeros (the losses it did not have), so old and new rows line up.
+Status upgrade_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Error{path + ": cannot read the loss log"};
+  std::string header;
+  std::getline(in, header);
+  const std::string current(kCsvHeader, std::strlen(kCsvHeader) - 1);  // without '\n'
+  if (header == current) return Status::Ok();
+  if (current.rfind(header, 0) != 0) {
+    return Error{path + ": the loss log's columns are not this trainer's (header '" + header +
+                 "'); move it away or pick another --out"};
+  }
+  const auto count = [](const std::string& line) {
+    return std::count(line.begin(), line.end(), ',');
+  };
+  const std::ptrdiff_t missing = count(current) - count(header);
+  std::string padding;
+  for (std::ptrdiff_t k = 0; k < missing; ++k) padding += ",0";
+  std::string text = current + "\n";
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) text += line + padding + "\n";
+  }
+  in.close();
+  return write_file_atomically(path, text);
+}
+
 Status append_csv(const std::string& path, const EpochLog& e) {
   const bool fresh = !fs::exists(path) || fs::file_size(path) == 0;
+  if (!fresh) {
+    if (Status upgraded = upgrade_csv(path); !upgraded) return upgraded;
+  }
   std::ofstream out(path, std::ios::app);
   if (!out) return Error{path + ": cannot write the loss log"};
   if (fresh) out << kCsvHeader;
@@ -347,6 +380,10 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       options.csv_path.empty() ? options.out_path + ".csv" : options.csv_path;
   const std::string ckpt_dir =
       options.checkpoint_dir.empty() ? options.out_path + ".ckpt" : options.checkpoint_dir;
+  // An existing log is checked (and brought to the current columns) before any training.
+  if (fs::exists(csv_path) && fs::file_size(csv_path) > 0) {
+    if (Status upgraded = upgrade_csv(csv_path); !upgraded) return Error{upgraded.error()};
+  }
   const bool use_adv = options.adversarial && !options.reconstruction_only;
   const bool use_per = options.perceptual && !options.reconstruction_only;
 

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -134,6 +135,47 @@ TEST_CASE("Trainer: the full objective runs, logs, checkpoints and resumes") {
   CHECK(more->log[0].epoch == 2);
   CHECK(more->log[1].stage == "generator");
   CHECK(more->log[1].epoch == 4);
+}
+
+TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current columns") {
+  const fs::path data_dir = test::temp_dir("trainer-csv-data");
+  const Dataset data = fixture_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-csv");
+  TrainOptions options;
+  options.out_path = (dir / "m.model").string();
+  options.epochs = 1;
+  options.classifier_epochs = 1;
+  options.batch_size = 6;
+  options.progress = false;
+  REQUIRE(train_model(options, &data).ok());
+  const fs::path csv = dir / "m.model.csv";
+  {
+    std::ofstream old(csv);  // the log as the trainer wrote it before the mismatched pairs
+    old << "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
+           "score_fake,cls_loss,cls_accuracy\n"
+           "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0\n";
+  }
+  options.resume_dir = (dir / "m.model.ckpt").string();
+  options.epochs = 2;
+  REQUIRE(train_model(options, &data).ok());
+  std::ifstream in(csv);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  REQUIRE(lines.size() == 3);
+  CHECK_THAT(lines[0], Catch::EndsWith(",score_mismatch,score_mismatch_content"));
+  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0");
+  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 17);
+
+  // A log with other columns is not this trainer's: an error that names it, the file kept.
+  {
+    std::ofstream foreign(csv);
+    foreign << "epoch,loss\n1,0.5\n";
+  }
+  options.epochs = 3;
+  Result<TrainSummary> bad = train_model(options, &data);
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error(), Catch::Contains("m.model.csv") && Catch::Contains("columns"));
+  CHECK(count_lines(csv) == 2);
 }
 
 TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
