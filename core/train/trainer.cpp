@@ -301,9 +301,6 @@ Status upgrade_csv(const std::string& path) {
 
 Status append_csv(const std::string& path, const EpochLog& e) {
   const bool fresh = !fs::exists(path) || fs::file_size(path) == 0;
-  if (!fresh) {
-    if (Status upgraded = upgrade_csv(path); !upgraded) return upgraded;
-  }
   std::ofstream out(path, std::ios::app);
   if (!out) return Error{path + ": cannot write the loss log"};
   if (fresh) out << kCsvHeader;

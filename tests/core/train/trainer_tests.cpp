@@ -56,6 +56,17 @@ Dataset leaning_dataset(const fs::path& dir) {
   return std::move(data).value();
 }
 
+// A few quick epochs on the fixture datasets: batch 6, one classifier epoch, no progress bar.
+TrainOptions quick_options(const fs::path& out_path, int epochs) {
+  TrainOptions options;
+  options.out_path = out_path.string();
+  options.epochs = epochs;
+  options.classifier_epochs = 1;
+  options.batch_size = 6;
+  options.progress = false;
+  return options;
+}
+
 int count_lines(const fs::path& path) {
   std::ifstream in(path);
   int n = 0;
@@ -91,12 +102,7 @@ TEST_CASE("Trainer: the full objective runs, logs, checkpoints and resumes") {
   const fs::path data_dir = test::temp_dir("trainer-full-data");
   const Dataset data = fixture_dataset(data_dir);
   const fs::path dir = test::temp_dir("trainer-full");
-  TrainOptions options;
-  options.out_path = (dir / "m.model").string();
-  options.epochs = 2;
-  options.classifier_epochs = 1;
-  options.batch_size = 6;
-  options.progress = false;
+  TrainOptions options = quick_options(dir / "m.model", 2);
   Result<TrainSummary> summary = train_model(options, &data);
   REQUIRE(summary.ok());
   CHECK(summary->generator_epochs == 2);
@@ -141,12 +147,7 @@ TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current
   const fs::path data_dir = test::temp_dir("trainer-csv-data");
   const Dataset data = fixture_dataset(data_dir);
   const fs::path dir = test::temp_dir("trainer-csv");
-  TrainOptions options;
-  options.out_path = (dir / "m.model").string();
-  options.epochs = 1;
-  options.classifier_epochs = 1;
-  options.batch_size = 6;
-  options.progress = false;
+  TrainOptions options = quick_options(dir / "m.model", 1);
   REQUIRE(train_model(options, &data).ok());
   const fs::path csv = dir / "m.model.csv";
   {
@@ -182,13 +183,8 @@ TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
   const fs::path data_dir = test::temp_dir("trainer-ema-data");
   const Dataset data = fixture_dataset(data_dir);
   const fs::path dir = test::temp_dir("trainer-ema");
-  TrainOptions options;
-  options.epochs = 2;
-  options.classifier_epochs = 1;
-  options.batch_size = 6;
-  options.progress = false;
+  TrainOptions options = quick_options(dir / "plain.model", 2);
   options.seed = 3;
-  options.out_path = (dir / "plain.model").string();
   REQUIRE(train_model(options, &data).ok());
   // Training is deterministic for a seed, so a difference below comes from the average.
   options.out_path = (dir / "plain_again.model").string();
@@ -224,12 +220,7 @@ TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart")
   const fs::path data_dir = test::temp_dir("trainer-mismatch-data");
   const Dataset data = leaning_dataset(data_dir);
   const fs::path dir = test::temp_dir("trainer-mismatch");
-  TrainOptions options;
-  options.out_path = (dir / "plain.model").string();
-  options.epochs = 15;
-  options.classifier_epochs = 1;
-  options.batch_size = 6;
-  options.progress = false;
+  TrainOptions options = quick_options(dir / "plain.model", 15);
   options.lr_discriminator = 2e-3;
   Result<TrainSummary> plain = train_model(options, &data);
   REQUIRE(plain.ok());
@@ -272,11 +263,7 @@ TEST_CASE("Trainer: ablations switch their losses off") {
   const fs::path data_dir = test::temp_dir("trainer-ablation-data");
   const Dataset data = fixture_dataset(data_dir);
   const fs::path dir = test::temp_dir("trainer-ablation");
-  TrainOptions options;
-  options.out_path = (dir / "m.model").string();
-  options.epochs = 1;
-  options.batch_size = 6;
-  options.progress = false;
+  TrainOptions options = quick_options(dir / "m.model", 1);
   options.reconstruction_only = true;
   Result<TrainSummary> rec_only = train_model(options, &data);
   REQUIRE(rec_only.ok());
@@ -288,7 +275,6 @@ TEST_CASE("Trainer: ablations switch their losses off") {
   options.reconstruction_only = false;
   options.adversarial = false;
   options.learned_initial_states = false;
-  options.classifier_epochs = 1;
   Result<TrainSummary> no_adv = train_model(options, &data);
   REQUIRE(no_adv.ok());
   CHECK(no_adv->log.back().adv == 0.0);
