@@ -43,6 +43,9 @@ constexpr const char* kHelp =
     "                          must tell styles apart (default 0, the paper's objective)\n"
     "  --w-mismatch-content W  the same for contents: the critic checks that the transfer\n"
     "                          keeps the input's content (default 0)\n"
+    "  --w-content W           weight of the content classifier's cross-entropy on the\n"
+    "                          transfer: it must still read as the input's content\n"
+    "                          (default 0, the paper's objective)\n"
     "  --no-adv                ablation: no adversarial loss\n"
     "  --no-per                ablation: no perceptual loss\n"
     "  --no-attention          ablation: plain multi-head discriminator\n"
@@ -59,7 +62,8 @@ int run_train(const std::vector<std::string>& argv) {
              "batch",       "seed",    "resume",     "classifier-epochs",
              "stride",      "neutral", "threads",    "checkpoint-min",
              "max-batches", "lr-g",    "lr-d",       "ema",
-             "w-adv",       "w-per",   "w-mismatch", "w-mismatch-content"},
+             "w-adv",       "w-per",   "w-mismatch", "w-mismatch-content",
+             "w-content"},
       {"no-adv", "no-per", "no-attention", "no-init-states", "rec-only", "no-routing", "quiet"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -99,6 +103,7 @@ int run_train(const std::vector<std::string>& argv) {
   options.w_mismatch = args.number_or("w-mismatch", options.w_mismatch, &error);
   options.w_mismatch_content =
       args.number_or("w-mismatch-content", options.w_mismatch_content, &error);
+  options.w_content = args.number_or("w-content", options.w_content, &error);
   options.adversarial = !args.has("no-adv");
   options.perceptual = !args.has("no-per");
   options.attention = !args.has("no-attention");
@@ -117,6 +122,9 @@ int run_train(const std::vector<std::string>& argv) {
     }
     if (!(options.w_mismatch_content >= 0 && options.w_mismatch_content <= 100)) {
       error = "--w-mismatch-content must be in [0, 100]";
+    }
+    if (!(options.w_content >= 0 && options.w_content <= 100)) {
+      error = "--w-content must be in [0, 100]";
     }
     if (options.time_limit_minutes < 0) error = "--time-limit-min must be >= 0";
     if (options.dataset.stride_frames < 1) error = "--stride must be at least 1";

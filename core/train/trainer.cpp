@@ -259,16 +259,18 @@ class Progress {
 
 const char* kCsvHeader =
     "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
-    "score_fake,cls_loss,cls_accuracy,score_mismatch,score_mismatch_content\n";
+    "score_fake,cls_loss,cls_accuracy,score_mismatch,score_mismatch_content,content_ce,"
+    "content_acc\n";
 
 std::string csv_row(const EpochLog& e) {
   char buf[512];
   std::snprintf(
       buf, sizeof(buf),
-      "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f,%.5f\n",
+      "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f,%.5f,%.6f,"
+      "%.4f\n",
       e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
       e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss, e.cls_accuracy, e.score_mismatch,
-      e.score_mismatch_content);
+      e.score_mismatch_content, e.content_ce, e.content_acc);
   return buf;
 }
 
@@ -352,6 +354,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       !(options.w_mismatch_content >= 0.0 && options.w_mismatch_content <= 100.0)) {
     return Error{"train: the mismatched-pair weights must be in [0, 100]"};
   }
+  if (!(options.w_content >= 0.0 && options.w_content <= 100.0)) {
+    return Error{"train: the content-classification weight must be in [0, 100]"};
+  }
   if (options.epochs < 0 || options.classifier_epochs < 0) {
     return Error{"train: epochs must not be negative"};
   }
@@ -383,6 +388,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   }
   const bool use_adv = options.adversarial && !options.reconstruction_only;
   const bool use_per = options.perceptual && !options.reconstruction_only;
+  const bool use_content = options.w_content > 0.0 && !options.reconstruction_only;
 
   TrainSummary summary;
   ModelFile metadata = model_metadata(data, options);
@@ -531,7 +537,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   Status trained = guard_torch("train", [&] {
     summary.initial_rec = evaluate_rec(generator, t, eval_windows, 256);
     // ---- Stage 1: the content classifier.
-    const bool need_classifier = use_per;
+    const bool need_classifier = use_per || use_content;
     while (need_classifier && state.classifier_epochs_done < options.classifier_epochs &&
            !out_of_time(0)) {
       const Clock::time_point epoch_start = Clock::now();
@@ -587,7 +593,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       for (int64_t k = 0; k < batches_per_epoch; ++k) {
         if (out_of_time(30.0)) break;  // leave time to save
         const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
-        const bool transfer = use_adv || use_per;
+        const bool transfer = use_adv || use_per || use_content;
         const GeneratorPass pass = run_generator(generator, t, b, options.routed, transfer);
         const RecLoss rec = reconstruction_loss(t, b, pass);
         torch::Tensor loss_g = rec.total;
@@ -602,17 +608,26 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           loss_g = loss_g + options.w_adv * adv;
           adv_value = adv.item<double>();
         }
-        if (use_per) {
-          std::vector<torch::Tensor> reference;
-          {
-            torch::NoGradGuard no_grad;
-            reference = classifier(b.x_norm.slice(-1, 0, 10 * t.J)).features;
+        double content_ce_value = 0, content_acc_value = 0;
+        if (use_per || use_content) {
+          const ContentClassifierOutput judged =
+              classifier(classifier_input(t, pass.transfer, pass.transfer_positions_norm));
+          if (use_per) {
+            std::vector<torch::Tensor> reference;
+            {
+              torch::NoGradGuard no_grad;
+              reference = classifier(b.x_norm.slice(-1, 0, 10 * t.J)).features;
+            }
+            const torch::Tensor per = perceptual_loss(judged.features, reference);
+            loss_g = loss_g + options.w_per * per;
+            per_value = per.item<double>();
           }
-          const torch::Tensor per = perceptual_loss(
-              classifier(classifier_input(t, pass.transfer, pass.transfer_positions_norm)).features,
-              reference);
-          loss_g = loss_g + options.w_per * per;
-          per_value = per.item<double>();
+          // Logged whenever D_C runs, so runs with and without the term can be compared.
+          const torch::Tensor ce = torch::cross_entropy_loss(judged.logits, b.content);
+          content_ce_value = ce.item<double>();
+          content_acc_value =
+              judged.logits.argmax(1).eq(b.content).to(torch::kFloat64).mean().item<double>();
+          if (use_content) loss_g = loss_g + options.w_content * ce;
         }
         opt_g->zero_grad();
         loss_g.backward();
@@ -669,6 +684,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         running(e.score_fake, fake_value);
         running(e.score_mismatch, mismatch_value);
         running(e.score_mismatch_content, mismatch_content_value);
+        running(e.content_ce, content_ce_value);
+        running(e.content_acc, content_acc_value);
 
         const double elapsed = seconds_since(epoch_start);
         const double rate = done / std::max(elapsed, 1e-9);
@@ -711,6 +728,10 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       if (options.w_mismatch_content > 0 && n > 0 && n < static_cast<int>(sizeof(line))) {
         n += std::snprintf(line + n, sizeof(line) - n, " D(mismatch content) %.2f",
                            e.score_mismatch_content);
+      }
+      if ((use_per || use_content) && n > 0 && n < static_cast<int>(sizeof(line))) {
+        n += std::snprintf(line + n, sizeof(line) - n, " content CE %.3f (acc %.3f)", e.content_ce,
+                           e.content_acc);
       }
       progress.update(line, true);
       if (seconds_since(last_checkpoint) > options.checkpoint_minutes * 60.0) {

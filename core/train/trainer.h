@@ -3,7 +3,9 @@
 //
 // Stages: (1) the content classifier D_C is trained on real windows (cross-entropy on the
 // content label) and frozen; (2) generator and FT-Att discriminator are trained together:
-//   L_gen = L_rec + w_adv L_adv + w_per L_per,  L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
+//   L_gen = L_rec + w_adv L_adv + w_per L_per [+ w_content L_content, off by default: the
+//           frozen D_C's cross-entropy of the transfer against the input's content label]
+//   L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
 //   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch
 //           + w_mismatch_content L_mismatch_content, off by default: real windows scored
 //           under a style, or a content, they do not have, as fakes]
@@ -65,6 +67,12 @@ struct TrainOptions {
   // The same for contents (0: off): real windows scored under a content they do not have
   // count as fakes, so the critic checks that the transfer keeps the input's content.
   double w_mismatch_content = 0.0;
+  // Weight of a content-classification term in the generator's loss (0: off, the paper's
+  // objective): the frozen content classifier D_C must still read the transfer as the input's
+  // content. The perceptual loss matches D_C's features layer by layer, which also asks the
+  // transfer to keep what style changes; this term asks only for the label. D_C is the
+  // trainer's own classifier, never the judges of `styleerd eval`.
+  double w_content = 0.0;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv
@@ -89,6 +97,8 @@ struct EpochLog {
   double score_real = 0, score_fake = 0;
   double score_mismatch = 0;          // real windows under another style (0 when w_mismatch is 0)
   double score_mismatch_content = 0;  // under another content (0 when w_mismatch_content is 0)
+  double content_ce = 0;              // D_C's cross-entropy of the transfer (0 when w_content is 0)
+  double content_acc = 0;             // share of transfers D_C reads as the input's content (same)
   // Classifier stage.
   double cls_loss = 0, cls_accuracy = 0;
 };

@@ -28,6 +28,13 @@ TEST_CASE("styleerd train: usage errors exit 2 and name the problem") {
   CHECK(bad_lr.exit_code == 2);
   CHECK_THAT(bad_lr.output, Catch::Contains("learning rates"));
 
+  for (const char* flag :
+       {"--w-adv", "--w-per", "--w-mismatch", "--w-mismatch-content", "--w-content"}) {
+    const auto bad_weight = run_styleerd({"train", "--data", "a", "--out", "b", flag, "-1"});
+    CHECK(bad_weight.exit_code == 2);
+    CHECK_THAT(bad_weight.output, Catch::Contains(std::string(flag) + " must be in [0, 100]"));
+  }
+
   const auto missing = run_styleerd({"train", "--data", "/nonexistent/takes", "--out", "m.model"});
   CHECK(missing.exit_code == 1);
   CHECK_THAT(missing.output, Catch::Contains("/nonexistent/takes: not a folder"));
@@ -38,7 +45,8 @@ TEST_CASE("styleerd train --help lists the options") {
   CHECK(help.exit_code == 0);
   for (const char* flag :
        {"--epochs", "--time-limit-min", "--batch", "--seed", "--resume", "--no-adv", "--no-per",
-        "--no-attention", "--no-init-states", "--rec-only", "--classifier-epochs"}) {
+        "--no-attention", "--no-init-states", "--rec-only", "--classifier-epochs", "--w-mismatch",
+        "--w-mismatch-content", "--w-content", "--ema"}) {
     CHECK_THAT(help.output, Catch::Contains(flag));
   }
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -46,6 +47,30 @@ Dataset leaning_dataset(const fs::path& dir) {
       for (int f = 0; f < clip.num_frames(); ++f) {
         glm::quat& q = clip.rotations(f)[spine];
         q = glm::angleAxis(lean, glm::vec3(1, 0, 0)) * q;
+      }
+      const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
+      REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
+    }
+  }
+  Result<Dataset> data = load_dataset(dir.string());
+  REQUIRE(data.ok());
+  return std::move(data).value();
+}
+
+// Fixture walks whose two contents differ by the right arm: "wave" waves it (raised, swinging
+// at 2.5 Hz), "walk" keeps it still, in each of three styles. (D_C's InstanceNorm removes a
+// held offset, so the contents must differ in motion, not in a static pose.)
+Dataset posed_contents_dataset(const fs::path& dir) {
+  int id = 1;
+  for (const std::string style : {"normal", "proud", "angry"}) {
+    for (const std::string content : {"walk", "wave"}) {
+      Clip clip = test::walking_fixture(48, 0.15f * id);
+      const int arm = clip.skeleton.find("UpperArm_R");
+      if (content == "wave") {
+        for (int f = 0; f < clip.num_frames(); ++f) {
+          const float swing = 0.6f * std::sin(2.0f * 3.14159265f * 2.5f * f / 30.0f);
+          clip.rotations(f)[arm] = glm::angleAxis(1.2f + swing, glm::vec3(0, 0, 1));
+        }
       }
       const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
       REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
@@ -163,9 +188,10 @@ TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   REQUIRE(lines.size() == 3);
-  CHECK_THAT(lines[0], Catch::EndsWith(",score_mismatch,score_mismatch_content"));
-  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0");
-  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 17);
+  CHECK_THAT(lines[0], Catch::EndsWith(",score_mismatch,score_mismatch_content,content_ce,"
+                                       "content_acc"));
+  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0");
+  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 19);
 
   // A log with other columns is not this trainer's: an error that names it, the file kept.
   {
@@ -238,7 +264,7 @@ TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart")
   std::ifstream csv(dir / "mismatch.model.csv");
   std::string header;
   std::getline(csv, header);
-  CHECK_THAT(header, Catch::EndsWith(",score_mismatch,score_mismatch_content"));
+  CHECK_THAT(header, Catch::Contains(",score_mismatch,score_mismatch_content,"));
   CHECK(last.score_mismatch_content == 0.0);
 
   // Contents: the fixture's walk and run windows differ only by name, so only that the term
@@ -256,6 +282,56 @@ TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart")
   CHECK_THAT(bad.error(), Catch::Contains("mismatched"));
   options.w_mismatch = 1.0;
   options.w_mismatch_content = 101.0;
+  CHECK_FALSE(train_model(options, &data).ok());
+}
+
+TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's content") {
+  const fs::path data_dir = test::temp_dir("trainer-content-data");
+  const Dataset data = posed_contents_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-content");
+  TrainOptions options = quick_options(dir / "plain.model", 1);
+  options.classifier_epochs = 40;
+  options.lr_generator = 3e-3;
+  options.adversarial = false;  // and the critic's game
+  options.perceptual = false;   // the perceptual loss alone also keeps content; isolate the term
+  options.seed = 5;
+  // Without the perceptual loss and the term, D_C is neither trained nor run.
+  Result<TrainSummary> none = train_model(options, &data);
+  REQUIRE(none.ok());
+  CHECK(none->log.front().stage == "generator");
+  CHECK(none->log.back().content_ce == 0.0);
+
+  options.out_path = (dir / "content.model").string();
+  options.epochs = 8;
+  options.w_content = 20.0;
+  Result<TrainSummary> content = train_model(options, &data);
+  REQUIRE(content.ok());
+  REQUIRE(content->log.front().stage == "classifier");  // D_C is trained for the term
+  CHECK(content->classifier_accuracy > 0.9);
+  const EpochLog& with_term = content->log.back();
+  CHECK(with_term.content_ce > 0.0);
+  CHECK(with_term.content_acc >= 0.0);
+  CHECK(with_term.content_acc <= 1.0);
+
+  // The same run with the perceptual loss on (at weight 0) and the term off logs D_C's
+  // judgement too. Without the term the transfers are read at chance (about 50% here), with it
+  // D_C reads most as their input's content (92% in this seeded run).
+  options.perceptual = true;
+  options.w_per = 0.0;
+  options.w_content = 0.0;
+  options.out_path = (dir / "logged.model").string();
+  Result<TrainSummary> logged = train_model(options, &data);
+  REQUIRE(logged.ok());
+  const EpochLog& without_term = logged->log.back();
+  CHECK(without_term.content_ce > 0.0);
+  CHECK(with_term.content_acc > without_term.content_acc + 0.2);
+  CHECK(with_term.content_ce < without_term.content_ce);
+
+  options.w_content = -1.0;
+  Result<TrainSummary> bad = train_model(options, &data);
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error(), Catch::Contains("content-classification"));
+  options.w_content = 101.0;
   CHECK_FALSE(train_model(options, &data).ok());
 }
 
