@@ -113,11 +113,12 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     float noise_degrees;
     int blur_frames;
   };
+  const Condition harshest = {"noise 2 deg + 5-frame blur", 2.0f, 5};
   const Condition conditions[] = {{"clean", 0.0f, 0},
                                   {"rotation noise 1 deg", 1.0f, 0},
                                   {"rotation noise 2 deg", 2.0f, 0},
                                   {"5-frame blur", 0.0f, 5},
-                                  {"noise 2 deg + 5-frame blur", 2.0f, 5}};
+                                  harshest};
   std::map<std::string, FeatureRows> real_rows, real_half[2];
   std::map<std::string, Counts> real_response, clean_per_style, clean_per_content;
   std::map<std::string, int> real_clips;
@@ -223,7 +224,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     const size_t num_alphas = options.alphas.size();
     std::map<std::string, std::vector<FeatureRows>> rows;
     std::map<std::string, std::vector<Counts>> style_hits, content_hits;
-    std::map<std::string, Counts> response;
+    std::map<std::string, Counts> response, perturbed_style, perturbed_content;
     std::map<std::string, SlideSum> slide_out;
     // Per input content, at the first alpha: windows judged each content.
     std::map<std::string, std::vector<int64_t>> content_judged;
@@ -273,6 +274,18 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
             auto fs = foot_slide(*out, options.contact_height_m);
             if (!fs) return Error{input.path + " -> " + target + ": " + fs.error()};
             slide_out[target].add(*fs);
+            // The same noise per input as on its real clip, so paired outputs share it.
+            const Clip perturbed = blur_clip(
+                add_rotation_noise(*out, harshest.noise_degrees, static_cast<uint32_t>(i + 1)),
+                harshest.blur_frames);
+            auto perturbed_features = extract_features(perturbed);
+            if (!perturbed_features) {
+              return Error{input.path + " -> " + target + ": " + perturbed_features.error()};
+            }
+            auto rejudged = judge_clip(judges, *perturbed_features, options.stride_frames, false);
+            if (!rejudged) return Error{input.path + " -> " + target + ": " + rejudged.error()};
+            perturbed_style[target].add(rejudged->styles, judges.find_style(target));
+            perturbed_content[target].add(rejudged->contents, judges.find_content(input.content));
           }
         }
       }
@@ -293,6 +306,8 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         r.alphas.push_back(ar);
       }
       r.response_accuracy = response[r.style].share();
+      r.perturbed_style_accuracy = perturbed_style[r.style].share();
+      r.perturbed_content_accuracy = perturbed_content[r.style].share();
       {
         const std::vector<int64_t>& counts = style_judged[r.style];
         const int expected = judges.find_style(r.style);
@@ -444,6 +459,29 @@ std::string format_markdown(const EvalReport& report) {
       first = false;
     }
     md << (first ? "none" : "") << ".\n";
+  }
+  if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
+    md << "\n### Transfers judged under noise and blur (alpha "
+       << fixed(report.styles.front().alphas.front().alpha, 1) << ")\n\n"
+       << "The same transferred clips judged again after 2 degrees of rotation noise and a "
+          "5-frame blur, the judges' harshest condition on real clips above. A judgement that "
+          "rests on patterns too fine to be motion (an adversarial pattern for the judges) does "
+          "not survive it.\n\n"
+       << "| target | style acc | style acc, noise + blur | content acc | content acc, noise + "
+          "blur |\n|---|---:|---:|---:|---:|\n";
+    double robust_sums[4] = {0, 0, 0, 0};
+    for (const StyleResult& r : report.styles) {
+      const AlphaResult& ar = r.alphas.front();
+      md << "| " << r.style << " | " << percent(ar.style_accuracy) << " | "
+         << percent(r.perturbed_style_accuracy) << " | " << percent(ar.content_accuracy) << " | "
+         << percent(r.perturbed_content_accuracy) << " |\n";
+      robust_sums[0] += ar.style_accuracy;
+      robust_sums[1] += r.perturbed_style_accuracy;
+      robust_sums[2] += ar.content_accuracy;
+      robust_sums[3] += r.perturbed_content_accuracy;
+    }
+    md << "| **mean** | " << percent(robust_sums[0] / n) << " | " << percent(robust_sums[1] / n)
+       << " | " << percent(robust_sums[2] / n) << " | " << percent(robust_sums[3] / n) << " |\n";
   }
   if (!report.contents.empty()) {
     const std::string al = fixed(report.styles.front().alphas.front().alpha, 1);

@@ -57,6 +57,11 @@ struct StyleResult {
   double response_accuracy = 0.0;       // first frames of transferred clips, alphas[0]
   std::string most_confused_style;      // the most frequent wrong judgement at alphas[0]
   double most_confused_style_share = 0.0;
+  // The transfers at alphas[0] judged again after 2 degrees of rotation noise and a 5-frame
+  // blur (the judges' harshest condition on real clips): a judgement that rests on patterns
+  // too fine to be motion, an adversarial pattern for the judges, does not survive it.
+  double perturbed_style_accuracy = 0.0;
+  double perturbed_content_accuracy = 0.0;
   double foot_slide_input_cm_s = 0.0;   // over the inputs
   double foot_slide_output_cm_s = 0.0;  // over the outputs at alphas[0]
 };

@@ -75,6 +75,15 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
     // Windows not judged the target have a most frequent wrong style, never the target.
     CHECK(r.most_confused_style != r.style);
     if (r.alphas[0].style_accuracy < 1.0) CHECK_FALSE(r.most_confused_style.empty());
+    CHECK(r.perturbed_style_accuracy >= 0.0);
+    CHECK(r.perturbed_style_accuracy <= 1.0);
+  }
+  // The transfers judged under noise and blur: each input's noise is the same for all its
+  // outputs, so the identity's six styled targets (the same neutral inputs) agree exactly.
+  for (const StyleResult& r : report->styles) {
+    if (r.style == "normal" || r.style == report->styles.front().style) continue;
+    INFO(r.style);
+    CHECK(r.perturbed_content_accuracy == report->styles.front().perturbed_content_accuracy);
   }
   // Per input content: every content of the test clips, each judged on real and transferred
   // windows; with the identity as generator a content all of whose windows the judge reads
@@ -102,6 +111,7 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
   CHECK(md.find("| **mean** |") != std::string::npos);
   CHECK(md.find("| elderly |") != std::string::npos);
   CHECK(md.find("### Content kept, per input content") != std::string::npos);
+  CHECK(md.find("### Transfers judged under noise and blur") != std::string::npos);
   CHECK(md.find("Most frequent wrong style judgement per target") != std::string::npos);
   CHECK(md.find("| wave-left-hand |") != std::string::npos);
 
