@@ -46,6 +46,9 @@ constexpr const char* kHelp =
     "  --w-content W           weight of the content classifier's cross-entropy on the\n"
     "                          transfer: it must still read as the input's content\n"
     "                          (default 0, the paper's objective)\n"
+    "  --w-content-pose W      the same from a second content classifier without\n"
+    "                          InstanceNorm, trained beside the first: it also sees held\n"
+    "                          poses and how wide a motion is (a raise vs a wave; default 0)\n"
     "  --no-adv                ablation: no adversarial loss\n"
     "  --no-per                ablation: no perceptual loss\n"
     "  --no-attention          ablation: plain multi-head discriminator\n"
@@ -58,12 +61,12 @@ constexpr const char* kHelp =
 
 int run_train(const std::vector<std::string>& argv) {
   Args args(
-      argv, {"data",        "out",     "epochs",     "time-limit-min",
-             "batch",       "seed",    "resume",     "classifier-epochs",
-             "stride",      "neutral", "threads",    "checkpoint-min",
-             "max-batches", "lr-g",    "lr-d",       "ema",
-             "w-adv",       "w-per",   "w-mismatch", "w-mismatch-content",
-             "w-content"},
+      argv, {"data",        "out",           "epochs",     "time-limit-min",
+             "batch",       "seed",          "resume",     "classifier-epochs",
+             "stride",      "neutral",       "threads",    "checkpoint-min",
+             "max-batches", "lr-g",          "lr-d",       "ema",
+             "w-adv",       "w-per",         "w-mismatch", "w-mismatch-content",
+             "w-content",   "w-content-pose"},
       {"no-adv", "no-per", "no-attention", "no-init-states", "rec-only", "no-routing", "quiet"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -104,6 +107,7 @@ int run_train(const std::vector<std::string>& argv) {
   options.w_mismatch_content =
       args.number_or("w-mismatch-content", options.w_mismatch_content, &error);
   options.w_content = args.number_or("w-content", options.w_content, &error);
+  options.w_content_pose = args.number_or("w-content-pose", options.w_content_pose, &error);
   options.adversarial = !args.has("no-adv");
   options.perceptual = !args.has("no-per");
   options.attention = !args.has("no-attention");
@@ -125,6 +129,9 @@ int run_train(const std::vector<std::string>& argv) {
     }
     if (!(options.w_content >= 0 && options.w_content <= 100)) {
       error = "--w-content must be in [0, 100]";
+    }
+    if (!(options.w_content_pose >= 0 && options.w_content_pose <= 100)) {
+      error = "--w-content-pose must be in [0, 100]";
     }
     if (options.time_limit_minutes < 0) error = "--time-limit-min must be >= 0";
     if (options.dataset.stride_frames < 1) error = "--stride must be at least 1";

@@ -6,9 +6,9 @@ ContentClassifierImpl::ContentClassifierImpl(const ContentClassifierOptions& opt
     : options_(options) {
   TORCH_CHECK(options.num_contents > 0, "content classifier: need at least one content, got ",
               options.num_contents);
-  convs_ = register_module("convs", TemporalConvStack(options.input_dim, options.channels,
-                                                      /*instance_norm=*/true,
-                                                      /*activate_last=*/true));
+  convs_ = register_module(
+      "convs", TemporalConvStack(options.input_dim, options.channels, options.instance_norm,
+                                 /*activate_last=*/true));
   head_ =
       register_module("head", torch::nn::Linear(convs_->output_channels(), options.num_contents));
 }
@@ -17,7 +17,8 @@ ContentClassifierOutput ContentClassifierImpl::forward(torch::Tensor x) {
   TORCH_CHECK(x.dim() == 3 && x.size(1) >= 1 && x.size(2) == options_.input_dim,
               "content classifier: input must be [B, T, ", options_.input_dim, "], got ",
               x.sizes());
-  // InstanceNorm needs more than one frame per channel at every layer.
+  // InstanceNorm needs more than one frame per channel at every layer (kept for the variant
+  // without it, so both accept the same windows).
   TORCH_CHECK(convs_->output_frames(static_cast<int>(x.size(1))) >= 2,
               "content classifier: ", x.size(1), " frames are too few for ",
               options_.channels.size(), " layers");

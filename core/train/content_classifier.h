@@ -3,6 +3,11 @@
 // by InstanceNorm so the network attends to content and discards style. It is trained first,
 // then frozen; its per-layer feature maps feed the perceptual loss.
 //
+// With instance_norm off, the same network is the trainer's pose-aware content classifier
+// (TrainOptions::w_content_pose): InstanceNorm removes each channel's mean and scale over the
+// window, so D_C cannot see a held pose (a raised arm, a lean into a turn) or how wide a
+// motion is (a wave against a held raise's tremble); without it those are visible.
+//
 // Internal to core/train: includes LibTorch.
 //
 // Input x [B, T, F], F = 10 J (quaternions 4J, root-relative positions 3J, velocities 3J, in
@@ -22,6 +27,7 @@ struct ContentClassifierOptions {
   int input_dim = 10 * 21;
   int num_contents = 10;
   std::vector<int64_t> channels = {64, 96, 128};
+  bool instance_norm = true;  // false: the pose-aware variant (see above)
 };
 
 struct ContentClassifierOutput {

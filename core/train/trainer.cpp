@@ -260,17 +260,17 @@ class Progress {
 const char* kCsvHeader =
     "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
     "score_fake,cls_loss,cls_accuracy,score_mismatch,score_mismatch_content,content_ce,"
-    "content_acc\n";
+    "content_acc,content_pose_ce,content_pose_acc\n";
 
 std::string csv_row(const EpochLog& e) {
   char buf[512];
   std::snprintf(
       buf, sizeof(buf),
       "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f,%.5f,%.6f,"
-      "%.4f\n",
+      "%.4f,%.6f,%.4f\n",
       e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
       e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss, e.cls_accuracy, e.score_mismatch,
-      e.score_mismatch_content, e.content_ce, e.content_acc);
+      e.score_mismatch_content, e.content_ce, e.content_acc, e.content_pose_ce, e.content_pose_acc);
   return buf;
 }
 
@@ -312,6 +312,7 @@ Status append_csv(const std::string& path, const EpochLog& e) {
 
 struct CheckpointState {
   int classifier_epochs_done = 0;
+  int pose_classifier_epochs_done = 0;  // 0 in checkpoints written before it existed
   int generator_epochs_done = 0;
 };
 
@@ -323,6 +324,7 @@ Result<CheckpointState> read_state(const std::string& dir) {
   int value = 0;
   while (in >> key >> value) {
     if (key == "classifier_epochs") s.classifier_epochs_done = value;
+    if (key == "pose_classifier_epochs") s.pose_classifier_epochs_done = value;
     if (key == "generator_epochs") s.generator_epochs_done = value;
   }
   return s;
@@ -354,7 +356,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       !(options.w_mismatch_content >= 0.0 && options.w_mismatch_content <= 100.0)) {
     return Error{"train: the mismatched-pair weights must be in [0, 100]"};
   }
-  if (!(options.w_content >= 0.0 && options.w_content <= 100.0)) {
+  if (!(options.w_content >= 0.0 && options.w_content <= 100.0) ||
+      !(options.w_content_pose >= 0.0 && options.w_content_pose <= 100.0)) {
     return Error{"train: the content-classification weight must be in [0, 100]"};
   }
   if (options.epochs < 0 || options.classifier_epochs < 0) {
@@ -389,6 +392,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   const bool use_adv = options.adversarial && !options.reconstruction_only;
   const bool use_per = options.perceptual && !options.reconstruction_only;
   const bool use_content = options.w_content > 0.0 && !options.reconstruction_only;
+  const bool use_content_pose = options.w_content_pose > 0.0 && !options.reconstruction_only;
 
   TrainSummary summary;
   ModelFile metadata = model_metadata(data, options);
@@ -400,7 +404,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   const bool use_ema = options.ema_decay > 0.0;
   FTAttDiscriminator discriminator{nullptr};
   ContentClassifier classifier{nullptr};
-  std::unique_ptr<torch::optim::Adam> opt_g, opt_d, opt_c;
+  ContentClassifier pose_classifier{nullptr};  // without InstanceNorm (w_content_pose)
+  std::unique_ptr<torch::optim::Adam> opt_g, opt_d, opt_c, opt_p;
   CheckpointState state;
 
   Status built = guard_torch("train", [&] {
@@ -416,6 +421,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     c_opts.input_dim = 10 * t.J;
     c_opts.num_contents = t.nC;
     classifier = ContentClassifier(c_opts);
+
     opt_g = std::make_unique<torch::optim::Adam>(generator->parameters(),
                                                  torch::optim::AdamOptions(options.lr_generator));
     opt_d = std::make_unique<torch::optim::Adam>(
@@ -424,11 +430,27 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
                                                  torch::optim::AdamOptions(options.lr_classifier));
   });
   if (!built) return Error{built.error()};
+  // The pose-aware classifier exists only where it is used or was trained before (so runs
+  // without it draw the same random numbers as before it existed).
+  auto make_pose_classifier = [&] {
+    return guard_torch("train", [&] {
+      ContentClassifierOptions p_opts;
+      p_opts.input_dim = 10 * t.J;
+      p_opts.num_contents = t.nC;
+      p_opts.instance_norm = false;
+      pose_classifier = ContentClassifier(p_opts);
+      opt_p = std::make_unique<torch::optim::Adam>(
+          pose_classifier->parameters(), torch::optim::AdamOptions(options.lr_classifier));
+    });
+  };
 
   if (!options.resume_dir.empty()) {
     Result<CheckpointState> s = read_state(options.resume_dir);
     if (!s) return Error{s.error()};
     state = *s;
+    if (state.pose_classifier_epochs_done > 0) {
+      if (Status made = make_pose_classifier(); !made) return Error{made.error()};
+    }
     const fs::path dir = options.resume_dir;
     Status resumed = guard_torch(options.resume_dir, [&] {
       torch::load(generator, (dir / "generator.pt").string());
@@ -437,6 +459,10 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       torch::load(*opt_g, (dir / "opt_generator.pt").string());
       torch::load(*opt_d, (dir / "opt_discriminator.pt").string());
       torch::load(*opt_c, (dir / "opt_classifier.pt").string());
+      if (state.pose_classifier_epochs_done > 0) {
+        torch::load(pose_classifier, (dir / "pose_classifier.pt").string());
+        torch::load(*opt_p, (dir / "opt_pose_classifier.pt").string());
+      }
     });
     if (!resumed) return Error{resumed.error()};
     if (use_ema && fs::is_regular_file(dir / "generator_ema.pt")) {
@@ -455,6 +481,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     set_lr(*opt_g, options.lr_generator);
     set_lr(*opt_d, options.lr_discriminator);
     set_lr(*opt_c, options.lr_classifier);
+    if (opt_p) set_lr(*opt_p, options.lr_classifier);
     // A resumed run draws fresh but reproducible batches.
     torch::manual_seed(options.seed + 1000003ull * (state.generator_epochs_done + 1));
     if (options.progress) {
@@ -464,6 +491,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     }
   }
 
+  if (use_content_pose && !pose_classifier) {
+    if (Status made = make_pose_classifier(); !made) return Error{made.error()};
+  }
   // The average starts from the current weights (a fresh run, or a checkpoint without one).
   if (use_ema && !generator_ema) {
     Status copied = guard_torch("train", [&] {
@@ -508,9 +538,16 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       torch::save(*opt_g, (tmp / "opt_generator.pt").string());
       torch::save(*opt_d, (tmp / "opt_discriminator.pt").string());
       torch::save(*opt_c, (tmp / "opt_classifier.pt").string());
+      if (state.pose_classifier_epochs_done > 0) {
+        torch::save(pose_classifier, (tmp / "pose_classifier.pt").string());
+        torch::save(*opt_p, (tmp / "opt_pose_classifier.pt").string());
+      }
       std::ofstream st(tmp / "state.txt");
       st << "classifier_epochs " << state.classifier_epochs_done << "\n"
          << "generator_epochs " << state.generator_epochs_done << "\n";
+      if (state.pose_classifier_epochs_done > 0) {
+        st << "pose_classifier_epochs " << state.pose_classifier_epochs_done << "\n";
+      }
       if (!st) throw std::runtime_error("cannot write state.txt");
     });
     if (!written) return written;
@@ -536,47 +573,65 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
 
   Status trained = guard_torch("train", [&] {
     summary.initial_rec = evaluate_rec(generator, t, eval_windows, 256);
-    // ---- Stage 1: the content classifier.
-    const bool need_classifier = use_per || use_content;
-    while (need_classifier && state.classifier_epochs_done < options.classifier_epochs &&
-           !out_of_time(0)) {
-      const Clock::time_point epoch_start = Clock::now();
-      const torch::Tensor order = torch::randperm(num_windows, torch::kInt64);
-      EpochLog e;
-      e.stage = "classifier";
-      e.epoch = state.classifier_epochs_done + 1;
-      int64_t correct = 0, seen = 0;
-      for (int64_t k = 0; k < batches_per_epoch; ++k) {
-        const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
-        const torch::Tensor x = b.x_norm.slice(-1, 0, 10 * t.J);
-        const ContentClassifierOutput out = classifier(x);
-        const torch::Tensor loss = torch::cross_entropy_loss(out.logits, b.content);
-        opt_c->zero_grad();
-        loss.backward();
-        opt_c->step();
-        e.cls_loss += loss.item<double>() / batches_per_epoch;
-        correct += out.logits.argmax(1).eq(b.content).sum().item<int64_t>();
-        seen += b.content.size(0);
-        progress.update("classifier epoch " + std::to_string(e.epoch) + "/" +
-                        std::to_string(options.classifier_epochs) + " batch " +
-                        std::to_string(k + 1) + "/" + std::to_string(batches_per_epoch) + " loss " +
-                        std::to_string(loss.item<double>()));
+    // ---- Stage 1: the content classifiers.
+    auto train_classifier = [&](ContentClassifier& net, torch::optim::Adam& opt, int& epochs_done,
+                                const std::string& stage) {
+      while (epochs_done < options.classifier_epochs && !out_of_time(0)) {
+        const Clock::time_point epoch_start = Clock::now();
+        const torch::Tensor order = torch::randperm(num_windows, torch::kInt64);
+        EpochLog e;
+        e.stage = stage;
+        e.epoch = epochs_done + 1;
+        int64_t correct = 0, seen = 0;
+        for (int64_t k = 0; k < batches_per_epoch; ++k) {
+          const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
+          const torch::Tensor x = b.x_norm.slice(-1, 0, 10 * t.J);
+          const ContentClassifierOutput out = net(x);
+          const torch::Tensor loss = torch::cross_entropy_loss(out.logits, b.content);
+          opt.zero_grad();
+          loss.backward();
+          opt.step();
+          e.cls_loss += loss.item<double>() / batches_per_epoch;
+          correct += out.logits.argmax(1).eq(b.content).sum().item<int64_t>();
+          seen += b.content.size(0);
+          progress.update(stage + " epoch " + std::to_string(e.epoch) + "/" +
+                          std::to_string(options.classifier_epochs) + " batch " +
+                          std::to_string(k + 1) + "/" + std::to_string(batches_per_epoch) +
+                          " loss " + std::to_string(loss.item<double>()));
+        }
+        e.cls_accuracy = seen > 0 ? static_cast<double>(correct) / seen : 0.0;
+        e.seconds = seconds_since(epoch_start);
+        e.windows_per_second = seen / std::max(e.seconds, 1e-9);
+        if (&net == &classifier) {
+          summary.classifier_accuracy = e.cls_accuracy;
+        } else {
+          summary.pose_classifier_accuracy = e.cls_accuracy;
+        }
+        ++epochs_done;
+        summary.log.push_back(e);
+        Status logged = append_csv(csv_path, e);
+        if (!logged) throw std::runtime_error(logged.error());
+        char line[200];
+        std::snprintf(line, sizeof(line), "%s epoch %d: loss %.4f accuracy %.3f (%.0f win/s)",
+                      stage.c_str(), e.epoch, e.cls_loss, e.cls_accuracy, e.windows_per_second);
+        progress.update(line, true);
       }
-      e.cls_accuracy = seen > 0 ? static_cast<double>(correct) / seen : 0.0;
-      e.seconds = seconds_since(epoch_start);
-      e.windows_per_second = seen / std::max(e.seconds, 1e-9);
-      summary.classifier_accuracy = e.cls_accuracy;
-      ++state.classifier_epochs_done;
-      summary.log.push_back(e);
-      Status logged = append_csv(csv_path, e);
-      if (!logged) throw std::runtime_error(logged.error());
-      char line[200];
-      std::snprintf(line, sizeof(line), "classifier epoch %d: loss %.4f accuracy %.3f (%.0f win/s)",
-                    e.epoch, e.cls_loss, e.cls_accuracy, e.windows_per_second);
-      progress.update(line, true);
+      net->eval();
+      set_requires_grad(*net, false);
+    };
+    if (use_per || use_content) {
+      train_classifier(classifier, *opt_c, state.classifier_epochs_done, "classifier");
+    }
+    if (use_content_pose) {
+      train_classifier(pose_classifier, *opt_p, state.pose_classifier_epochs_done,
+                       "pose-classifier");
     }
     classifier->eval();
     set_requires_grad(*classifier, false);
+    if (pose_classifier) {
+      pose_classifier->eval();
+      set_requires_grad(*pose_classifier, false);
+    }
 
     // ---- Stage 2: generator and discriminator.
     Clock::time_point last_checkpoint = Clock::now();
@@ -593,7 +648,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       for (int64_t k = 0; k < batches_per_epoch; ++k) {
         if (out_of_time(30.0)) break;  // leave time to save
         const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
-        const bool transfer = use_adv || use_per || use_content;
+        const bool transfer = use_adv || use_per || use_content || use_content_pose;
         const GeneratorPass pass = run_generator(generator, t, b, options.routed, transfer);
         const RecLoss rec = reconstruction_loss(t, b, pass);
         torch::Tensor loss_g = rec.total;
@@ -628,6 +683,16 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           content_acc_value =
               judged.logits.argmax(1).eq(b.content).to(torch::kFloat64).mean().item<double>();
           if (use_content) loss_g = loss_g + options.w_content * ce;
+        }
+        double pose_ce_value = 0, pose_acc_value = 0;
+        if (use_content_pose) {
+          const torch::Tensor logits =
+              pose_classifier(classifier_input(t, pass.transfer, pass.transfer_positions_norm))
+                  .logits;
+          const torch::Tensor ce = torch::cross_entropy_loss(logits, b.content);
+          loss_g = loss_g + options.w_content_pose * ce;
+          pose_ce_value = ce.item<double>();
+          pose_acc_value = logits.argmax(1).eq(b.content).to(torch::kFloat64).mean().item<double>();
         }
         opt_g->zero_grad();
         loss_g.backward();
@@ -686,6 +751,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         running(e.score_mismatch_content, mismatch_content_value);
         running(e.content_ce, content_ce_value);
         running(e.content_acc, content_acc_value);
+        running(e.content_pose_ce, pose_ce_value);
+        running(e.content_pose_acc, pose_acc_value);
 
         const double elapsed = seconds_since(epoch_start);
         const double rate = done / std::max(elapsed, 1e-9);
@@ -715,7 +782,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       summary.log.push_back(e);
       Status logged = append_csv(csv_path, e);
       if (!logged) throw std::runtime_error(logged.error());
-      char line[320];
+      char line[400];
       int n = std::snprintf(
           line, sizeof(line),
           "epoch %d done in %.1f s (%.0f win/s): rec %.4f (quat %.4f pos %.4f vel %.4f) "
@@ -732,6 +799,10 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       if ((use_per || use_content) && n > 0 && n < static_cast<int>(sizeof(line))) {
         n += std::snprintf(line + n, sizeof(line) - n, " content CE %.3f (acc %.3f)", e.content_ce,
                            e.content_acc);
+      }
+      if (use_content_pose && n > 0 && n < static_cast<int>(sizeof(line))) {
+        n += std::snprintf(line + n, sizeof(line) - n, " pose-content CE %.3f (acc %.3f)",
+                           e.content_pose_ce, e.content_pose_acc);
       }
       progress.update(line, true);
       if (seconds_since(last_checkpoint) > options.checkpoint_minutes * 60.0) {

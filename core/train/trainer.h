@@ -3,8 +3,10 @@
 //
 // Stages: (1) the content classifier D_C is trained on real windows (cross-entropy on the
 // content label) and frozen; (2) generator and FT-Att discriminator are trained together:
-//   L_gen = L_rec + w_adv L_adv + w_per L_per [+ w_content L_content, off by default: the
-//           frozen D_C's cross-entropy of the transfer against the input's content label]
+//   L_gen = L_rec + w_adv L_adv + w_per L_per [+ w_content L_content + w_content_pose
+//           L_content_pose, off by default: the cross-entropy of the transfer against the
+//           input's content label, from the frozen D_C and from a frozen content classifier
+//           without InstanceNorm]
 //   L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
 //   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch
 //           + w_mismatch_content L_mismatch_content, off by default: real windows scored
@@ -73,6 +75,11 @@ struct TrainOptions {
   // transfer to keep what style changes; this term asks only for the label. D_C is the
   // trainer's own classifier, never the judges of `styleerd eval`.
   double w_content = 0.0;
+  // The same cross-entropy from a second content classifier without InstanceNorm (0: off),
+  // trained in stage 1 for classifier_epochs epochs beside D_C and frozen: it also sees held
+  // poses and the width of a motion, which D_C's normalization removes, so it tells a held
+  // raise from a wave, and the lean of a turn, as D_C cannot.
+  double w_content_pose = 0.0;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv
@@ -88,7 +95,7 @@ struct TrainOptions {
 };
 
 struct EpochLog {
-  std::string stage;  // "classifier" or "generator"
+  std::string stage;  // "classifier", "pose-classifier" or "generator"
   int epoch = 0;      // 1-based within its stage
   double seconds = 0.0;
   double windows_per_second = 0.0;
@@ -97,8 +104,12 @@ struct EpochLog {
   double score_real = 0, score_fake = 0;
   double score_mismatch = 0;          // real windows under another style (0 when w_mismatch is 0)
   double score_mismatch_content = 0;  // under another content (0 when w_mismatch_content is 0)
-  double content_ce = 0;              // D_C's cross-entropy of the transfer (0 when w_content is 0)
-  double content_acc = 0;             // share of transfers D_C reads as the input's content (same)
+  // D_C's cross-entropy of the transfer against the input's content, and the share of
+  // transfers it reads as that content (logged whenever D_C runs: perceptual loss or
+  // w_content on; 0 otherwise).
+  double content_ce = 0, content_acc = 0;
+  // The same from the pose-aware classifier (0 when w_content_pose is 0).
+  double content_pose_ce = 0, content_pose_acc = 0;
   // Classifier stage.
   double cls_loss = 0, cls_accuracy = 0;
 };
@@ -109,8 +120,9 @@ struct TrainSummary {
   double windows_per_second = 0.0;  // generator stage, this run
   // L_rec (eval mode) on the same fixed windows before and after this run.
   double initial_rec = 0.0, final_rec = 0.0;
-  double classifier_accuracy = 0.0;  // on the training windows, last classifier epoch
-  std::vector<EpochLog> log;         // this run's epochs
+  double classifier_accuracy = 0.0;       // on the training windows, last classifier epoch
+  double pose_classifier_accuracy = 0.0;  // the same for the pose-aware one, when trained
+  std::vector<EpochLog> log;              // this run's epochs
 };
 
 // Trains on options.data_dir (or on `data` when given, already loaded with the same options).

@@ -46,7 +46,7 @@ TEST_CASE("styleerd train --help lists the options") {
   for (const char* flag :
        {"--epochs", "--time-limit-min", "--batch", "--seed", "--resume", "--no-adv", "--no-per",
         "--no-attention", "--no-init-states", "--rec-only", "--classifier-epochs", "--w-mismatch",
-        "--w-mismatch-content", "--w-content", "--ema"}) {
+        "--w-mismatch-content", "--w-content", "--w-content-pose", "--ema"}) {
     CHECK_THAT(help.output, Catch::Contains(flag));
   }
 }

@@ -52,6 +52,29 @@ TEST_CASE("Content classifier features are instance-normalized", "[content_class
   CHECK(torch::allclose(a, b, 1e-3, 1e-3));
 }
 
+TEST_CASE("Without InstanceNorm the classifier sees held poses and widths",
+          "[content_classifier]") {
+  // A wider swing (the input scaled) is invisible with InstanceNorm (as above); without it,
+  // that and a held offset on one input channel (an arm kept raised) change the output.
+  torch::manual_seed(5);
+  ContentClassifierOptions options = small_options(3);
+  ContentClassifier normed(options);
+  options.instance_norm = false;
+  ContentClassifier plain(options);
+  normed->eval();
+  plain->eval();
+  auto x = torch::randn({2, 24, 20});
+  auto held = x.clone();
+  held.select(2, 4) += 2.0;  // every frame of one channel shifted
+  CHECK(torch::allclose(normed->forward(x).logits, normed->forward(3.0 * x).logits, 1e-3, 1e-3));
+  CHECK_FALSE(torch::allclose(plain->forward(x).logits, plain->forward(held).logits, 1e-3, 1e-3));
+  CHECK_FALSE(
+      torch::allclose(plain->forward(x).logits, plain->forward(3.0 * x).logits, 1e-3, 1e-3));
+  // Same shapes as the normalized network, and the same frame limit.
+  CHECK(plain->forward(x).features[2].sizes() == normed->forward(x).features[2].sizes());
+  CHECK_THROWS_WITH(plain->forward(torch::zeros({2, 3, 20})), Catch::Contains("too few"));
+}
+
 TEST_CASE("Content classifier reaches 100% on a tiny separable set", "[content_classifier]") {
   // Three contents told apart by their rhythm: 1, 3 or 6 cycles per window, random phase and
   // amplitude per channel, small noise.

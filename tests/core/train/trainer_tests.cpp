@@ -189,9 +189,9 @@ TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   REQUIRE(lines.size() == 3);
   CHECK_THAT(lines[0], Catch::EndsWith(",score_mismatch,score_mismatch_content,content_ce,"
-                                       "content_acc"));
-  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0");
-  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 19);
+                                       "content_acc,content_pose_ce,content_pose_acc"));
+  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0,0,0");
+  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 21);
 
   // A log with other columns is not this trainer's: an error that names it, the file kept.
   {
@@ -315,7 +315,7 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
 
   // The same run with the perceptual loss on (at weight 0) and the term off logs D_C's
   // judgement too. Without the term the transfers are read at chance (about 50% here), with it
-  // D_C reads most as their input's content (92% in this seeded run).
+  // D_C reads most as their input's content (90% over the last epochs of this seeded run).
   options.perceptual = true;
   options.w_per = 0.0;
   options.w_content = 0.0;
@@ -324,8 +324,16 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   REQUIRE(logged.ok());
   const EpochLog& without_term = logged->log.back();
   CHECK(without_term.content_ce > 0.0);
-  CHECK(with_term.content_acc > without_term.content_acc + 0.2);
-  CHECK(with_term.content_ce < without_term.content_ce);
+  // Means over the last three epochs, which swing from batch to batch on 24 windows.
+  auto last_three = [](const std::vector<EpochLog>& log, double EpochLog::*field) {
+    double sum = 0.0;
+    for (size_t k = log.size() - 3; k < log.size(); ++k) sum += log[k].*field;
+    return sum / 3.0;
+  };
+  CHECK(last_three(content->log, &EpochLog::content_acc) >
+        last_three(logged->log, &EpochLog::content_acc) + 0.2);
+  CHECK(last_three(content->log, &EpochLog::content_ce) <
+        last_three(logged->log, &EpochLog::content_ce));
 
   options.w_content = -1.0;
   Result<TrainSummary> bad = train_model(options, &data);
@@ -333,6 +341,63 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   CHECK_THAT(bad.error(), Catch::Contains("content-classification"));
   options.w_content = 101.0;
   CHECK_FALSE(train_model(options, &data).ok());
+}
+
+TEST_CASE("Trainer: the pose-aware content term trains its classifier, checkpoints and resumes") {
+  const fs::path data_dir = test::temp_dir("trainer-pose-data");
+  const Dataset data = posed_contents_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-pose");
+  TrainOptions options = quick_options(dir / "plain.model", 1);
+  options.classifier_epochs = 3;
+  // A checkpoint written without the term has no pose classifier.
+  REQUIRE(train_model(options, &data).ok());
+  CHECK_FALSE(fs::exists(dir / "plain.model.ckpt" / "pose_classifier.pt"));
+
+  options.out_path = (dir / "pose.model").string();
+  options.epochs = 2;
+  options.w_content_pose = 5.0;
+  Result<TrainSummary> pose = train_model(options, &data);
+  REQUIRE(pose.ok());
+  // Stage 1 trains D_C, then the pose-aware classifier, each for classifier_epochs.
+  REQUIRE(pose->log.size() == 3 + 3 + 2);
+  CHECK(pose->log[2].stage == "classifier");
+  CHECK(pose->log[3].stage == "pose-classifier");
+  CHECK(pose->log[5].epoch == 3);
+  CHECK(pose->pose_classifier_accuracy > 0.0);
+  const EpochLog& last = pose->log.back();
+  CHECK(last.stage == "generator");
+  CHECK(last.content_pose_ce > 0.0);
+  CHECK(last.content_pose_acc >= 0.0);
+  CHECK(last.content_pose_acc <= 1.0);
+  CHECK(fs::exists(dir / "pose.model.ckpt" / "pose_classifier.pt"));
+  std::ifstream csv(dir / "pose.model.csv");
+  std::string header;
+  std::getline(csv, header);
+  CHECK_THAT(header, Catch::EndsWith(",content_pose_ce,content_pose_acc"));
+
+  // Resuming keeps the trained classifier: no classifier stage again.
+  options.resume_dir = (dir / "pose.model.ckpt").string();
+  options.epochs = 3;
+  Result<TrainSummary> resumed = train_model(options, &data);
+  REQUIRE(resumed.ok());
+  REQUIRE(resumed->log.size() == 1);
+  CHECK(resumed->log[0].stage == "generator");
+  CHECK(resumed->log[0].epoch == 3);
+
+  // Resuming a checkpoint written without the term trains the pose classifier first.
+  options.resume_dir = (dir / "plain.model.ckpt").string();
+  options.out_path = (dir / "plain_then_pose.model").string();
+  options.epochs = 2;
+  Result<TrainSummary> added = train_model(options, &data);
+  REQUIRE(added.ok());
+  REQUIRE(added->log.size() == 3 + 1);
+  CHECK(added->log[0].stage == "pose-classifier");
+  CHECK(added->log[3].stage == "generator");
+
+  options.w_content_pose = 101.0;
+  Result<TrainSummary> bad = train_model(options, &data);
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error(), Catch::Contains("content-classification"));
 }
 
 TEST_CASE("Trainer: ablations switch their losses off") {
