@@ -1,14 +1,19 @@
 // styleerd stylize IN -o OUT --style S: the Style-ERD transfer of one motion file.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "core/io/motion_file.h"
+#include "core/model/clip_labels.h"
+#include "core/model/features.h"
 #include "core/model/stylizer.h"
 #include "core/motion/foot_lock.h"
 #include "core/motion/resample.h"
+#include "core/train/detect_labels.h"
+#include "core/train/judges.h"
 
 namespace styleerd::cli {
 
@@ -31,8 +36,12 @@ constexpr const char* kHelp =
     "  --map M.json         joint map {\"joints\": {\"<model joint>\": \"<input joint>\"}}\n"
     "                       overriding the automatic matching\n"
     "  --save-map M.json    write the joint map that was used\n"
-    "  --input-style S      style of the input (default: the neutral style)\n"
-    "  --content C          content label of the input (default: walk, if the model has it)\n"
+    "  --input-style S      style of the input\n"
+    "  --content C          content label of the input (walk, run, wave-left-hand, ...)\n"
+    "                       Without these flags the labels come from the file name\n"
+    "                       (dataset-2_walk_elderly_001.bvh: walk, elderly), else from the\n"
+    "                       judges' reading of the motion (judges.model beside the model),\n"
+    "                       else a neutral walk; the command prints which it used.\n"
     "  --online             run frame by frame (streaming) instead of the cached whole clip\n"
     "  --no-foot-lock       do not hold planted feet in place\n"
     "  --torch              compute with LibTorch instead of the fast path\n"
@@ -137,13 +146,25 @@ int run_stylize(const std::vector<std::string>& argv) {
       }
     }
   }
+  // The input's labels: the flags, else the file name, else the judges (below).
+  const std::string& in_path = args.positional()[0];
+  const GuessedLabels guessed = guess_labels(in_path, stylizer.styles(), stylizer.contents());
+  std::string style_source = "given", content_source = "given";
   int input_style = stylizer.neutral_style();
   if (std::optional<std::string> s = args.value("input-style"); s && error.empty()) {
     input_style = style_index(*s, "--input-style");
+  } else if (guessed.style >= 0) {
+    input_style = guessed.style;
+    style_source = "file name";
+  } else {
+    style_source = "default; pass --input-style to set it";
   }
   int content = stylizer.find_content("walk");
   if (content < 0) content = 0;
+  content_source = guessed.content >= 0 ? "file name" : "default; pass --content to set it";
+  if (guessed.content >= 0) content = guessed.content;
   if (std::optional<std::string> c = args.value("content"); c && error.empty()) {
+    content_source = "given";
     content = stylizer.find_content(*c);
     if (content < 0) {
       error = "--content: unknown content '" + *c + "' (the model knows " +
@@ -170,7 +191,6 @@ int run_stylize(const std::vector<std::string>& argv) {
     map = std::move(loaded_map).value();
   }
 
-  const std::string& in_path = args.positional()[0];
   ReadOptions read_options;
   read_options.animation_index = animation;
   Result<Clip> input = read_motion(in_path, read_options);
@@ -181,6 +201,42 @@ int run_stylize(const std::vector<std::string>& argv) {
   if (Status s = stylizer.prepare(*input, input_style, content, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;
+  }
+  // Labels neither given nor in the file name: the judges read them from the retargeted
+  // motion, as the editor's label detector does, and the clip is prepared again with them.
+  const std::filesystem::path judges_path =
+      std::filesystem::path(model_path).parent_path() / "judges.model";
+  if ((style_source.starts_with("default") || content_source.starts_with("default")) &&
+      std::filesystem::is_regular_file(judges_path)) {
+    Result<std::unique_ptr<Judges>> judges = Judges::load(judges_path.string());
+    Result<ClipFeatures> features = extract_features(stylizer.prepared_model_clip());
+    Result<DetectedLabels> detected = !judges     ? Result<DetectedLabels>(Error{judges.error()})
+                                      : !features ? Result<DetectedLabels>(Error{features.error()})
+                                                  : detect_labels(**judges, *features);
+    if (!detected) {
+      std::fprintf(stderr, "styleerd stylize: label detector: %s (keeping the defaults)\n",
+                   detected.error().c_str());
+    } else {
+      char share[64];
+      const int style = stylizer.find_style(detected->style);
+      const int found = stylizer.find_content(detected->content);
+      if (style_source.starts_with("default") && style >= 0) {
+        input_style = style;
+        std::snprintf(share, sizeof share, "detected, %.0f%% of %d windows",
+                      100.0 * detected->style_share, detected->windows);
+        style_source = share;
+      }
+      if (content_source.starts_with("default") && found >= 0) {
+        content = found;
+        std::snprintf(share, sizeof share, "detected, %.0f%% of %d windows",
+                      100.0 * detected->content_share, detected->windows);
+        content_source = share;
+      }
+      if (Status s = stylizer.prepare(*input, input_style, content, map ? &*map : nullptr); !s) {
+        std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
+        return 1;
+      }
+    }
   }
   if (std::optional<std::string> save = args.value("save-map")) {
     if (Status s = stylizer.prepared_retargeter().map().save(*save); !s) {
@@ -217,6 +273,9 @@ int run_stylize(const std::vector<std::string>& argv) {
                   : "",
               out.num_frames(), out.fps, args.has("online") ? "online" : "whole clip",
               args.has("torch") ? "LibTorch" : "fast path");
+  std::printf("input labels: style %s (%s), content %s (%s)\n",
+              stylizer.styles()[input_style].c_str(), style_source.c_str(),
+              stylizer.contents()[content].c_str(), content_source.c_str());
   std::printf("foot slide while planted (model skeleton, cm/s): input %.2f, output %.2f%s\n",
               100.0f * slide_in, 100.0f * slide_out,
               args.has("no-foot-lock") ? " (foot lock off)" : " (foot lock on)");

@@ -7,7 +7,6 @@ add_library(styleerd_studio_core STATIC
   demo_walk.cpp
   settings.cpp
   script.cpp
-  clip_labels.cpp
   character.cpp
   job_queue.cpp
 )

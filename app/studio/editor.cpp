@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "app/studio/clip_labels.h"
+#include "core/model/clip_labels.h"
 #include "app/studio/demo_walk.h"
 #include "core/io/motion_file.h"
 #include "render/shader_program.h"

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "app/studio/alpha_curve.h"
-#include "app/studio/clip_labels.h"
+#include "core/model/clip_labels.h"
 #include "app/studio/editor.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/train/detect_labels.h"

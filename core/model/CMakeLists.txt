@@ -1,6 +1,7 @@
 # styleerd_model: what the editor and the CLI run (features, networks, model file, stylizer).
 # LibTorch is included only by .cpp files here and in core/train; headers stay torch-free.
 add_library(styleerd_model STATIC
+  clip_labels.cpp
   default_model_path.cpp
   fast_generator.cpp
   features.cpp

@@ -170,3 +170,45 @@ TEST_CASE("styleerd stylize writes the result on the input skeleton; online agre
   REQUIRE(c.ok());
   CHECK(max_distance(*a, *c) < 1e-6f);
 }
+
+TEST_CASE("styleerd stylize: the input's labels come from the flags, the file name or the judges") {
+  SKIP_WITHOUT_MODEL();
+  namespace fs = std::filesystem;
+  const auto dir = temp_dir("cli-stylize-labels");
+  const std::string walker = write_input(dir);
+  const std::string model = model_for_tests();
+  const std::string out = (dir / "out.bvh").string();
+  // A Bandai-style name carries both labels.
+  const fs::path named = dir / "dataset-2_run_elderly_001.bvh";
+  fs::copy_file(walker, named, fs::copy_options::overwrite_existing);
+  auto run =
+      run_styleerd({"stylize", named.string(), "-o", out, "--style", "normal", "--model", model});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output,
+             Catch::Contains("input labels: style elderly (file name), content run (file name)"));
+  // Flags win over the file name.
+  run = run_styleerd({"stylize", named.string(), "-o", out, "--style", "normal", "--input-style",
+                      "masculine", "--content", "walk", "--model", model});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output,
+             Catch::Contains("input labels: style masculine (given), content walk (given)"));
+  // A name without labels: the judges beside the model read them, or the defaults apply
+  // and the command says how to set them.
+  run = run_styleerd({"stylize", walker, "-o", out, "--style", "elderly", "--model", model});
+  REQUIRE(run.exit_code == 0);
+  if (fs::is_regular_file(fs::path(model).parent_path() / "judges.model")) {
+    CHECK_THAT(run.output, Catch::Contains("(detected, ") && Catch::Contains("% of "));
+  } else {
+    CHECK_THAT(run.output, Catch::Contains("(default; pass --input-style to set it)") &&
+                               Catch::Contains("(default; pass --content to set it)"));
+  }
+  // A model folder without judges: the defaults, said so.
+  const fs::path lone = dir / "lone";
+  fs::create_directories(lone);
+  fs::copy_file(model, lone / "m.model", fs::copy_options::overwrite_existing);
+  run = run_styleerd(
+      {"stylize", walker, "-o", out, "--style", "elderly", "--model", (lone / "m.model").string()});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("style normal (default; pass --input-style to set it)") &&
+                             Catch::Contains("content walk (default; pass --content to set it)"));
+}

@@ -1,5 +1,5 @@
 # app_studio_tests: the editor's logic without a window (playback, alpha keys, demo walk,
-# settings, scripts, labels, characters, jobs).
+# settings, scripts, characters, jobs).
 styleerd_add_test(app_studio_tests
   SOURCES
     playback_tests.cpp
@@ -7,7 +7,6 @@ styleerd_add_test(app_studio_tests
     demo_walk_tests.cpp
     settings_tests.cpp
     script_tests.cpp
-    clip_labels_tests.cpp
     character_tests.cpp
     job_queue_tests.cpp
   LIBS styleerd_studio_core)

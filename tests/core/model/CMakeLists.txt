@@ -1,5 +1,6 @@
 styleerd_add_test(core_model_tests
   SOURCES
+    clip_labels_tests.cpp
     features_tests.cpp
     model_file_tests.cpp
     networks_tests.cpp

@@ -1,11 +1,11 @@
-#include "app/studio/clip_labels.h"
+#include "core/model/clip_labels.h"
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <sstream>
 
-namespace styleerd::studio {
+namespace styleerd {
 
 namespace {
 
@@ -38,4 +38,4 @@ GuessedLabels guess_labels(const std::string& path, const std::vector<std::strin
   return {find_token(tokens, styles), find_token(tokens, contents)};
 }
 
-}  // namespace styleerd::studio
+}  // namespace styleerd

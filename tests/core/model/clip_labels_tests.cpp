@@ -1,8 +1,8 @@
-#include "app/studio/clip_labels.h"
+#include "core/model/clip_labels.h"
 
 #include <catch2/catch.hpp>
 
-using namespace styleerd::studio;
+using namespace styleerd;
 
 TEST_CASE("Labels from file names: no match gives -1", "[clip_labels]") {
   const std::vector<std::string> styles = {"elderly", "normal"};
