@@ -4,9 +4,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "core/model/clip_labels.h"
 #include "app/studio/demo_walk.h"
 #include "core/io/motion_file.h"
+#include "core/model/clip_labels.h"
 #include "render/shader_program.h"
 
 namespace styleerd::studio {

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "app/studio/alpha_curve.h"
-#include "core/model/clip_labels.h"
 #include "app/studio/editor.h"
+#include "core/model/clip_labels.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/train/detect_labels.h"
 
