@@ -575,7 +575,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     summary.initial_rec = evaluate_rec(generator, t, eval_windows, 256);
     // ---- Stage 1: the content classifiers.
     auto train_classifier = [&](ContentClassifier& net, torch::optim::Adam& opt, int& epochs_done,
-                                const std::string& stage) {
+                                const std::string& stage, double& accuracy) {
       while (epochs_done < options.classifier_epochs && !out_of_time(0)) {
         const Clock::time_point epoch_start = Clock::now();
         const torch::Tensor order = torch::randperm(num_windows, torch::kInt64);
@@ -602,11 +602,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         e.cls_accuracy = seen > 0 ? static_cast<double>(correct) / seen : 0.0;
         e.seconds = seconds_since(epoch_start);
         e.windows_per_second = seen / std::max(e.seconds, 1e-9);
-        if (&net == &classifier) {
-          summary.classifier_accuracy = e.cls_accuracy;
-        } else {
-          summary.pose_classifier_accuracy = e.cls_accuracy;
-        }
+        accuracy = e.cls_accuracy;
         ++epochs_done;
         summary.log.push_back(e);
         Status logged = append_csv(csv_path, e);
@@ -616,16 +612,16 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
                       stage.c_str(), e.epoch, e.cls_loss, e.cls_accuracy, e.windows_per_second);
         progress.update(line, true);
       }
-      net->eval();
-      set_requires_grad(*net, false);
     };
     if (use_per || use_content) {
-      train_classifier(classifier, *opt_c, state.classifier_epochs_done, "classifier");
+      train_classifier(classifier, *opt_c, state.classifier_epochs_done, "classifier",
+                       summary.classifier_accuracy);
     }
     if (use_content_pose) {
       train_classifier(pose_classifier, *opt_p, state.pose_classifier_epochs_done,
-                       "pose-classifier");
+                       "pose-classifier", summary.pose_classifier_accuracy);
     }
+    // Both are frozen from here on.
     classifier->eval();
     set_requires_grad(*classifier, false);
     if (pose_classifier) {
