@@ -149,6 +149,8 @@ int run_stylize(const std::vector<std::string>& argv) {
   // The input's labels: the flags, else the file name, else the judges (below).
   const std::string& in_path = args.positional()[0];
   const GuessedLabels guessed = guess_labels(in_path, stylizer.styles(), stylizer.contents());
+  const char* const kStyleDefault = "default; pass --input-style to set it";
+  const char* const kContentDefault = "default; pass --content to set it";
   std::string style_source = "given", content_source = "given";
   int input_style = stylizer.neutral_style();
   if (std::optional<std::string> s = args.value("input-style"); s && error.empty()) {
@@ -157,11 +159,11 @@ int run_stylize(const std::vector<std::string>& argv) {
     input_style = guessed.style;
     style_source = "file name";
   } else {
-    style_source = "default; pass --input-style to set it";
+    style_source = kStyleDefault;
   }
   int content = stylizer.find_content("walk");
   if (content < 0) content = 0;
-  content_source = guessed.content >= 0 ? "file name" : "default; pass --content to set it";
+  content_source = guessed.content >= 0 ? "file name" : kContentDefault;
   if (guessed.content >= 0) content = guessed.content;
   if (std::optional<std::string> c = args.value("content"); c && error.empty()) {
     content_source = "given";
@@ -206,8 +208,9 @@ int run_stylize(const std::vector<std::string>& argv) {
   // motion, as the editor's label detector does, and the clip is prepared again with them.
   const std::filesystem::path judges_path =
       std::filesystem::path(model_path).parent_path() / "judges.model";
-  if ((style_source.starts_with("default") || content_source.starts_with("default")) &&
-      std::filesystem::is_regular_file(judges_path)) {
+  const bool style_unknown = style_source == kStyleDefault;
+  const bool content_unknown = content_source == kContentDefault;
+  if ((style_unknown || content_unknown) && std::filesystem::is_regular_file(judges_path)) {
     Result<std::unique_ptr<Judges>> judges = Judges::load(judges_path.string());
     Result<ClipFeatures> features = extract_features(stylizer.prepared_model_clip());
     Result<DetectedLabels> detected = !judges     ? Result<DetectedLabels>(Error{judges.error()})
@@ -220,19 +223,23 @@ int run_stylize(const std::vector<std::string>& argv) {
       char share[64];
       const int style = stylizer.find_style(detected->style);
       const int found = stylizer.find_content(detected->content);
-      if (style_source.starts_with("default") && style >= 0) {
+      const int before_style = input_style, before_content = content;
+      if (style_unknown && style >= 0) {
         input_style = style;
         std::snprintf(share, sizeof share, "detected, %.0f%% of %d windows",
                       100.0 * detected->style_share, detected->windows);
         style_source = share;
       }
-      if (content_source.starts_with("default") && found >= 0) {
+      if (content_unknown && found >= 0) {
         content = found;
         std::snprintf(share, sizeof share, "detected, %.0f%% of %d windows",
                       100.0 * detected->content_share, detected->windows);
         content_source = share;
       }
-      if (Status s = stylizer.prepare(*input, input_style, content, map ? &*map : nullptr); !s) {
+      const bool changed = input_style != before_style || content != before_content;
+      if (Status s = changed ? stylizer.prepare(*input, input_style, content, map ? &*map : nullptr)
+                             : Status::Ok();
+          !s) {
         std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
         return 1;
       }
