@@ -465,7 +465,7 @@ std::string format_markdown(const EvalReport& report) {
        << fixed(report.styles.front().alphas.front().alpha, 1) << ")\n\n"
        << "The same transferred clips judged again after 2 degrees of rotation noise and a "
           "5-frame blur, the judges' harshest condition on real clips above. A judgement that "
-          "rests on patterns too fine to be motion (an adversarial pattern for the judges) does "
+          "rests on patterns too fine to be motion (an adversarial pattern for the judges) would "
           "not survive it.\n\n"
        << "| target | style acc | style acc, noise + blur | content acc | content acc, noise + "
           "blur |\n|---|---:|---:|---:|---:|\n";

@@ -77,6 +77,8 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
     if (r.alphas[0].style_accuracy < 1.0) CHECK_FALSE(r.most_confused_style.empty());
     CHECK(r.perturbed_style_accuracy >= 0.0);
     CHECK(r.perturbed_style_accuracy <= 1.0);
+    // Judged, not left at zero: the untouched inputs keep some content under noise and blur.
+    if (r.alphas[0].content_accuracy > 0.5) CHECK(r.perturbed_content_accuracy > 0.0);
   }
   // The transfers judged under noise and blur: each input's noise is the same for all its
   // outputs, so the identity's six styled targets (the same neutral inputs) agree exactly.
