@@ -5,6 +5,10 @@ target_sources(styleerd_core PRIVATE
   bvh_writer.cpp
   euler_angles.cpp
   length_unit.cpp
-  gltf_file.cpp  # GltfReader and GltfWriter: the one file that includes tinygltf
+  # glTF: core/io/gltf/ is the only folder that includes tinygltf
+  gltf/gltf_document.cpp
+  gltf/gltf_accessors.cpp
+  gltf/gltf_reader.cpp
+  gltf/gltf_writer.cpp
   keyframe_track.cpp
 )

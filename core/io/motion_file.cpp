@@ -6,8 +6,8 @@
 
 #include "core/io/bvh_reader.h"
 #include "core/io/bvh_writer.h"
-#include "core/io/gltf_reader.h"
-#include "core/io/gltf_writer.h"
+#include "core/io/gltf/gltf_reader.h"
+#include "core/io/gltf/gltf_writer.h"
 
 namespace styleerd {
 

@@ -1,10 +1,11 @@
-# core_io_tests: readers and writers. The glTF work adds its *_tests.cpp to this list.
+# core_io_tests: readers and writers.
 styleerd_add_test(core_io_tests
   SOURCES
     bvh_reader_tests.cpp
     bvh_writer_tests.cpp
     euler_angles_tests.cpp
     length_unit_tests.cpp
-    gltf_file_tests.cpp
+    gltf/gltf_reader_tests.cpp
+    gltf/gltf_writer_tests.cpp
     keyframe_track_tests.cpp
   LIBS styleerd_core)

@@ -1,0 +1,236 @@
+// Tests of core/io/gltf/gltf_reader.cpp (GltfReader).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "tests/core/io/gltf/gltf_test_support.h"
+
+namespace styleerd {
+
+namespace fs = std::filesystem;
+using namespace test;
+
+// ---------------------------------------------------------------------------------------
+// Invalid input first
+
+TEST_CASE("glTF reader: malformed files are errors naming the file and the problem", "[gltf]") {
+  struct Case {
+    const char* file;
+    const char* problem;
+  };
+  const Case cases[] = {
+      {"truncated.glb", "truncated GLB: the header says"},
+      {"bad_json.gltf", "not a valid glTF file"},
+      {"accessor_beyond_buffer.gltf", "accessor out of range"},
+      {"bad_sampler.gltf", "channel 1 uses sampler 7, which does not exist"},
+      {"unsupported_interpolation.gltf", "unsupported interpolation 'QUADRATIC'"},
+      {"no_nodes.gltf", "the file has no nodes"},
+      {"node_cycle.gltf", "cycle"},
+      {"no_such_file.gltf", "cannot open"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = fixture(c.file);
+    const std::string error = read_error(path);
+    INFO(error);
+    CHECK(error.rfind(path + ": ", 0) == 0);
+    CHECK(error.find(c.problem) != std::string::npos);
+  }
+  // Listing the animations parses the document but reads no animation data.
+  for (const char* file :
+       {"truncated.glb", "bad_json.gltf", "no_nodes.gltf", "no_such_file.gltf"}) {
+    const std::string path = fixture(file);
+    Result<std::vector<std::string>> names = GltfReader::animation_names(path);
+    REQUIRE_FALSE(names.ok());
+    CHECK(names.error().rfind(path + ": ", 0) == 0);
+  }
+}
+
+TEST_CASE("glTF reader: every truncation of a GLB is an error, never a crash", "[gltf]") {
+  Result<std::string> bytes = read_file_bytes(fixture("skinned.glb"));
+  REQUIRE(bytes.ok());
+  const fs::path dir = temp_dir("gltf-truncations");
+  for (size_t size = 0; size < bytes->size(); size += 37) {
+    const std::string path = (dir / ("cut_" + std::to_string(size) + ".glb")).string();
+    REQUIRE(write_file_atomically(path, std::string_view(*bytes).substr(0, size)).ok());
+    const std::string error = read_error(path);
+    INFO(error);
+    CHECK(error.rfind(path + ": ", 0) == 0);
+  }
+  // A text file named .glb.
+  const std::string text = (dir / "text.glb").string();
+  REQUIRE(write_file_atomically(text, "{\"asset\": {\"version\": \"2.0\"}}").ok());
+  CHECK(read_error(text).find("not a GLB file") != std::string::npos);
+}
+
+TEST_CASE("glTF reader: out-of-range indices, counts and offsets are errors, never a crash",
+          "[gltf]") {
+  Result<std::string> text = read_file_bytes(fixture("skinned.gltf"));
+  REQUIRE(text.ok());
+  const nlohmann::json original = nlohmann::json::parse(*text);
+  // Each mutation breaks one reference or size; the reader must either cope or say what is
+  // wrong, and whatever it reads must also write (the write-back path checks ranges too).
+  std::vector<std::pair<std::string, nlohmann::json>> mutations;
+  for (size_t i = 0; i < original["accessors"].size(); ++i) {
+    const std::string a = "/accessors/" + std::to_string(i);
+    mutations.push_back({a + "/count", 1000000000});
+    mutations.push_back({a + "/byteOffset", 1000000});
+    mutations.push_back({a + "/bufferView", 99});
+    mutations.push_back({a + "/type", "MAT4"});
+    mutations.push_back({a + "/componentType", 5125});
+  }
+  for (size_t i = 0; i < original["bufferViews"].size(); ++i) {
+    const std::string v = "/bufferViews/" + std::to_string(i);
+    mutations.push_back({v + "/byteOffset", 1000000});
+    mutations.push_back({v + "/byteLength", 1000000});
+    mutations.push_back({v + "/buffer", 3});
+  }
+  mutations.push_back({"/skins/0/joints/1", 99});
+  mutations.push_back({"/skins/0/inverseBindMatrices", 99});
+  mutations.push_back({"/nodes/0/children/0", 99});
+  mutations.push_back({"/nodes/2/children/0", 1});
+  mutations.push_back({"/nodes/4/skin", 5});
+  mutations.push_back({"/nodes/1/rotation", nlohmann::json::array({0, 0, 0, 0})});
+  mutations.push_back({"/nodes/1/translation", nlohmann::json::array({1, 2})});
+  mutations.push_back({"/meshes/0/primitives/0/attributes/POSITION", 99});
+  mutations.push_back({"/animations/0/channels/0/target/node", 99});
+  mutations.push_back({"/animations/0/samplers/0/input", 99});
+  mutations.push_back({"/animations/0/samplers/0/output", 0});
+  mutations.push_back({"/buffers/0/byteLength", 1000000});
+  const fs::path dir = temp_dir("gltf-mutations");
+  int errors = 0;
+  for (size_t m = 0; m < mutations.size(); ++m) {
+    nlohmann::json doc = original;
+    doc[nlohmann::json::json_pointer(mutations[m].first)] = mutations[m].second;
+    const std::string path = (dir / ("mutation_" + std::to_string(m) + ".gltf")).string();
+    REQUIRE(write_file_atomically(path, doc.dump()).ok());
+    INFO(mutations[m].first << " = " << mutations[m].second.dump());
+    Result<Clip> clip = GltfReader::read_file(path);
+    if (!clip.ok()) {
+      INFO(clip.error());
+      CHECK(clip.error().rfind(path + ": ", 0) == 0);
+      ++errors;
+      continue;
+    }
+    const std::string out = (dir / ("mutation_" + std::to_string(m) + "_out.glb")).string();
+    const Status written = GltfWriter::write_file(*clip, out);
+    if (!written.ok()) CHECK(written.error().rfind(out + ": ", 0) == 0);
+  }
+  // Most of them break data the reader needs.
+  CHECK(errors > static_cast<int>(mutations.size()) / 2);
+}
+
+TEST_CASE("glTF reader: bad options are errors", "[gltf]") {
+  ReadOptions missing_animation;
+  missing_animation.animation_index = 2;
+  CHECK(read_error(fixture("skinned.gltf"), missing_animation)
+            .find("animation 2 does not exist (the file has 2)") != std::string::npos);
+  ReadOptions negative_rate;
+  negative_rate.sample_fps = -30.0;
+  CHECK(read_error(fixture("skinned.gltf"), negative_rate).find("sample rate") !=
+        std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------
+// Values
+
+TEST_CASE("glTF reader: skeleton from the skin, animations listed by name", "[gltf]") {
+  Result<std::vector<std::string>> names = GltfReader::animation_names(fixture("skinned.gltf"));
+  REQUIRE(names.ok());
+  CHECK(*names == std::vector<std::string>{"walk", "animation_1"});
+
+  const Clip clip = read_ok(fixture("skinned.gltf"));
+  CHECK(clip.name == "walk");
+  CHECK(clip.skeleton.names == std::vector<std::string>{"hips", "spine", "head"});
+  CHECK(clip.skeleton.parents == std::vector<int>{kNoParent, 0, 1});
+  CHECK(clip.source.format == SourceFormat::kGltf);
+  CHECK(clip.source.gltf_joint_nodes == std::vector<int>{1, 2, 3});
+  CHECK(clip.source.gltf_document != nullptr);
+  CHECK(clip.fps == 30.0);
+  CHECK(clip.num_frames() == 31);        // 1 s at 30 fps, both ends
+  CHECK(clip.has_local_translations());  // the spine's CUBICSPLINE translation
+  CHECK(clip.validate().empty());
+}
+
+TEST_CASE("glTF reader: LINEAR, STEP and CUBICSPLINE channels sampled at 30 fps", "[gltf]") {
+  const Clip clip = read_ok(fixture("skinned.gltf"));
+  // Armature (above the skeleton, folded into hips): translation (1,0,0), 90 deg about +X,
+  // which maps local (x, y, z) to (x + 1, -z, y).
+  // Frame 0: hips (0,1,0), spine +(0,0.5,0), head +(0,0.25,0).
+  CHECK(glm::length(world_position(clip, 0, "hips") - glm::vec3(1, 0, 1)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 0, "spine") - glm::vec3(1, 0, 1.5f)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 0, "head") - glm::vec3(1, 0, 1.75f)) < kTolerance);
+  // Frame 12 (0.4 s): hips LINEAR x = 0.8; spine CUBICSPLINE x at u = 0.4:
+  // h10 - h11 = (u^3 - 2u^2 + u) - (u^3 - u^2) = u - u^2 = 0.24; STEP rotation still identity.
+  CHECK(glm::length(world_position(clip, 12, "hips") - glm::vec3(1.8f, 0, 1)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 12, "spine") - glm::vec3(2.04f, 0, 1.5f)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 12, "head") - glm::vec3(2.04f, 0, 1.75f)) < kTolerance);
+  // Frame 15 (0.5 s): hips x = 1; spine x = 0.25 and its STEP key (90 deg about +Z) starts,
+  // turning the head's offset (0,0.25,0) into (-0.25,0,0).
+  CHECK(glm::length(world_position(clip, 15, "hips") - glm::vec3(2, 0, 1)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 15, "spine") - glm::vec3(2.25f, 0, 1.5f)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 15, "head") - glm::vec3(2, 0, 1.5f)) < kTolerance);
+  // The head's second key is stored with a flipped sign; aligned, halfway is 45 deg about +Y
+  // (not the long way round).
+  const glm::quat head_half = clip.rotations(15)[2];
+  CHECK(same_rotation(head_half, glm::angleAxis(glm::radians(45.0f), glm::vec3(0, 1, 0))) >
+        1 - kTolerance);
+  // Frame 30 (1 s): every channel at its last key.
+  CHECK(glm::length(world_position(clip, 30, "hips") - glm::vec3(3, 0, 1)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 30, "spine") - glm::vec3(3, 0, 1.5f)) < kTolerance);
+  // Rotations are unit and continuous in sign from frame to frame.
+  for (int f = 1; f < clip.num_frames(); ++f) {
+    for (int j = 0; j < clip.num_joints(); ++j) {
+      CHECK(glm::dot(clip.rotations(f)[j], clip.rotations(f - 1)[j]) >= 0.0f);
+    }
+  }
+}
+
+TEST_CASE("glTF reader: the second animation, and another sample rate", "[gltf]") {
+  ReadOptions second;
+  second.animation_index = 1;
+  const Clip clip = read_ok(fixture("skinned.gltf"), second);
+  CHECK(clip.name == "animation_1");
+  CHECK(clip.num_frames() == 61);  // 2 s
+  // Frame 30 (1 s): hips turned 45 deg about +Y, under the Armature's 90 deg about +X.
+  const glm::quat expected = glm::angleAxis(glm::radians(90.0f), glm::vec3(1, 0, 0)) *
+                             glm::angleAxis(glm::radians(45.0f), glm::vec3(0, 1, 0));
+  CHECK(same_rotation(clip.rotations(30)[0], expected) > 1 - kTolerance);
+  // Only the hips turn here, about their own +Y axis, along which spine and head sit.
+  CHECK(glm::length(world_position(clip, 30, "hips") - glm::vec3(1, 0, 1)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 30, "spine") - glm::vec3(1, 0, 1.5f)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 30, "head") - glm::vec3(1, 0, 1.75f)) < kTolerance);
+
+  ReadOptions ten_fps;
+  ten_fps.sample_fps = 10.0;
+  const Clip slow = read_ok(fixture("skinned.gltf"), ten_fps);
+  CHECK(slow.fps == 10.0);
+  CHECK(slow.num_frames() == 11);
+  CHECK(glm::length(world_position(slow, 4, "hips") - glm::vec3(1.8f, 0, 1)) < kTolerance);
+}
+
+TEST_CASE("glTF reader: .glb and external .bin buffers read like embedded ones", "[gltf]") {
+  const Clip embedded = read_ok(fixture("skinned.gltf"));
+  for (const char* name : {"skinned.glb", "skinned_external.gltf"}) {
+    INFO(name);
+    const Clip other = read_ok(fixture(name));
+    CHECK(other.skeleton.names == embedded.skeleton.names);
+    CHECK(max_joint_distance_units(embedded, other) < kTolerance);
+  }
+}
+
+TEST_CASE("glTF reader: without a skin the skeleton is the node tree", "[gltf]") {
+  const Clip clip = read_ok(fixture("node_tree.gltf"));
+  CHECK(clip.skeleton.names == std::vector<std::string>{"root", "child", "tip"});
+  CHECK(clip.num_frames() == 31);
+  // child turns 0 -> 90 deg about +X over 1 s; at 0.5 s the tip (0,1,0) below it is at
+  // (0, cos 45, sin 45) from the child at (0,3,0).
+  const float h = std::sqrt(0.5f);
+  CHECK(glm::length(world_position(clip, 15, "tip") - glm::vec3(0, 3 + h, h)) < kTolerance);
+  CHECK(glm::length(world_position(clip, 30, "tip") - glm::vec3(0, 3, 1)) < kTolerance);
+}
+
+}  // namespace styleerd
