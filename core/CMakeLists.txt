@@ -11,4 +11,5 @@ add_subdirectory(io)
 # core/model (styleerd_model: what the editor runs, LibTorch inside) and core/train
 # (styleerd_train: offline tooling) define their own libraries.
 add_subdirectory(model)
+add_subdirectory(pipeline)
 add_subdirectory(train)

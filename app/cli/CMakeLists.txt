@@ -10,7 +10,7 @@ add_executable(styleerd
   cmd_eval.cpp
   cmd_train.cpp
 )
-target_link_libraries(styleerd PRIVATE styleerd_core styleerd_model styleerd_warnings)
+target_link_libraries(styleerd PRIVATE styleerd_core styleerd_model styleerd_pipeline styleerd_warnings)
 if(TARGET styleerd_train)
   target_link_libraries(styleerd PRIVATE styleerd_train)
 endif()

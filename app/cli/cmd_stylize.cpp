@@ -7,11 +7,9 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "core/io/motion_file.h"
-#include "core/model/clip_labels.h"
 #include "core/model/features.h"
 #include "core/model/stylizer.h"
-#include "core/motion/foot_lock.h"
-#include "core/motion/resample.h"
+#include "core/pipeline/stylize_pipeline.h"
 #include "core/train/detect_labels.h"
 #include "core/train/judges.h"
 
@@ -59,28 +57,20 @@ std::string vocabulary(const std::vector<std::string>& names) {
   return out;
 }
 
-// Input contacts (4 per frame) from the prepared features.
-std::vector<float> input_contacts(const Stylizer& s) {
-  const FeatureLayout& layout = s.layout();
-  const std::span<const float> frames = s.prepared_features();
-  const int n = s.prepared_num_frames();
-  std::vector<float> contacts(static_cast<size_t>(n) * FeatureLayout::kNumContacts);
-  for (int f = 0; f < n; ++f) {
-    for (int c = 0; c < FeatureLayout::kNumContacts; ++c) {
-      contacts[static_cast<size_t>(f) * 4 + c] =
-          frames[static_cast<size_t>(f) * layout.frame_dim() + layout.contact_offset() + c];
-    }
-  }
-  return contacts;
-}
-
-LegJoints model_leg(const Skeleton& s, const char* side) {
-  LegJoints leg;
-  leg.hip = s.find(std::string("UpperLeg_") + side);
-  leg.knee = s.find(std::string("LowerLeg_") + side);
-  leg.ankle = s.find(std::string("Foot_") + side);
-  leg.toe = s.find(std::string("Toes_") + side);
-  return leg;
+// The label detector of the judges stored beside the model, loaded when first asked.
+LabelDetector judges_detector(const std::string& model_path) {
+  const std::filesystem::path judges_path =
+      std::filesystem::path(model_path).parent_path() / "judges.model";
+  if (!std::filesystem::is_regular_file(judges_path)) return {};
+  return [path = judges_path.string()](const Clip& model_clip) -> Result<LabelReading> {
+    Result<std::unique_ptr<Judges>> judges = Judges::load(path);
+    if (!judges) return Error{judges.error()};
+    Result<ClipFeatures> features = extract_features(model_clip);
+    if (!features) return Error{features.error()};
+    Result<DetectedLabels> d = detect_labels(**judges, *features);
+    if (!d) return Error{d.error()};
+    return LabelReading{d->style, d->style_share, d->content, d->content_share, d->windows};
+  };
 }
 
 }  // namespace
@@ -115,7 +105,6 @@ int run_stylize(const std::vector<std::string>& argv) {
   }
   Stylizer& stylizer = **loaded;
   stylizer.set_backend(args.has("torch") ? Backend::kTorch : Backend::kFast);
-  stylizer.set_options({.foot_lock = !args.has("no-foot-lock")});
 
   auto style_index = [&](const std::string& name, const char* flag) {
     const int i = stylizer.find_style(name);
@@ -146,29 +135,16 @@ int run_stylize(const std::vector<std::string>& argv) {
       }
     }
   }
-  // The input's labels: the flags, else the file name, else the judges (below).
+  // The input's labels: the flags, else the file name, else the judges (the pipeline).
   const std::string& in_path = args.positional()[0];
-  const GuessedLabels guessed = guess_labels(in_path, stylizer.styles(), stylizer.contents());
-  const char* const kStyleDefault = "default; pass --input-style to set it";
-  const char* const kContentDefault = "default; pass --content to set it";
-  std::string style_source = "given", content_source = "given";
-  int input_style = stylizer.neutral_style();
+  LabelRequest labels;
+  labels.file_name = in_path;
   if (std::optional<std::string> s = args.value("input-style"); s && error.empty()) {
-    input_style = style_index(*s, "--input-style");
-  } else if (guessed.style >= 0) {
-    input_style = guessed.style;
-    style_source = "file name";
-  } else {
-    style_source = kStyleDefault;
+    labels.style = style_index(*s, "--input-style");
   }
-  int content = stylizer.find_content("walk");
-  if (content < 0) content = 0;
-  content_source = guessed.content >= 0 ? "file name" : kContentDefault;
-  if (guessed.content >= 0) content = guessed.content;
   if (std::optional<std::string> c = args.value("content"); c && error.empty()) {
-    content_source = "given";
-    content = stylizer.find_content(*c);
-    if (content < 0) {
+    labels.content = stylizer.find_content(*c);
+    if (labels.content < 0) {
       error = "--content: unknown content '" + *c + "' (the model knows " +
               vocabulary(stylizer.contents()) + ")";
     }
@@ -200,92 +176,64 @@ int run_stylize(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "styleerd stylize: %s\n", input.error().c_str());
     return 1;
   }
-  if (Status s = stylizer.prepare(*input, input_style, content, map ? &*map : nullptr); !s) {
+  StylizePipeline pipeline(stylizer, judges_detector(model_path));
+  if (Status s = pipeline.prepare(*input, labels, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;
   }
-  // Labels neither given nor in the file name: the judges read them from the retargeted
-  // motion, as the editor's label detector does, and the clip is prepared again with them.
-  const std::filesystem::path judges_path =
-      std::filesystem::path(model_path).parent_path() / "judges.model";
-  const bool style_unknown = style_source == kStyleDefault;
-  const bool content_unknown = content_source == kContentDefault;
-  if ((style_unknown || content_unknown) && std::filesystem::is_regular_file(judges_path)) {
-    Result<std::unique_ptr<Judges>> judges = Judges::load(judges_path.string());
-    Result<ClipFeatures> features = extract_features(stylizer.prepared_model_clip());
-    Result<DetectedLabels> detected = !judges     ? Result<DetectedLabels>(Error{judges.error()})
-                                      : !features ? Result<DetectedLabels>(Error{features.error()})
-                                                  : detect_labels(**judges, *features);
-    if (!detected) {
-      std::fprintf(stderr, "styleerd stylize: label detector: %s (keeping the defaults)\n",
-                   detected.error().c_str());
-    } else {
-      char share[64];
-      const int style = stylizer.find_style(detected->style);
-      const int found = stylizer.find_content(detected->content);
-      const int before_style = input_style, before_content = content;
-      if (style_unknown && style >= 0) {
-        input_style = style;
-        std::snprintf(share, sizeof share, "detected, %.0f%% of %d windows",
-                      100.0 * detected->style_share, detected->windows);
-        style_source = share;
-      }
-      if (content_unknown && found >= 0) {
-        content = found;
-        std::snprintf(share, sizeof share, "detected, %.0f%% of %d windows",
-                      100.0 * detected->content_share, detected->windows);
-        content_source = share;
-      }
-      const bool changed = input_style != before_style || content != before_content;
-      if (Status s = changed ? stylizer.prepare(*input, input_style, content, map ? &*map : nullptr)
-                             : Status::Ok();
-          !s) {
-        std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
-        return 1;
-      }
-    }
+  const InputLabels& chosen = pipeline.labels();
+  if (!chosen.detector_error.empty()) {
+    std::fprintf(stderr, "styleerd stylize: label detector: %s (keeping the defaults)\n",
+                 chosen.detector_error.c_str());
   }
   if (std::optional<std::string> save = args.value("save-map")) {
-    if (Status s = stylizer.prepared_retargeter().map().save(*save); !s) {
+    if (Status s = pipeline.retargeter().map().save(*save); !s) {
       std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
       return 1;
     }
   }
+  const bool online = args.has("online");
   Result<Clip> result =
-      args.has("online") ? stylizer.stylize_online(curve) : stylizer.stylize(curve);
+      pipeline.run({.curve = curve, .online = online, .foot_lock = !args.has("no-foot-lock")});
   if (!result) {
     std::fprintf(stderr, "styleerd stylize: %s\n", result.error().c_str());
     return 1;
   }
-  Clip out = std::move(result).value();
-  if (std::abs(input->fps - out.fps) > 1e-6) out = resample(out, input->fps);
-  out.name = input->name;
-  if (Status s = write_motion(out, *out_path); !s) {
+  if (Status s = write_motion(*result, *out_path); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;
   }
 
-  const std::vector<float> contacts = input_contacts(stylizer);
-  const Skeleton& ms = stylizer.model_skeleton();
-  const LegJoints left = model_leg(ms, "L"), right = model_leg(ms, "R");
-  const float slide_in =
-      mean_contact_slide_m_s(stylizer.prepared_model_clip(), left, right, contacts);
-  const float slide_out = mean_contact_slide_m_s(stylizer.last_model_clip(), left, right, contacts);
-  std::printf("%s -> %s: %s from %s (%s), alpha %g%s%s, %d frames at %g fps, %s, %s\n",
-              in_path.c_str(), out_path->c_str(), style_name->c_str(),
-              stylizer.styles()[input_style].c_str(), stylizer.contents()[content].c_str(),
-              curve.control.alpha, args.has("alpha-curve") ? " (curve)" : "",
-              curve.control.style_b >= 0
-                  ? (" mixed with " + stylizer.styles()[curve.control.style_b]).c_str()
-                  : "",
-              out.num_frames(), out.fps, args.has("online") ? "online" : "whole clip",
-              args.has("torch") ? "LibTorch" : "fast path");
-  std::printf("input labels: style %s (%s), content %s (%s)\n",
-              stylizer.styles()[input_style].c_str(), style_source.c_str(),
-              stylizer.contents()[content].c_str(), content_source.c_str());
-  std::printf("foot slide while planted (model skeleton, cm/s): input %.2f, output %.2f%s\n",
-              100.0f * slide_in, 100.0f * slide_out,
-              args.has("no-foot-lock") ? " (foot lock off)" : " (foot lock on)");
+  const FeetReport& feet = pipeline.feet_report();
+  const std::vector<std::string>& styles = stylizer.styles();
+  std::printf(
+      "%s -> %s: %s from %s (%s), alpha %g%s%s, %d frames at %g fps, %s, %s\n", in_path.c_str(),
+      out_path->c_str(), style_name->c_str(), styles[chosen.style].c_str(),
+      stylizer.contents()[chosen.content].c_str(), curve.control.alpha,
+      args.has("alpha-curve") ? " (curve)" : "",
+      curve.control.style_b >= 0 ? (" mixed with " + styles[curve.control.style_b]).c_str() : "",
+      result->num_frames(), result->fps, online ? "online" : "whole clip",
+      args.has("torch") ? "LibTorch" : "fast path");
+  std::printf("input labels: style %s (%s), content %s (%s)\n", styles[chosen.style].c_str(),
+              chosen.style_source_text().c_str(), stylizer.contents()[chosen.content].c_str(),
+              chosen.content_source_text().c_str());
+  if (feet.on_source_skeleton) {
+    std::printf("foot slide while planted (cm/s): input %.2f, output %.2f%s\n",
+                feet.slide_input_cm_s, feet.slide_output_cm_s,
+                args.has("no-foot-lock") ? " (foot lock off)" : " (foot lock on)");
+    std::printf(
+        "feet (cm): lowest heel %.1f -> %.1f, lowest toe %.1f -> %.1f; frames with a joint more "
+        "than 2 cm under the input's floor: %d -> %d; deepest knee bend (deg): %.0f -> %.0f\n",
+        feet.lowest_heel_input_cm, feet.lowest_heel_output_cm, feet.lowest_toe_input_cm,
+        feet.lowest_toe_output_cm, feet.frames_under_input, feet.frames_under_output,
+        feet.deepest_knee_input_deg, feet.deepest_knee_output_deg);
+    std::printf("output vs input: mean joint distance %.1f cm, foot-height correlation %.2f\n",
+                feet.mean_joint_distance_cm, feet.foot_height_correlation);
+  } else {
+    std::printf(
+        "foot slide: not measured (the input's legs are no hip-knee-ankle-toe chain; "
+        "foot lock ran on the model skeleton)\n");
+  }
   return 0;
 }
 

@@ -31,8 +31,10 @@ struct Lock {
   std::vector<glm::vec3> target;
 };
 
+// `positions`: the point's own path (held from a run's first frame); `follow`, when not
+// empty, the path a run follows frame by frame instead.
 Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ramp,
-               const std::vector<glm::vec3>& positions) {
+               const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& follow) {
   Lock lock;
   lock.weight.assign(frames, 0.0f);
   lock.target.assign(frames, glm::vec3(0));
@@ -46,7 +48,6 @@ Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ram
     const int start = f;
     while (f < frames && contacts[static_cast<size_t>(f) * kNumContacts + channel] > 0.5f) ++f;
     const int end = f;  // exclusive
-    const glm::vec3 target = positions[start];
     for (int k = std::max(0, start - ramp); k < std::min(frames, end + ramp); ++k) {
       const int d = k < start ? start - k : (k >= end ? k - end + 1 : 0);
       if (d >= distance[k]) continue;
@@ -54,7 +55,7 @@ Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ram
       // Smoothstep from 0 at `ramp + 1` frames away to 1 on the run.
       const float x = 1.0f - static_cast<float>(d) / static_cast<float>(ramp + 1);
       lock.weight[k] = x * x * (3.0f - 2.0f * x);
-      lock.target[k] = target;
+      lock.target[k] = follow.empty() ? positions[start] : follow[std::clamp(k, start, end - 1)];
     }
   }
   return lock;
@@ -107,27 +108,51 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     return Error{"foot lock: " + std::to_string(contacts.size()) + " contact values for " +
                  std::to_string(frames) + " frames (expected 4 per frame)"};
   }
+  const Clip* ref = options.reference;
+  if (ref && (ref->skeleton.parents != clip.skeleton.parents || ref->num_frames() != frames)) {
+    return Error{"foot lock: the reference clip '" + ref->name + "' is not on the skeleton of '" +
+                 clip.name + "' with " + std::to_string(frames) + " frames"};
+  }
   if (frames == 0) return Status::Ok();
   const int ramp = std::max(0, static_cast<int>(std::lround(options.blend_seconds * clip.fps)));
 
   const std::vector<glm::vec3> world = world_positions_all_frames(clip);
+  const std::vector<glm::vec3> ref_world =
+      ref ? world_positions_all_frames(*ref) : std::vector<glm::vec3>{};
   std::vector<glm::quat> rot(n);
   std::vector<glm::vec3> pos(n);
   const LegJoints legs[2] = {left, right};
   Lock heel[2], toe[2];
+  // The reference's floor per side: the lowest ankle and toe heights over the clip.
+  const bool keep_floor = ref && options.keep_above_reference_floor;
+  float floor_ankle[2] = {-1e30f, -1e30f}, floor_toe[2] = {-1e30f, -1e30f};
   for (int side = 0; side < 2; ++side) {
-    std::vector<glm::vec3> ankle_path(frames), toe_path(frames);
+    std::vector<glm::vec3> ankle_path(frames), toe_path(frames), ref_ankle, ref_toe;
     for (int f = 0; f < frames; ++f) {
       ankle_path[f] = world[static_cast<size_t>(f) * n + legs[side].ankle];
       toe_path[f] = world[static_cast<size_t>(f) * n + legs[side].toe];
     }
-    heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path);
-    // A toe run that starts while the heel is held takes its target where the held foot
-    // puts the toe, so the two locks agree.
-    for (int f = 0; f < frames; ++f) {
-      toe_path[f] += heel[side].weight[f] * (heel[side].target[f] - ankle_path[f]);
+    if (ref) {
+      ref_ankle.resize(frames);
+      ref_toe.resize(frames);
+      floor_ankle[side] = floor_toe[side] = 1e30f;
+      for (int f = 0; f < frames; ++f) {
+        ref_ankle[f] = ref_world[static_cast<size_t>(f) * n + legs[side].ankle];
+        ref_toe[f] = ref_world[static_cast<size_t>(f) * n + legs[side].toe];
+        floor_ankle[side] = std::min(floor_ankle[side], ref_ankle[f].y);
+        floor_toe[side] = std::min(floor_toe[side], ref_toe[f].y);
+      }
+      if (!keep_floor) floor_ankle[side] = floor_toe[side] = -1e30f;
     }
-    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path);
+    heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path, ref_ankle);
+    // A toe run that starts while the heel is held takes its target where the held foot
+    // puts the toe, so the two locks agree (a followed reference agrees with itself).
+    if (!ref) {
+      for (int f = 0; f < frames; ++f) {
+        toe_path[f] += heel[side].weight[f] * (heel[side].target[f] - ankle_path[f]);
+      }
+    }
+    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path, ref_toe);
   }
 
   // Until a bent knee shows its axis: the pelvis' left-to-right direction, about which a
@@ -143,10 +168,12 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     for (int side = 0; side < 2; ++side) {
       const LegJoints& leg = legs[side];
       const float wh = heel[side].weight[f], wt = toe[side].weight[f];
-      if (wh <= 0.0f && wt <= 0.0f) continue;
       const glm::vec3 ankle = pos[leg.ankle], toe_pos = pos[leg.toe];
-      const glm::vec3 shift =
+      glm::vec3 shift =
           wh * (heel[side].target[f] - ankle) + (1.0f - wh) * wt * (toe[side].target[f] - toe_pos);
+      const bool under = ankle.y + shift.y < floor_ankle[side] || toe_pos.y < floor_toe[side];
+      if (wh <= 0.0f && wt <= 0.0f && !under) continue;
+      shift.y = std::max(shift.y, floor_ankle[side] - ankle.y);
       const glm::quat parent_world = rot[clip.skeleton.parents[leg.hip]];
       glm::quat hip_world = rot[leg.hip], knee_world = rot[leg.knee];
       glm::quat ankle_world = rot[leg.ankle];
@@ -158,6 +185,21 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
         const glm::quat turn = glm::rotation(glm::normalize(toe_dir), glm::normalize(toe_want));
         ankle_world =
             glm::normalize(glm::slerp(glm::quat(1, 0, 0, 0), turn, wh * wt) * ankle_world);
+      }
+      // A toe under the reference's floor: the foot turns about the ankle to lift it.
+      const glm::vec3 toe_now = reached + ankle_world * glm::conjugate(rot[leg.ankle]) * toe_dir;
+      const float toe_length = glm::length(toe_dir);
+      if (toe_now.y < floor_toe[side] && toe_length > 1e-6f) {
+        const glm::vec3 from = toe_now - reached;
+        const float lift = std::min(floor_toe[side] - reached.y, toe_length);
+        glm::vec3 flat(from.x, 0.0f, from.z);
+        if (glm::length(flat) < 1e-6f) flat = glm::vec3(0, 0, 1);
+        const glm::vec3 want =
+            glm::normalize(flat) *
+                std::sqrt(std::max(0.0f, toe_length * toe_length - lift * lift)) +
+            glm::vec3(0, lift, 0);
+        ankle_world =
+            glm::normalize(glm::rotation(glm::normalize(from), glm::normalize(want)) * ankle_world);
       }
       local[leg.hip] = glm::normalize(glm::conjugate(parent_world) * hip_world);
       local[leg.knee] = glm::normalize(glm::conjugate(hip_world) * knee_world);

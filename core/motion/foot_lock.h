@@ -32,10 +32,20 @@ struct LegJoints {
 
 struct FootLockOptions {
   float blend_seconds = 0.15f;  // ramp of the lock weight before and after a planted run
+  // With a reference (a clip on the same skeleton with as many frames, usually the input the
+  // output was made from): a planted contact point follows the reference's point frame by
+  // frame instead of holding its own position from the run's first frame, so planted feet
+  // stay where the reference's are (ramp frames take the nearest run frame's target).
+  const Clip* reference = nullptr;
+  // With a reference: in every frame the ankle and the toe are kept at or above the lowest
+  // height the reference's ankle and toe reach over the clip (the reference's floor), the
+  // ankle by the leg IK, the toe by turning the foot about the ankle.
+  bool keep_above_reference_floor = false;
 };
 
 // Locks both feet of `clip` in place. Fails (clip untouched) when the joints are not a
-// hip -> knee -> ankle -> toe chain of the clip's skeleton or `contacts` has the wrong size.
+// hip -> knee -> ankle -> toe chain of the clip's skeleton, `contacts` has the wrong size or
+// the reference is on another skeleton or has another frame count.
 Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right,
                        std::span<const float> contacts, const FootLockOptions& options = {});
 

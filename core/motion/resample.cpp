@@ -8,13 +8,23 @@ namespace styleerd {
 
 Clip resample(const Clip& clip, double fps_out) {
   assert(fps_out > 0.0);
+  if (clip.num_frames() < 2) {
+    Clip out = clip;
+    out.fps = fps_out;
+    return out;
+  }
+  // Small epsilon so 4 s at 30 fps gives exactly 121 frames at 30 fps.
+  const int frames_out = static_cast<int>(std::floor(clip.duration_seconds() * fps_out + 1e-6)) + 1;
+  return resample(clip, fps_out, frames_out);
+}
+
+Clip resample(const Clip& clip, double fps_out, int frames_out) {
+  assert(fps_out > 0.0 && frames_out >= 0);
   Clip out = clip;
   out.fps = fps_out;
   const int frames_in = clip.num_frames();
   if (frames_in < 2) return out;
   const int n = clip.num_joints();
-  // Small epsilon so 4 s at 30 fps gives exactly 121 frames at 30 fps.
-  const int frames_out = static_cast<int>(std::floor(clip.duration_seconds() * fps_out + 1e-6)) + 1;
   out.root_translations.assign(frames_out, glm::vec3(0));
   out.local_rotations.assign(static_cast<size_t>(frames_out) * n, glm::quat(1, 0, 0, 0));
   if (clip.has_local_translations()) out.local_translations.assign(out.local_rotations.size(), {});

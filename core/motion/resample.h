@@ -11,4 +11,9 @@ namespace styleerd {
 // from its rate.
 Clip resample(const Clip& clip, double fps_out);
 
+// The same with exactly num_frames frames (>= 0) at fps_out: frame k samples time k / fps_out,
+// and times past the source's last frame hold it. The stylize pipeline uses it to give back
+// every frame of an input whose duration is not a whole number of model frames.
+Clip resample(const Clip& clip, double fps_out, int num_frames);
+
 }  // namespace styleerd

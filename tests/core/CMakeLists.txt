@@ -10,4 +10,5 @@ styleerd_add_test(core_motion_tests
 
 add_subdirectory(io)
 add_subdirectory(model)
+add_subdirectory(pipeline)
 add_subdirectory(train)

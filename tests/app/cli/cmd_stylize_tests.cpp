@@ -212,3 +212,26 @@ TEST_CASE("styleerd stylize: the input's labels come from the flags, the file na
   CHECK_THAT(run.output, Catch::Contains("style normal (default; pass --input-style to set it)") &&
                              Catch::Contains("content walk (default; pass --content to set it)"));
 }
+
+TEST_CASE("styleerd stylize writes every input frame at the input's rate, 24 to 120 fps") {
+  SKIP_WITHOUT_MODEL();
+  const auto dir = temp_dir("cli-stylize-rates");
+  for (const double fps : {24.0, 25.0, 30.0, 50.0, 60.0, 100.0, 120.0}) {
+    // 2.71 s: not a whole number of model frames, where the last 1-3 frames used to be lost.
+    const int frames = static_cast<int>(2.71 * fps) + 1;
+    INFO(fps << " fps, " << frames << " frames");
+    Clip clip = test::swinging_clip(test::cmu_like_skeleton(), frames, fps);
+    clip.name = "walker";
+    const std::string in = (dir / "walker.bvh").string();
+    REQUIRE(write_motion(clip, in).ok());
+    const std::string out = (dir / "out.bvh").string();
+    auto run = run_styleerd({"stylize", in, "-o", out, "--style", "elderly", "--content", "walk",
+                             "--input-style", "normal", "--model", model_for_tests()});
+    REQUIRE(run.exit_code == 0);
+    CHECK_THAT(run.output, Catch::Contains(std::to_string(frames) + " frames at "));
+    Result<Clip> back = read_motion(out);
+    REQUIRE(back.ok());
+    CHECK(back->num_frames() == frames);
+    CHECK(back->fps == Approx(fps));
+  }
+}

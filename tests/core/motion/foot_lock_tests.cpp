@@ -165,3 +165,60 @@ TEST_CASE("With heel and toe planted the whole foot is held, even when the outpu
   }
   CHECK(mean_contact_slide_m_s(clip, legs.left, legs.right, contacts) < 0.005f);
 }
+
+TEST_CASE("apply_foot_lock rejects a reference on another skeleton or frame count") {
+  Clip clip = sliding_clip();
+  const Clip before = clip;
+  const Legs legs = legs_of(clip.skeleton);
+  const std::vector<float> contacts(static_cast<size_t>(clip.num_frames()) * 4, 1.0f);
+  Clip shorter = clip;
+  shorter.resize(10);
+  FootLockOptions options;
+  options.reference = &shorter;
+  Status s = apply_foot_lock(clip, legs.left, legs.right, contacts, options);
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error(), Catch::Contains("reference") && Catch::Contains("30 frames"));
+  Clip other = clip;
+  other.skeleton = mixamo_like_skeleton();
+  other.resize(clip.num_frames());
+  options.reference = &other;
+  CHECK_FALSE(apply_foot_lock(clip, legs.left, legs.right, contacts, options).ok());
+  CHECK(clip.local_rotations == before.local_rotations);
+}
+
+TEST_CASE("With a reference, planted feet follow the reference's and stay above its floor") {
+  // The reference stands still; the output glides 0.3 m and sinks 8 cm with its feet.
+  Clip reference = sliding_clip();
+  for (int f = 0; f < reference.num_frames(); ++f)
+    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
+  Clip out = sliding_clip();
+  for (int f = 0; f < out.num_frames(); ++f) out.root_translations[f].y -= 0.08f * f / 29.0f;
+  const Legs legs = legs_of(out.skeleton);
+  // Left foot planted over the whole clip; right foot free.
+  std::vector<float> contacts(static_cast<size_t>(out.num_frames()) * 4, 0.0f);
+  for (int f = 0; f < out.num_frames(); ++f) contacts[f * 4] = contacts[f * 4 + 1] = 1.0f;
+
+  // Without the floor option the free right foot sinks with the body.
+  Clip plain = out;
+  FootLockOptions options;
+  options.reference = &reference;
+  REQUIRE(apply_foot_lock(plain, legs.left, legs.right, contacts, options).ok());
+  const float floor_y = joint_at(reference, 0, legs.right.toe).y;
+  CHECK(joint_at(plain, 29, legs.right.toe).y < floor_y - 0.05f);
+
+  options.keep_above_reference_floor = true;
+  REQUIRE(apply_foot_lock(out, legs.left, legs.right, contacts, options).ok());
+  for (int f = 0; f < out.num_frames(); ++f) {
+    INFO("frame " << f);
+    // The planted foot is the reference's, not the output's own first position.
+    CHECK(glm::length(joint_at(out, f, legs.left.ankle) - joint_at(reference, f, legs.left.ankle)) <
+          1e-3f);
+    CHECK(glm::length(joint_at(out, f, legs.left.toe) - joint_at(reference, f, legs.left.toe)) <
+          2e-3f);
+    // The free foot is lifted to the reference's floor, never below it.
+    CHECK(joint_at(out, f, legs.right.ankle).y >=
+          joint_at(reference, 0, legs.right.ankle).y - 1e-3f);
+    CHECK(joint_at(out, f, legs.right.toe).y >= floor_y - 1e-3f);
+  }
+  CHECK(out.validate().empty());
+}

@@ -1,6 +1,8 @@
 #include "core/motion/resample.h"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <glm/gtc/constants.hpp>
 
 using namespace styleerd;
@@ -39,4 +41,26 @@ TEST_CASE("Resample of a single frame only changes the rate", "[resample]") {
   Clip out = resample(clip, 24);
   CHECK(out.num_frames() == 1);
   CHECK(out.fps == 24);
+}
+
+TEST_CASE("Resample to a frame count holds the last frame past the source's end", "[resample]") {
+  Clip clip;
+  clip.fps = 30;
+  clip.skeleton.add_joint("root", kNoParent, {0, 0, 0});
+  clip.resize(82);  // 2.7 s
+  for (int f = 0; f < 82; ++f) clip.root_translations[f] = {f / 30.0f, 0, 0};
+  // 326 frames at 120 fps last 2.7083 s: the last two lie past the source's end.
+  Clip out = resample(clip, 120, 326);
+  REQUIRE(out.num_frames() == 326);
+  CHECK(out.fps == 120);
+  CHECK(out.validate().empty());
+  for (int k = 0; k < 325; ++k) {
+    CHECK(out.root_translations[k].x == Approx(std::min(k / 120.0f, 81 / 30.0f)).margin(1e-5));
+  }
+  CHECK(out.root_translations[325].x == Approx(81 / 30.0f).margin(1e-6));
+  // Fewer frames stop early; zero frames is an empty clip.
+  CHECK(resample(clip, 120, 10).num_frames() == 10);
+  CHECK(resample(clip, 120, 0).num_frames() == 0);
+  // The plain overload keeps its frame count rule.
+  CHECK(resample(clip, 120).num_frames() == 325);
 }

@@ -1,0 +1,371 @@
+#include "core/pipeline/stylize_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/model/clip_labels.h"
+#include "core/model/features.h"
+#include "core/motion/forward_kinematics.h"
+#include "core/motion/resample.h"
+
+namespace styleerd {
+
+namespace {
+
+glm::quat yaw(float radians) { return glm::angleAxis(radians, glm::vec3(0, 1, 0)); }
+
+std::string detected_text(double share, int windows) {
+  char text[64];
+  std::snprintf(text, sizeof text, "detected, %.0f%% of %d windows", 100.0 * share, windows);
+  return text;
+}
+
+LegJoints leg_of(const Skeleton& s, int ankle, int toe) {
+  LegJoints leg;
+  leg.ankle = ankle;
+  leg.toe = toe;
+  leg.knee = ankle >= 0 ? s.parents[ankle] : -1;
+  leg.hip = leg.knee >= 0 ? s.parents[leg.knee] : -1;
+  return leg;
+}
+
+// The source joints driving a model leg; invalid unless they form a chain on the source.
+LegJoints source_leg(const Retargeter& r, const Skeleton& source, const LegJoints& model) {
+  LegJoints leg{r.source_of(model.hip), r.source_of(model.knee), r.source_of(model.ankle),
+                r.source_of(model.toe)};
+  if (!leg.valid()) return LegJoints{};
+  const bool chain = source.parents[leg.knee] == leg.hip && source.parents[leg.ankle] == leg.knee &&
+                     source.parents[leg.toe] == leg.ankle && leg.hip > 0;
+  return chain ? leg : LegJoints{};
+}
+
+// Pearson correlation; 0 when either series is constant.
+float correlation(const std::vector<float>& a, const std::vector<float>& b) {
+  const size_t n = a.size();
+  double ma = 0, mb = 0;
+  for (size_t i = 0; i < n; ++i) {
+    ma += a[i];
+    mb += b[i];
+  }
+  ma /= static_cast<double>(n);
+  mb /= static_cast<double>(n);
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return saa > 1e-12 && sbb > 1e-12 ? static_cast<float>(sab / std::sqrt(saa * sbb)) : 0.0f;
+}
+
+float knee_bend_deg(std::span<const glm::vec3> p, const LegJoints& leg) {
+  const glm::vec3 thigh = p[leg.hip] - p[leg.knee], shin = p[leg.ankle] - p[leg.knee];
+  if (glm::length(thigh) < 1e-6f || glm::length(shin) < 1e-6f) return 0.0f;
+  const float c = glm::dot(glm::normalize(thigh), glm::normalize(shin));
+  return 180.0f - glm::degrees(std::acos(std::clamp(c, -1.0f, 1.0f)));
+}
+
+}  // namespace
+
+std::string InputLabels::style_source_text() const {
+  switch (style_source) {
+    case LabelSource::kGiven:
+      return "given";
+    case LabelSource::kFileName:
+      return "file name";
+    case LabelSource::kDetected:
+      return detected_text(style_share, windows);
+    case LabelSource::kDefault:
+      break;
+  }
+  return "default; pass --input-style to set it";
+}
+
+std::string InputLabels::content_source_text() const {
+  switch (content_source) {
+    case LabelSource::kGiven:
+      return "given";
+    case LabelSource::kFileName:
+      return "file name";
+    case LabelSource::kDetected:
+      return detected_text(content_share, windows);
+    case LabelSource::kDefault:
+      break;
+  }
+  return "default; pass --content to set it";
+}
+
+StyleCurve constant_curve(const StyleControl& control) {
+  StyleCurve curve;
+  curve.control = control;
+  curve.keys = {AlphaKey{0.0, control.alpha}};
+  return curve;
+}
+
+void pose_frame(const PreparedInput& p, int k, std::span<const float> row,
+                std::span<glm::quat> local, glm::vec3& root_translation) {
+  const int joints = p.layout.num_joints;
+  const float* q = row.data() + p.layout.rotation_offset();
+  for (int j = 0; j < joints; ++j, q += 4) {
+    glm::quat r(q[0], q[1], q[2], q[3]);
+    const float len = glm::length(r);
+    r = len > 1e-8f ? r / len : glm::quat(1, 0, 0, 0);
+    local[j] = j == 0 ? glm::normalize(yaw(p.heading_rad[k]) * r) : r;
+  }
+  // The trajectory is carried from the input (DESIGN.md), so the root follows its path.
+  root_translation = p.model_clip.root_translations[k];
+}
+
+// ------------------------------------------------------------------------------ stream
+
+StylizeStream::StylizeStream(Stylizer& stylizer, std::shared_ptr<const PreparedInput> prepared)
+    : stylizer_(stylizer),
+      prepared_(std::move(prepared)),
+      out_(static_cast<size_t>(prepared_->layout.frame_dim()), 0.0f) {}
+
+Status StylizeStream::reset() {
+  return stylizer_.reset(prepared_->labels.style, prepared_->labels.content);
+}
+
+Status StylizeStream::step(int k, const StyleControl& control, std::span<glm::quat> local,
+                           glm::vec3& root_translation) {
+  if (k < 0 || k >= prepared_->num_model_frames()) {
+    return Error{"online stream: frame " + std::to_string(k) + " is outside the clip's " +
+                 std::to_string(prepared_->num_model_frames()) + " frames"};
+  }
+  if (Status s = stylizer_.step(prepared_->frame(k), control, out_); !s) return s;
+  pose_frame(*prepared_, k, out_, local, root_translation);
+  return Status::Ok();
+}
+
+// ---------------------------------------------------------------------------- pipeline
+
+StylizePipeline::StylizePipeline(Stylizer& stylizer, LabelDetector detector)
+    : stylizer_(stylizer), detector_(std::move(detector)) {}
+
+const InputLabels& StylizePipeline::labels() const {
+  static const InputLabels kNone;
+  return prepared_ ? prepared_->labels : kNone;
+}
+
+Status StylizePipeline::prepare(const Clip& input, const LabelRequest& request,
+                                const JointMap* map) {
+  prepared_.reset();
+  model_result_ = Clip{};
+  return choose_labels(input, request, map);
+}
+
+Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& request,
+                                      const JointMap* map) {
+  const int num_styles = static_cast<int>(stylizer_.styles().size());
+  const int num_contents = static_cast<int>(stylizer_.contents().size());
+  if (request.style >= num_styles || request.style < -1) {
+    return Error{"input style index " + std::to_string(request.style) + " out of range"};
+  }
+  if (request.content >= num_contents || request.content < -1) {
+    return Error{"content index " + std::to_string(request.content) + " out of range"};
+  }
+  InputLabels labels;
+  const GuessedLabels guessed =
+      request.file_name.empty()
+          ? GuessedLabels{}
+          : guess_labels(request.file_name, stylizer_.styles(), stylizer_.contents());
+  auto choose = [](int given, int from_name, int fallback, int& value, LabelSource& source) {
+    if (given >= 0) {
+      value = given;
+      source = LabelSource::kGiven;
+    } else if (from_name >= 0) {
+      value = from_name;
+      source = LabelSource::kFileName;
+    } else {
+      value = fallback;
+      source = LabelSource::kDefault;
+    }
+  };
+  const int walk = stylizer_.find_content("walk");
+  choose(request.style, guessed.style, stylizer_.neutral_style(), labels.style,
+         labels.style_source);
+  choose(request.content, guessed.content, walk >= 0 ? walk : 0, labels.content,
+         labels.content_source);
+
+  if (Status s = stylizer_.prepare(input, labels.style, labels.content, map); !s) return s;
+  const bool style_open = labels.style_source == LabelSource::kDefault;
+  const bool content_open = labels.content_source == LabelSource::kDefault;
+  if ((style_open || content_open) && detector_) {
+    Result<LabelReading> read = detector_(stylizer_.prepared_model_clip());
+    if (!read) {
+      labels.detector_error = read.error();
+    } else {
+      labels.detected_style = read->style;
+      labels.detected_content = read->content;
+      labels.windows = read->windows;
+      labels.style_share = read->style_share;
+      labels.content_share = read->content_share;
+      const int before_style = labels.style, before_content = labels.content;
+      if (const int s = stylizer_.find_style(read->style); style_open && s >= 0) {
+        labels.style = s;
+        labels.style_source = LabelSource::kDetected;
+      }
+      if (const int c = stylizer_.find_content(read->content); content_open && c >= 0) {
+        labels.content = c;
+        labels.content_source = LabelSource::kDetected;
+      }
+      if (labels.style != before_style || labels.content != before_content) {
+        if (Status s = stylizer_.prepare(input, labels.style, labels.content, map); !s) return s;
+      }
+    }
+  }
+
+  auto p = std::make_shared<PreparedInput>();
+  p->input = input;
+  p->model_clip = stylizer_.prepared_model_clip();
+  const std::span<const float> f = stylizer_.prepared_features();
+  p->features.assign(f.begin(), f.end());
+  p->layout = stylizer_.layout();
+  p->labels = labels;
+  const int frames = p->model_clip.num_frames(), joints = p->model_clip.num_joints();
+  const int dim = p->layout.frame_dim();
+  p->contacts.resize(static_cast<size_t>(frames) * FeatureLayout::kNumContacts);
+  p->heading_rad.resize(static_cast<size_t>(frames));
+  std::vector<glm::vec3> world(static_cast<size_t>(joints));
+  std::vector<glm::quat> world_rotations(world.size());
+  for (int k = 0; k < frames; ++k) {
+    for (int c = 0; c < FeatureLayout::kNumContacts; ++c) {
+      p->contacts[static_cast<size_t>(k) * FeatureLayout::kNumContacts + c] =
+          p->features[static_cast<size_t>(k) * dim + p->layout.contact_offset() + c];
+    }
+    forward_kinematics(p->model_clip, k, world, world_rotations);
+    p->heading_rad[k] = heading_from_positions(p->model_clip.skeleton, world);
+  }
+  const FootJoints feet = find_foot_joints(p->model_clip.skeleton);
+  p->left_leg = leg_of(p->model_clip.skeleton, feet.left_heel, feet.left_toe);
+  p->right_leg = leg_of(p->model_clip.skeleton, feet.right_heel, feet.right_toe);
+  const Retargeter& r = stylizer_.prepared_retargeter();
+  source_left_ = source_leg(r, input.skeleton, p->left_leg);
+  source_right_ = source_leg(r, input.skeleton, p->right_leg);
+  // The model's contacts at the input's rate: each input frame takes the nearest model frame's.
+  const int input_frames = input.num_frames();
+  source_contacts_.assign(static_cast<size_t>(input_frames) * FeatureLayout::kNumContacts, 0.0f);
+  for (int k = 0; k < input_frames && frames > 0; ++k) {
+    const double at = k / input.fps * p->model_fps();
+    const int m = std::clamp(static_cast<int>(std::lround(at)), 0, frames - 1);
+    std::copy_n(&p->contacts[static_cast<size_t>(m) * FeatureLayout::kNumContacts],
+                FeatureLayout::kNumContacts,
+                &source_contacts_[static_cast<size_t>(k) * FeatureLayout::kNumContacts]);
+  }
+  prepared_ = std::move(p);
+  return Status::Ok();
+}
+
+Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
+  if (!prepared_) return Error{"stylize pipeline: run() before prepare()"};
+  const PreparedInput& p = *prepared_;
+  const int frames = p.num_model_frames();
+  const size_t dim = static_cast<size_t>(p.layout.frame_dim());
+  out_features_.resize(static_cast<size_t>(frames) * dim);
+  Clip model;
+  model.name = p.input.name;
+  model.skeleton = p.model_clip.skeleton;
+  model.fps = p.model_fps();
+  model.resize(frames);
+  if (settings.online) {
+    StylizeStream stream(stylizer_, prepared_);
+    if (Status s = stream.reset(); !s) return Error{s.error()};
+    for (int k = 0; k < frames; ++k) {
+      const StyleControl control = settings.curve.at(k / p.model_fps());
+      if (Status s = stream.step(k, control, model.rotations(k), model.root_translations[k]); !s)
+        return Error{s.error()};
+    }
+  } else {
+    if (Status s = stylizer_.stylize_features(settings.curve, out_features_); !s)
+      return Error{s.error()};
+    for (int k = 0; k < frames; ++k) {
+      pose_frame(p, k, std::span<const float>(out_features_).subspan(k * dim, dim),
+                 model.rotations(k), model.root_translations[k]);
+    }
+  }
+  const bool on_source = source_left_.valid() && source_right_.valid();
+  if (settings.foot_lock && !on_source) {
+    if (Status s = apply_foot_lock(model, p.left_leg, p.right_leg, p.contacts); !s)
+      return Error{s.error()};
+  }
+  // Every input frame, at the input's rate (the model runs at its own).
+  const Clip at_input_rate = resample(model, p.input.fps, p.input.num_frames());
+  Result<Clip> back = stylizer_.prepared_retargeter().to_source(at_input_rate, p.input);
+  if (!back) return Error{back.error()};
+  Clip out = std::move(back).value();
+  out.name = p.input.name;
+  if (settings.foot_lock && on_source) {
+    FootLockOptions lock;
+    lock.reference = &p.input;
+    lock.keep_above_reference_floor = true;
+    if (Status s = apply_foot_lock(out, source_left_, source_right_, source_contacts_, lock); !s)
+      return Error{s.error()};
+  }
+  model_result_ = std::move(model);
+  if (on_source) {
+    feet_ = measure_feet(p.input, out, source_left_, source_right_, source_contacts_);
+  } else {
+    feet_ = FeetReport{};
+    feet_.on_source_skeleton = false;
+  }
+  return out;
+}
+
+FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& left,
+                        const LegJoints& right, std::span<const float> contacts, int first,
+                        int last) {
+  FeetReport r;
+  const int frames = input.num_frames(), n = input.num_joints();
+  if (frames == 0 || output.num_frames() != frames || !left.valid() || !right.valid()) return r;
+  if (last < 0 || last >= frames) last = frames - 1;
+  r.slide_input_cm_s = 100.0f * mean_contact_slide_m_s(input, left, right, contacts);
+  r.slide_output_cm_s = 100.0f * mean_contact_slide_m_s(output, left, right, contacts);
+  const std::vector<glm::vec3> in = world_positions_all_frames(input);
+  const std::vector<glm::vec3> out = world_positions_all_frames(output);
+  auto lowest = [&](const std::vector<glm::vec3>& w, int a, int b) {
+    float y = 1e30f;
+    for (int f = 0; f < frames; ++f) {
+      y = std::min({y, w[static_cast<size_t>(f) * n + a].y, w[static_cast<size_t>(f) * n + b].y});
+    }
+    return 100.0f * y;
+  };
+  r.lowest_heel_input_cm = lowest(in, left.ankle, right.ankle);
+  r.lowest_heel_output_cm = lowest(out, left.ankle, right.ankle);
+  r.lowest_toe_input_cm = lowest(in, left.toe, right.toe);
+  r.lowest_toe_output_cm = lowest(out, left.toe, right.toe);
+  r.floor_cm = std::min(r.lowest_heel_input_cm, r.lowest_toe_input_cm);
+  const float limit_m = (r.floor_cm - 2.0f) / 100.0f;
+  auto under = [&](const std::vector<glm::vec3>& w, int f) {
+    for (int j = 0; j < n; ++j)
+      if (w[static_cast<size_t>(f) * n + j].y < limit_m) return true;
+    return false;
+  };
+  for (int f = 0; f < frames; ++f) {
+    r.frames_under_input += under(in, f) ? 1 : 0;
+    r.frames_under_output += under(out, f) ? 1 : 0;
+  }
+  double distance = 0.0;
+  for (size_t i = 0; i < in.size(); ++i) distance += glm::length(out[i] - in[i]);
+  r.mean_joint_distance_cm = static_cast<float>(100.0 * distance / static_cast<double>(in.size()));
+  for (const int ankle : {left.ankle, right.ankle}) {
+    std::vector<float> a(frames), b(frames);
+    for (int f = 0; f < frames; ++f) {
+      a[f] = in[static_cast<size_t>(f) * n + ankle].y;
+      b[f] = out[static_cast<size_t>(f) * n + ankle].y;
+    }
+    r.foot_height_correlation += 0.5f * correlation(a, b);
+  }
+  for (int f = first; f <= last; ++f) {
+    const std::span<const glm::vec3> pi(in.data() + static_cast<size_t>(f) * n, n);
+    const std::span<const glm::vec3> po(out.data() + static_cast<size_t>(f) * n, n);
+    r.deepest_knee_input_deg =
+        std::max({r.deepest_knee_input_deg, knee_bend_deg(pi, left), knee_bend_deg(pi, right)});
+    r.deepest_knee_output_deg =
+        std::max({r.deepest_knee_output_deg, knee_bend_deg(po, left), knee_bend_deg(po, right)});
+  }
+  return r;
+}
+
+}  // namespace styleerd

@@ -1,0 +1,194 @@
+// StylizePipeline: the one path from a user's clip to a stylized file, shared by
+// `styleerd stylize` and the editor (DESIGN.md "Data flow"). Torch-free; it includes neither
+// LibTorch nor core/train.
+//
+//   labels ......... the given ones, else the file name's, else the detector's, else the
+//                    model's neutral style and `walk`
+//   prepare ........ Stylizer::prepare (retarget to the model skeleton at the model's rate,
+//                    features, encoder and branches once)
+//   stylize ........ a StyleCurve (a constant control is a curve with one key), whole clip
+//                    (cached branches) or online (reset + step per frame)
+//   pose ........... each output frame vector -> a model-skeleton pose on the input's root
+//                    path and heading (pose_frame, also what the editor's online stream uses)
+//   rate ........... the model clip resampled to the input's frame rate and frame count
+//   retarget back .. onto the input's skeleton; undriven joints keep the input's animation
+//   foot lock ...... on the input's skeleton (legs: the joints driving find_foot_joints' feet
+//                    and their parents): where the input's feet are planted (its contacts)
+//                    the output's follow them, two-bone leg IK, and no ankle or toe goes
+//                    under the input's floor. A rig whose legs are no hip-knee-ankle-toe
+//                    chain gets the lock on the model skeleton instead (held feet, no floor).
+//   export ......... write_motion of run()'s clip (named after the input), so the CLI and
+//                    the editor write the same bytes for the same settings
+//
+// Threading: a pipeline uses its Stylizer and is not thread-safe. A PreparedInput is
+// immutable once made and may be read from several threads (the editor streams it on the main
+// thread while the worker owns the pipeline).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "core/model/stylizer.h"
+#include "core/motion/clip.h"
+#include "core/motion/foot_lock.h"
+#include "core/motion/result.h"
+#include "core/motion/retarget.h"
+
+namespace styleerd {
+
+enum class LabelSource { kGiven, kFileName, kDetected, kDefault };
+
+// What a label detector read from the input on the model skeleton: label names (they need not
+// be in the model's vocabulary; unknown ones are ignored) and the share of windows that agree.
+struct LabelReading {
+  std::string style;
+  double style_share = 0.0;
+  std::string content;
+  double content_share = 0.0;
+  int windows = 0;
+};
+
+// Reads the labels of a clip already on the model skeleton (at the model's rate). Injected so
+// that this library does not depend on where the detector lives.
+using LabelDetector = std::function<Result<LabelReading>(const Clip& model_clip)>;
+
+// The labels the user gave: -1 where none was given.
+struct LabelRequest {
+  int style = -1;         // index into Stylizer::styles()
+  int content = -1;       // index into Stylizer::contents()
+  std::string file_name;  // path or name whose tokens may carry the labels ("" for none)
+};
+
+struct InputLabels {
+  int style = -1, content = -1;
+  LabelSource style_source = LabelSource::kDefault, content_source = LabelSource::kDefault;
+  // What the detector read, when it ran (used or not): names, shares of its windows.
+  std::string detected_style, detected_content;
+  double style_share = 0.0, content_share = 0.0;
+  int windows = 0;
+  std::string detector_error;  // why the detector could not read the clip, "" otherwise
+
+  // "given", "file name", "detected, 93% of 12 windows", "default; pass --input-style ..."
+  std::string style_source_text() const;
+  std::string content_source_text() const;
+};
+
+struct PipelineSettings {
+  StyleCurve curve;       // styles and mix from curve.control, alpha from curve.keys
+  bool online = false;    // frame by frame through reset/step instead of the cached branches
+  bool foot_lock = true;  // hold the input's planted feet (foot_lock.h)
+};
+
+// A constant control as a curve with one key.
+StyleCurve constant_curve(const StyleControl& control);
+
+// The input as the model sees it, fixed once prepared.
+struct PreparedInput {
+  Clip input;                      // as given, on its own skeleton
+  Clip model_clip;                 // on the model skeleton, at the model's rate
+  std::vector<float> features;     // raw frame vectors, num_model_frames * frame_dim
+  std::vector<float> contacts;     // 4 per model frame (features.h order)
+  std::vector<float> heading_rad;  // per model frame, the input's heading
+  FeatureLayout layout;
+  InputLabels labels;
+  LegJoints left_leg, right_leg;  // on the model skeleton
+  int num_model_frames() const { return model_clip.num_frames(); }
+  double model_fps() const { return model_clip.fps; }
+  std::span<const float> frame(int k) const {
+    return {features.data() + static_cast<size_t>(k) * layout.frame_dim(),
+            static_cast<size_t>(layout.frame_dim())};
+  }
+};
+
+// Output frame vector k -> the local rotations of a model-skeleton pose (the root's turned back
+// to the input's heading at k); the root translation is the input's at k. `local_rotations`
+// has one entry per model joint. Used for every frame of a whole clip and by the online stream.
+void pose_frame(const PreparedInput& prepared, int k, std::span<const float> frame_vector,
+                std::span<glm::quat> local_rotations, glm::vec3& root_translation);
+
+// Online: one output frame per input frame, carrying the LSTM states. Buffers are sized at
+// construction; step() allocates nothing.
+class StylizeStream {
+ public:
+  StylizeStream(Stylizer& stylizer, std::shared_ptr<const PreparedInput> prepared);
+  // Starts from the learned initial states for the prepared labels.
+  Status reset();
+  // Model frame k (0 <= k < num_model_frames, in order after reset) -> its pose.
+  Status step(int k, const StyleControl& control, std::span<glm::quat> local_rotations,
+              glm::vec3& root_translation);
+  std::span<const float> last_frame_vector() const { return out_; }
+
+ private:
+  Stylizer& stylizer_;
+  std::shared_ptr<const PreparedInput> prepared_;
+  std::vector<float> out_;
+};
+
+// How the output's feet compare with the input's, on the input's skeleton at its rate.
+// Heights are world y in cm; the floor is the lowest ankle or toe height of the input.
+struct FeetReport {
+  float slide_input_cm_s = 0.0f, slide_output_cm_s = 0.0f;          // while planted (DESIGN.md)
+  float lowest_heel_input_cm = 0.0f, lowest_heel_output_cm = 0.0f;  // ankle joints
+  float lowest_toe_input_cm = 0.0f, lowest_toe_output_cm = 0.0f;
+  float floor_cm = 0.0f;
+  int frames_under_input = 0, frames_under_output = 0;  // any joint > 2 cm under the floor
+  float deepest_knee_input_deg = 0.0f, deepest_knee_output_deg = 0.0f;  // 0 = straight
+  // Timing and closeness (issue 14): mean distance of every joint, output to input, and the
+  // correlation (Pearson, lag 0) of the ankle heights, mean of both feet (1 = in step).
+  float mean_joint_distance_cm = 0.0f;
+  float foot_height_correlation = 0.0f;
+  bool on_source_skeleton = true;  // false: legs not found on the input's skeleton
+};
+
+// The report for an input and its output (same skeleton and frame count), legs on that
+// skeleton, contacts 4 per frame. Knee bends are measured over frames [first, last].
+FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& left,
+                        const LegJoints& right, std::span<const float> contacts, int first = 0,
+                        int last = -1);
+
+class StylizePipeline {
+ public:
+  // `detector` may be empty (no detector: labels fall back to the defaults).
+  explicit StylizePipeline(Stylizer& stylizer, LabelDetector detector = {});
+
+  // Chooses the labels (see the header comment) and prepares the clip. `map` overrides the
+  // joint matching. Errors name the input.
+  Status prepare(const Clip& input, const LabelRequest& labels, const JointMap* map = nullptr);
+  bool prepared() const { return prepared_ != nullptr; }
+  std::shared_ptr<const PreparedInput> prepared_input() const { return prepared_; }
+  const InputLabels& labels() const;
+  const Retargeter& retargeter() const { return stylizer_.prepared_retargeter(); }
+
+  // The stylized clip on the input's skeleton, with the input's frame count at its frame rate.
+  Result<Clip> run(const PipelineSettings& settings);
+  // The last run's model-skeleton clip at the model's rate (after foot lock).
+  const Clip& model_result() const { return model_result_; }
+  // The last run's feet against the input's (measure_feet over the whole clip).
+  const FeetReport& feet_report() const { return feet_; }
+  // The input's legs on its own skeleton (invalid when not a hip-knee-ankle-toe chain), and
+  // its contacts at its own rate (4 per input frame), valid after prepare().
+  const LegJoints& source_left_leg() const { return source_left_; }
+  const LegJoints& source_right_leg() const { return source_right_; }
+  const std::vector<float>& source_contacts() const { return source_contacts_; }
+
+ private:
+  Status choose_labels(const Clip& input, const LabelRequest& request, const JointMap* map);
+
+  Stylizer& stylizer_;
+  LabelDetector detector_;
+  std::shared_ptr<const PreparedInput> prepared_;
+  std::vector<float> out_features_;
+  Clip model_result_;
+  LegJoints source_left_, source_right_;
+  std::vector<float> source_contacts_;
+  FeetReport feet_;
+};
+
+}  // namespace styleerd

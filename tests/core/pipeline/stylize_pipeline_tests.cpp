@@ -1,0 +1,284 @@
+// The stylize pipeline of the CLI and the editor, on the default model (skipped with a message
+// when it is absent): labels, every frame at the input's rate, online against whole clip, the
+// editor's stream against the whole-clip poses.
+#include "core/pipeline/stylize_pipeline.h"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/motion/forward_kinematics.h"
+#include "tests/core/motion/humanoid_fixtures.h"
+
+using namespace styleerd;
+
+namespace {
+
+std::string model_for_tests() {
+  if (const char* env = std::getenv("STYLEERD_MODEL"); env && *env) return env;
+  return std::string(STYLEERD_SOURCE_DIR) + "/assets/models/styleerd_default.model";
+}
+
+#define SKIP_WITHOUT_MODEL()                                                           \
+  do {                                                                                 \
+    if (!std::filesystem::is_regular_file(model_for_tests())) {                        \
+      WARN("skipped: no model at '" << model_for_tests() << "' (set STYLEERD_MODEL)"); \
+      return;                                                                          \
+    }                                                                                  \
+  } while (0)
+
+std::unique_ptr<Stylizer> load_model() {
+  Result<std::unique_ptr<Stylizer>> s = Stylizer::load(model_for_tests());
+  REQUIRE(s.ok());
+  return std::move(s).value();
+}
+
+Clip walker(int frames, double fps) {
+  Clip clip = test::swinging_clip(test::cmu_like_skeleton(), frames, fps);
+  clip.name = "walker";
+  return clip;
+}
+
+PipelineSettings settings_for(const Stylizer& s, const std::string& style, float alpha) {
+  StyleControl control;
+  control.style_a = s.find_style(style);
+  control.alpha = alpha;
+  REQUIRE(control.style_a >= 0);
+  PipelineSettings settings;
+  settings.curve = constant_curve(control);
+  return settings;
+}
+
+float max_distance(const Clip& a, const Clip& b) {
+  REQUIRE(a.num_frames() == b.num_frames());
+  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+  REQUIRE(pa.size() == pb.size());
+  float worst = 0;
+  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("StylizePipeline: calls out of order, bad labels and unmappable skeletons fail") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  const PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+  Result<Clip> early = pipeline.run(settings);
+  REQUIRE_FALSE(early.ok());
+  CHECK_THAT(early.error(), Catch::Contains("before prepare"));
+
+  const Clip input = walker(30, 30.0);
+  LabelRequest bad;
+  bad.style = static_cast<int>(stylizer->styles().size());
+  Status s = pipeline.prepare(input, bad);
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error(), Catch::Contains("out of range"));
+  bad = {};
+  bad.content = -2;
+  CHECK_FALSE(pipeline.prepare(input, bad).ok());
+
+  // Two joints are no humanoid: the message names the clip, nothing stays prepared.
+  Clip stick;
+  stick.name = "stick";
+  stick.skeleton.add_joint("a", kNoParent, glm::vec3(0, 1, 0));
+  stick.skeleton.add_joint("b", 0, glm::vec3(0, 0.5f, 0));
+  stick.resize(10);
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  s = pipeline.prepare(stick, {});
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error(), Catch::Contains("stick"));
+  CHECK_FALSE(pipeline.prepared());
+  CHECK_FALSE(pipeline.run(settings).ok());
+
+  // The stream refuses frames outside the clip.
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  StylizeStream stream(*stylizer, pipeline.prepared_input());
+  std::vector<glm::quat> pose(static_cast<size_t>(stylizer->model_skeleton().num_joints()));
+  glm::vec3 root;
+  REQUIRE(stream.reset().ok());
+  Status outside = stream.step(pipeline.prepared_input()->num_model_frames(),
+                               settings.curve.control, pose, root);
+  REQUIRE_FALSE(outside.ok());
+  CHECK_THAT(outside.error(), Catch::Contains("outside the clip"));
+}
+
+TEST_CASE("StylizePipeline: labels come from the request, the file name, the detector, a default") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const Stylizer& s = *stylizer;
+  int detector_calls = 0;
+  LabelReading reading{"elderly", 0.75, "run", 0.5, 8};
+  std::string failure;
+  StylizePipeline pipeline(*stylizer, [&](const Clip& model_clip) -> Result<LabelReading> {
+    ++detector_calls;
+    CHECK(model_clip.skeleton.names == s.model_skeleton().names);
+    if (!failure.empty()) return Error{failure};
+    return reading;
+  });
+  const Clip input = walker(40, 30.0);
+
+  // Given labels win, and the detector is not asked.
+  LabelRequest given;
+  given.style = s.find_style("masculine");
+  given.content = s.find_content("walk");
+  given.file_name = "dataset-2_run_feminine_001.bvh";
+  REQUIRE(pipeline.prepare(input, given).ok());
+  CHECK(pipeline.labels().style == given.style);
+  CHECK(pipeline.labels().content == given.content);
+  CHECK(pipeline.labels().style_source_text() == "given");
+  CHECK(detector_calls == 0);
+
+  // The file name's labels next.
+  LabelRequest named;
+  named.file_name = "/some/where/dataset-2_run_feminine_001.bvh";
+  REQUIRE(pipeline.prepare(input, named).ok());
+  CHECK(pipeline.labels().style == s.find_style("feminine"));
+  CHECK(pipeline.labels().content == s.find_content("run"));
+  CHECK(pipeline.labels().content_source == LabelSource::kFileName);
+  CHECK(detector_calls == 0);
+
+  // Then the detector, for what is still open (here the style only).
+  LabelRequest half;
+  half.content = s.find_content("walk");
+  half.file_name = "walker.bvh";
+  REQUIRE(pipeline.prepare(input, half).ok());
+  CHECK(detector_calls == 1);
+  CHECK(pipeline.labels().style == s.find_style("elderly"));
+  CHECK(pipeline.labels().style_source_text() == "detected, 75% of 8 windows");
+  CHECK(pipeline.labels().content == s.find_content("walk"));
+  CHECK(pipeline.labels().content_source == LabelSource::kGiven);
+  CHECK(pipeline.prepared_input()->labels.style == s.find_style("elderly"));
+
+  // A reading outside the vocabulary is ignored; a failing detector leaves the defaults and
+  // says why.
+  reading = {"dancing", 0.9, "swim", 0.9, 3};
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  CHECK(pipeline.labels().style == s.neutral_style());
+  CHECK(pipeline.labels().content == s.find_content("walk"));
+  CHECK(pipeline.labels().style_source_text() == "default; pass --input-style to set it");
+  CHECK(pipeline.labels().detected_style == "dancing");
+  failure = "clip too short for the judges";
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  CHECK(pipeline.labels().detector_error == failure);
+  CHECK(pipeline.labels().content_source_text() == "default; pass --content to set it");
+
+  // Without a detector: the defaults.
+  StylizePipeline plain(*stylizer);
+  REQUIRE(plain.prepare(input, {}).ok());
+  CHECK(plain.labels().style == s.neutral_style());
+  CHECK(plain.labels().detector_error.empty());
+}
+
+TEST_CASE("StylizePipeline: every input frame at the input's rate, 24 to 120 fps") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  PipelineSettings settings = settings_for(*stylizer, "elderly", 0.8f);
+  for (const double fps : {24.0, 25.0, 30.0, 50.0, 60.0, 100.0, 120.0}) {
+    // A duration that is not a whole number of model frames (the last 1-3 were lost before).
+    const int frames = static_cast<int>(2.71 * fps) + 1;
+    INFO(fps << " fps, " << frames << " frames");
+    const Clip input = walker(frames, fps);
+    REQUIRE(pipeline.prepare(input, {}).ok());
+    for (const bool online : {false, true}) {
+      settings.online = online;
+      Result<Clip> out = pipeline.run(settings);
+      REQUIRE(out.ok());
+      CHECK(out->num_frames() == frames);
+      CHECK(out->fps == fps);
+      CHECK(out->skeleton.names == input.skeleton.names);
+      CHECK(out->validate().empty());
+      CHECK(out->name == input.name);
+    }
+    CHECK(pipeline.model_result().fps == stylizer->fps());
+  }
+}
+
+TEST_CASE("StylizePipeline: online equals whole clip, undriven joints keep the input animation") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  const Clip input = walker(75, 60.0);
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  PipelineSettings settings = settings_for(*stylizer, "exhausted", 1.0f);
+  settings.curve.keys = {{0.0, 0.0f}, {1.0, 1.0f}};
+  Result<Clip> whole = pipeline.run(settings);
+  settings.online = true;
+  Result<Clip> online = pipeline.run(settings);
+  REQUIRE(whole.ok());
+  REQUIRE(online.ok());
+  CHECK(max_distance(*whole, *online) < 1e-3f);
+  const int finger = input.skeleton.find("LeftFingerBase");
+  REQUIRE(finger >= 0);
+  for (int f = 0; f < input.num_frames(); ++f) {
+    CHECK(std::abs(glm::dot(whole->rotations(f)[finger], input.rotations(f)[finger])) > 0.99999f);
+  }
+}
+
+TEST_CASE("StylizeStream: the editor's online poses are the whole-clip path's") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  Result<std::unique_ptr<Stylizer>> second = Stylizer::load(model_for_tests());
+  REQUIRE(second.ok());
+  StylizePipeline pipeline(*stylizer);
+  REQUIRE(pipeline.prepare(walker(50, 30.0), {}).ok());
+  PipelineSettings settings = settings_for(*stylizer, "youthful", 1.0f);
+  settings.foot_lock = false;
+  settings.online = true;
+  REQUIRE(pipeline.run(settings).ok());
+  const Clip& expected = pipeline.model_result();
+
+  // Another stylizer streams the same prepared input, as the editor's main thread does.
+  StylizeStream stream(**second, pipeline.prepared_input());
+  REQUIRE(stream.reset().ok());
+  std::vector<glm::quat> pose(static_cast<size_t>(expected.num_joints()));
+  glm::vec3 root;
+  for (int k = 0; k < expected.num_frames(); ++k) {
+    REQUIRE(stream.step(k, settings.curve.at(k / expected.fps), pose, root).ok());
+    CHECK(root == expected.root_translations[k]);
+    for (int j = 0; j < expected.num_joints(); ++j) CHECK(pose[j] == expected.rotations(k)[j]);
+  }
+}
+
+TEST_CASE(
+    "measure_feet: mismatched clips give an empty report, then sinking, slide, knees, timing") {
+  const Skeleton skeleton = test::cmu_like_skeleton();
+  const LegJoints left{skeleton.find("LeftUpLeg"), skeleton.find("LeftLeg"),
+                       skeleton.find("LeftFoot"), skeleton.find("LeftToeBase")};
+  const LegJoints right{skeleton.find("RightUpLeg"), skeleton.find("RightLeg"),
+                        skeleton.find("RightFoot"), skeleton.find("RightToeBase")};
+  const Clip input = walker(60, 30.0);
+  std::vector<float> contacts(static_cast<size_t>(input.num_frames()) * 4, 0.0f);
+  Clip shorter = input;
+  shorter.resize(10);
+  FeetReport empty = measure_feet(input, shorter, left, right, contacts);
+  CHECK(empty.frames_under_output == 0);
+  CHECK(empty.mean_joint_distance_cm == 0.0f);
+  CHECK(measure_feet(input, input, LegJoints{}, right, contacts).foot_height_correlation == 0.0f);
+
+  // The output itself: in step, nothing under the floor, same knees.
+  FeetReport same = measure_feet(input, input, left, right, contacts);
+  CHECK(same.mean_joint_distance_cm == Approx(0.0f).margin(1e-4));
+  CHECK(same.foot_height_correlation == Approx(1.0f).margin(1e-4));
+  CHECK(same.frames_under_output == same.frames_under_input);
+  CHECK(same.lowest_toe_output_cm == same.lowest_toe_input_cm);
+  CHECK(same.deepest_knee_output_deg == same.deepest_knee_input_deg);
+  CHECK(same.deepest_knee_input_deg > 1.0f);
+
+  // The body 30 cm lower in the second half, the left foot planted and sliding 1 cm a frame.
+  Clip sunk = input;
+  for (int f = 30; f < sunk.num_frames(); ++f) sunk.root_translations[f].y -= 0.3f;
+  for (int f = 0; f < 60; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;
+  const FeetReport r = measure_feet(input, sunk, left, right, contacts);
+  CHECK(r.floor_cm == Approx(std::min(r.lowest_heel_input_cm, r.lowest_toe_input_cm)));
+  CHECK(r.frames_under_input == 0);
+  CHECK(r.frames_under_output > 20);
+  CHECK(r.frames_under_output <= 30);
+  CHECK(r.lowest_heel_output_cm < r.lowest_heel_input_cm - 20.0f);
+  CHECK(r.mean_joint_distance_cm == Approx(15.0f).margin(0.01));
+  CHECK(r.slide_input_cm_s > 0.0f);
+}
