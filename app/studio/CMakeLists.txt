@@ -9,10 +9,11 @@ add_library(styleerd_studio_core STATIC
   script.cpp
   character.cpp
   job_queue.cpp
+  stylize_settings.cpp
 )
 target_include_directories(styleerd_studio_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_studio_core
-  PUBLIC styleerd_model Threads::Threads
+  PUBLIC styleerd_model styleerd_pipeline Threads::Threads
   PRIVATE styleerd_warnings nlohmann_json::nlohmann_json)
 
 add_executable(styleerd-studio

@@ -234,7 +234,6 @@ void Editor::set_input(Character input, const std::string& name) {
   state_.style.use_curve = false;
   state_.style.detected_style.clear();
   state_.style.detected_content.clear();
-  detect_pending_ = true;
   ++input_generation_;
   guess_input_labels();
   frame_camera();
@@ -300,8 +299,9 @@ void Editor::export_motion(const std::string& path) {
   }
   state_.progress = {true, "Exporting " + fs::path(path).filename().string(), 0.0f};
   ++pending_jobs_;
+  // The pipeline's clip as it is (named after the input), so `styleerd stylize` with the same
+  // settings writes the same bytes.
   Clip clip = state_.stylized.clip;
-  clip.name = state_.input_name + "_stylized";
   jobs_.submit([this, path, clip = std::move(clip)] {
     Status status = write_motion(clip, path);
     jobs_.post([this, path, status] {

@@ -17,7 +17,7 @@
 #include "app/studio/job_queue.h"
 #include "app/studio/script.h"
 #include "core/model/stylizer.h"
-#include "core/train/judges.h"
+#include "core/pipeline/stylize_pipeline.h"
 #include "render/offscreen_target.h"
 #include "render/scene_renderer.h"
 
@@ -74,12 +74,12 @@ class Editor {
   void load_model(const std::string& path);
   void apply_vocabulary(const std::vector<std::string>& styles,
                         const std::vector<std::string>& contents, int neutral);
-  void guess_input_labels();
-  void request_detect();         // the judges read the prepared input (once per clip)
-  bool apply_detected_labels();  // true when they changed the input labels
+  void guess_input_labels();  // a new input: the file name's labels until prepared
+  std::string label_file_name() const;
+  void show_labels(const InputLabels& labels);  // the pipeline's choice, into the panel
+  bool apply_detected_labels();                 // "Use": true when they changed the input labels
   void request_prepare();
   void request_stylize();
-  StyleCurve current_curve() const;
   void reset_online();
   void run_online();
   // Drawing (editor_render.cpp).
@@ -99,17 +99,18 @@ class Editor {
   render::SceneRenderer renderer_;
   render::OffscreenTarget offscreen_;
 
-  // Worker-thread objects (touched only inside jobs).
+  // Worker-thread objects (touched only inside jobs). The pipeline's label detector is the
+  // judges beside the model, when they are there.
   std::unique_ptr<Stylizer> worker_stylizer_;
-  std::unique_ptr<Judges> worker_judges_;  // null when judges.model is absent
+  std::unique_ptr<StylizePipeline> worker_pipeline_;
   // Main-thread objects.
   std::shared_ptr<Stylizer> online_stylizer_;
+  std::unique_ptr<StylizeStream> online_stream_;
+  std::shared_ptr<const PreparedInput> prepared_;  // the worker's last prepare, shared
+  InputLabels chosen_labels_;                      // what the pipeline chose for the current input
+  bool style_given_ = false, content_given_ = false;  // picked by the user since it opened
   int neutral_style_ = -1;
-  std::vector<float> prepared_features_;  // raw, model fps
-  Clip prepared_model_clip_;              // the input on the model skeleton
   Skeleton model_skeleton_;
-  int frame_dim_ = 0;
-  std::vector<float> online_out_;
   std::vector<glm::vec3> fk_positions_;
   std::vector<glm::quat> fk_rotations_;
   Clip online_pose_;
@@ -118,7 +119,6 @@ class Editor {
   std::atomic<int> prepare_generation_{0};
   int pending_jobs_ = 0;
   bool restylize_after_prepare_ = false;  // jobs whose results have not been applied yet
-  bool detect_pending_ = false;           // the input changed since the judges read it
   int input_generation_ = 0;              // bumped by set_input, to drop stale detections
 
   // Frame export.

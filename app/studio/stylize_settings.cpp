@@ -1,0 +1,33 @@
+#include "app/studio/stylize_settings.h"
+
+namespace styleerd::studio {
+
+StyleCurve style_curve(const StyleSettings& s) {
+  StyleControl control;
+  control.style_a = s.style_a;
+  control.alpha = s.alpha;
+  control.style_b = s.style_b;
+  control.mix = s.style_b >= 0 ? s.mix : 0.0f;
+  StyleCurve curve = constant_curve(control);
+  if (s.use_curve && !s.curve_keys.empty()) curve.keys = s.curve_keys;
+  return curve;
+}
+
+PipelineSettings pipeline_settings(const StyleSettings& s) {
+  PipelineSettings settings;
+  settings.curve = style_curve(s);
+  settings.online = s.online;
+  settings.foot_lock = s.foot_lock;
+  return settings;
+}
+
+LabelRequest label_request(const StyleSettings& s, bool style_given, bool content_given,
+                           const std::string& file_name) {
+  LabelRequest request;
+  request.style = style_given ? s.input_style : -1;
+  request.content = content_given ? s.content : -1;
+  request.file_name = file_name;
+  return request;
+}
+
+}  // namespace styleerd::studio
