@@ -29,6 +29,7 @@ bool is_chain(const Skeleton& s, const LegJoints& leg) {
 struct Lock {
   std::vector<float> weight;
   std::vector<glm::vec3> target;
+  std::vector<int> frame;  // the run frame whose target a locked frame takes
 };
 
 // `positions`: the point's own path (held from a run's first frame); `follow`, when not
@@ -38,6 +39,7 @@ Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ram
   Lock lock;
   lock.weight.assign(frames, 0.0f);
   lock.target.assign(frames, glm::vec3(0));
+  lock.frame.assign(frames, 0);
   std::vector<int> distance(frames, 1 << 30);
   int f = 0;
   while (f < frames) {
@@ -55,7 +57,8 @@ Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ram
       // Smoothstep from 0 at `ramp + 1` frames away to 1 on the run.
       const float x = 1.0f - static_cast<float>(d) / static_cast<float>(ramp + 1);
       lock.weight[k] = x * x * (3.0f - 2.0f * x);
-      lock.target[k] = follow.empty() ? positions[start] : follow[std::clamp(k, start, end - 1)];
+      lock.frame[k] = follow.empty() ? start : std::clamp(k, start, end - 1);
+      lock.target[k] = follow.empty() ? positions[start] : follow[lock.frame[k]];
     }
   }
   return lock;
@@ -126,6 +129,18 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   // The reference's floor per side: the lowest ankle and toe heights over the clip.
   const bool keep_floor = ref && options.keep_above_reference_floor;
   float floor_ankle[2] = {-1e30f, -1e30f}, floor_toe[2] = {-1e30f, -1e30f};
+  // The reference's foot orientation per frame: a followed foot takes it, so its heel and toe
+  // both land where the reference's are, whichever of them is planted.
+  std::vector<glm::quat> ref_foot[2];
+  if (ref) {
+    ref_foot[0].resize(frames);
+    ref_foot[1].resize(frames);
+    for (int f = 0; f < frames; ++f) {
+      forward_kinematics(*ref, f, pos, rot);
+      ref_foot[0][f] = rot[left.ankle];
+      ref_foot[1][f] = rot[right.ankle];
+    }
+  }
   for (int side = 0; side < 2; ++side) {
     std::vector<glm::vec3> ankle_path(frames), toe_path(frames), ref_ankle, ref_toe;
     for (int f = 0; f < frames; ++f) {
@@ -152,7 +167,9 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
         toe_path[f] += heel[side].weight[f] * (heel[side].target[f] - ankle_path[f]);
       }
     }
-    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path, ref_toe);
+    // Following a reference, a planted toe puts the ankle where the reference's is.
+    toe[side] =
+        plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path, ref ? ref_ankle : ref_toe);
   }
 
   // Until a bent knee shows its axis: the pelvis' left-to-right direction, about which a
@@ -169,8 +186,9 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       const LegJoints& leg = legs[side];
       const float wh = heel[side].weight[f], wt = toe[side].weight[f];
       const glm::vec3 ankle = pos[leg.ankle], toe_pos = pos[leg.toe];
-      glm::vec3 shift =
-          wh * (heel[side].target[f] - ankle) + (1.0f - wh) * wt * (toe[side].target[f] - toe_pos);
+      const glm::vec3 toe_point = ref ? ankle : toe_pos;  // what the toe lock's target is for
+      glm::vec3 shift = wh * (heel[side].target[f] - ankle) +
+                        (1.0f - wh) * wt * (toe[side].target[f] - toe_point);
       const bool under = ankle.y + shift.y < floor_ankle[side] || toe_pos.y < floor_toe[side];
       if (wh <= 0.0f && wt <= 0.0f && !under) continue;
       shift.y = std::max(shift.y, floor_ankle[side] - ankle.y);
@@ -181,7 +199,11 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
                                           hip_world, knee_world, bend_axis[side]);
       // Heel and toe both planted: also turn the foot so the toe points at its target.
       const glm::vec3 toe_dir = toe_pos - ankle, toe_want = toe[side].target[f] - reached;
-      if (wh > 0.0f && wt > 0.0f && glm::length(toe_dir) > 1e-6f && glm::length(toe_want) > 1e-6f) {
+      if (ref && (wh > 0.0f || wt > 0.0f)) {
+        const int at = wh >= wt ? heel[side].frame[f] : toe[side].frame[f];
+        ankle_world = glm::normalize(glm::slerp(ankle_world, ref_foot[side][at], std::max(wh, wt)));
+      } else if (wh > 0.0f && wt > 0.0f && glm::length(toe_dir) > 1e-6f &&
+                 glm::length(toe_want) > 1e-6f) {
         const glm::quat turn = glm::rotation(glm::normalize(toe_dir), glm::normalize(toe_want));
         ankle_world =
             glm::normalize(glm::slerp(glm::quat(1, 0, 0, 0), turn, wh * wt) * ankle_world);

@@ -34,8 +34,9 @@ struct FootLockOptions {
   float blend_seconds = 0.15f;  // ramp of the lock weight before and after a planted run
   // With a reference (a clip on the same skeleton with as many frames, usually the input the
   // output was made from): a planted contact point follows the reference's point frame by
-  // frame instead of holding its own position from the run's first frame, so planted feet
-  // stay where the reference's are (ramp frames take the nearest run frame's target).
+  // frame instead of holding its own position from the run's first frame, and the foot takes
+  // the reference's orientation, so a planted foot (heel, toe or both) is where the
+  // reference's is (ramp frames take the nearest run frame's target).
   const Clip* reference = nullptr;
   // With a reference: in every frame the ankle and the toe are kept at or above the lowest
   // height the reference's ankle and toe reach over the clip (the reference's floor), the

@@ -194,9 +194,10 @@ TEST_CASE("With a reference, planted feet follow the reference's and stay above 
   Clip out = sliding_clip();
   for (int f = 0; f < out.num_frames(); ++f) out.root_translations[f].y -= 0.08f * f / 29.0f;
   const Legs legs = legs_of(out.skeleton);
-  // Left foot planted over the whole clip; right foot free.
+  // Left foot planted over the whole clip; right foot free, then on its toe from frame 20.
   std::vector<float> contacts(static_cast<size_t>(out.num_frames()) * 4, 0.0f);
   for (int f = 0; f < out.num_frames(); ++f) contacts[f * 4] = contacts[f * 4 + 1] = 1.0f;
+  for (int f = 20; f < out.num_frames(); ++f) contacts[f * 4 + 3] = 1.0f;
 
   // Without the floor option the free right foot sinks with the body.
   Clip plain = out;
@@ -204,7 +205,7 @@ TEST_CASE("With a reference, planted feet follow the reference's and stay above 
   options.reference = &reference;
   REQUIRE(apply_foot_lock(plain, legs.left, legs.right, contacts, options).ok());
   const float floor_y = joint_at(reference, 0, legs.right.toe).y;
-  CHECK(joint_at(plain, 29, legs.right.toe).y < floor_y - 0.05f);
+  CHECK(joint_at(plain, 12, legs.right.toe).y < floor_y - 0.02f);
 
   options.keep_above_reference_floor = true;
   REQUIRE(apply_foot_lock(out, legs.left, legs.right, contacts, options).ok());
@@ -219,6 +220,11 @@ TEST_CASE("With a reference, planted feet follow the reference's and stay above 
     CHECK(joint_at(out, f, legs.right.ankle).y >=
           joint_at(reference, 0, legs.right.ankle).y - 1e-3f);
     CHECK(joint_at(out, f, legs.right.toe).y >= floor_y - 1e-3f);
+    // A planted toe brings the whole foot where the reference's is, heel included.
+    if (f >= 20) {
+      CHECK(glm::length(joint_at(out, f, legs.right.ankle) -
+                        joint_at(reference, f, legs.right.ankle)) < 1e-3f);
+    }
   }
   CHECK(out.validate().empty());
 }
