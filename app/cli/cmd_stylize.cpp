@@ -42,6 +42,9 @@ constexpr const char* kHelp =
     "                       else a neutral walk; the command prints which it used.\n"
     "  --online             run frame by frame (streaming) instead of the cached whole clip\n"
     "  --no-foot-lock       do not hold planted feet in place\n"
+    "  --canonical-rest     retarget a foreign skeleton onto the model posed as the training\n"
+    "                       data stands (experimental: better step timing on Xia and m21\n"
+    "                       walks, see docs/RESULTS.md)\n"
     "  --torch              compute with LibTorch instead of the fast path\n"
     "  --animation I        which glTF animation to read (default 0)\n"
     "  --model M            model file (default: $STYLEERD_MODEL or the built-in default)\n";
@@ -81,7 +84,7 @@ int run_stylize(const std::vector<std::string>& argv) {
   Args args(expanded,
             {"output", "style", "alpha", "mix", "alpha-curve", "map", "save-map", "input-style",
              "content", "animation", "model"},
-            {"online", "no-foot-lock", "torch"});
+            {"online", "no-foot-lock", "torch", "canonical-rest"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -177,6 +180,7 @@ int run_stylize(const std::vector<std::string>& argv) {
     return 1;
   }
   StylizePipeline pipeline(stylizer, judges_detector(model_path));
+  if (args.has("canonical-rest")) pipeline.set_canonical_pose(canonical_pose(model_path));
   if (Status s = pipeline.prepare(*input, labels, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;

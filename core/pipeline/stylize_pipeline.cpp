@@ -6,6 +6,7 @@
 
 #include "core/model/clip_labels.h"
 #include "core/model/features.h"
+#include "core/model/model_file.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/resample.h"
 
@@ -96,6 +97,21 @@ std::string InputLabels::content_source_text() const {
   return "default; pass --content to set it";
 }
 
+std::vector<glm::quat> canonical_pose(const std::vector<float>& mean, int num_joints) {
+  std::vector<glm::quat> pose(static_cast<size_t>(num_joints), glm::quat(1, 0, 0, 0));
+  for (int j = 0; j < num_joints && 4 * j + 3 < static_cast<int>(mean.size()); ++j) {
+    const glm::quat q(mean[4 * j], mean[4 * j + 1], mean[4 * j + 2], mean[4 * j + 3]);
+    if (glm::length(q) > 1e-3f) pose[j] = glm::normalize(q);
+  }
+  return pose;
+}
+
+std::vector<glm::quat> canonical_pose(const std::string& model_path) {
+  Result<ModelFile> file = read_model_file(model_path);
+  if (!file) return {};
+  return canonical_pose(file->normalizer.mean, file->skeleton.num_joints());
+}
+
 StyleCurve constant_curve(const StyleControl& control) {
   StyleCurve curve;
   curve.control = control;
@@ -144,6 +160,10 @@ Status StylizeStream::step(int k, const StyleControl& control, std::span<glm::qu
 StylizePipeline::StylizePipeline(Stylizer& stylizer, LabelDetector detector)
     : stylizer_(stylizer), detector_(std::move(detector)) {}
 
+void StylizePipeline::set_canonical_pose(std::vector<glm::quat> local_rotations) {
+  canonical_pose_ = std::move(local_rotations);
+}
+
 const InputLabels& StylizePipeline::labels() const {
   static const InputLabels kNone;
   return prepared_ ? prepared_->labels : kNone;
@@ -189,7 +209,36 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
   choose(request.content, guessed.content, walk >= 0 ? walk : 0, labels.content,
          labels.content_source);
 
-  if (Status s = stylizer_.prepare(input, labels.style, labels.content, map); !s) return s;
+  // A foreign skeleton goes onto the canonically posed model skeleton first; the stylizer then
+  // sees a clip on its own joints (its retarget is the identity).
+  canonical_.reset();
+  const Skeleton& model = stylizer_.model_skeleton();
+  bool own_joints = true;
+  for (const std::string& name : model.names)
+    own_joints = own_joints && input.skeleton.find(name) >= 0;
+  Clip on_model;
+  const Clip* prepared_clip = &input;
+  const JointMap* prepared_map = map;
+  if (!own_joints && static_cast<int>(canonical_pose_.size()) == model.num_joints()) {
+    const std::string where = input.source.path.empty() ? input.name : input.source.path;
+    Result<JointMap> matched = match_joints(input.skeleton, model, map);
+    if (!matched) return Error{where + ": " + matched.error()};
+    Skeleton posed = model;
+    posed.rest_rotations = canonical_pose_;
+    Result<Retargeter> r = Retargeter::create(input.skeleton, posed, *matched, &input);
+    if (!r) return Error{where + ": " + r.error()};
+    Result<Clip> moved = r->to_model(input);
+    if (!moved) return Error{where + ": " + moved.error()};
+    on_model = std::move(moved).value();
+    on_model.skeleton = model;
+    on_model.name = input.name;
+    on_model.source = ClipSource{};
+    canonical_ = std::move(r).value();
+    prepared_clip = &on_model;
+    prepared_map = nullptr;
+  }
+  if (Status s = stylizer_.prepare(*prepared_clip, labels.style, labels.content, prepared_map); !s)
+    return s;
   const bool style_open = labels.style_source == LabelSource::kDefault;
   const bool content_open = labels.content_source == LabelSource::kDefault;
   if ((style_open || content_open) && detector_) {
@@ -212,7 +261,10 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
         labels.content_source = LabelSource::kDetected;
       }
       if (labels.style != before_style || labels.content != before_content) {
-        if (Status s = stylizer_.prepare(input, labels.style, labels.content, map); !s) return s;
+        if (Status s =
+                stylizer_.prepare(*prepared_clip, labels.style, labels.content, prepared_map);
+            !s)
+          return s;
       }
     }
   }
@@ -241,7 +293,7 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
   const FootJoints feet = find_foot_joints(p->model_clip.skeleton);
   p->left_leg = leg_of(p->model_clip.skeleton, feet.left_heel, feet.left_toe);
   p->right_leg = leg_of(p->model_clip.skeleton, feet.right_heel, feet.right_toe);
-  const Retargeter& r = stylizer_.prepared_retargeter();
+  const Retargeter& r = retargeter();
   source_left_ = source_leg(r, input.skeleton, p->left_leg);
   source_right_ = source_leg(r, input.skeleton, p->right_leg);
   // The model's contacts at the input's rate: each input frame takes the nearest model frame's.
@@ -291,8 +343,9 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
       return Error{s.error()};
   }
   // Every input frame, at the input's rate (the model runs at its own).
-  const Clip at_input_rate = resample(model, p.input.fps, p.input.num_frames());
-  Result<Clip> back = stylizer_.prepared_retargeter().to_source(at_input_rate, p.input);
+  Clip at_input_rate = resample(model, p.input.fps, p.input.num_frames());
+  if (canonical_) at_input_rate.skeleton.rest_rotations = canonical_pose_;
+  Result<Clip> back = retargeter().to_source(at_input_rate, p.input);
   if (!back) return Error{back.error()};
   Clip out = std::move(back).value();
   out.name = p.input.name;

@@ -86,6 +86,13 @@ struct PipelineSettings {
   bool foot_lock = true;  // hold the input's planted feet (foot_lock.h)
 };
 
+// The data's mean pose from a model file's normalization statistics: per joint the mean of
+// its rotation features, normalized (identity where they average to nothing).
+std::vector<glm::quat> canonical_pose(const std::vector<float>& feature_mean, int num_joints);
+// The same from the model file at `model_path` (what the CLI and the editor set); empty when
+// the file cannot be read.
+std::vector<glm::quat> canonical_pose(const std::string& model_path);
+
 // A constant control as a curve with one key.
 StyleCurve constant_curve(const StyleControl& control);
 
@@ -158,13 +165,25 @@ class StylizePipeline {
   // `detector` may be empty (no detector: labels fall back to the defaults).
   explicit StylizePipeline(Stylizer& stylizer, LabelDetector detector = {});
 
+  // The canonical rest pose (issue 14): one local rotation per model joint, the pose the
+  // training data stands in (canonical_pose of the model file). With it, a foreign skeleton
+  // is retargeted onto the model skeleton posed that way instead of the model's own rest
+  // pose (bandai2 lies on its side at rest), so its rest pose maps onto the data's and the
+  // model's local rotations keep the data's conventions (knee hinge axes, spine twist).
+  // Inputs already on the model's joints (bandai2) keep the model's rest. Empty (the
+  // default) or of another size: off. Experimental (docs/RESULTS.md): it restores the step
+  // timing of Xia and m21 walks but not their distance to the input.
+  void set_canonical_pose(std::vector<glm::quat> local_rotations);
+
   // Chooses the labels (see the header comment) and prepares the clip. `map` overrides the
   // joint matching. Errors name the input.
   Status prepare(const Clip& input, const LabelRequest& labels, const JointMap* map = nullptr);
   bool prepared() const { return prepared_ != nullptr; }
   std::shared_ptr<const PreparedInput> prepared_input() const { return prepared_; }
   const InputLabels& labels() const;
-  const Retargeter& retargeter() const { return stylizer_.prepared_retargeter(); }
+  const Retargeter& retargeter() const {
+    return canonical_ ? *canonical_ : stylizer_.prepared_retargeter();
+  }
 
   // The stylized clip on the input's skeleton, with the input's frame count at its frame rate.
   Result<Clip> run(const PipelineSettings& settings);
@@ -183,6 +202,8 @@ class StylizePipeline {
 
   Stylizer& stylizer_;
   LabelDetector detector_;
+  std::vector<glm::quat> canonical_pose_;
+  std::optional<Retargeter> canonical_;  // input -> canonically posed model, when used
   std::shared_ptr<const PreparedInput> prepared_;
   std::vector<float> out_features_;
   Clip model_result_;

@@ -282,3 +282,44 @@ TEST_CASE(
   CHECK(r.mean_joint_distance_cm == Approx(15.0f).margin(0.01));
   CHECK(r.slide_input_cm_s > 0.0f);
 }
+
+TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, a right one used") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const Clip input = walker(45, 30.0);
+  const PipelineSettings settings = settings_for(*stylizer, "elderly", 0.0f);
+  StylizePipeline plain(*stylizer);
+  REQUIRE(plain.prepare(input, {}).ok());
+  Result<Clip> a = plain.run(settings);
+  REQUIRE(a.ok());
+  StylizePipeline wrong(*stylizer);
+  wrong.set_canonical_pose(std::vector<glm::quat>(3, glm::quat(1, 0, 0, 0)));
+  REQUIRE(wrong.prepare(input, {}).ok());
+  Result<Clip> b = wrong.run(settings);
+  REQUIRE(b.ok());
+  CHECK(max_distance(*a, *b) == 0.0f);
+  CHECK(canonical_pose(std::string("/no/such.model")).empty());
+  const std::vector<glm::quat> pose = canonical_pose(model_for_tests());
+  REQUIRE(static_cast<int>(pose.size()) == stylizer->model_skeleton().num_joints());
+  StylizePipeline posed(*stylizer);
+  posed.set_canonical_pose(pose);
+  REQUIRE(posed.prepare(input, {}).ok());
+  Result<Clip> c = posed.run(settings);
+  REQUIRE(c.ok());
+  CHECK(c->num_frames() == input.num_frames());
+  CHECK(c->validate().empty());
+  CHECK(max_distance(*a, *c) > 1e-3f);
+  // A clip on the model's own joints keeps the model's rest (nothing to canonicalize).
+  Clip own;
+  own.name = "own";
+  own.skeleton = stylizer->model_skeleton();
+  own.fps = 30.0;
+  own.resize(40);
+  for (int f = 0; f < 40; ++f) own.root_translations[f] = glm::vec3(0, 0.9f, 0.02f * f);
+  REQUIRE(plain.prepare(own, {}).ok());
+  REQUIRE(posed.prepare(own, {}).ok());
+  Result<Clip> d = plain.run(settings), e = posed.run(settings);
+  REQUIRE(d.ok());
+  REQUIRE(e.ok());
+  CHECK(max_distance(*d, *e) == 0.0f);
+}
