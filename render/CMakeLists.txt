@@ -14,5 +14,7 @@ target_include_directories(styleerd_render PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_render
   PUBLIC styleerd_core OpenGL::GL
   PRIVATE styleerd_warnings OpenEXR::OpenEXR stb)
-target_compile_definitions(styleerd_render PRIVATE
-  STYLEERD_SOURCE_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")
+# Only the file that uses it sees the checkout's path, so the other files' ccache entries are
+# shared between checkouts (a clean CI clone, other worktrees).
+set_source_files_properties(shader_program.cpp PROPERTIES
+  COMPILE_DEFINITIONS STYLEERD_SOURCE_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")

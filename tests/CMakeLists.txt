@@ -1,23 +1,23 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# One Catch2 main for every test program, compiled once.
-add_library(styleerd_catch_main OBJECT catch_main.cpp)
+# One Catch2 main for every test program, compiled once, and the one file that knows the
+# checkout's paths (test_paths.cpp): no other test file has a path in its compile line, so
+# ccache entries are shared between checkouts (a clean CI clone, other worktrees).
+add_library(styleerd_catch_main OBJECT catch_main.cpp test_paths.cpp)
 target_link_libraries(styleerd_catch_main PUBLIC Catch2::Catch2)
+target_include_directories(styleerd_catch_main PRIVATE ${CMAKE_SOURCE_DIR})
+set_source_files_properties(test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "STYLEERD_TEST_DATA_DIR=\"${CMAKE_SOURCE_DIR}/tests/data\";STYLEERD_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\";STYLEERD_DEFAULT_SHARED_DIR=\"${STYLEERD_SHARED_DIR}\"")
 
 # styleerd_add_test(NAME SOURCES a.cpp b.cpp LIBS lib...)
 # One test program per area (tests/core/io -> core_io_tests); each TEST_CASE becomes a CTest
-# test. Tests find fixtures through STYLEERD_TEST_DATA_DIR and shared data through
-# tests/test_paths.h.
+# test. Tests find fixtures, shared data and the checkout through tests/test_paths.h.
 function(styleerd_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:styleerd_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 styleerd_warnings ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    STYLEERD_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
-    STYLEERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    STYLEERD_DEFAULT_SHARED_DIR="${STYLEERD_SHARED_DIR}")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_MODE PRE_TEST
     PROPERTIES TIMEOUT 900)
 endfunction()

@@ -1,4 +1,6 @@
-// Where tests find their files.
+// Where tests find their files (defined in test_paths.cpp, the one test file built with the
+// checkout's paths).
+// - source_dir(): the checkout's root (assets/, tools/, app/).
 // - test_data(): our own small fixtures in tests/data/.
 // - shared_data(): ../shared/data beside the checkout, or $STYLEERD_SHARED_DATA. Tests that
 //   need it call SKIP_WITHOUT_SHARED_DATA first, so the suite passes without it.
@@ -10,14 +12,9 @@
 
 namespace styleerd::test {
 
-inline std::string test_data(const std::string& name) {
-  return std::string(STYLEERD_TEST_DATA_DIR) + "/" + name;
-}
-
-inline std::filesystem::path shared_data() {
-  if (const char* env = std::getenv("STYLEERD_SHARED_DATA"); env && *env) return env;
-  return std::filesystem::path(STYLEERD_DEFAULT_SHARED_DIR) / "data";
-}
+std::filesystem::path source_dir();
+std::string test_data(const std::string& name);
+std::filesystem::path shared_data();
 
 // A fresh empty folder under the system temp dir for one test's outputs.
 inline std::filesystem::path temp_dir(const std::string& tag) {

@@ -36,4 +36,6 @@ add_executable(styleerd-studio
 target_link_libraries(styleerd-studio PRIVATE
   styleerd_studio_core styleerd_train styleerd_render imgui_backends styleerd_warnings
   nlohmann_json::nlohmann_json)
-target_compile_definitions(styleerd-studio PRIVATE STYLEERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Only editor.cpp sees the checkout's path (ccache hits across checkouts for the rest).
+set_source_files_properties(editor.cpp PROPERTIES
+  COMPILE_DEFINITIONS STYLEERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

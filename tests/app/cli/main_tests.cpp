@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "tests/app/cli/run_cli.h"
+#include "tests/test_paths.h"
 
 using styleerd::test::run_styleerd;
 
@@ -12,7 +13,7 @@ namespace {
 
 // Subcommand names as main.cpp's kCommands lists them: {"info", styleerd::cli::run_info, ...}.
 std::vector<std::string> commands_in_main_cpp() {
-  std::ifstream in(std::string(STYLEERD_SOURCE_DIR) + "/app/cli/main.cpp");
+  std::ifstream in(styleerd::test::source_dir() / "app/cli/main.cpp");
   std::ostringstream text;
   text << in.rdbuf();
   const std::string source = text.str();

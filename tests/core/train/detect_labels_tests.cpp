@@ -22,8 +22,8 @@ struct JudgesAndClips {
 
 JudgesAndClips load_judges_and_clips() {
   JudgesAndClips out;
-  auto judges = Judges::load(
-      (std::filesystem::path(STYLEERD_SOURCE_DIR) / "assets/models/judges.model").string());
+  auto judges =
+      Judges::load((styleerd::test::source_dir() / "assets/models/judges.model").string());
   REQUIRE(judges);
   out.judges = std::move(judges).value();
   LoadOptions load;

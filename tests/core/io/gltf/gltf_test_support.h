@@ -85,7 +85,7 @@ struct ValidatorRun {
 
 inline bool validator_available() {
   const std::filesystem::path package =
-      std::filesystem::path(STYLEERD_SOURCE_DIR) / "tools/node_modules/gltf-validator";
+      styleerd::test::source_dir() / "tools/node_modules/gltf-validator";
   return std::filesystem::is_directory(package) &&
          std::system("command -v node > /dev/null 2>&1") == 0;
 }
@@ -94,8 +94,9 @@ inline ValidatorRun run_validator(const std::string& path) {
   ValidatorRun run;
   if (!validator_available()) return run;
   run.available = true;
-  const std::string command =
-      "node '" + std::string(STYLEERD_SOURCE_DIR) + "/tools/validate_gltf.mjs' '" + path + "' 2>&1";
+  const std::string command = "node '" +
+                              (styleerd::test::source_dir() / "tools/validate_gltf.mjs").string() +
+                              "' '" + path + "' 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::array<char, 4096> buffer;
