@@ -23,7 +23,7 @@ namespace {
 
 std::string model_for_tests() {
   if (const char* env = std::getenv("STYLEERD_MODEL"); env && *env) return env;
-  return std::string(STYLEERD_SOURCE_DIR) + "/assets/models/styleerd_default.model";
+  return (styleerd::test::source_dir() / "assets/models/styleerd_default.model").string();
 }
 
 std::string file_bytes(const std::string& path) {

@@ -10,6 +10,7 @@
 
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/test_paths.h"
 
 using namespace styleerd;
 
@@ -17,7 +18,7 @@ namespace {
 
 std::string model_for_tests() {
   if (const char* env = std::getenv("STYLEERD_MODEL"); env && *env) return env;
-  return std::string(STYLEERD_SOURCE_DIR) + "/assets/models/styleerd_default.model";
+  return (styleerd::test::source_dir() / "assets/models/styleerd_default.model").string();
 }
 
 #define SKIP_WITHOUT_MODEL()                                                           \
