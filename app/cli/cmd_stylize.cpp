@@ -6,6 +6,7 @@
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "core/io/joint_map_file.h"
 #include "core/io/motion_file.h"
 #include "core/model/features.h"
 #include "core/model/stylizer.h"
@@ -164,7 +165,7 @@ int run_stylize(const std::vector<std::string>& argv) {
   }
   std::optional<JointMap> map;
   if (std::optional<std::string> m = args.value("map")) {
-    Result<JointMap> loaded_map = JointMap::load(*m);
+    Result<JointMap> loaded_map = read_joint_map(*m);
     if (!loaded_map) {
       std::fprintf(stderr, "styleerd stylize: %s\n", loaded_map.error().c_str());
       return 1;
@@ -191,7 +192,7 @@ int run_stylize(const std::vector<std::string>& argv) {
                  chosen.detector_error.c_str());
   }
   if (std::optional<std::string> save = args.value("save-map")) {
-    if (Status s = pipeline.retargeter().map().save(*save); !s) {
+    if (Status s = write_joint_map(pipeline.retargeter().map(), *save); !s) {
       std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
       return 1;
     }

@@ -11,4 +11,5 @@ target_sources(styleerd_core PRIVATE
   gltf/gltf_reader.cpp
   gltf/gltf_writer.cpp
   keyframe_track.cpp
+  joint_map_file.cpp
 )

@@ -3,6 +3,8 @@ target_sources(styleerd_core PRIVATE
   clip.cpp
   forward_kinematics.cpp
   resample.cpp
+  joint_names.cpp
+  humanoid_match.cpp
   retarget.cpp
   foot_lock.cpp
 )

@@ -1,32 +1,33 @@
 // Retargeting between a humanoid source skeleton and the model skeleton, both ways.
 //
 // Contract:
-// - JointMap names, for each model joint, the source joint that drives it. Model joints
-//   without an entry are not driven (they keep the model's rest local rotation). The map
-//   can be saved and loaded as JSON ({"joints": {"Hips": "mixamorig:Hips", ...}}) so the
-//   CLI (--map) and the editor share it.
-// - match_joints() finds the map by name (Mixamo `mixamorig:` and other namespace prefixes,
-//   CMU/cgspeed names such as LeftUpLeg / LeftHip / LHipJoint / LowerBack, Bandai names
-//   UpperLeg_L, and common variants such as `thigh_l`, `L_Knee`), falling back on the chain
-//   structure below the hips for the spine and limbs when names say nothing; entries of
-//   `overrides` win. Fails with an Error listing every required model joint it could not
-//   find (hips, spine or chest, neck or head, upper/lower arm, hand, upper/lower leg, foot
-//   and toes on both sides).
+// - JointMap (joint_map.h) names, for each model joint, the source joint that drives it; its
+//   JSON file is read and written by core/io/joint_map_file.h, for the CLI (--map) and the
+//   editor.
+// - match_joints() finds the map by names, hierarchy and rest pose (humanoid_match.h, which
+//   also refuses what is not a humanoid biped); entries of `overrides` win. It fails with an
+//   Error naming every required model joint it could not find.
+// - Model joints the rig lacks (Spine, Neck, Shoulder_L/R, Toes_L/R) are synthesized from the
+//   rig's geometry: a spine or neck turns halfway between the joints around it, a clavicle
+//   rides on the chest, toes sit ahead of the foot (along its BVH End Site, else the body's
+//   forward direction) and turn with it. They are never written back.
 // - Rotations are retargeted in world space: each driven model joint turns from its aligned
 //   rest orientation by the same world rotation as its source joint turns from the source
 //   rest pose. The alignment compares rest bone directions (and a body-side axis for the
 //   twist), so T-pose and A-pose rests, and rest poses lying on their side, line up.
+// - Up: a source whose body stands along +-Z (Z-up files, such as Reallusion's BVH) is turned
+//   so that it stands along +Y on the model (`source_up_rotation`), and back on the way out.
 // - Size: root positions are scaled by model leg length / source leg length about the
-//   source floor (`Retargeter::source_floor_y_m`); world heading and root path are kept.
+//   source floor (`Retargeter::source_floor_y_m`, a height in the Y-up frame); world heading
+//   and root path are kept.
 // - to_source() writes a model-skeleton clip back onto the source skeleton: driven source
 //   joints get the model's world rotations (through the same alignment), every other source
 //   joint (fingers, extra spine joints, zero-length helpers) keeps the input's animation,
 //   and the source root is moved so the hips follow the model's root path. Without any
 //   change in between, source -> model -> source reproduces the input (float rounding).
-// - Positions in metres; Y up.
+// - Positions in metres.
 #pragma once
 
-#include <map>
 #include <string>
 #include <vector>
 
@@ -34,20 +35,11 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "core/motion/clip.h"
+#include "core/motion/joint_map.h"
 #include "core/motion/result.h"
 #include "core/motion/skeleton.h"
 
 namespace styleerd {
-
-struct JointMap {
-  std::map<std::string, std::string> model_to_source;  // model joint name -> source joint name
-
-  // JSON text {"joints": {"<model joint>": "<source joint>", ...}}; `name` for messages.
-  static Result<JointMap> parse(const std::string& json_text, const std::string& name);
-  static Result<JointMap> load(const std::string& path);
-  std::string to_json() const;
-  Status save(const std::string& path) const;  // written atomically
-};
 
 // The model joints that must be driven for a skeleton to be usable (bandai2 names).
 const std::vector<std::string>& required_model_joints();
@@ -75,15 +67,32 @@ class Retargeter {
   // model leg length / source leg length
   float scale() const { return scale_; }
   float source_floor_y_m() const { return source_floor_y_m_; }
-  // Index of the source joint driving model joint m, or -1.
+  // Index of the source joint driving model joint m, or -1 (also for synthesized joints).
   int source_of(int model_joint) const { return source_of_[model_joint]; }
+  // Source world -> the Y-up frame the model sees (identity unless the source is Z-up).
+  glm::quat source_up_rotation() const { return up_; }
 
  private:
   Skeleton source_, model_;
   JointMap map_;
   float scale_ = 1.0f;
   float source_floor_y_m_ = 0.0f;
-  std::vector<int> source_of_;    // per model joint
+  std::vector<int> source_of_;  // per model joint
+  // Per model joint, what drives it: the world rotation change of source joint a, slerped
+  // toward b's by t (a == b, t == 0 for a real joint; -1 when undriven).
+  struct Driver {
+    int a = -1, b = -1;
+    float t = 0.0f;
+  };
+  std::vector<Driver> driver_;
+  // Synthesized toes: (model joint, foot source joint, toe offset from the foot at rest in
+  // the Y-up frame), for the floor.
+  struct SynthesizedToe {
+    int foot = -1;
+    glm::vec3 offset_m{0};
+  };
+  std::vector<SynthesizedToe> synthesized_toes_;
+  glm::quat up_{1, 0, 0, 0};
   std::vector<int> model_of_;     // per source joint, -1 when undriven
   std::vector<glm::quat> align_;  // per model joint: A, aligned rest = A * model rest world
   std::vector<glm::quat> source_rest_world_, model_rest_world_;

@@ -4,6 +4,8 @@ styleerd_add_test(core_motion_tests
     motion/clip_tests.cpp
     motion/forward_kinematics_tests.cpp
     motion/resample_tests.cpp
+    motion/joint_names_tests.cpp
+    motion/humanoid_match_tests.cpp
     motion/retarget_tests.cpp
     motion/foot_lock_tests.cpp
   LIBS styleerd_core)

@@ -8,4 +8,5 @@ styleerd_add_test(core_io_tests
     gltf/gltf_reader_tests.cpp
     gltf/gltf_writer_tests.cpp
     keyframe_track_tests.cpp
+    joint_map_file_tests.cpp
   LIBS styleerd_core)

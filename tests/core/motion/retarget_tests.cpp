@@ -8,6 +8,7 @@
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -49,16 +50,39 @@ glm::vec3 world_of(const Clip& clip, int frame, const std::string& joint) {
 
 }  // namespace
 
-TEST_CASE("match_joints names the missing joints of a skeleton it cannot map") {
-  Skeleton torso;  // a spine and arms, no legs
+TEST_CASE("match_joints refuses a skeleton that is not a humanoid biped") {
+  Skeleton torso;  // a spine and a head, no legs
   const int hips = torso.add_joint("Hips", kNoParent, {0, 1, 0});
   const int spine = torso.add_joint("Spine", hips, {0, 0.2f, 0});
   torso.add_joint("Head", spine, {0, 0.3f, 0});
   Result<JointMap> map = match_joints(torso, model_like_skeleton());
   REQUIRE_FALSE(map.ok());
-  CHECK_THAT(map.error(), Catch::Contains("UpperLeg_L"));
-  CHECK_THAT(map.error(), Catch::Contains("Foot_R"));
-  CHECK_THAT(map.error(), Catch::Contains("Hand_L"));
+  CHECK_THAT(map.error(), Catch::StartsWith("not a humanoid biped: it has 3 joints"));
+}
+
+TEST_CASE("match_joints names the model joints a partial joint map leaves out") {
+  // A rig the matcher refuses, with a map that forgets the feet.
+  Skeleton odd = build_rig(mixamo_spec("")).skeleton;
+  for (glm::vec3& o : odd.rest_offsets) o = glm::vec3(0);  // every joint at one place
+  JointMap given;
+  for (const char* pair : {"Hips=Hips", "Chest=Spine2", "Head=Head", "UpperArm_L=LeftArm",
+                           "LowerArm_L=LeftForeArm", "Hand_L=LeftHand", "UpperArm_R=RightArm",
+                           "LowerArm_R=RightForeArm", "Hand_R=RightHand", "UpperLeg_L=LeftUpLeg",
+                           "LowerLeg_L=LeftLeg", "UpperLeg_R=RightUpLeg", "LowerLeg_R=RightLeg"}) {
+    const std::string p = pair;
+    given.model_to_source[p.substr(0, p.find('='))] = p.substr(p.find('=') + 1);
+  }
+  Result<JointMap> map = match_joints(odd, model_like_skeleton(), &given);
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::StartsWith("not a humanoid biped"));
+  given.model_to_source["Foot_L"] = "LeftFoot";
+  given.model_to_source["Foot_R"] = "RightFoot";
+  map = match_joints(odd, model_like_skeleton(), &given);
+  REQUIRE(map.ok());
+  // The retargeter still needs legs with a length.
+  Result<Retargeter> rt = Retargeter::create(odd, model_like_skeleton(), *map);
+  REQUIRE_FALSE(rt.ok());
+  CHECK_THAT(rt.error(), Catch::Contains("no length"));
 }
 
 TEST_CASE("match_joints rejects overrides naming joints that do not exist") {
@@ -69,24 +93,6 @@ TEST_CASE("match_joints rejects overrides naming joints that do not exist") {
   REQUIRE_FALSE(map.ok());
   CHECK_THAT(map.error(), Catch::Contains("NoSuchJoint"));
   CHECK_THAT(map.error(), Catch::Contains("Tail"));
-}
-
-TEST_CASE("JointMap reports bad JSON with the file name") {
-  const auto dir = temp_dir("retarget-json");
-  const std::string path = (dir / "bad.json").string();
-  std::ofstream(path) << "{\"joints\": {\"Hips\": 3}}";
-  Result<JointMap> map = JointMap::load(path);
-  REQUIRE_FALSE(map.ok());
-  CHECK_THAT(map.error(), Catch::Contains("bad.json") && Catch::Contains("Hips"));
-
-  std::ofstream(path) << "{not json";
-  map = JointMap::load(path);
-  REQUIRE_FALSE(map.ok());
-  CHECK_THAT(map.error(), Catch::Contains("bad.json"));
-
-  map = JointMap::load((dir / "absent.json").string());
-  REQUIRE_FALSE(map.ok());
-  CHECK_THAT(map.error(), Catch::Contains("absent.json"));
 }
 
 TEST_CASE("Retargeter rejects clips on another skeleton and frame count mismatches") {
@@ -132,6 +138,7 @@ TEST_CASE("match_joints finds Mixamo, CMU and generic names") {
   CHECK(c.at("LowerArm_R") == "RightForeArm");
 
   Result<JointMap> generic = match_joints(gltf_like_skeleton(), model);
+  INFO((generic.ok() ? std::string() : generic.error()));
   REQUIRE(generic.ok());
   const auto& g = generic->model_to_source;
   CHECK(g.at("Hips") == "torso_joint_1");
@@ -175,7 +182,7 @@ TEST_CASE("match_joints finds Mixamo, CMU and generic names") {
   CHECK(cgm->model_to_source.at("Foot_R") == "RightAnkle");
 }
 
-TEST_CASE("JointMap overrides win and survive a save and load") {
+TEST_CASE("JointMap overrides win") {
   const Skeleton model = model_like_skeleton();
   JointMap overrides;
   overrides.model_to_source["Chest"] = "mixamorig:Spine1";
@@ -185,12 +192,18 @@ TEST_CASE("JointMap overrides win and survive a save and load") {
   CHECK(map->model_to_source.at("Chest") == "mixamorig:Spine1");
   CHECK(map->model_to_source.count("Shoulder_L") == 0);
 
-  const auto dir = temp_dir("retarget-map");
-  const std::string path = (dir / "map.json").string();
-  REQUIRE(map->save(path).ok());
-  Result<JointMap> loaded = JointMap::load(path);
-  REQUIRE(loaded.ok());
-  CHECK(loaded->model_to_source == map->model_to_source);
+  // A joint given to one model joint no longer drives the one it was matched to.
+  overrides.model_to_source.clear();
+  overrides.model_to_source["Spine"] = "mixamorig:Spine2";
+  // Here that leaves the chest, which is required, without a joint: the error names it.
+  map = match_joints(mixamo_like_skeleton(), model, &overrides);
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::Contains("Chest") && Catch::Contains("joint map"));
+  overrides.model_to_source["Chest"] = "mixamorig:Spine1";
+  map = match_joints(mixamo_like_skeleton(), model, &overrides);
+  REQUIRE(map.ok());
+  CHECK(map->model_to_source.at("Spine") == "mixamorig:Spine2");
+  REQUIRE(Retargeter::create(mixamo_like_skeleton(), model, *map).ok());
 }
 
 TEST_CASE("Round trip source -> model -> source keeps every joint within 1 cm") {
@@ -320,4 +333,130 @@ TEST_CASE("Round trip keeps every joint within 1 cm on the interchange files") {
     CHECK(lowest > -0.05f);
     CHECK(lowest < 0.2f);
   }
+}
+
+namespace {
+
+struct Convention {
+  const char* name;
+  RigSpec spec;
+};
+
+std::vector<Convention> conventions() {
+  return {{"Mixamo", mixamo_spec("mixamorig:")},
+          {"Mixamo without prefix", mixamo_spec("")},
+          {"Reallusion CC3", reallusion_spec(false)},
+          {"Reallusion CC4", reallusion_spec(true)},
+          {"Unreal mannequin", unreal_spec()},
+          {"VRM", vrm_spec()},
+          {"Rigify", rigify_spec()},
+          {"HumanIK", humanik_spec()},
+          {"Rokoko", rokoko_spec()},
+          {"Xsens", xsens_spec()},
+          {"Perception Neuron", neuron_spec()},
+          {"cgspeed without toes or neck", cgspeed_no_toes_spec()},
+          {"nameless", nameless_spec()}};
+}
+
+// World position of a model joint, and of the same joint's forward coordinate.
+float lowest_foot_y(const Clip& model_clip) {
+  float lowest = 1e9f;
+  for (int f = 0; f < model_clip.num_frames(); ++f) {
+    for (const char* foot : {"Toes_L", "Toes_R", "Foot_L", "Foot_R"}) {
+      lowest = std::min(lowest, world_of(model_clip, f, foot).y);
+    }
+  }
+  return lowest;
+}
+
+}  // namespace
+
+TEST_CASE("Every rig convention walks on the model and comes back within 1 cm") {
+  const Skeleton model = model_like_skeleton();
+  for (const Convention& c : conventions()) {
+    INFO(c.name);
+    const Rig rig = build_rig(c.spec);
+    const Clip walk = walk_clip(rig, 30);
+    REQUIRE(walk.validate().empty());
+    Result<JointMap> map = match_joints(rig.skeleton, model);
+    INFO((map.ok() ? std::string() : map.error()));
+    REQUIRE(map.ok());
+    Result<Retargeter> rt = Retargeter::create(rig.skeleton, model, *map, &walk);
+    REQUIRE(rt.ok());
+    Result<Clip> on_model = rt->to_model(walk);
+    REQUIRE(on_model.ok());
+    REQUIRE(on_model->validate().empty());
+    // Standing upright on the model (Z-up rigs turned), at the model's size, feet down.
+    const glm::vec3 hips = world_of(*on_model, 0, "Hips");
+    CHECK(hips.y > 0.7f);
+    CHECK(hips.y < 1.1f);
+    CHECK(world_of(*on_model, 0, "Head").y > hips.y + 0.4f);
+    CHECK(std::abs(lowest_foot_y(*on_model)) < 0.05f);
+    // The walk goes forward on the model as in the source; the left foot leads where the
+    // source's left foot leads (a quarter stride in: left thigh forward).
+    const glm::vec3 travel = on_model->root_translations.back() - on_model->root_translations[0];
+    const glm::vec3 source_travel =
+        rt->source_up_rotation() * (walk.root_translations.back() - walk.root_translations[0]);
+    CHECK(glm::dot(glm::normalize(travel), glm::normalize(source_travel)) > 0.999f);
+    const glm::vec3 ahead = glm::normalize(source_travel);
+    const float lead =
+        glm::dot(world_of(*on_model, 7, "Foot_L") - world_of(*on_model, 7, "Foot_R"), ahead);
+    CHECK(lead > 0.1f);
+    const glm::vec3 left_hand = world_of(*on_model, 0, "Hand_L") - hips;
+    const glm::vec3 left_axis = glm::cross(glm::vec3(0, 1, 0), ahead);
+    CHECK(glm::dot(left_hand, left_axis) > 0.1f);
+
+    Result<Clip> back = rt->to_source(*on_model, walk);
+    REQUIRE(back.ok());
+    CHECK(max_joint_distance(walk, *back) < 0.01f);
+  }
+}
+
+TEST_CASE("Synthesized toes sit ahead of the foot on the floor and are never written back") {
+  const Skeleton model = model_like_skeleton();
+  const Rig rig = build_rig(neuron_spec());
+  const Clip walk = walk_clip(rig, 10);
+  Result<JointMap> map = match_joints(rig.skeleton, model);
+  REQUIRE(map.ok());
+  CHECK(map->model_to_source.count("Toes_L") == 0);
+  Result<Retargeter> rt = Retargeter::create(rig.skeleton, model, *map, &walk);
+  REQUIRE(rt.ok());
+  CHECK(rt->source_of(model.find("Toes_L")) < 0);
+  Result<Clip> on_model = rt->to_model(walk);
+  REQUIRE(on_model.ok());
+  const glm::vec3 toe = world_of(*on_model, 0, "Toes_L"), foot = world_of(*on_model, 0, "Foot_L");
+  CHECK(toe.z - foot.z > 0.05f);  // the rig faces +Z
+  CHECK(toe.y < foot.y);
+  // Changing the model's toes changes nothing on the source: there is no joint to take it.
+  Clip changed = *on_model;
+  const int toes = model.find("Toes_L");
+  for (int f = 0; f < changed.num_frames(); ++f) {
+    changed.rotations(f)[toes] = glm::angleAxis(1.0f, glm::vec3(1, 0, 0));
+  }
+  Result<Clip> a = rt->to_source(*on_model, walk), b = rt->to_source(changed, walk);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  CHECK(max_joint_distance(*a, *b) == 0.0f);
+}
+
+TEST_CASE("A Z-up rig stands along +Y on the model and keeps Z up when written back") {
+  const Skeleton model = model_like_skeleton();
+  const Rig rig = build_rig(reallusion_spec(true));
+  const Clip walk = walk_clip(rig, 12);
+  Result<JointMap> map = match_joints(rig.skeleton, model);
+  REQUIRE(map.ok());
+  Result<Retargeter> rt = Retargeter::create(rig.skeleton, model, *map, &walk);
+  REQUIRE(rt.ok());
+  CHECK(glm::length(rt->source_up_rotation() * glm::vec3(0, 0, 1) - glm::vec3(0, 1, 0)) < 1e-5f);
+  Result<Clip> on_model = rt->to_model(walk);
+  REQUIRE(on_model.ok());
+  Result<Clip> back = rt->to_source(*on_model, walk);
+  REQUIRE(back.ok());
+  CHECK(world_of(*back, 5, "CC_Base_Head").z > 1.4f);
+  // A Y-up rig is left as it is.
+  const Rig y_up = build_rig(mixamo_spec(""));
+  Result<Retargeter> plain =
+      Retargeter::create(y_up.skeleton, model, *match_joints(y_up.skeleton, model));
+  REQUIRE(plain.ok());
+  CHECK(plain->source_up_rotation() == glm::quat(1, 0, 0, 0));
 }
