@@ -6,6 +6,7 @@ add_executable(styleerd
   cmd_info.cpp
   cmd_convert.cpp
   cmd_stylize.cpp
+  cmd_map.cpp
   cmd_bench.cpp
   cmd_eval.cpp
   cmd_train.cpp

@@ -41,6 +41,8 @@ int run_convert(const std::vector<std::string>& argv) {
   std::string error;
   const double fps = args.number_or("fps", 0.0, &error);
   ReadOptions options;
+  std::vector<std::string> warnings;
+  options.warnings = &warnings;
   options.sample_fps = fps;
   options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
   if (error.empty() && args.has("fps") && !(fps > 0.0 && fps <= 1000.0)) {
@@ -58,6 +60,7 @@ int run_convert(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "styleerd convert: %s\n", clip.error().c_str());
     return 1;
   }
+  print_read_warnings(warnings, "convert");
   if (fps > 0.0 && fps != clip->fps) *clip = resample(*clip, fps);
   if (Status status = write_motion(*clip, out); !status) {
     std::fprintf(stderr, "styleerd convert: %s\n", status.error().c_str());

@@ -54,6 +54,8 @@ int run_info(const std::vector<std::string>& argv) {
   }
   std::string error;
   ReadOptions options;
+  std::vector<std::string> warnings;
+  options.warnings = &warnings;
   options.sample_fps = args.number_or("fps", 0.0, &error);
   options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
   apply_unit_option(args, &options, &error);
@@ -72,6 +74,7 @@ int run_info(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "styleerd info: %s\n", clip.error().c_str());
     return 1;
   }
+  print_read_warnings(warnings, "info");
   std::printf("file:       %s\n", path.c_str());
   std::printf("joints:     %d\n", clip->num_joints());
   std::printf("frames:     %d\n", clip->num_frames());

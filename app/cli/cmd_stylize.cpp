@@ -6,6 +6,7 @@
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "app/cli/motion_options.h"
 #include "core/io/joint_map_file.h"
 #include "core/io/motion_file.h"
 #include "core/model/features.h"
@@ -48,6 +49,8 @@ constexpr const char* kHelp =
     "                       walks, see docs/RESULTS.md)\n"
     "  --torch              compute with LibTorch instead of the fast path\n"
     "  --animation I        which glTF animation to read (default 0)\n"
+    "  --unit U             the BVH input's length unit: cm, m, mm, inch or metres per unit\n"
+    "                       (default: guessed from the character's height)\n"
     "  --model M            model file (default: $STYLEERD_MODEL or the built-in default)\n";
 
 int usage_error(const std::string& message) {
@@ -84,7 +87,7 @@ int run_stylize(const std::vector<std::string>& argv) {
   for (const std::string& a : argv) expanded.push_back(a == "-o" ? "--output" : a);
   Args args(expanded,
             {"output", "style", "alpha", "mix", "alpha-curve", "map", "save-map", "input-style",
-             "content", "animation", "model"},
+             "content", "animation", "unit", "model"},
             {"online", "no-foot-lock", "torch", "canonical-rest"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -98,7 +101,11 @@ int run_stylize(const std::vector<std::string>& argv) {
   if (!style_name) return usage_error("--style is required");
   std::string error;
   const double alpha = args.number_or("alpha", 1.0, &error);
-  const int animation = static_cast<int>(args.number_or("animation", -1, &error));
+  ReadOptions read_options;
+  std::vector<std::string> warnings;
+  read_options.warnings = &warnings;
+  read_options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
+  apply_unit_option(args, &read_options, &error);
   if (!error.empty()) return usage_error(error);
 
   const std::string model_path = args.value_or("model", default_model_path());
@@ -173,13 +180,12 @@ int run_stylize(const std::vector<std::string>& argv) {
     map = std::move(loaded_map).value();
   }
 
-  ReadOptions read_options;
-  read_options.animation_index = animation;
   Result<Clip> input = read_motion(in_path, read_options);
   if (!input) {
     std::fprintf(stderr, "styleerd stylize: %s\n", input.error().c_str());
     return 1;
   }
+  print_read_warnings(warnings, "stylize");
   StylizePipeline pipeline(stylizer, judges_detector(model_path));
   if (args.has("canonical-rest")) pipeline.set_canonical_pose(canonical_pose(model_path));
   if (Status s = pipeline.prepare(*input, labels, map ? &*map : nullptr); !s) {

@@ -10,6 +10,7 @@ namespace styleerd::cli {
 int run_info(const std::vector<std::string>& args);
 int run_convert(const std::vector<std::string>& args);
 int run_stylize(const std::vector<std::string>& args);
+int run_map(const std::vector<std::string>& args);
 int run_bench(const std::vector<std::string>& args);
 int run_eval(const std::vector<std::string>& args);
 int run_train(const std::vector<std::string>& args);

@@ -18,6 +18,7 @@ constexpr Command kCommands[] = {
     {"info", styleerd::cli::run_info, "show what a motion file holds"},
     {"convert", styleerd::cli::run_convert, "convert between BVH, glTF and GLB"},
     {"stylize", styleerd::cli::run_stylize, "stylize a motion file with a Style-ERD model"},
+    {"map", styleerd::cli::run_map, "show how a file's skeleton maps onto the model's"},
     {"bench", styleerd::cli::run_bench, "measure the stylizer's speed on this machine"},
     {"eval", styleerd::cli::run_eval, "evaluate a Style-ERD model (FMD, style/content accuracy)"},
     {"train", styleerd::cli::run_train, "train a Style-ERD model on a folder of BVH files"},

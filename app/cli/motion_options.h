@@ -1,8 +1,10 @@
 // Options shared by the subcommands that read motion files.
 #pragma once
 
+#include <cstdio>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/cli/cli_args.h"
 #include "core/io/length_unit.h"
@@ -20,6 +22,13 @@ inline void apply_unit_option(const Args& args, ReadOptions* options, std::strin
     options->metres_per_unit = *metres;
   } else {
     *error = "--unit: " + metres.error();
+  }
+}
+
+// Says on stderr what the reader forgave in the file (ReadOptions::warnings).
+inline void print_read_warnings(const std::vector<std::string>& warnings, const char* command) {
+  for (const std::string& w : warnings) {
+    std::fprintf(stderr, "styleerd %s: warning: %s\n", command, w.c_str());
   }
 }
 

@@ -352,13 +352,56 @@ class Parser {
     return lexer_.at_end();
   }
 
+  // After the stated frames: nothing, or more whole frames, one per line, which are read too
+  // (Blender and assimp read such files) with a warning that says which count was used.
   bool check_no_more_data(int frames_line) {
-    if (lexer_.next_nonblank_line()) {
-      return fail_at(frames_line, "Frames: says " + std::to_string(num_frames_) +
-                                      " but the data goes on (line " +
-                                      std::to_string(lexer_.line()) + ")");
+    const uint64_t per_frame = static_cast<uint64_t>(num_channels_);
+    const size_t stated = values_.size();
+    uint64_t extra = 0;
+    int first_extra_line = 0;
+    while (const std::optional<std::string_view> line = lexer_.next_nonblank_line()) {
+      if (first_extra_line == 0) first_extra_line = lexer_.line();
+      if (per_frame == 0 || !read_values(*line, per_frame)) {
+        values_.resize(stated);
+        return fail_at(frames_line, "Frames: says " + std::to_string(num_frames_) +
+                                        " but the data goes on (line " +
+                                        std::to_string(first_extra_line) + ")");
+      }
+      ++extra;
+      const uint64_t total = static_cast<uint64_t>(num_frames_) + extra;
+      if (total * std::max<uint64_t>(1, clip_.skeleton.num_joints()) > kMaxFrameJointEntries) {
+        return fail_at(frames_line, "the data holds more than " + std::to_string(total) +
+                                        " frames, too large a clip");
+      }
+    }
+    if (extra > 0) {
+      const int used = num_frames_ + static_cast<int>(extra);
+      warnings_.push_back(name_ + ":" + std::to_string(frames_line) + ": Frames: says " +
+                          std::to_string(num_frames_) + " but the data holds " +
+                          std::to_string(used) + " frames; read all " + std::to_string(used));
+      num_frames_ = used;
     }
     return true;
+  }
+
+  // Exactly `count` finite numbers on one line, appended to values_; false (nothing kept)
+  // otherwise.
+  bool read_values(std::string_view s, uint64_t count) {
+    const size_t start_size = values_.size();
+    uint64_t read = 0;
+    size_t p = 0;
+    while (p < s.size()) {
+      while (p < s.size() && is_blank(s[p])) ++p;
+      if (p >= s.size()) break;
+      const size_t start = p;
+      while (p < s.size() && !is_blank(s[p])) ++p;
+      double value = 0.0;
+      if (++read > count || !parse_number(s.substr(start, p - start), &value)) break;
+      values_.push_back(static_cast<float>(value));
+    }
+    if (read == count && values_.size() == start_size + count) return true;
+    values_.resize(start_size);
+    return false;
   }
 
   // The Y extent of joints and end sites for world positions `p` (file units).
@@ -450,6 +493,9 @@ class Parser {
       source.bvh_channel_counts.push_back(c.count);
     }
     source.bvh_end_site_names = std::move(end_site_names_);
+    if (options_.warnings) {
+      options_.warnings->insert(options_.warnings->end(), warnings_.begin(), warnings_.end());
+    }
     return true;
   }
 
@@ -466,6 +512,7 @@ class Parser {
   int num_channels_ = 0;
   int num_frames_ = 0;
   double fps_ = 30.0;
+  std::vector<std::string> warnings_;
   std::vector<float> values_;
 };
 
@@ -485,7 +532,7 @@ Result<Clip> BvhReader::read_file(const std::string& path, const ReadOptions& op
 float BvhReader::guess_metres_per_unit(float size) {
   if (!(size > 0.0f) || !std::isfinite(size)) return 1.0f;
   constexpr float kCmuUnit = 0.0254f / 0.45f;
-  constexpr float kCandidates[] = {1.0f, kCmuUnit, 0.01f, 0.001f};
+  constexpr float kCandidates[] = {1.0f, kCmuUnit, 0.0254f, 0.01f, 0.001f};
   constexpr float kHumanHeightM = 1.7f;
   float best = 1.0f;
   float best_distance = std::numeric_limits<float>::max();

@@ -35,13 +35,12 @@ class BvhReader {
   // The unit rule. `size_in_file_units` is the character's height in file units: the larger
   // of the vertical (Y) extents of the joint and end-site positions in the rest pose and in the
   // first frame. Both, because some exporters (bandai2) store a rest pose with the spine lying
-  // along X, and a first frame may be crouched. Returns the factor among metres (1),
-  // centimetres (0.01), millimetres (0.001) and the CMU ASF unit (0.0254 / 0.45 m: CMU and its
-  // cgspeed and Xia conversions) that makes the height nearest 1.7 m on a log scale, i.e. a
-  // height in file units below 7.1 gives metres, 7.1 to 71 the CMU unit, 71 to 540
-  // centimetres, above that millimetres. A height of 0 or not finite gives 1 (metres). Inches
-  // are never guessed (a 1.7 m human is 67 inches, between the CMU and centimetre ranges):
-  // pass them explicitly.
+  // along X, and a first frame may be crouched. Returns the factor among metres (1), the CMU
+  // ASF unit (0.0254 / 0.45 m: CMU and its cgspeed and Xia conversions), inches (0.0254),
+  // centimetres (0.01) and millimetres (0.001) that makes the height nearest 1.7 m on a log
+  // scale, i.e. a height in file units below 7.2 gives metres, 7.2 to 45 the CMU unit, 45 to
+  // 107 inches (a 1.7 m actor is 67), 107 to 538 centimetres, above that millimetres. A height
+  // of 0 or not finite gives 1 (metres). `--unit` overrides the guess.
   static float guess_metres_per_unit(float size_in_file_units);
 
   // The frame rate for a BVH `Frame Time` written as `text` (seconds). Rates that writers

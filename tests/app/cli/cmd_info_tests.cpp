@@ -58,3 +58,28 @@ TEST_CASE("styleerd info --joints lists every joint with its parent", "[cli]") {
              Catch::Matches(R"([\s\S]*\n +2 Left Up Leg\.001 +parent mixamorig:Hips\n[\s\S]*)"));
   CHECK_THAT(run.output, Catch::Matches(R"([\s\S]*\n +4 Spine +parent mixamorig:Hips\n[\s\S]*)"));
 }
+
+TEST_CASE("styleerd info: more motion lines than Frames: are read, with a warning", "[cli]") {
+  const std::filesystem::path path = temp_dir("cli-info-extra-frames") / "extra.bvh";
+  std::ofstream(path) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition "
+                         "Yposition Zposition\n  End Site\n  {\n    OFFSET 0 170 0\n  }\n}\n"
+                         "MOTION\nFrames: 2\nFrame Time: 0.04\n0 0 0\n1 1 1\n2 2 2\n";
+  const auto run = run_styleerd({"info", path.string()});
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("frames:     3\n"));
+  CHECK_THAT(run.output, Catch::Contains("warning: " + path.string() +
+                                         ":13: Frames: says 2 but the data holds 3 frames; "
+                                         "read all 3"));
+}
+
+TEST_CASE("styleerd info: a 1.7 m actor in inches is guessed as inches", "[cli]") {
+  const std::filesystem::path path = temp_dir("cli-info-inches") / "inches.bvh";
+  std::ofstream(path) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition "
+                         "Yposition Zposition\n  End Site\n  {\n    OFFSET 0 67 0\n  }\n}\n"
+                         "MOTION\nFrames: 1\nFrame Time: 0.04\n0 0 0\n";
+  const auto run = run_styleerd({"info", path.string()});
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("unit:       inch (0.0254 m per file unit)"));
+}

@@ -123,11 +123,34 @@ TEST_CASE("BVH reader: Frames: not matching the data", "[bvh]") {
     CHECK(read_error(text) ==
           "bad.bvh:17: Frames: says 2 but the data ends after 1 frames (truncated?)");
   }
-  SECTION("more frames than stated") {
+  SECTION("more lines after the stated frames that are not frames") {
     const std::string text = two_joints(
         "Frames: 1\nFrame Time: 0.0333333\n0 100 0 0 0 0 0 0 0\n"
-        "0 100 0 0 0 0 0 0 0\n");
+        "0 100 0 0 0 0 0 0 0\n1 2 3\n");
     CHECK(read_error(text) == "bad.bvh:17: Frames: says 1 but the data goes on (line 20)");
+    const std::string words =
+        two_joints("Frames: 1\nFrame Time: 0.0333333\n0 100 0 0 0 0 0 0 0\nthe end\n");
+    CHECK(read_error(words) == "bad.bvh:17: Frames: says 1 but the data goes on (line 20)");
+  }
+  SECTION("more whole frames than stated are read, with a warning") {
+    const std::string text = two_joints(
+        "Frames: 1\nFrame Time: 0.0333333\n0 100 0 0 0 0 0 0 0\n"
+        "0 100 0 0 0 0 0 0 0\n\n5 100 0 0 0 0 0 0 0\n");
+    std::vector<std::string> warnings;
+    ReadOptions options = centimetres();
+    options.warnings = &warnings;
+    Result<Clip> clip = BvhReader::read_string(text, "extra.bvh", options);
+    REQUIRE(clip.ok());
+    CHECK(clip->num_frames() == 3);
+    CHECK(clip->root_translations[2].x == Approx(0.05f));
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0] == "extra.bvh:17: Frames: says 1 but the data holds 3 frames; read all 3");
+    warnings.clear();
+    Result<Clip> exact = BvhReader::read_string(two_joints(kTwoFrames), "plain.bvh", options);
+    REQUIRE(exact.ok());
+    CHECK(warnings.empty());
+    // Without a place for warnings the file is still read.
+    CHECK(BvhReader::read_string(text, "extra.bvh", centimetres()).ok());
   }
   SECTION("a frame count that is not a number") {
     CHECK_THAT(read_error(two_joints("Frames: -2\nFrame Time: 0.0333333\n")),
@@ -398,7 +421,11 @@ TEST_CASE("BVH reader: the unit is guessed from the character's height", "[bvh]"
   CHECK(BvhReader::guess_metres_per_unit(0.3f) == 1.0f);
   CHECK(BvhReader::guess_metres_per_unit(30.0f) == Approx(0.0254f / 0.45f));
   CHECK(BvhReader::guess_metres_per_unit(170.0f) == 0.01f);
-  CHECK(BvhReader::guess_metres_per_unit(100.0f) == 0.01f);
+  CHECK(BvhReader::guess_metres_per_unit(130.0f) == 0.01f);
+  // A 1.7 m actor in inches: 67 units, or 55 from the ankles to the head joint.
+  CHECK(BvhReader::guess_metres_per_unit(67.0f) == 0.0254f);
+  CHECK(BvhReader::guess_metres_per_unit(55.0f) == 0.0254f);
+  CHECK(BvhReader::guess_metres_per_unit(40.0f) == Approx(0.0254f / 0.45f));
   CHECK(BvhReader::guess_metres_per_unit(1700.0f) == 0.001f);
   CHECK(BvhReader::guess_metres_per_unit(0.0f) == 1.0f);
   // A 1.5 m skeleton written in centimetres.
