@@ -8,27 +8,16 @@
 #include "core/io/joint_map_file.h"
 #include "core/io/motion_file.h"
 #include "tests/app/cli/run_cli.h"
+#include "tests/app/cli/test_model.h"
 #include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
+using styleerd::test::model_for_tests;
 using styleerd::test::run_styleerd;
 using styleerd::test::temp_dir;
 
 namespace {
-
-std::string model_for_tests() {
-  if (const char* env = std::getenv("STYLEERD_MODEL"); env && *env) return env;
-  return std::string(STYLEERD_SOURCE_DIR) + "/assets/models/styleerd_default.model";
-}
-
-#define SKIP_WITHOUT_MODEL()                                                           \
-  do {                                                                                 \
-    if (!std::filesystem::is_regular_file(model_for_tests())) {                        \
-      WARN("skipped: no model at '" << model_for_tests() << "' (set STYLEERD_MODEL)"); \
-      return;                                                                          \
-    }                                                                                  \
-  } while (0)
 
 std::string write_clip(const Clip& clip, const std::filesystem::path& dir,
                        const std::string& name) {

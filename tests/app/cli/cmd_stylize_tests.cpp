@@ -10,27 +10,16 @@
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
 #include "tests/app/cli/run_cli.h"
+#include "tests/app/cli/test_model.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
+using styleerd::test::model_for_tests;
 using styleerd::test::run_styleerd;
 using styleerd::test::temp_dir;
 
 namespace {
-
-std::string model_for_tests() {
-  if (const char* env = std::getenv("STYLEERD_MODEL"); env && *env) return env;
-  return (styleerd::test::source_dir() / "assets/models/styleerd_default.model").string();
-}
-
-#define SKIP_WITHOUT_MODEL()                                                           \
-  do {                                                                                 \
-    if (!std::filesystem::is_regular_file(model_for_tests())) {                        \
-      WARN("skipped: no model at '" << model_for_tests() << "' (set STYLEERD_MODEL)"); \
-      return;                                                                          \
-    }                                                                                  \
-  } while (0)
 
 // A CMU-like walk-ish clip written as BVH (fingers included), 30 fps.
 std::string write_input(const std::filesystem::path& dir) {
