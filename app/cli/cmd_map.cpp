@@ -74,7 +74,7 @@ int run_map(const std::vector<std::string>& argv) {
   if (!clip) return fail(clip.error());
   print_read_warnings(warnings, "map");
   Result<HumanoidMatch> match =
-      match_humanoid(clip->skeleton, model->skeleton, overrides ? &*overrides : nullptr);
+      match_humanoid(clip->skeleton, model->skeleton, overrides ? &*overrides : nullptr, &*clip);
   if (!match) return fail(in + ": " + match.error());
   // The same checks stylize makes before it works on the clip.
   Result<Retargeter> retargeter =

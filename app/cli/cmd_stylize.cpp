@@ -186,6 +186,10 @@ int run_stylize(const std::vector<std::string>& argv) {
     return 1;
   }
   print_read_warnings(warnings, "stylize");
+  if (const std::string none = missing_animation(*input, in_path); !none.empty()) {
+    std::fprintf(stderr, "styleerd stylize: %s\n", none.c_str());
+    return 1;
+  }
   StylizePipeline pipeline(stylizer, judges_detector(model_path));
   if (args.has("canonical-rest")) pipeline.set_canonical_pose(canonical_pose(model_path));
   if (Status s = pipeline.prepare(*input, labels, map ? &*map : nullptr); !s) {

@@ -32,4 +32,13 @@ inline void print_read_warnings(const std::vector<std::string>& warnings, const 
   }
 }
 
+// For a file with no motion to work on: "PATH: no animation (...)", else "". A glTF file
+// without animations reads as its rest pose, one frame.
+inline std::string missing_animation(const Clip& clip, const std::string& path) {
+  if (clip.source.format == SourceFormat::kGltf && clip.source.gltf_animation < 0) {
+    return path + ": no animation (the file holds a skeleton without motion)";
+  }
+  return "";
+}
+
 }  // namespace styleerd::cli

@@ -13,6 +13,7 @@
 #include "core/model/networks.h"
 #include "core/model/torch_util.h"
 #include "core/motion/foot_lock.h"
+#include "core/motion/humanoid_match.h"
 #include "core/motion/resample.h"
 
 namespace styleerd {
@@ -436,12 +437,13 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   if (input.num_frames() < 2) return Error{where + ": needs at least 2 frames"};
   if (std::string problem = input.validate(); !problem.empty())
     return Error{where + ": " + problem};
-  Result<JointMap> matched = match_joints(input.skeleton, m.file.skeleton, map);
+  // The clip's first frame decides where its rest pose says nothing of the body (bandai2).
+  Result<HumanoidMatch> matched = match_humanoid(input.skeleton, m.file.skeleton, map, &input);
   if (!matched) return Error{where + ": " + matched.error()};
   m.input = input;
   m.source_at_fps = std::abs(input.fps - m.file.fps) > 1e-6 ? resample(input, m.file.fps) : input;
   Result<Retargeter> rt =
-      Retargeter::create(input.skeleton, m.file.skeleton, *matched, &m.source_at_fps);
+      Retargeter::create(input.skeleton, m.file.skeleton, matched->map, &m.source_at_fps);
   if (!rt) return Error{where + ": " + rt.error()};
   m.retargeter = std::move(rt).value();
   Result<Clip> on_model = m.retargeter->to_model(m.source_at_fps);

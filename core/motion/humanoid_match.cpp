@@ -61,15 +61,20 @@ bool name_says_role(const JointName& n, int role) {
   }
 }
 
-// The skeleton with what the matcher asks of it: names, rest positions, subtree sizes.
+// The skeleton with what the matcher asks of it: names, positions (at rest, or in the first
+// frame of `pose`), subtree sizes.
 class Body {
  public:
-  explicit Body(const Skeleton& s) : s_(s), n_(s.num_joints()) {
+  Body(const Skeleton& s, const Clip* pose) : s_(s), n_(s.num_joints()) {
     names_.reserve(n_);
     for (const std::string& name : s.names) names_.push_back(parse_joint_name(name));
     rest_.resize(n_);
     std::vector<glm::quat> rotations(n_);
-    rest_pose_kinematics(s, rest_, rotations);
+    if (pose) {
+      forward_kinematics(*pose, 0, rest_, rotations);
+    } else {
+      rest_pose_kinematics(s, rest_, rotations);
+    }
     subtree_.assign(n_, 1);
     for (int j = n_ - 1; j > 0; --j) subtree_[s.parents[j]] += subtree_[j];
   }
@@ -296,17 +301,10 @@ const char* match_method_name(MatchMethod method) {
   }
 }
 
-Result<HumanoidRoles> find_humanoid_roles(const Skeleton& skeleton) {
-  if (std::string problem = skeleton.validate(); !problem.empty()) {
-    return Error{"skeleton: " + problem};
-  }
-  const int n = skeleton.num_joints();
-  if (n < kMinJoints) {
-    return not_biped("it has " + std::to_string(n) + (n == 1 ? " joint" : " joints") +
-                     "; a humanoid skeleton has at least " + std::to_string(kMinJoints) +
-                     " (hips, spine, head, three per arm and per leg)");
-  }
-  const Body b(skeleton);
+namespace {
+
+Result<HumanoidRoles> find_roles(const Skeleton& skeleton, const Clip* pose, bool check_shape) {
+  const Body b(skeleton, pose);
   RoleJoints r;
   r.fill(-1);
 
@@ -540,7 +538,7 @@ Result<HumanoidRoles> find_humanoid_roles(const Skeleton& skeleton) {
   if (!(leg_length > kSamePlaceM)) return not_biped("its legs have no length at rest");
   leg_dir = glm::normalize(leg_dir);
   const float spine_leg_cos = glm::dot(up, leg_dir);
-  if (spine_leg_cos > std::cos(2.356f)) {  // less than 135 degrees apart
+  if (check_shape && spine_leg_cos > std::cos(2.356f)) {  // less than 135 degrees apart
     return not_biped("its legs are at " + std::to_string(degrees(spine_leg_cos)) +
                      " degrees to its spine, where a biped's hang straight below it (an "
                      "animal on four legs?)");
@@ -548,7 +546,7 @@ Result<HumanoidRoles> find_humanoid_roles(const Skeleton& skeleton) {
   const float foot_depth = -glm::dot(b.rest(legs[0].end) - b.rest(hips), up);
   for (const Limb& a : arms) {
     const float hand_depth = -glm::dot(b.rest(a.end) - b.rest(hips), up);
-    if (hand_depth > 0.7f * foot_depth) {
+    if (check_shape && hand_depth > 0.7f * foot_depth) {
       return not_biped("its arms reach down to its feet (an animal on four legs?)");
     }
   }
@@ -596,11 +594,41 @@ Result<HumanoidRoles> find_humanoid_roles(const Skeleton& skeleton) {
   return out;
 }
 
+}  // namespace
+
+Result<HumanoidRoles> find_humanoid_roles(const Skeleton& skeleton, const Clip* pose) {
+  if (std::string problem = skeleton.validate(); !problem.empty()) {
+    return Error{"skeleton: " + problem};
+  }
+  const int n = skeleton.num_joints();
+  if (n < kMinJoints) {
+    return not_biped("it has " + std::to_string(n) + (n == 1 ? " joint" : " joints") +
+                     "; a humanoid skeleton has at least " + std::to_string(kMinJoints) +
+                     " (hips, spine, head, three per arm and per leg)");
+  }
+  Result<HumanoidRoles> at_rest = find_roles(skeleton, nullptr, true);
+  if (at_rest || !pose || pose->num_frames() == 0 || pose->skeleton.names != skeleton.names) {
+    return at_rest;
+  }
+  // Some rest poses say nothing of the body (bandai2's bones all lie along X): the first
+  // frame of the motion decides then.
+  Result<HumanoidRoles> posed = find_roles(skeleton, pose, true);
+  return posed ? posed : at_rest;
+}
+
+Result<HumanoidRoles> find_model_roles(const Skeleton& model) {
+  if (std::string problem = model.validate(); !problem.empty()) {
+    return Error{"skeleton: " + problem};
+  }
+  if (model.num_joints() < kMinJoints) return not_biped("too few joints");
+  return find_roles(model, nullptr, false);
+}
+
 Result<HumanoidMatch> match_humanoid(const Skeleton& source, const Skeleton& model,
-                                     const JointMap* overrides) {
-  Result<HumanoidRoles> model_roles = find_humanoid_roles(model);
+                                     const JointMap* overrides, const Clip* pose) {
+  Result<HumanoidRoles> model_roles = find_model_roles(model);
   if (!model_roles) return Error{"model skeleton: " + model_roles.error()};
-  Result<HumanoidRoles> found = find_humanoid_roles(source);
+  Result<HumanoidRoles> found = find_humanoid_roles(source, pose);
   if (!found && found.error().rfind("skeleton: ", 0) == 0) {
     return Error{"source " + found.error()};
   }

@@ -20,14 +20,15 @@
 //   the rig's geometry and never writes them back. Every other role is required.
 // - A skeleton that is not a humanoid biped gets an Error "not a humanoid biped: <why>":
 //   fewer than 15 joints, no two legs or arms or no head, legs not below the spine (an animal
-//   on four legs), arms reaching down to the feet. Only the rest pose's shape is used, so a
-//   rest pose lying on its side or Z-up is fine.
+//   on four legs), arms reaching down to the feet. Only the pose's shape is used, so a rest
+//   pose lying on its side or Z-up is fine.
 #pragma once
 
 #include <array>
 #include <string>
 #include <vector>
 
+#include "core/motion/clip.h"
 #include "core/motion/joint_map.h"
 #include "core/motion/result.h"
 #include "core/motion/skeleton.h"
@@ -81,8 +82,12 @@ struct HumanoidRoles {
   std::array<MatchMethod, kNumHumanoidRoles> method;
 };
 
-// The roles of a skeleton (see the contract), or "not a humanoid biped: <why>".
-Result<HumanoidRoles> find_humanoid_roles(const Skeleton& skeleton);
+// The roles of a skeleton (see the contract), or "not a humanoid biped: <why>". When the rest
+// pose is refused and `pose` (a clip on the skeleton) is given, its first frame is tried: some
+// rest poses say nothing of the body (bandai2's bones all lie along X at rest).
+Result<HumanoidRoles> find_humanoid_roles(const Skeleton& skeleton, const Clip* pose = nullptr);
+// The same for the model skeleton, whose names are trusted: no check of the rest pose's shape.
+Result<HumanoidRoles> find_model_roles(const Skeleton& model);
 
 // One line of a mapping: a model joint, the source joint that drives it and how it was
 // chosen. For a synthesized joint `source_joint` is empty and `detail` says from what.
@@ -101,7 +106,9 @@ struct HumanoidMatch {
 // Matches source joints to the model's. Entries of `overrides` win (an empty source name
 // leaves the model joint undriven); they must name joints that exist in both skeletons. With
 // overrides covering every required role, a skeleton the finder refuses is still mapped.
+// `pose`: a clip on the source skeleton, for find_humanoid_roles.
 Result<HumanoidMatch> match_humanoid(const Skeleton& source, const Skeleton& model,
-                                     const JointMap* overrides = nullptr);
+                                     const JointMap* overrides = nullptr,
+                                     const Clip* pose = nullptr);
 
 }  // namespace styleerd

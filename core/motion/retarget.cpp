@@ -139,7 +139,7 @@ Result<Retargeter> Retargeter::create(const Skeleton& source, const Skeleton& mo
   if (std::string problem = model.validate(); !problem.empty()) {
     return Error{"model skeleton: " + problem};
   }
-  Result<HumanoidRoles> model_roles = find_humanoid_roles(model);
+  Result<HumanoidRoles> model_roles = find_model_roles(model);
   if (!model_roles) return Error{"model skeleton: " + model_roles.error()};
   const RoleJoints& mr = model_roles->joint;
   if (mr[kRoleHips] != 0) return Error{"model skeleton: its root must be the hips"};

@@ -5,6 +5,9 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
+#include "core/io/atomic_file.h"
 #include "core/io/joint_map_file.h"
 #include "core/io/motion_file.h"
 #include "tests/app/cli/run_cli.h"
@@ -123,4 +126,26 @@ TEST_CASE("styleerd map maps every interchange file but the two-bone rig") {
       run_styleerd({"map", (dir / "RiggedSimple.gltf").string(), "--model", model_for_tests()});
   CHECK(simple.exit_code == 1);
   CHECK_THAT(simple.output, Catch::Contains("not a humanoid biped: it has 2 joints"));
+}
+
+TEST_CASE("A glTF file without animation: map works, stylize says there is no animation") {
+  SKIP_WITHOUT_MODEL();
+  const auto dir = temp_dir("cli-map-no-animation");
+  const std::string written = write_rig(test::mixamo_spec("mixamorig:"), dir, "animated.gltf");
+  Result<std::string> text = read_file_bytes(written);
+  REQUIRE(text.ok());
+  nlohmann::json doc = nlohmann::json::parse(*text);
+  REQUIRE(doc.contains("animations"));
+  doc.erase("animations");
+  const std::string in = (dir / "still.gltf").string();
+  REQUIRE(write_file_atomically(in, doc.dump()).ok());
+  const auto map = run_styleerd({"map", in, "--model", model_for_tests()});
+  INFO(map.output);
+  CHECK(map.exit_code == 0);
+  const std::string out = (dir / "out.gltf").string();
+  const auto run =
+      run_styleerd({"stylize", in, "-o", out, "--style", "elderly", "--model", model_for_tests()});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains(in + ": no animation"));
+  CHECK_FALSE(std::filesystem::exists(out));
 }

@@ -313,3 +313,30 @@ TEST_CASE("match_humanoid maps a refused skeleton when a map gives every require
   REQUIRE(given.ok());
   CHECK(given->map.model_to_source.at("Foot_R") == "RightFoot");
 }
+
+TEST_CASE("find_humanoid_roles reads the first frame where the rest pose says nothing") {
+  // Rest on all fours (as bandai2's rest, with every bone along X, says nothing of a body);
+  // the clip's first frame stands up: the spine turned up by 90 degrees.
+  const Skeleton s = quadruped_skeleton(true);
+  Clip clip;
+  clip.skeleton = s;
+  clip.resize(2);
+  for (int f = 0; f < 2; ++f) {
+    clip.root_translations[f] = s.rest_offsets[0];
+    clip.rotations(f)[s.find("Spine")] = glm::angleAxis(-1.5707964f, glm::vec3(1, 0, 0));
+  }
+  Result<HumanoidRoles> at_rest = find_humanoid_roles(s);
+  REQUIRE_FALSE(at_rest.ok());
+  CHECK_THAT(at_rest.error(), Catch::StartsWith("not a humanoid biped"));
+  Result<HumanoidRoles> posed = find_humanoid_roles(s, &clip);
+  INFO((posed.ok() ? std::string() : posed.error()));
+  REQUIRE(posed.ok());
+  CHECK(joint_of(s, *posed, kRoleHandL) == "LeftHand");
+  CHECK(joint_of(s, *posed, kRoleFootR) == "RightFoot");
+  // A pose on another skeleton is not used.
+  Clip other = clip;
+  other.skeleton.names[0] = "Other";
+  CHECK_FALSE(find_humanoid_roles(s, &other).ok());
+  // The model's own skeleton is trusted whatever its rest.
+  CHECK(find_model_roles(s).ok());
+}
