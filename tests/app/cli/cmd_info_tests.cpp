@@ -69,7 +69,7 @@ TEST_CASE("styleerd info: more motion lines than Frames: are read, with a warnin
   CHECK(run.exit_code == 0);
   CHECK_THAT(run.output, Catch::Contains("frames:     3\n"));
   CHECK_THAT(run.output, Catch::Contains("warning: " + path.string() +
-                                         ":13: Frames: says 2 but the data holds 3 frames; "
+                                         ":12: Frames: says 2 but the data holds 3 frames; "
                                          "read all 3"));
 }
 
