@@ -471,7 +471,7 @@ TEST_CASE("BVH reader: every bandai2 file imports with 22 joints and its stated 
           "[bvh][shared]") {
   SKIP_WITHOUT_SHARED_DATA("bandai2");
   int files = 0;
-  for (const char* split : {"train", "test"}) {
+  for (const char* split : {"train", "val", "test"}) {
     for (const auto& entry :
          std::filesystem::directory_iterator(styleerd::test::shared_data() / "bandai2" / split)) {
       if (entry.path().extension() != ".bvh") continue;
@@ -491,7 +491,7 @@ TEST_CASE("BVH reader: every bandai2 file imports with 22 joints and its stated 
       ++files;
     }
   }
-  CHECK(files == 777);
+  CHECK(files == 1754 + 158 + 171);  // the README's train/, val/ and test/ counts
 }
 
 TEST_CASE("BVH reader: the interchange BVH files import with their quirks", "[bvh][shared]") {

@@ -38,7 +38,7 @@ TEST_CASE("Evaluation rejects unusable input", "[evaluation]") {
 TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai2/test");
   LoadOptions load;
-  load.max_per_group = 1;  // one clip per (style, content): 70 of 606 / 171
+  load.max_per_group = 1;  // one clip per (style, content): 70 of 1,754 / 171
   auto train = load_labeled_clips((test::shared_data() / "bandai2/train").string(), load);
   REQUIRE(train);
   auto test_clips = load_labeled_clips((test::shared_data() / "bandai2/test").string(), load);
