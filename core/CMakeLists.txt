@@ -3,7 +3,7 @@ add_library(styleerd_core STATIC)
 target_include_directories(styleerd_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_core
   PUBLIC glm::glm
-  PRIVATE styleerd_warnings TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json OpenEXR::OpenEXR)
+  PRIVATE styleerd_warnings TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json OpenEXR::OpenEXR stb)
 target_compile_definitions(styleerd_core PUBLIC GLM_ENABLE_EXPERIMENTAL)
 add_subdirectory(motion)
 add_subdirectory(io)

@@ -9,6 +9,7 @@ target_sources(styleerd_core PRIVATE
   gltf/gltf_document.cpp
   gltf/gltf_accessors.cpp
   gltf/gltf_reader.cpp
+  gltf/gltf_mesh_reader.cpp
   gltf/gltf_writer.cpp
   keyframe_track.cpp
   joint_map_file.cpp

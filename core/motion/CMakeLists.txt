@@ -7,4 +7,5 @@ target_sources(styleerd_core PRIVATE
   humanoid_match.cpp
   retarget.cpp
   foot_lock.cpp
+  skinned_mesh.cpp
 )

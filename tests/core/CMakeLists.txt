@@ -8,6 +8,7 @@ styleerd_add_test(core_motion_tests
     motion/humanoid_match_tests.cpp
     motion/retarget_tests.cpp
     motion/foot_lock_tests.cpp
+    motion/skinned_mesh_tests.cpp
   LIBS styleerd_core)
 
 add_subdirectory(io)

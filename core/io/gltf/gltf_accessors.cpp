@@ -180,6 +180,55 @@ Result<std::vector<float>> read_floats(const Model& model, int index, int expect
   return out;
 }
 
+Result<std::vector<uint32_t>> read_unsigned(const Model& model, int index, int expected_type,
+                                            const std::string& context, const std::string& path) {
+  if (index < 0 || index >= static_cast<int>(model.accessors.size())) {
+    return file_error(path, context + ": accessor " + std::to_string(index) + " does not exist");
+  }
+  const tinygltf::Accessor& a = model.accessors[index];
+  const std::string what = context + ": accessor " + std::to_string(index);
+  const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+  if (a.type != expected_type) {
+    return file_error(
+        path,
+        what + " has " + std::to_string(components) + " components per element, expected " +
+            std::to_string(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(expected_type))));
+  }
+  const int ct = a.componentType;
+  if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+      ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+    return file_error(path, what + " has component type " + std::to_string(ct) +
+                                ", expected an unsigned integer");
+  }
+  if (a.bufferView < 0) return file_error(path, what + " has no bufferView");
+  if (a.sparse.isSparse) return file_error(path, what + " is sparse, which is not supported here");
+  const uint64_t size = static_cast<uint64_t>(component_size(ct));
+  const uint64_t element = static_cast<uint64_t>(components) * size;
+  const uint64_t count = a.count;
+  if (count > kMaxAccessorElements) {
+    return file_error(path, what + " has " + std::to_string(count) + " elements, too many");
+  }
+  const tinygltf::BufferView* view = a.bufferView < static_cast<int>(model.bufferViews.size())
+                                         ? &model.bufferViews[a.bufferView]
+                                         : nullptr;
+  const uint64_t stride = view && view->byteStride ? view->byteStride : element;
+  if (stride < element) {
+    return file_error(
+        path, what + ": byteStride " + std::to_string(stride) + " is smaller than an element");
+  }
+  const uint64_t needed = count == 0 ? 0 : (count - 1) * stride + element;
+  Result<const unsigned char*> base =
+      view_bytes(model, a.bufferView, a.byteOffset, needed, what, path);
+  if (!base) return Error{base.error()};
+  std::vector<uint32_t> out(count * components);
+  for (uint64_t i = 0; i < count; ++i) {
+    for (int c = 0; c < components; ++c) {
+      out[i * components + c] = read_index(*base + i * stride + c * size, ct);
+    }
+  }
+  return out;
+}
+
 size_t append_bytes(Model& out, const void* bytes, size_t size) {
   std::vector<unsigned char>& data = out.buffers[0].data;
   while (data.size() % 4 != 0) data.push_back(0);  // accessor data is 4-byte aligned

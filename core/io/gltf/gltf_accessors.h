@@ -23,6 +23,11 @@ Result<std::vector<float>> read_floats(const Model& model, int index, int expect
                                        bool allow_normalized, const std::string& context,
                                        const std::string& path);
 
+// Reads accessor `index` of unsigned integers (UNSIGNED_BYTE, _SHORT or _INT, not
+// normalized: indices, JOINTS_n) as count x components values, with every range checked.
+Result<std::vector<uint32_t>> read_unsigned(const Model& model, int index, int expected_type,
+                                            const std::string& context, const std::string& path);
+
 // Appends bytes to buffer 0, 4-byte aligned; returns their offset.
 size_t append_bytes(Model& out, const void* bytes, size_t size);
 

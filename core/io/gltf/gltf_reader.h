@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/io/motion_file.h"
+#include "core/motion/skinned_mesh.h"
 
 namespace styleerd {
 
@@ -34,6 +35,13 @@ class GltfReader {
   static Result<Clip> read_file(const std::string& path, const ReadOptions& options = {});
   // Every animation's name, in file order; unnamed ones are "animation_<index>".
   static Result<std::vector<std::string>> animation_names(const std::string& path);
+  // The skinned mesh of a clip this reader read (from the document it carries, not the file):
+  // every triangle primitive of every mesh on a node with the skeleton's skin, with its
+  // base colour and base-colour texture (decoded to RGBA). Lengths in metres (times
+  // ClipSource::metres_per_unit). An empty mesh, not an error, when no node is skinned.
+  // Errors start with the path: missing JOINTS_0/WEIGHTS_0, accessors out of range, joints
+  // past the skin, an image that cannot be decoded, a clip that carries no document.
+  static Result<SkinnedMesh> read_skinned_mesh(const Clip& clip);
 };
 
 }  // namespace styleerd

@@ -14,6 +14,14 @@ morph_prop.gltf: Armature -> hips -> spine, a skinned triangle "body" with one m
   and a prop "lamp" under Armature that is not a joint. animation 0 "wave" (1 s): hips
   translation LINEAR (0,1,0) -> (0,1,1); body morph weights LINEAR 0 -> 1 (keys 0, 0.5, 1 s:
   0, 0.25, 1); lamp translation LINEAR (0.5,2,0) -> (0.5,2,3).
+textured_skin.gltf: base (origin) -> tip (0,1,0), skin [base, tip], a unit quad in the XY
+  plane (x 0..1, y 0..1) as two indexed (u16) triangles facing +Z, NORMAL, TEXCOORD_0, JOINTS_0
+  as u16 and WEIGHTS_0 as normalized u8: the y = 0 vertices on base, y = 1 on tip; material
+  "paint" with baseColorFactor (1, 0.5, 0.25, 1) and a 2x2 PNG (red, green / blue, white)
+  through a CLAMP_TO_EDGE sampler; animation "bend" (1 s): tip rotation 0 -> 90 deg about +Z.
+  textured_bad_image.gltf: the same with an image that is not a PNG;
+  skin_no_weights.gltf: skinned.gltf without WEIGHTS_0; skin_bad_joint.gltf: skinned.gltf with
+  a vertex weighted on joint 9 of 3.
 Malformed: truncated.glb, bad_json.gltf, accessor_beyond_buffer.gltf, bad_sampler.gltf,
   unsupported_interpolation.gltf, no_nodes.gltf, node_cycle.gltf.
 """
@@ -22,6 +30,7 @@ import json
 import math
 import os
 import struct
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -171,6 +180,59 @@ def morph_prop_document():
     return dict(doc, buffers=[{"byteLength": len(b.bin), "uri": data_uri(bytes(b.bin))}])
 
 
+def png_2x2():
+    raw = bytes([0, 255, 0, 0, 0, 255, 0]) + bytes([0, 0, 0, 255, 255, 255, 255])
+
+    def chunk(kind, data):
+        body = kind + data
+        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body))
+
+    header = struct.pack(">IIBBBBB", 2, 2, 8, 2, 0, 0, 0)  # 2x2, 8 bits, RGB
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw)) +
+            chunk(b"IEND", b""))
+
+
+def textured_document(image_bytes):
+    b = Builder()
+    pos = b.add([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0], "VEC3", 4, min_max=True, target=34962)
+    normals = b.add([0, 0, 1] * 4, "VEC3", 4, target=34962)
+    uvs = b.add([0, 1, 1, 1, 1, 0, 0, 0], "VEC2", 4, target=34962)
+    joints = b.add_bytes(struct.pack("<16H", 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0),
+                         5123, "VEC4", 4, 34962)
+    weights = b.add_bytes(bytes([255, 0, 0, 0] * 4), 5121, "VEC4", 4, 34962)
+    b.accessors[weights]["normalized"] = True
+    indices = b.add_bytes(struct.pack("<6H", 0, 1, 2, 0, 2, 3), 5123, "SCALAR", 6, 34963)
+    ibm = b.add([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1,
+                 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1], "MAT4", 2)
+    times = b.add([0.0, 1.0], "SCALAR", 2, min_max=True)
+    bend = b.add([0, 0, 0, 1] + quat((0, 0, 1), 90), "VEC4", 2)
+    doc = {
+        "asset": {"version": "2.0", "generator": "make_fixtures.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0, 2]}],
+        "nodes": [
+            {"name": "base", "children": [1]},
+            {"name": "tip", "translation": [0, 1, 0]},
+            {"name": "quad", "mesh": 0, "skin": 0},
+        ],
+        "meshes": [{"name": "quad", "primitives": [{
+            "attributes": {"POSITION": pos, "NORMAL": normals, "TEXCOORD_0": uvs,
+                           "JOINTS_0": joints, "WEIGHTS_0": weights},
+            "indices": indices, "material": 0}]}],
+        "materials": [{"name": "paint", "pbrMetallicRoughness": {
+            "baseColorFactor": [1, 0.5, 0.25, 1], "baseColorTexture": {"index": 0}}}],
+        "textures": [{"source": 0, "sampler": 0}],
+        "samplers": [{"wrapS": 33071, "wrapT": 33071}],
+        "images": [{"uri": "data:image/png;base64," + base64.b64encode(image_bytes).decode()}],
+        "skins": [{"joints": [0, 1], "inverseBindMatrices": ibm}],
+        "animations": [{"name": "bend", "samplers": [{"input": times, "output": bend}],
+                        "channels": [{"sampler": 0, "target": {"node": 1, "path": "rotation"}}]}],
+        "accessors": b.accessors,
+        "bufferViews": b.views,
+    }
+    return dict(doc, buffers=[{"byteLength": len(b.bin), "uri": data_uri(bytes(b.bin))}])
+
+
 def data_uri(data):
     return "data:application/octet-stream;base64," + base64.b64encode(data).decode()
 
@@ -235,6 +297,20 @@ def main():
     }
     write_json("node_tree.gltf", tree)
     write_json("morph_prop.gltf", morph_prop_document())
+
+    write_json("textured_skin.gltf", textured_document(png_2x2()))
+    write_json("textured_bad_image.gltf", textured_document(b"this is not a PNG file"))
+    no_weights = json.loads(json.dumps(embedded))
+    del no_weights["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"]
+    write_json("skin_no_weights.gltf", no_weights)
+    bad = json.loads(json.dumps(doc))
+    # Vertex 2 on joint 9 of the 3-joint skin, with weight.
+    data_bad = bytearray(data)
+    view = doc["bufferViews"][doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]
+                                              ["JOINTS_0"]]["bufferView"]]
+    data_bad[view["byteOffset"] + 8] = 9
+    write_json("skin_bad_joint.gltf",
+               dict(bad, buffers=[{"byteLength": len(data_bad), "uri": data_uri(bytes(data_bad))}]))
 
 
 if __name__ == "__main__":
