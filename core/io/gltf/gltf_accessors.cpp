@@ -98,21 +98,66 @@ Result<const unsigned char*> view_bytes(const Model& model, int view, uint64_t o
   return data.data() + v.byteOffset + offset;
 }
 
-Result<std::vector<float>> read_floats(const Model& model, int index, int expected_type,
-                                       bool allow_normalized, const std::string& context,
-                                       const std::string& path) {
+namespace {
+
+// Accessor `index` when it exists, has elements of `expected_type` and not too many of them;
+// `what` is set to how messages name it.
+Result<const tinygltf::Accessor*> typed_accessor(const Model& model, int index, int expected_type,
+                                                 const std::string& context,
+                                                 const std::string& path, std::string& what) {
   if (index < 0 || index >= static_cast<int>(model.accessors.size())) {
     return file_error(path, context + ": accessor " + std::to_string(index) + " does not exist");
   }
   const tinygltf::Accessor& a = model.accessors[index];
-  const std::string what = context + ": accessor " + std::to_string(index);
-  const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
+  what = context + ": accessor " + std::to_string(index);
   if (a.type != expected_type) {
+    const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
     return file_error(
         path,
         what + " has " + std::to_string(components) + " components per element, expected " +
             std::to_string(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(expected_type))));
   }
+  if (a.count > kMaxAccessorElements) {
+    return file_error(path, what + " has " + std::to_string(a.count) + " elements, too many");
+  }
+  return &a;
+}
+
+// The first byte of an accessor's elements (`element` bytes each) and their stride, after
+// checking that every element lies inside its buffer view.
+struct Elements {
+  const unsigned char* base = nullptr;
+  uint64_t stride = 0;
+};
+Result<Elements> element_bytes(const Model& model, const tinygltf::Accessor& a, uint64_t element,
+                               const std::string& what, const std::string& path) {
+  const tinygltf::BufferView* view = a.bufferView < static_cast<int>(model.bufferViews.size())
+                                         ? &model.bufferViews[a.bufferView]
+                                         : nullptr;
+  const uint64_t stride = view && view->byteStride ? view->byteStride : element;
+  if (stride < element) {
+    return file_error(
+        path, what + ": byteStride " + std::to_string(stride) + " is smaller than an element");
+  }
+  const uint64_t count = a.count;
+  const uint64_t needed = count == 0 ? 0 : (count - 1) * stride + element;
+  Result<const unsigned char*> base =
+      view_bytes(model, a.bufferView, a.byteOffset, needed, what, path);
+  if (!base) return Error{base.error()};
+  return Elements{*base, stride};
+}
+
+}  // namespace
+
+Result<std::vector<float>> read_floats(const Model& model, int index, int expected_type,
+                                       bool allow_normalized, const std::string& context,
+                                       const std::string& path) {
+  std::string what;
+  Result<const tinygltf::Accessor*> found =
+      typed_accessor(model, index, expected_type, context, path, what);
+  if (!found) return Error{found.error()};
+  const tinygltf::Accessor& a = **found;
+  const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
   const int ct = a.componentType;
   const bool is_float = ct == TINYGLTF_COMPONENT_TYPE_FLOAT;
   const bool is_normalized_int = a.normalized && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT &&
@@ -123,30 +168,19 @@ Result<std::vector<float>> read_floats(const Model& model, int index, int expect
   }
   const uint64_t element = static_cast<uint64_t>(components) * component_size(ct);
   const uint64_t count = a.count;
-  if (count > kMaxAccessorElements) {
-    return file_error(path, what + " has " + std::to_string(count) + " elements, too many");
-  }
   std::vector<float> out;
   if (a.bufferView < 0) {
     if (!a.sparse.isSparse) return file_error(path, what + " has no bufferView");
     out.assign(count * components, 0.0f);
   } else {
-    const tinygltf::BufferView* view = a.bufferView < static_cast<int>(model.bufferViews.size())
-                                           ? &model.bufferViews[a.bufferView]
-                                           : nullptr;
-    const uint64_t stride = view && view->byteStride ? view->byteStride : element;
-    if (stride < element) {
-      return file_error(
-          path, what + ": byteStride " + std::to_string(stride) + " is smaller than an element");
-    }
-    const uint64_t needed = count == 0 ? 0 : (count - 1) * stride + element;
-    Result<const unsigned char*> base =
-        view_bytes(model, a.bufferView, a.byteOffset, needed, what, path);
-    if (!base) return Error{base.error()};
+    Result<Elements> elements = element_bytes(model, a, element, what, path);
+    if (!elements) return Error{elements.error()};
+    const unsigned char* base = elements->base;
+    const uint64_t stride = elements->stride;
     out.resize(count * components);
     for (uint64_t i = 0; i < count; ++i) {
       for (int c = 0; c < components; ++c) {
-        out[i * components + c] = read_component(*base + i * stride + c * component_size(ct), ct);
+        out[i * components + c] = read_component(base + i * stride + c * component_size(ct), ct);
       }
     }
   }
@@ -182,18 +216,11 @@ Result<std::vector<float>> read_floats(const Model& model, int index, int expect
 
 Result<std::vector<uint32_t>> read_unsigned(const Model& model, int index, int expected_type,
                                             const std::string& context, const std::string& path) {
-  if (index < 0 || index >= static_cast<int>(model.accessors.size())) {
-    return file_error(path, context + ": accessor " + std::to_string(index) + " does not exist");
-  }
-  const tinygltf::Accessor& a = model.accessors[index];
-  const std::string what = context + ": accessor " + std::to_string(index);
-  const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
-  if (a.type != expected_type) {
-    return file_error(
-        path,
-        what + " has " + std::to_string(components) + " components per element, expected " +
-            std::to_string(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(expected_type))));
-  }
+  std::string what;
+  Result<const tinygltf::Accessor*> found =
+      typed_accessor(model, index, expected_type, context, path, what);
+  if (!found) return Error{found.error()};
+  const tinygltf::Accessor& a = **found;
   const int ct = a.componentType;
   if (ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
       ct != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
@@ -202,28 +229,14 @@ Result<std::vector<uint32_t>> read_unsigned(const Model& model, int index, int e
   }
   if (a.bufferView < 0) return file_error(path, what + " has no bufferView");
   if (a.sparse.isSparse) return file_error(path, what + " is sparse, which is not supported here");
+  const int components = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type));
   const uint64_t size = static_cast<uint64_t>(component_size(ct));
-  const uint64_t element = static_cast<uint64_t>(components) * size;
-  const uint64_t count = a.count;
-  if (count > kMaxAccessorElements) {
-    return file_error(path, what + " has " + std::to_string(count) + " elements, too many");
-  }
-  const tinygltf::BufferView* view = a.bufferView < static_cast<int>(model.bufferViews.size())
-                                         ? &model.bufferViews[a.bufferView]
-                                         : nullptr;
-  const uint64_t stride = view && view->byteStride ? view->byteStride : element;
-  if (stride < element) {
-    return file_error(
-        path, what + ": byteStride " + std::to_string(stride) + " is smaller than an element");
-  }
-  const uint64_t needed = count == 0 ? 0 : (count - 1) * stride + element;
-  Result<const unsigned char*> base =
-      view_bytes(model, a.bufferView, a.byteOffset, needed, what, path);
-  if (!base) return Error{base.error()};
-  std::vector<uint32_t> out(count * components);
-  for (uint64_t i = 0; i < count; ++i) {
+  Result<Elements> elements = element_bytes(model, a, components * size, what, path);
+  if (!elements) return Error{elements.error()};
+  std::vector<uint32_t> out(a.count * components);
+  for (uint64_t i = 0; i < a.count; ++i) {
     for (int c = 0; c < components; ++c) {
-      out[i * components + c] = read_index(*base + i * stride + c * size, ct);
+      out[i * components + c] = read_index(elements->base + i * elements->stride + c * size, ct);
     }
   }
   return out;
