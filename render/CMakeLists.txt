@@ -1,10 +1,12 @@
-# styleerd_render: OpenGL 3.3 draws of core data (characters, ground, offscreen targets) and
+# styleerd_render: OpenGL 3.3 draws of core data (characters as capsules or skinned meshes,
+# ground, offscreen targets) and
 # image writers (PNG, OpenEXR). Never calls ImGui. Shaders are read at run time from shaders/.
 find_package(OpenGL REQUIRED)
 add_library(styleerd_render STATIC
   shader_program.cpp
   orbit_camera.cpp
   scene_renderer.cpp
+  skinned_mesh_renderer.cpp
   contact_shadows.cpp
   offscreen_target.cpp
   png_writer.cpp

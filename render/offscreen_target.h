@@ -1,4 +1,5 @@
-// OffscreenTarget: a framebuffer with a half-float RGBA colour and a 24-bit depth attachment,
+// OffscreenTarget: a framebuffer with a half-float RGBA colour and a 24-bit depth + 8-bit
+// stencil attachment (the stencil keeps bones drawn over meshes),
 // for exporting rendered frames at full precision. Needs a current OpenGL 3.3 context.
 #pragma once
 

@@ -1,6 +1,7 @@
 #include "render/scene_renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 
@@ -13,8 +14,20 @@ namespace {
 constexpr int kStacks = 8;
 constexpr int kSlices = 12;
 constexpr float kJointRadiusScale = 1.35f;
+const glm::vec3 kLightDir = glm::normalize(glm::vec3(0.4f, 0.85f, 0.35f));
 
 }  // namespace
+
+float grid_spacing_for(float size_m) {
+  if (!(size_m > 0.0f) || !std::isfinite(size_m)) return 1.0f;
+  const float decade = std::floor(std::log10(size_m / 1.7f) + 0.3f);
+  return std::pow(10.0f, std::clamp(decade, -2.0f, 3.0f));
+}
+
+float ground_half_size_for(float size_m) {
+  if (!(size_m > 0.0f) || !std::isfinite(size_m)) return 8.0f;
+  return std::max(8.0f, 5.0f * size_m);
+}
 
 SceneRenderer::~SceneRenderer() {
   const unsigned buffers[] = {vbo_sphere_, ibo_sphere_, vbo_instances_, vbo_ground_, vbo_shadows_};
@@ -31,6 +44,7 @@ Status SceneRenderer::init(const std::string& shader_dir) {
     return s;
   if (Status s = shadow_.load(shader_dir + "/shadow.vert", shader_dir + "/ground.frag"); !s)
     return s;
+  if (Status s = meshes_.init(shader_dir); !s) return s;
 
   // Unit sphere; the vertex shader stretches it into a capsule along the bone.
   std::vector<float> vertices;  // position xyz, normal xyz (equal on a unit sphere)
@@ -143,7 +157,7 @@ void SceneRenderer::draw_instances(const OrbitCamera& camera, const glm::mat4& v
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), instances_.data(), GL_STREAM_DRAW);
   bones_.use();
   bones_.set("u_view_projection", view_projection);
-  bones_.set("u_light_dir", glm::normalize(glm::vec3(0.4f, 0.85f, 0.35f)));
+  bones_.set("u_light_dir", kLightDir);
   bones_.set("u_camera_pos", camera.eye());
   glBindVertexArray(vao_sphere_);
   // The sphere's triangles wind counter-clockwise seen from outside, and the capsule basis is
@@ -159,8 +173,33 @@ void SceneRenderer::draw_instances(const OrbitCamera& camera, const glm::mat4& v
   glBindVertexArray(0);
 }
 
+void SceneRenderer::draw_mesh(const CharacterDraw& character, const OrbitCamera& camera,
+                              const glm::mat4& view_projection) {
+  MeshDrawParams params;
+  params.view_projection = view_projection;
+  params.camera_pos = camera.eye();
+  params.light_dir = kLightDir;
+  params.rim_color = glm::vec3(character.color);
+  params.opacity = character.color.a;
+  const long long drawn = meshes_.draw(character.mesh, character.skinning, params);
+  triangles_ += drawn;
+  mesh_triangles_ += drawn;
+}
+
 void SceneRenderer::draw(const ViewportDraw& viewport) {
   if (!ready()) return;
+  using Clock = std::chrono::steady_clock;
+  auto mark = Clock::now();
+  // Adds the time since the last mark to `part` (profiling only).
+  auto lap = [&](double& part) {
+    if (!profiling_) return;
+    glFinish();
+    const auto now = Clock::now();
+    part += std::chrono::duration<double, std::milli>(now - mark).count();
+    mark = now;
+  };
+  if (profiling_) glFinish();
+  mark = Clock::now();
   glViewport(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
   glEnable(GL_SCISSOR_TEST);
   glScissor(viewport.x_px, viewport.y_px, viewport.width_px, viewport.height_px);
@@ -184,6 +223,7 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
     program.set("u_view_projection", view_projection);
     program.set("u_centre", viewport.ground_centre);
     program.set("u_half_size", viewport.ground_half_size_m);
+    program.set("u_grid_spacing", viewport.grid_spacing_m);
     program.set("u_ground_color", glm::vec3(0.30f, 0.31f, 0.33f));
     program.set("u_line_color", glm::vec3(0.52f, 0.54f, 0.57f));
     program.set("u_background", viewport.background);
@@ -197,6 +237,7 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
   glDrawArrays(GL_TRIANGLES, 0, 6);
   glDisable(GL_POLYGON_OFFSET_FILL);
   triangles_ += 2;
+  lap(part_times_.floor_ms);
 
   // Contact shadows: one floor rectangle per bone, the darkest value kept per pixel. Nothing
   // but the floor is drawn yet, so they need no depth test.
@@ -215,20 +256,49 @@ void SceneRenderer::draw(const ViewportDraw& viewport) {
     glEnable(GL_DEPTH_TEST);
     triangles_ += 2 * static_cast<long long>(shadows_.segments.size());
   }
+  lap(part_times_.shadows_ms);
 
+  // Opaque characters: capsules first (those over a mesh mark the stencil), then meshes where
+  // no capsule over a mesh was drawn.
+  bool bones_over_mesh = false;
   instances_.clear();
-  for (const CharacterDraw& c : viewport.characters)
-    if (c.color.a >= 1.0f) append_character(c);
-  draw_instances(viewport.camera, view_projection);
-
-  instances_.clear();
-  for (const CharacterDraw& c : viewport.characters)
-    if (c.color.a < 1.0f) append_character(c);
-  if (!instances_.empty()) {
-    glDepthMask(GL_FALSE);
-    draw_instances(viewport.camera, view_projection);
-    glDepthMask(GL_TRUE);
+  for (const CharacterDraw& c : viewport.characters) {
+    if (c.color.a < 1.0f || !c.draw_bones || !c.has_mesh()) continue;
+    append_character(c);
+    bones_over_mesh = true;
   }
+  if (bones_over_mesh) {
+    glClearStencil(0);
+    glClear(GL_STENCIL_BUFFER_BIT);
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 1, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    draw_instances(viewport.camera, view_projection);
+    glStencilFunc(GL_NOTEQUAL, 1, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  }
+  lap(part_times_.bones_ms);
+  for (const CharacterDraw& c : viewport.characters)
+    if (c.color.a >= 1.0f && c.has_mesh()) draw_mesh(c, viewport.camera, view_projection);
+  glDisable(GL_STENCIL_TEST);
+  lap(part_times_.meshes_ms);
+  instances_.clear();
+  for (const CharacterDraw& c : viewport.characters)
+    if (c.color.a >= 1.0f && !c.has_mesh()) append_character(c);
+  draw_instances(viewport.camera, view_projection);
+  lap(part_times_.bones_ms);
+
+  // Ghosts: no depth writes, so what is behind them shows.
+  glDepthMask(GL_FALSE);
+  for (const CharacterDraw& c : viewport.characters)
+    if (c.color.a < 1.0f && c.has_mesh()) draw_mesh(c, viewport.camera, view_projection);
+  lap(part_times_.meshes_ms);
+  instances_.clear();
+  for (const CharacterDraw& c : viewport.characters)
+    if (c.color.a < 1.0f && (!c.has_mesh() || c.draw_bones)) append_character(c);
+  draw_instances(viewport.camera, view_projection);
+  glDepthMask(GL_TRUE);
+  lap(part_times_.bones_ms);
   glBindVertexArray(0);
   glUseProgram(0);
   glDisable(GL_SCISSOR_TEST);

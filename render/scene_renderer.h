@@ -1,6 +1,10 @@
-// SceneRenderer: draws characters (a shaded capsule per bone, a sphere per joint) on a ground
-// grid with soft contact shadows, into a rectangle of the current framebuffer. OpenGL 3.3
-// core; every call needs the context that init() ran in. Never calls ImGui.
+// SceneRenderer: draws characters (their skinned mesh, and/or a shaded capsule per bone and a
+// sphere per joint) on a ground grid with soft contact shadows, into a rectangle of the
+// current framebuffer. OpenGL 3.3 core; every call needs the context that init() ran in.
+// Never calls ImGui.
+//
+// Bones drawn with a mesh show through it: they are drawn first and mark the stencil, and the
+// mesh leaves those pixels alone, so the depth buffer still holds the nearest surface drawn.
 //
 // Per-frame draws allocate nothing once the buffers have grown to the largest scene seen.
 #pragma once
@@ -16,6 +20,7 @@
 #include "render/contact_shadows.h"
 #include "render/orbit_camera.h"
 #include "render/shader_program.h"
+#include "render/skinned_mesh_renderer.h"
 
 namespace styleerd::render {
 
@@ -25,9 +30,16 @@ struct ViewportDraw {
   OrbitCamera camera;
   glm::vec3 ground_centre{0.0f};  // the grid is centred here (y ignored)
   float ground_half_size_m = 8.0f;
+  float grid_spacing_m = 1.0f;  // between major grid lines (see grid_spacing_for)
   glm::vec4 background{0.16f, 0.17f, 0.19f, 1.0f};
   std::vector<CharacterDraw> characters;  // opaque ones are drawn before ghosts
 };
+
+// Ground size and grid spacing for a character of this size (its largest extent, metres):
+// 1 m lines for people, 10 m for a 55 m creature, 0.1 m for a doll; the floor reaches at
+// least 8 m and five sizes out.
+float grid_spacing_for(float size_m);
+float ground_half_size_for(float size_m);
 
 class SceneRenderer {
  public:
@@ -36,17 +48,31 @@ class SceneRenderer {
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
-  // Loads bones.vert/.frag, ground.vert/.frag and shadow.vert from shader_dir and builds the
-  // meshes.
+  // Loads bones.vert/.frag, ground.vert/.frag, shadow.vert and skinned_mesh.vert/.frag from
+  // shader_dir and builds the meshes.
   Status init(const std::string& shader_dir);
   bool ready() const { return vao_sphere_ != 0; }
 
   // Clears the rectangle and draws the ground and the characters into it.
   void draw(const ViewportDraw& viewport);
 
-  // Triangles drawn by the last draw() calls since reset_stats(), for the frame-rate report.
+  // Triangles drawn by the draw() calls since reset_stats(), for the frame-rate report, and of
+  // them the skinned meshes'.
   long long triangles_drawn() const { return triangles_; }
-  void reset_stats() { triangles_ = 0; }
+  long long mesh_triangles_drawn() const { return mesh_triangles_; }
+  void reset_stats() { triangles_ = mesh_triangles_ = 0; }
+  // Frees the GPU copies of meshes no longer alive (once a frame is enough).
+  void collect_meshes() { meshes_.collect(); }
+
+  // Time spent in each part of draw() while profiling is on: every part ends with glFinish(),
+  // so that on software GL (where the CPU does the drawing) the wall time is the part's cost.
+  // Profiling slows drawing down; measure the frame rate with it off.
+  struct PartTimes {
+    double floor_ms = 0, shadows_ms = 0, meshes_ms = 0, bones_ms = 0;
+  };
+  void set_profiling(bool on) { profiling_ = on; }
+  const PartTimes& part_times() const { return part_times_; }
+  void reset_part_times() { part_times_ = {}; }
 
  private:
   struct Instance {
@@ -57,6 +83,8 @@ class SceneRenderer {
   };
   void append_character(const CharacterDraw& character);
   void draw_instances(const OrbitCamera& camera, const glm::mat4& view_projection);
+  void draw_mesh(const CharacterDraw& character, const OrbitCamera& camera,
+                 const glm::mat4& view_projection);
 
   ShaderProgram bones_;
   ShaderProgram ground_;
@@ -67,7 +95,10 @@ class SceneRenderer {
   int sphere_index_count_ = 0;
   std::vector<Instance> instances_;
   ContactShadows shadows_;
-  long long triangles_ = 0;
+  SkinnedMeshRenderer meshes_;
+  long long triangles_ = 0, mesh_triangles_ = 0;
+  bool profiling_ = false;
+  PartTimes part_times_;
 };
 
 }  // namespace styleerd::render

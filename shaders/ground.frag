@@ -1,5 +1,6 @@
 #version 330 core
-// Ground grid (1 m lines, 0.25 m minor lines, anti-aliased with screen derivatives), faded out
+// Ground grid (major lines every u_grid_spacing metres, minor ones at a quarter of it, 1 m and
+// 0.25 m for a human; anti-aliased with screen derivatives), faded out
 // towards the square's edge over the viewport's background. Two passes share this shader:
 //  - the ground pass (ground.vert) draws the floor, blended over the cleared background;
 //  - the shadow pass (shadow.vert) draws one rectangle per bone near the floor and writes the
@@ -14,6 +15,7 @@ uniform int u_shadow_pass;   // 0: ground pass, 1: shadow pass
 uniform vec4 u_background;   // the viewport's clear colour (what the ground pass blends over)
 uniform vec3 u_centre;
 uniform float u_half_size;
+uniform float u_grid_spacing;  // metres between major lines
 uniform vec3 u_ground_color;
 uniform vec3 u_line_color;
 
@@ -29,8 +31,8 @@ float grid_line(vec2 p, vec2 p_per_px, float spacing, float width_px) {
 void main() {
   vec2 p = v_world.xz;
   vec2 p_per_px = fwidth(p);
-  float major = grid_line(p, p_per_px, 1.0, 1.2);
-  float minor = grid_line(p, p_per_px, 0.25, 0.8) * 0.35;
+  float major = grid_line(p, p_per_px, u_grid_spacing, 1.2);
+  float minor = grid_line(p, p_per_px, 0.25 * u_grid_spacing, 0.8) * 0.35;
   vec3 color = mix(u_ground_color, u_line_color, max(major, minor));
   float edge = length(p - u_centre.xz) / u_half_size;
   float fade = 1.0 - smoothstep(0.6, 1.0, edge);

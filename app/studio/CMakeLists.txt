@@ -1,5 +1,5 @@
 # styleerd-studio: the editor. styleerd_studio_core holds what needs neither a window nor GL
-# (playback, alpha curve editing, demo walk, settings, scripts, labels, jobs) so unit tests
+# (playback, alpha curve editing, demo walk, settings, scripts, labels, jobs, undo) so unit tests
 # link it alone; the executable adds the Editor, the panels and main.cpp.
 add_library(styleerd_studio_core STATIC
   playback.cpp
@@ -10,6 +10,7 @@ add_library(styleerd_studio_core STATIC
   character.cpp
   job_queue.cpp
   stylize_settings.cpp
+  undo_history.cpp
 )
 target_include_directories(styleerd_studio_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_studio_core
@@ -22,6 +23,7 @@ add_executable(styleerd-studio
   editor_stylize.cpp
   editor_render.cpp
   editor_script.cpp
+  editor_undo.cpp
   panels/panels.cpp
   panels/menu_bar.cpp
   panels/keyboard_shortcuts.cpp

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/io/gltf/gltf_reader.h"
 #include "core/motion/forward_kinematics.h"
 
 namespace styleerd::studio {
@@ -77,10 +80,35 @@ Character make_character(Clip clip, std::string path) {
     height = std::max({extent.x, extent.y, extent.z});
   }
   // Thin enough to read the pose, thick enough to see at a distance.
-  c.bone_radius_m = std::clamp(0.02f * (height > 0.1f ? height : 1.7f), 0.005f, 0.2f);
+  c.size_m = height > 1e-3f ? height : 1.7f;
+  c.bone_radius_m = std::clamp(0.02f * (height > 0.1f ? height : 1.7f), 0.005f, 20.0f);
   c.clip = std::move(clip);
   c.path = std::move(path);
   return c;
+}
+
+void load_character_mesh(Character& c) {
+  c.mesh.reset();
+  c.mesh_problem.clear();
+  if (c.clip.source.format != SourceFormat::kGltf) return;
+  Result<SkinnedMesh> mesh = GltfReader::read_skinned_mesh(c.clip);
+  if (!mesh) {
+    c.mesh_problem = mesh.error();
+    return;
+  }
+  if (mesh->empty()) return;
+  c.mesh = std::make_shared<const SkinnedMesh>(std::move(mesh).value());
+}
+
+bool pose_character_mesh(const Character& c, const SkinnedMesh& mesh, int frame, glm::vec3 offset,
+                         std::vector<glm::mat4>& joint_world, std::vector<glm::mat4>& skinning) {
+  if (c.empty() || mesh.empty() || !mesh.fits(c.clip.skeleton)) return false;
+  joint_world.resize(static_cast<size_t>(c.clip.num_joints()));
+  skinning.resize(mesh.skin_joints.size());
+  joint_world_matrices(c.clip, std::clamp(frame, 0, c.num_frames() - 1), joint_world);
+  skinning_matrices(mesh, joint_world, glm::translate(glm::mat4(1.0f), c.offset_m + offset),
+                    skinning);
+  return true;
 }
 
 }  // namespace styleerd::studio

@@ -2,6 +2,7 @@
 // when the clip arrives, so drawing a frame is a lookup.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "core/motion/clip.h"
+#include "core/motion/skinned_mesh.h"
 
 namespace styleerd::studio {
 
@@ -25,7 +27,12 @@ struct Character {
   std::vector<int> parents;
   int display_root = 0;
   float bone_radius_m = 0.03f;
+  float size_m = 1.7f;  // largest extent of the first frame: frames the viewport, sizes the grid
   glm::vec3 offset_m{0.0f};  // added to every position when drawn (reference alignment)
+  // The file's skinned mesh (glTF with a skin), or null (BVH, no skin, or it failed to load:
+  // mesh_problem says why). Shared with characters on the same skeleton (the stylized clip).
+  std::shared_ptr<const SkinnedMesh> mesh;
+  std::string mesh_problem;
 
   bool empty() const { return clip.num_frames() == 0; }
   int num_frames() const { return clip.num_frames(); }
@@ -40,5 +47,17 @@ struct Character {
 
 // Builds the display data for a clip (bone radius from the rest height).
 Character make_character(Clip clip, std::string path);
+
+// Reads the skinned mesh of a character read from glTF (GltfReader::read_skinned_mesh) into
+// c.mesh; on failure c.mesh stays null and c.mesh_problem names the file and the problem.
+// Nothing happens for other sources or files without a skinned mesh.
+void load_character_mesh(Character& c);
+
+// Fills `skinning` with the mesh's skinning matrices at a frame (`joint_world` is scratch of
+// num_joints entries), with the character's offset_m plus `offset` applied. Both buffers are
+// resized, so they allocate only while they grow. False when c has no mesh that fits its
+// skeleton.
+bool pose_character_mesh(const Character& c, const SkinnedMesh& mesh, int frame, glm::vec3 offset,
+                         std::vector<glm::mat4>& joint_world, std::vector<glm::mat4>& skinning);
 
 }  // namespace styleerd::studio

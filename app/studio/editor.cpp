@@ -47,6 +47,23 @@ void EditorState::info(std::string text) {
   while (messages.size() > kMaxMessages) messages.pop_front();
 }
 
+void EditorState::warn(std::string text) {
+  messages.push_back({Message::Level::kWarning, std::move(text)});
+  while (messages.size() > kMaxMessages) messages.pop_front();
+}
+
+const char* body_display_name(BodyDisplay display) {
+  switch (display) {
+    case BodyDisplay::kMesh:
+      return "mesh";
+    case BodyDisplay::kMeshAndBones:
+      return "mesh+bones";
+    case BodyDisplay::kBones:
+      return "bones";
+  }
+  return "mesh";
+}
+
 void EditorState::error(std::string text) {
   popup_error = text;
   messages.push_back({Message::Level::kError, std::move(text)});
@@ -111,9 +128,11 @@ Status Editor::init(const EditorOptions& options) {
                                    false);
   }
   load_model(model);
+  restore_session();
 
+  // No file: the demo walk, for scripts too (a script's `open` replaces it).
   if (options.files.empty()) {
-    if (script_.empty()) open_demo();
+    open_demo();
   } else {
     for (const std::string& f : options.files) open_file(f);
   }
@@ -123,6 +142,7 @@ Status Editor::init(const EditorOptions& options) {
 void Editor::begin_frame(double dt_seconds) {
   const int applied = jobs_.drain();
   pending_jobs_ = std::max(0, pending_jobs_ - applied);
+  take_in_background_changes();
 
   if (script_play_frames_ > 0) {
     // Scripts step one clip frame per rendered frame, so results do not depend on speed.
@@ -161,8 +181,15 @@ void Editor::begin_frame(double dt_seconds) {
 }
 
 void Editor::process_requests() {
+  for (const std::string& label : state_.clipped_labels) {
+    if (std::find(clipped_seen_.begin(), clipped_seen_.end(), label) == clipped_seen_.end())
+      clipped_seen_.push_back(label);
+  }
   Requests r = std::move(state_.requests);
   state_.requests = Requests{};
+  // The window belongs to main.cpp, which reads these after the frame.
+  state_.requests.window_width = r.window_width;
+  state_.requests.window_height = r.window_height;
   if (r.open_demo) open_demo();
   for (const std::string& path : r.open_files) open_file(path);
   if (r.use_detected_labels && apply_detected_labels()) r.reprepare = true;
@@ -178,7 +205,35 @@ void Editor::process_requests() {
     state_.requests.screenshot = r.screenshot;  // taken in end_frame, after ImGui drew
   }
   if (r.frame_camera) frame_camera();
+  if (r.cancel_export && frame_export_.active) {
+    // Frames already handed to the worker are finished; none is started after this.
+    frame_export_.end = frame_export_.next;
+    frame_export_.total = frame_export_.next - frame_export_.first;
+    frame_export_.cancelled = true;
+  }
+  if (r.undo) undo();
+  if (r.redo) redo();
   if (r.quit) quit_ = true;
+  record_edits();
+}
+
+void Editor::restore_session() {
+  const Settings& saved = state_.settings;
+  StyleSettings& st = state_.style;
+  auto index = [](const std::vector<std::string>& names, const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  };
+  if (const int a = index(st.styles, saved.style_a); a >= 0) st.style_a = a;
+  st.style_b = index(st.styles, saved.style_b);
+  st.alpha = saved.alpha;
+  st.mix = saved.mix;
+  state_.playback.set_speed(saved.speed);
+  for (BodyDisplay d : {BodyDisplay::kMesh, BodyDisplay::kMeshAndBones, BodyDisplay::kBones})
+    if (saved.body_display == body_display_name(d)) state_.body_display = d;
+  state_.camera.yaw_rad = saved.camera_yaw_rad;
+  state_.camera.pitch_rad = saved.camera_pitch_rad;
+  session_zoom_ = saved.camera_zoom;
 }
 
 void Editor::drop_files(const std::vector<std::string>& paths) {
@@ -201,6 +256,7 @@ void Editor::open_file(const std::string& path) {
       error = path + ": " + problem;
     } else {
       character = make_character(std::move(clip).value(), path);
+      load_character_mesh(character);
     }
     jobs_.post([this, path, error, c = std::move(character)]() mutable {
       state_.loading = false;
@@ -210,8 +266,13 @@ void Editor::open_file(const std::string& path) {
         return;
       }
       state_.settings.add_recent(path);
+      const std::string problem = c.mesh_problem;
+      const bool has_mesh = c.mesh != nullptr;
+      const size_t triangles = has_mesh ? c.mesh->num_triangles() : 0;
       set_input(std::move(c), fs::path(path).stem().string());
-      state_.info("Opened " + path);
+      state_.info("Opened " + path +
+                  (has_mesh ? " (skinned mesh, " + std::to_string(triangles) + " triangles)" : ""));
+      if (!problem.empty()) state_.warn("Drawing bones only: " + problem);
     });
   });
 }
@@ -276,12 +337,16 @@ void Editor::load_reference(const std::string& path) {
     Result<Clip> clip = read_motion(path);
     std::string error = clip ? "" : clip.error();
     Character c;
-    if (clip && clip->num_frames() > 0) c = make_character(std::move(clip).value(), path);
+    if (clip && clip->num_frames() > 0) {
+      c = make_character(std::move(clip).value(), path);
+      load_character_mesh(c);
+    }
     jobs_.post([this, path, error, c = std::move(c)]() mutable {
       if (!error.empty()) {
         state_.error("Cannot open reference " + error);
         return;
       }
+      if (!c.mesh_problem.empty()) state_.warn("Reference drawn as bones: " + c.mesh_problem);
       state_.reference = std::move(c);
       auto it = std::find(state_.reference_files.begin(), state_.reference_files.end(), path);
       if (it != state_.reference_files.end())
@@ -322,6 +387,21 @@ void Editor::shutdown(int window_width, int window_height) {
   state_.settings.browser_folder = state_.browser.folder;
   state_.settings.follow_root = state_.follow_root;
   state_.settings.overlay = state_.overlay;
+  const StyleSettings& st = state_.style;
+  auto name = [](const std::vector<std::string>& names, int i) {
+    return i >= 0 && i < static_cast<int>(names.size()) ? names[static_cast<size_t>(i)]
+                                                        : std::string();
+  };
+  state_.settings.style_a = name(st.styles, st.style_a);
+  state_.settings.style_b = name(st.styles, st.style_b);
+  state_.settings.alpha = st.alpha;
+  state_.settings.mix = st.mix;
+  state_.settings.speed = state_.playback.speed();
+  state_.settings.body_display = body_display_name(state_.body_display);
+  state_.settings.camera_yaw_rad = state_.camera.yaw_rad;
+  state_.settings.camera_pitch_rad = state_.camera.pitch_rad;
+  state_.settings.camera_zoom =
+      framed_distance_m_ > 0.0f ? state_.camera.distance_m / framed_distance_m_ : 1.0f;
   state_.settings.window_width = window_width;
   state_.settings.window_height = window_height;
   const std::string dir = config_dir();

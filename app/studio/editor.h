@@ -7,15 +7,18 @@
 // the queue and are applied in begin_frame().
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app/studio/editor_state.h"
 #include "app/studio/job_queue.h"
 #include "app/studio/script.h"
+#include "app/studio/undo_history.h"
 #include "core/model/stylizer.h"
 #include "core/pipeline/stylize_pipeline.h"
 #include "render/offscreen_target.h"
@@ -58,6 +61,9 @@ class Editor {
   void end_frame(int framebuffer_width, int framebuffer_height, float scale);
 
   bool should_quit() const { return quit_; }
+  // While `measure-fps` times the parts of a frame: main.cpp times ImGui's draw too.
+  bool profiling() const { return profile_frames_ > 0; }
+  void add_imgui_ms(double ms) { profile_.imgui_ms += ms; }
   int exit_code() const { return exit_code_; }
   // Saves settings (and writes the status file when asked for).
   void shutdown(int window_width, int window_height);
@@ -66,6 +72,7 @@ class Editor {
   // Files and references (editor.cpp).
   void open_file(const std::string& path);
   void open_demo();
+  void restore_session();  // the last session's styles, alpha, mix, speed, display, camera
   void set_input(Character input, const std::string& name);
   void rescan_references();
   void load_reference(const std::string& path);
@@ -83,11 +90,20 @@ class Editor {
   void reset_online();
   void run_online();
   // Drawing (editor_render.cpp).
-  void draw_scene(int x, int y, int width, int height, bool export_mode);
+  // The three viewports side by side in the rectangle, or only viewport `only` (0-2) filling it.
+  void draw_scene(int x, int y, int width, int height, bool export_mode, int only = -1);
   void start_frame_export(const std::string& folder, const std::string& format, int count);
   void continue_frame_export();
   void write_screenshot(const std::string& path, int width, int height);
   void frame_camera();
+  // Undo and redo (editor_undo.cpp).
+  EditSnapshot edit_snapshot() const;
+  void restore_settings(const EditSnapshot& snapshot);
+  void restore_snapshot(const EditSnapshot& snapshot);
+  void take_in_background_changes();  // after the job results, before the panels
+  void record_edits();                // after the panels' requests
+  void undo();
+  void redo();
   // Scripts (editor_script.cpp).
   void step_script();
   bool script_waiting() const;
@@ -121,27 +137,51 @@ class Editor {
   bool restylize_after_prepare_ = false;  // jobs whose results have not been applied yet
   int input_generation_ = 0;              // bumped by set_input, to drop stale detections
 
+  float framed_distance_m_ = 0.0f;  // the camera distance the last framing chose
+  float session_zoom_ = 1.0f;       // the saved zoom, applied at the first framing
+
+  UndoHistory history_;
+  std::optional<EditSnapshot> pending_restore_;  // settings to restore once its clip is open
+
   // Frame export.
   struct FrameExport {
     bool active = false;
     std::string folder, format;
-    int next = 0, total = 0, written = 0;
+    int first = 0, next = 0, end = 0;  // frames [first, end); [next, end) still to draw
+    int total = 0, written = 0;
+    int viewport = -1;  // -1: all three side by side
+    bool cancelled = false;
     int width = 0, height = 0;
     std::string error;
   } frame_export_;
   std::vector<float> export_rgba_, export_depth_;
+  struct DrawnViewport {
+    int x_px = 0, width_px = 0;      // in the drawn rectangle
+    float depth_a = 0, depth_b = 0;  // projection[2][2], [3][2]
+    bool drawn = false;
+  };
+  std::array<DrawnViewport, 3> drawn_viewports_;
+  // Scratch for posing skinned meshes (sized once per rig, reused every frame).
+  std::vector<glm::mat4> joint_world_, skinning_, ghost_skinning_;
 
   // Script.
   std::vector<ScriptCommand> script_;
   size_t script_pc_ = 0;
   int script_play_frames_ = 0;
   int frames_rendered_ = 0;
+  long long last_mesh_triangles_ = 0;      // skinned-mesh triangles in the last window frame
+  std::vector<std::string> clipped_seen_;  // every label found cut off during the run
   int script_failures_ = 0;
   bool screenshot_pending_ = false;
   int measure_frames_ = 0;
   std::chrono::steady_clock::time_point measure_start_;
   int measure_total_ = 0;
   double measured_fps_ = 0.0;
+  int profile_frames_ = 0;
+  struct Profile {
+    double skinning_ms = 0, imgui_ms = 0;
+  } profile_;
+  std::array<double, 6> measured_parts_ms_{};
 
   // Frame-rate meter.
   std::chrono::steady_clock::time_point fps_window_start_;

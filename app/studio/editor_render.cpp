@@ -1,5 +1,6 @@
 // The Editor's drawing side: the three viewports, screenshots and frame exports.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +20,11 @@ const glm::vec4 kReferenceColor(0.40f, 0.82f, 0.48f, 1.0f);
 const glm::vec4 kGhostColor(0.55f, 0.68f, 0.95f, 0.30f);
 constexpr int kGapPx = 2;
 
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
 render::CharacterDraw draw_of(const Character& c, int frame, glm::vec4 color) {
   render::CharacterDraw d;
   d.world_positions = c.positions(frame);
@@ -30,12 +36,14 @@ render::CharacterDraw draw_of(const Character& c, int frame, glm::vec4 color) {
 
 }  // namespace
 
-void Editor::draw_scene(int x, int y, int width, int height, bool export_mode) {
+void Editor::draw_scene(int x, int y, int width, int height, bool export_mode, int only) {
   const double t = state_.playback.time_seconds();
-  const int column = std::max(1, (width - 2 * kGapPx) / 3);
+  const int column = only >= 0 ? std::max(1, width) : std::max(1, (width - 2 * kGapPx) / 3);
+  const float base_size = state_.input.empty() ? 1.7f : state_.input.size_m;
   for (int i = 0; i < 3; ++i) {
+    if (only >= 0 && i != only) continue;
     render::ViewportDraw v;
-    v.x_px = x + i * (column + kGapPx);
+    v.x_px = only >= 0 ? x : x + i * (column + kGapPx);
     v.y_px = y;
     v.width_px = column;
     v.height_px = height;
@@ -72,12 +80,26 @@ void Editor::draw_scene(int x, int y, int width, int height, bool export_mode) {
       offset = glm::vec3(a.x - b.x, 0.0f, a.z - b.z);
     }
     std::vector<glm::vec3> shifted;
+    const bool want_mesh = state_.body_display != BodyDisplay::kBones;
+    const bool want_bones = state_.body_display != BodyDisplay::kMesh;
     if (c && !c->empty()) {
       render::CharacterDraw d = draw_of(*c, frame, color);
       if (offset != glm::vec3(0.0f)) {
         shifted.assign(d.world_positions.begin(), d.world_positions.end());
         for (glm::vec3& p : shifted) p += offset;
         d.world_positions = shifted;
+      }
+      // The stylized clip lies on the input's skeleton: it wears the input's mesh.
+      std::shared_ptr<const SkinnedMesh> mesh = c->mesh;
+      if (!mesh && i == 1) mesh = state_.input.mesh;
+      const auto skin_start = std::chrono::steady_clock::now();
+      const bool posed = want_mesh && mesh &&
+                         pose_character_mesh(*c, *mesh, frame, offset, joint_world_, skinning_);
+      if (profiling()) profile_.skinning_ms += ms_since(skin_start);
+      if (posed) {
+        d.mesh = std::move(mesh);
+        d.skinning = skinning_;
+        d.draw_bones = want_bones;
       }
       if (state_.follow_root && !d.world_positions.empty()) {
         const glm::vec3 root = d.world_positions[static_cast<size_t>(c->display_root)];
@@ -87,10 +109,35 @@ void Editor::draw_scene(int x, int y, int width, int height, bool export_mode) {
       v.characters.push_back(d);
     }
     if (i == 1 && state_.overlay && !state_.input.empty()) {
-      v.characters.push_back(draw_of(state_.input, state_.input.frame_at(t, false), kGhostColor));
+      const int ghost_frame = state_.input.frame_at(t, false);
+      render::CharacterDraw d = draw_of(state_.input, ghost_frame, kGhostColor);
+      const auto skin_start = std::chrono::steady_clock::now();
+      const bool posed = want_mesh && state_.input.mesh &&
+                         pose_character_mesh(state_.input, *state_.input.mesh, ghost_frame,
+                                             glm::vec3(0.0f), joint_world_, ghost_skinning_);
+      if (profiling()) profile_.skinning_ms += ms_since(skin_start);
+      if (posed) {
+        d.mesh = state_.input.mesh;
+        d.skinning = ghost_skinning_;
+        d.draw_bones = want_bones;
+      }
+      v.characters.push_back(d);
     }
+    // Each viewport frames its own character: the shared camera is set for the input, and a
+    // character of another size is seen from proportionally further, over a grid of its scale.
+    const float size = c && !c->empty() ? c->size_m : base_size;
+    const float k = size / base_size;
+    v.camera.distance_m *= k;
+    v.camera.target.y *= k;
+    v.ground_half_size_m = render::ground_half_size_for(size);
+    v.grid_spacing_m = render::grid_spacing_for(size);
     v.ground_centre = v.camera.target;
     renderer_.draw(v);
+    // What a frame export needs to turn this viewport's depth into metres.
+    const glm::mat4 projection =
+        v.camera.projection(static_cast<float>(column) / static_cast<float>(std::max(height, 1)));
+    drawn_viewports_[static_cast<size_t>(i)] = {v.x_px - x, column, projection[2][2],
+                                                projection[3][2], true};
   }
 }
 
@@ -99,12 +146,15 @@ void Editor::render_viewports(int framebuffer_width, int framebuffer_height, flo
   glViewport(0, 0, framebuffer_width, framebuffer_height);
   glClearColor(0.09f, 0.09f, 0.10f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  renderer_.collect_meshes();
+  renderer_.reset_stats();
   const ViewportLayout& l = state_.layout;
   const int x = static_cast<int>(std::lround(l.x * scale));
   const int w = static_cast<int>(std::lround(l.width * scale));
   const int h = static_cast<int>(std::lround(l.height * scale));
   const int y = framebuffer_height - static_cast<int>(std::lround((l.y + l.height) * scale));
   if (w > 16 && h > 16) draw_scene(x, y, w, h, false);
+  last_mesh_triangles_ = renderer_.mesh_triangles_drawn();
   ++frames_rendered_;
 }
 
@@ -131,11 +181,28 @@ void Editor::frame_camera() {
   const Character& c = state_.input;
   if (c.empty()) return;
   glm::vec3 lo, hi;
-  c.frame_bounds(c.frame_at(state_.playback.time_seconds(), false), lo, hi);
+  const int frame = c.frame_at(state_.playback.time_seconds(), false);
+  c.frame_bounds(frame, lo, hi);
+  // The mesh reaches past the joints (the top of the head, the hands): frame its vertices.
+  if (c.mesh && pose_character_mesh(c, *c.mesh, frame, glm::vec3(0.0f), joint_world_, skinning_)) {
+    for (const MeshPrimitive& p : c.mesh->primitives) {
+      for (size_t v = 0; v < p.num_vertices(); ++v) {
+        const glm::vec3 q = skin_position(p, v, skinning_);
+        lo = glm::min(lo, q);
+        hi = glm::max(hi, q);
+      }
+    }
+  }
   lo.y = std::min(lo.y, 0.0f);
   state_.camera.frame(lo, hi);
   // Three tall viewports side by side: leave some room around the character.
   state_.camera.distance_m *= 1.15f;
+  framed_distance_m_ = state_.camera.distance_m;
+  // The last session's zoom, once (framing again means the user wants the fit).
+  state_.camera.distance_m =
+      std::clamp(framed_distance_m_ * session_zoom_, render::OrbitCamera::kMinDistance,
+                 render::OrbitCamera::kMaxDistance);
+  session_zoom_ = 1.0f;
 }
 
 void Editor::start_frame_export(const std::string& folder, const std::string& format, int count) {
@@ -156,9 +223,18 @@ void Editor::start_frame_export(const std::string& folder, const std::string& fo
   frame_export_.active = true;
   frame_export_.folder = folder;
   frame_export_.format = format;
-  frame_export_.total =
-      count > 0 ? std::min(count, state_.playback.num_frames()) : state_.playback.num_frames();
-  frame_export_.width = std::max(64, static_cast<int>(state_.layout.width * scale));
+  // The chosen range (Export panel, `export-range`), or the first `count` frames of it.
+  const int n = state_.playback.num_frames();
+  const ExportSettings& settings = state_.export_settings;
+  const int first = std::clamp(settings.first_frame, 0, std::max(0, n - 1));
+  const int last = settings.last_frame < 0 ? n - 1 : std::clamp(settings.last_frame, first, n - 1);
+  frame_export_.first = frame_export_.next = first;
+  frame_export_.end = count > 0 ? std::min(first + count, last + 1) : last + 1;
+  frame_export_.total = frame_export_.end - first;
+  frame_export_.viewport = settings.viewport;
+  const float width_px = state_.layout.width * scale;
+  frame_export_.width = std::max(
+      64, static_cast<int>(settings.viewport >= 0 ? (width_px - 2 * kGapPx) / 3 : width_px));
   frame_export_.height = std::max(64, static_cast<int>(state_.layout.height * scale));
   if (Status s = offscreen_.resize(frame_export_.width, frame_export_.height); !s) {
     state_.error("Cannot export frames: " + s.error());
@@ -172,13 +248,14 @@ void Editor::start_frame_export(const std::string& folder, const std::string& fo
 
 void Editor::continue_frame_export() {
   FrameExport& fe = frame_export_;
-  if (fe.next >= fe.total) {
+  if (fe.next >= fe.end) {
     // Wait for the writes still queued on the worker.
     if (fe.written + (fe.error.empty() ? 0 : 1) >= fe.total || !fe.error.empty()) {
       fe.active = false;
       state_.progress = {};
       if (fe.error.empty()) {
-        state_.info("Exported " + std::to_string(fe.total) + " frames to " + fe.folder);
+        state_.info((fe.cancelled ? "Frame export cancelled: " : "Exported ") +
+                    std::to_string(fe.total) + " frames to " + fe.folder);
       } else {
         state_.error("Frame export failed: " + fe.error);
         ++script_failures_;
@@ -190,19 +267,32 @@ void Editor::continue_frame_export() {
   const int k = fe.next++;
   state_.playback.seek_frame(k);
   offscreen_.bind();
-  draw_scene(0, 0, fe.width, fe.height, true);
+  // The whole target first: the separators between viewports are transparent and infinitely
+  // far, like everywhere else nothing is drawn.
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(0, 0, fe.width, fe.height);
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClearDepth(1.0);
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  for (DrawnViewport& d : drawn_viewports_) d.drawn = false;
+  draw_scene(0, 0, fe.width, fe.height, true, fe.viewport);
   offscreen_.read(export_rgba_, export_depth_);
   render::OffscreenTarget::unbind();
 
-  // Depth to metres along the view axis (OpenGL perspective, window depth in [0, 1]).
-  const float aspect =
-      static_cast<float>(std::max(1, (fe.width - 2 * kGapPx) / 3)) / static_cast<float>(fe.height);
-  const glm::mat4 p = state_.camera.projection(aspect);
-  const float a = p[2][2], b = p[3][2];
-  std::vector<float> depth_m(export_depth_.size());
-  for (size_t i = 0; i < depth_m.size(); ++i) {
-    const float d = export_depth_[i];
-    depth_m[i] = d >= 1.0f ? std::numeric_limits<float>::infinity() : b / ((2.0f * d - 1.0f) + a);
+  // Depth to metres along each viewport's view axis (OpenGL perspective, window depth in
+  // [0, 1]; every viewport has its own camera distance, so its own near and far planes).
+  std::vector<float> depth_m(export_depth_.size(), std::numeric_limits<float>::infinity());
+  const size_t row = static_cast<size_t>(fe.width);
+  for (const DrawnViewport& v : drawn_viewports_) {
+    if (!v.drawn) continue;
+    for (size_t y = 0; y < static_cast<size_t>(fe.height); ++y) {
+      for (int x = std::max(0, v.x_px); x < std::min(fe.width, v.x_px + v.width_px); ++x) {
+        const size_t i = y * row + static_cast<size_t>(x);
+        const float d = export_depth_[i];
+        if (d < 1.0f) depth_m[i] = v.depth_b / ((2.0f * d - 1.0f) + v.depth_a);
+      }
+    }
   }
   char name[64];
   std::snprintf(name, sizeof(name), "frame_%05d.%s", k, fe.format.c_str());

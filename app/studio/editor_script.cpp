@@ -23,7 +23,8 @@ int find_name(const std::vector<std::string>& names, const std::string& name) {
 bool Editor::busy() const {
   return pending_jobs_ > 0 || !state_.requests.open_files.empty() || state_.loading ||
          state_.model.preparing || state_.model.stylizing || frame_export_.active ||
-         screenshot_pending_ || script_play_frames_ > 0 || measure_frames_ > 0;
+         screenshot_pending_ || script_play_frames_ > 0 || measure_frames_ > 0 ||
+         profile_frames_ > 0;
 }
 
 bool Editor::script_waiting() const { return busy() || frames_rendered_ < 3; }
@@ -33,9 +34,32 @@ void Editor::step_script() {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - measure_start_).count();
     measured_fps_ = seconds > 0 ? measure_total_ / seconds : 0.0;
-    std::printf("render rate: %.1f fps over %d frames (window %dx%d, 3 viewports)\n", measured_fps_,
-                measure_total_, state_.settings.window_width, state_.settings.window_height);
+    const int meshes = (state_.input.mesh ? 1 : 0) + (state_.reference.mesh ? 1 : 0) +
+                       (state_.input.mesh && !state_.stylized.empty() ? 1 : 0);
+    std::printf(
+        "render rate: %.1f fps over %d frames (window %.0fx%.0f, 3 viewports, %d skinned "
+        "meshes, %lld mesh triangles a frame)\n",
+        measured_fps_, measure_total_, state_.layout.width + state_.settings.side_panel_width,
+        state_.layout.y + state_.layout.height + state_.settings.timeline_height, meshes,
+        last_mesh_triangles_);
     std::fflush(stdout);
+    // Then as many frames again with each part timed (glFinish after each: slower).
+    profile_frames_ = measure_total_ + 1;
+    profile_ = {};
+    renderer_.reset_part_times();
+    renderer_.set_profiling(true);
+  } else if (profile_frames_ > 0 && --profile_frames_ == 0) {
+    renderer_.set_profiling(false);
+    const render::SceneRenderer::PartTimes& t = renderer_.part_times();
+    const double n = std::max(1, measure_total_);
+    std::printf(
+        "frame parts, ms a frame (each part finished with glFinish): skinning matrices %.2f, "
+        "floor %.2f, contact shadows %.2f, meshes %.2f, bones %.2f, ImGui %.2f\n",
+        profile_.skinning_ms / n, t.floor_ms / n, t.shadows_ms / n, t.meshes_ms / n, t.bones_ms / n,
+        profile_.imgui_ms / n);
+    std::fflush(stdout);
+    measured_parts_ms_ = {profile_.skinning_ms / n, t.floor_ms / n, t.shadows_ms / n,
+                          t.meshes_ms / n,          t.bones_ms / n, profile_.imgui_ms / n};
   }
   if (script_.empty() || quit_) return;
   // One command per frame at most, once earlier work has finished, so every command sees the
@@ -104,6 +128,16 @@ void Editor::step_script() {
   } else if (c.verb == "online") {
     s.online = on;
     state_.requests.online_changed = true;
+  } else if (c.verb == "display") {
+    if (arg == "mesh") {
+      state_.body_display = BodyDisplay::kMesh;
+    } else if (arg == "mesh+bones") {
+      state_.body_display = BodyDisplay::kMeshAndBones;
+    } else if (arg == "bones") {
+      state_.body_display = BodyDisplay::kBones;
+    } else {
+      fail("unknown display '" + arg + "' (mesh, mesh+bones or bones)");
+    }
   } else if (c.verb == "overlay") {
     state_.overlay = on;
   } else if (c.verb == "follow") {
@@ -147,6 +181,24 @@ void Editor::step_script() {
     } else {
       fail("unknown window '" + arg + "' (browser, export or log)");
     }
+  } else if (c.verb == "export-range") {
+    state_.export_settings.first_frame = std::max(0, static_cast<int>(c.number(0)));
+    state_.export_settings.last_frame = std::max(-1, static_cast<int>(c.number(1)));
+  } else if (c.verb == "export-view") {
+    const char* names[] = {"all", "input", "stylized", "reference"};
+    const auto it = std::find(std::begin(names), std::end(names), arg);
+    if (it == std::end(names)) {
+      fail("unknown view '" + arg + "' (all, input, stylized or reference)");
+      return;
+    }
+    state_.export_settings.viewport = static_cast<int>(it - std::begin(names)) - 1;
+  } else if (c.verb == "window") {
+    state_.requests.window_width = static_cast<int>(c.number(0));
+    state_.requests.window_height = static_cast<int>(c.number(1));
+  } else if (c.verb == "undo") {
+    state_.requests.undo = true;
+  } else if (c.verb == "redo") {
+    state_.requests.redo = true;
   } else if (c.verb == "quit") {
     quit_ = true;
     exit_code_ = script_failures_ > 0 ? 1 : 0;
@@ -179,10 +231,23 @@ void Editor::write_status_file() const {
   j["errors"] = errors;
   j["last_error"] = last_error;
   j["stylized_frames"] = state_.stylized.num_frames();
+  j["body_display"] = body_display_name(state_.body_display);
+  j["input_mesh_triangles"] = state_.input.mesh ? state_.input.mesh->num_triangles() : 0;
+  j["input_mesh_problem"] = state_.input.mesh_problem;
+  j["mesh_triangles_drawn"] = last_mesh_triangles_;
+  j["alpha"] = labels.alpha;
+  j["style_a"] = label(labels.styles, labels.style_a);
+  j["undo_steps"] = history_.num_undo();
+  j["redo_steps"] = history_.num_redo();
+  j["undo_label"] = history_.undo_label();
+  j["clipped_labels"] = clipped_seen_;
   j["online_frames"] = state_.online_frames_done;
   j["reference"] = state_.reference.path;
   j["reference_folder"] = state_.reference_folder;
   j["measured_fps"] = measured_fps_;
+  j["measured_parts_ms"] = {{"skinning", measured_parts_ms_[0]}, {"floor", measured_parts_ms_[1]},
+                            {"shadows", measured_parts_ms_[2]},  {"meshes", measured_parts_ms_[3]},
+                            {"bones", measured_parts_ms_[4]},    {"imgui", measured_parts_ms_[5]}};
   j["script_failures"] = script_failures_;
   j["last_stylize_ms"] = state_.model.last_stylize_ms;
   j["online_mean_ms"] = state_.model.online_mean_ms;

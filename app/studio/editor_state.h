@@ -17,7 +17,7 @@
 namespace styleerd::studio {
 
 struct Message {
-  enum class Level { kInfo, kError };
+  enum class Level { kInfo, kWarning, kError };
   Level level = Level::kInfo;
   std::string text;
 };
@@ -37,7 +37,11 @@ struct Requests {
   int export_frames_count = 0;               // 0: every frame, else the first N
   std::optional<std::string> screenshot;     // .png of the whole window
   bool frame_camera = false;
+  bool undo = false;  // Ctrl+Z, Edit > Undo
+  bool redo = false;  // Ctrl+Shift+Z, Ctrl+Y, Edit > Redo
   bool online_changed = false;
+  bool cancel_export = false;               // stop a frame export (the frames written so far stay)
+  int window_width = 0, window_height = 0;  // > 0: resize the window (scripts' `window`)
   bool quit = false;
 };
 
@@ -93,11 +97,23 @@ struct ExportProgress {
   float fraction = 0.0f;
 };
 
+// What Export > frames writes: a frame range and one viewport or all three side by side.
+struct ExportSettings {
+  int first_frame = 0;
+  int last_frame = -1;  // inclusive; -1: the clip's last
+  int viewport = -1;    // -1: all three side by side, 0 input, 1 stylized, 2 reference
+};
+
 struct ViewportLayout {
   // Window areas in ImGui coordinates (pixels, origin top-left).
   float menu_height = 0.0f;
   float x = 0, y = 0, width = 0, height = 0;  // the three viewports together
 };
+
+// How characters are drawn: the file's skinned mesh (where it has one), the mesh with the bones
+// showing through, or the bones (capsules) alone. Characters without a mesh always show bones.
+enum class BodyDisplay { kMesh, kMeshAndBones, kBones };
+const char* body_display_name(BodyDisplay display);  // "mesh", "mesh+bones", "bones"
 
 struct EditorState {
   // Documents.
@@ -113,6 +129,7 @@ struct EditorState {
   render::OrbitCamera camera;
   bool follow_root = true;
   bool overlay = false;
+  BodyDisplay body_display = BodyDisplay::kMesh;
   bool show_log = false;
   bool show_export = false;
 
@@ -126,15 +143,20 @@ struct EditorState {
   Settings settings;
   FileBrowser browser;
   ExportProgress progress;
+  ExportSettings export_settings;
   std::deque<Message> messages;  // newest last, at most kMaxMessages
   static constexpr size_t kMaxMessages = 200;
   std::string popup_error;  // shown in a modal until dismissed
 
   ViewportLayout layout;
   double render_fps = 0.0;  // measured over the last second
+  bool ui_active = false;   // a control is held (a drag in progress): no undo step yet
+  std::vector<std::string> clipped_labels;  // this frame's text that did not fit (check_fit)
+  std::string undo_label, redo_label;       // the steps Edit > Undo / Redo would take ("": none)
   Requests requests;
 
   void info(std::string text);
+  void warn(std::string text);   // in the log and the status line, no popup
   void error(std::string text);  // also raises the popup
 };
 

@@ -16,6 +16,7 @@
 
 #include "app/studio/editor.h"
 #include "app/studio/panels/panels.h"
+#include "render/gl.h"
 
 namespace {
 
@@ -141,6 +142,10 @@ int main(int argc, char** argv) {
     ImGui::NewFrame();
     styleerd::studio::draw_panels(editor.state());
     editor.process_requests();
+    if (auto& r = editor.state().requests; r.window_width > 0 && r.window_height > 0) {
+      glfwSetWindowSize(window, r.window_width, r.window_height);
+      r.window_width = r.window_height = 0;
+    }
     ImGui::Render();
 
     int fb_width = 0, fb_height = 0, win_width = 0, win_height = 0;
@@ -148,7 +153,17 @@ int main(int argc, char** argv) {
     glfwGetWindowSize(window, &win_width, &win_height);
     const float scale = win_width > 0 ? static_cast<float>(fb_width) / win_width : 1.0f;
     editor.render_viewports(fb_width, fb_height, scale);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (editor.profiling()) {
+      glFinish();
+      const auto start = std::chrono::steady_clock::now();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      glFinish();
+      editor.add_imgui_ms(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
+    } else {
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    }
     editor.end_frame(fb_width, fb_height, scale);
     glfwSwapBuffers(window);
   }

@@ -26,6 +26,7 @@ const std::map<std::string, Args>& verbs() {
       {"curve-key", Args::kTwoNumbers},
       {"curve", Args::kOnOff},
       {"online", Args::kOnOff},
+      {"display", Args::kWord},
       {"overlay", Args::kOnOff},
       {"follow", Args::kOnOff},
       {"loop", Args::kOnOff},
@@ -39,8 +40,13 @@ const std::map<std::string, Args>& verbs() {
       {"screenshot", Args::kPath},
       {"export", Args::kPath},
       {"export-frames", Args::kPathAndWord},
+      {"export-range", Args::kTwoNumbers},
+      {"export-view", Args::kWord},
       {"measure-fps", Args::kNumber},
+      {"window", Args::kTwoNumbers},
       {"show", Args::kWord},
+      {"undo", Args::kNone},
+      {"redo", Args::kNone},
       {"quit", Args::kNone},
   };
   return kVerbs;
@@ -136,6 +142,10 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
         if (!count.empty()) c.args.push_back(count);
         break;
       }
+    }
+    if (c.verb == "window" &&
+        (c.number(0) < 320 || c.number(1) < 240 || c.number(0) > 8192 || c.number(1) > 8192)) {
+      return Error{where + "'window' needs a width and height from 320x240 to 8192x8192"};
     }
     if ((c.verb == "play" || c.verb == "measure-fps" || c.verb == "seek") && c.number(0) < 0) {
       return Error{where + "'" + c.verb + "' needs a count >= 0"};

@@ -11,6 +11,7 @@
 //   curve-key SECONDS X     add an alpha key (turns the curve on)   curve off
 //   online on|off           stream frame by frame while playing
 //   overlay on|off          follow on|off               loop on|off     speed X
+//   display mesh|mesh+bones|bones   how characters are drawn (a mesh where the file has one)
 //   reference-folder PATH   reference PATH (a clip for the Reference viewport)
 //   seek FRAME              play N                      (N clip frames, one per rendered frame)
 //   wait                    until background work (load, stylize, export) is done
@@ -18,8 +19,12 @@
 //   export PATH             the stylized clip on its source skeleton (.bvh, .gltf, .glb)
 //   export-frames DIR png|exr [N]   frames of the viewports as images in DIR (all, or the
 //                           first N)
+//   export-range FIRST LAST frames the next export-frames writes (LAST -1: the clip's last)
+//   export-view all|input|stylized|reference   the viewports it shows
 //   measure-fps N           render N frames as fast as possible and print the rate
+//   window W H              resize the window (pixels; the screenshots' size follows)
 //   show browser|export|log open a window (for screenshots of the panels)
+//   undo / redo             as Ctrl+Z / Ctrl+Shift+Z
 //   quit
 //
 // Commands that take a path use the rest of the line, so paths may contain spaces.

@@ -1,11 +1,13 @@
 #include "app/studio/settings.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
+#include "app/studio/playback.h"
 #include "core/io/atomic_file.h"
 
 namespace styleerd::studio {
@@ -47,6 +49,15 @@ std::string Settings::to_json() const {
   j["timeline_height"] = timeline_height;
   j["follow_root"] = follow_root;
   j["overlay"] = overlay;
+  j["style_a"] = style_a;
+  j["style_b"] = style_b;
+  j["alpha"] = alpha;
+  j["mix"] = mix;
+  j["speed"] = speed;
+  j["body_display"] = body_display;
+  j["camera_yaw_rad"] = camera_yaw_rad;
+  j["camera_pitch_rad"] = camera_pitch_rad;
+  j["camera_zoom"] = camera_zoom;
   return j.dump(2) + "\n";
 }
 
@@ -70,6 +81,28 @@ Result<Settings> Settings::parse(const std::string& json_text, const std::string
     return Error{status.error()};
   if (!(status = read_key(j, "follow_root", s.follow_root, name))) return Error{status.error()};
   if (!(status = read_key(j, "overlay", s.overlay, name))) return Error{status.error()};
+  if (!(status = read_key(j, "style_a", s.style_a, name))) return Error{status.error()};
+  if (!(status = read_key(j, "style_b", s.style_b, name))) return Error{status.error()};
+  if (!(status = read_key(j, "alpha", s.alpha, name))) return Error{status.error()};
+  if (!(status = read_key(j, "mix", s.mix, name))) return Error{status.error()};
+  if (!(status = read_key(j, "speed", s.speed, name))) return Error{status.error()};
+  if (!(status = read_key(j, "body_display", s.body_display, name))) return Error{status.error()};
+  if (!(status = read_key(j, "camera_yaw_rad", s.camera_yaw_rad, name)))
+    return Error{status.error()};
+  if (!(status = read_key(j, "camera_pitch_rad", s.camera_pitch_rad, name)))
+    return Error{status.error()};
+  if (!(status = read_key(j, "camera_zoom", s.camera_zoom, name))) return Error{status.error()};
+  auto finite_in = [](float v, float lo, float hi, float fallback) {
+    return std::isfinite(v) ? std::clamp(v, lo, hi) : fallback;
+  };
+  s.alpha = finite_in(s.alpha, 0.0f, 1.0f, 1.0f);
+  s.mix = finite_in(s.mix, 0.0f, 1.0f, 0.5f);
+  s.speed = finite_in(s.speed, Playback::kMinSpeed, Playback::kMaxSpeed, 1.0f);
+  s.camera_yaw_rad = finite_in(s.camera_yaw_rad, -1000.0f, 1000.0f, 0.6f);
+  s.camera_pitch_rad = finite_in(s.camera_pitch_rad, -1.5f, 1.5f, 0.18f);
+  s.camera_zoom = finite_in(s.camera_zoom, 0.05f, 20.0f, 1.0f);
+  if (s.body_display != "mesh" && s.body_display != "mesh+bones" && s.body_display != "bones")
+    s.body_display = "mesh";
   // Keep sizes usable whatever the file says.
   s.window_width = std::clamp(s.window_width, 640, 8192);
   s.window_height = std::clamp(s.window_height, 480, 8192);

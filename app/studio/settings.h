@@ -23,6 +23,14 @@ struct Settings {
   float timeline_height = 170.0f;   // pixels
   bool follow_root = true;
   bool overlay = false;
+  // The last session's look, restored at start: target styles by name ("" = the default /
+  // none), alpha and mix in [0, 1], playback speed, how characters are drawn
+  // ("mesh", "mesh+bones", "bones"), the camera's angles (radians) and its zoom (distance over
+  // the distance that frames the character).
+  std::string style_a, style_b;
+  float alpha = 1.0f, mix = 0.5f, speed = 1.0f;
+  std::string body_display = "mesh";
+  float camera_yaw_rad = 0.6f, camera_pitch_rad = 0.18f, camera_zoom = 1.0f;
 
   // Puts path first in recent_files (once), keeping at most kMaxRecentFiles.
   void add_recent(const std::string& path);

@@ -46,6 +46,13 @@ void open_file_browser(EditorState& state, FileBrowser::Purpose purpose) {
   b.error.clear();
   if (purpose == FileBrowser::Purpose::kChooseReferenceFolder && !state.reference_folder.empty())
     b.folder = state.reference_folder;
+  // Opening and exporting start beside the open file, where its takes usually are.
+  std::error_code ec;
+  const fs::path current = fs::path(state.input.path).parent_path();
+  if ((purpose == FileBrowser::Purpose::kOpenMotion ||
+       purpose == FileBrowser::Purpose::kExportMotion) &&
+      !state.input.path.empty() && fs::is_directory(current, ec))
+    b.folder = current.string();
   if (purpose == FileBrowser::Purpose::kExportMotion && b.file_name[0] == '\0') {
     const std::string name = state.input_name + "_stylized.bvh";
     std::snprintf(b.file_name, sizeof(b.file_name), "%s", name.c_str());
@@ -60,11 +67,15 @@ void draw_file_browser_panel(EditorState& state) {
     ImGui::End();
     return;
   }
+  keep_inside_display();
   std::error_code ec;
   if (!fs::is_directory(b.folder, ec)) b.folder = fs::current_path(ec).string();
   if (ImGui::Button("Up")) b.folder = fs::path(b.folder).parent_path().string();
+  tooltip("The folder above this one");
   ImGui::SameLine();
+  ImGui::PushTextWrapPos();
   ImGui::TextUnformatted(b.folder.c_str());
+  ImGui::PopTextWrapPos();
 
   std::vector<fs::directory_entry> folders, files;
   for (const fs::directory_entry& e : fs::directory_iterator(b.folder, ec)) {
@@ -116,6 +127,7 @@ void draw_file_browser_panel(EditorState& state) {
     case FileBrowser::Purpose::kExportMotion: {
       ImGui::SetNextItemWidth(-120);
       ImGui::InputText("##name", b.file_name, sizeof(b.file_name));
+      tooltip("The file's name in this folder (double click a file to open it)");
       ImGui::SameLine();
       const bool open = b.purpose == FileBrowser::Purpose::kOpenMotion;
       if (ImGui::Button(open ? "Open" : "Export", ImVec2(-1, 0)) && b.file_name[0] != '\0') {
@@ -126,6 +138,7 @@ void draw_file_browser_panel(EditorState& state) {
         }
         b.open = false;
       }
+      tooltip(open ? "Open the chosen file as the input" : "Write the stylized clip to this file");
       if (!open) ImGui::TextDisabled("The extension picks the format: .bvh, .gltf or .glb");
       break;
     }
@@ -135,13 +148,15 @@ void draw_file_browser_panel(EditorState& state) {
         state.requests.rescan_references = true;
         b.open = false;
       }
+      tooltip("Take the clips in this folder as the reference library");
       break;
     case FileBrowser::Purpose::kExportFrames:
-      if (ImGui::Button("Export every frame here", ImVec2(-1, 0))) {
+      if (ImGui::Button("Export the frames here", ImVec2(-1, 0))) {
         state.requests.export_frames_dir = b.folder;
         state.requests.export_frames_format = b.frames_format;
         b.open = false;
       }
+      tooltip("Render the export range into this folder, one image per frame");
       break;
   }
   if (!b.error.empty()) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", b.error.c_str());

@@ -23,4 +23,22 @@ void handle_keyboard_shortcuts(EditorState& state);
 // Opens the file browser for a purpose (used by several panels).
 void open_file_browser(EditorState& state, FileBrowser::Purpose purpose);
 
+// Hover help for the last item: what it does, and its shortcut when it has one.
+void tooltip(const char* text);
+
+// Records `what` as cut off when text_width exceeds available_width (pixels): the status file
+// lists these, and the smoke test fails on any (nothing may be clipped at any window size).
+void check_fit(EditorState& state, const std::string& what, float text_width,
+               float available_width);
+
+// After Begin() of a floating window: moves (and if need be shrinks) it back inside the
+// editor's window, so a layout saved at a larger size never leaves it half off screen.
+void keep_inside_display();
+
+// SameLine() when an item next_width wide still fits on the line, else a new line.
+void same_line_if_fits(float next_width);
+
+// A list entry that wraps instead of being cut off; true when clicked.
+bool wrapped_selectable(const char* id, const std::string& text, bool selected);
+
 }  // namespace styleerd::studio

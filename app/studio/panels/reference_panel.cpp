@@ -26,16 +26,23 @@ void draw_reference_panel(EditorState& state) {
   if (ImGui::Button("Choose folder...")) {
     open_file_browser(state, FileBrowser::Purpose::kChooseReferenceFolder);
   }
-  ImGui::SameLine();
+  tooltip(
+      "Pick the folder of real clips (named like bandai2's) that the Reference viewport "
+      "draws from");
+  same_line_if_fits(ImGui::CalcTextSize("Rescan").x + 2 * ImGui::GetStyle().FramePadding.x);
   if (ImGui::Button("Rescan")) state.requests.rescan_references = true;
+  tooltip("Look through the folder again for clips of style A");
   ImGui::Text("%zu clip(s) in style A", state.reference_files.size());
   if (ImGui::BeginListBox("##references", ImVec2(-1, -1))) {
     for (size_t i = 0; i < state.reference_files.size(); ++i) {
       const std::string name = std::filesystem::path(state.reference_files[i]).filename().string();
-      if (ImGui::Selectable(name.c_str(), state.reference_index == static_cast<int>(i))) {
+      ImGui::PushID(static_cast<int>(i));
+      if (wrapped_selectable("##reference", name, state.reference_index == static_cast<int>(i))) {
         state.reference_index = static_cast<int>(i);
         state.requests.load_reference = state.reference_files[i];
       }
+      ImGui::PopID();
+      tooltip(state.reference_files[i].c_str());
     }
     ImGui::EndListBox();
   }

@@ -1,4 +1,5 @@
 // Input labels, target styles, intensity and mix, online mode: the upper part of the inspector.
+#include <cstdio>
 #include <string>
 
 #include <imgui.h>
@@ -48,6 +49,8 @@ void draw_style_panel(EditorState& state) {
   }
   StyleSettings& s = state.style;
   ModelStatus& m = state.model;
+  // Every line of text in this panel wraps at its edge, so a narrow inspector cuts nothing.
+  ImGui::PushTextWrapPos(0.0f);
   if (!m.loaded) {
     ImGui::PushTextWrapPos();
     ImGui::TextColored(ImVec4(1.0f, 0.55f, 0.35f, 1.0f), "%s", m.message.c_str());
@@ -58,24 +61,47 @@ void draw_style_panel(EditorState& state) {
   }
   ImGui::Separator();
   ImGui::PushItemWidth(-110);
+  // The combos' and sliders' labels share the 110 pixels right of them.
+  for (const char* label : {"Input style", "Content", "Style A", "Alpha", "Style B", "Mix A-B"}) {
+    check_fit(state, std::string("style panel label ") + label, ImGui::CalcTextSize(label).x,
+              110.0f - ImGui::GetStyle().ItemInnerSpacing.x);
+  }
   ImGui::TextUnformatted("Input");
   if (name_combo("Input style", s.input_style, s.styles)) state.requests.reprepare = true;
+  tooltip(
+      "The style the input clip is in (the model's encoder is told it). Read from the file "
+      "name when it says, else from the label detector.");
   if (name_combo("Content", s.content, s.contents)) {
     state.requests.reprepare = true;
     state.requests.rescan_references = true;
   }
+  tooltip(
+      "What the input clip does (walk, run, ...): conditions the model and picks the "
+      "reference clips.");
   ImGui::TextDisabled(s.labels_from_file_name ? "(read from the file name)"
                                               : "(not in the file name: detected or guessed)");
   if (!s.detected_style.empty()) {
-    ImGui::TextDisabled("Detector: %s %.0f%%, %s %.0f%%", s.detected_style.c_str(),
-                        100.0 * s.detected_style_share, s.detected_content.c_str(),
-                        100.0 * s.detected_content_share);
+    char line[160];
+    std::snprintf(line, sizeof line, "Detector: %s %.0f%%, %s %.0f%%", s.detected_style.c_str(),
+                  100.0 * s.detected_style_share, s.detected_content.c_str(),
+                  100.0 * s.detected_content_share);
+    ImGui::PushTextWrapPos();
+    ImGui::TextDisabled("%s", line);
+    ImGui::PopTextWrapPos();
+    tooltip(
+        "The evaluation judges' reading of the input's style and content, with the share "
+        "of windows that agree.");
     const bool differs =
         (s.input_style >= 0 && s.styles[static_cast<size_t>(s.input_style)] != s.detected_style) ||
         (s.content >= 0 && s.contents[static_cast<size_t>(s.content)] != s.detected_content);
     if (differs) {
-      ImGui::SameLine();
+      // On the line's end when it fits there, else below it: never cut off.
+      const float button = ImGui::CalcTextSize("Use").x + 2 * ImGui::GetStyle().FramePadding.x;
+      const float line_width = ImGui::GetItemRectSize().x;
+      if (line_width + ImGui::GetStyle().ItemSpacing.x + button <= ImGui::GetContentRegionAvail().x)
+        ImGui::SameLine();
       if (ImGui::SmallButton("Use")) state.requests.use_detected_labels = true;
+      tooltip("Take the detector's labels as the input's (undo with Ctrl+Z).");
     }
   }
   ImGui::Separator();
@@ -84,22 +110,33 @@ void draw_style_panel(EditorState& state) {
     state.requests.restylize = true;
     state.requests.rescan_references = true;
   }
+  tooltip(
+      "The target style: the Stylized viewport shows the input in it, the Reference "
+      "viewport a real clip of it.");
   ImGui::BeginDisabled(s.use_curve);
   if (ImGui::SliderFloat("Alpha", &s.alpha, 0.0f, 1.0f, "%.2f")) state.requests.restylize = true;
   ImGui::EndDisabled();
+  tooltip(
+      "Intensity of the target style: 0 keeps the input, 1 is the full style. Ctrl+click "
+      "to type a value; one drag is one undo step.");
   if (s.use_curve) ImGui::TextDisabled("alpha follows the curve on the timeline");
   if (name_combo("Style B", s.style_b, s.styles, "none")) state.requests.restylize = true;
+  tooltip("A second target style to mix with style A ('none': style A alone).");
   ImGui::BeginDisabled(s.style_b < 0);
   if (ImGui::SliderFloat("Mix A-B", &s.mix, 0.0f, 1.0f, "%.2f")) state.requests.restylize = true;
   ImGui::EndDisabled();
+  tooltip("Share of style B in the mix: 0 is all A, 1 all B.");
   if (ImGui::Checkbox("Foot lock", &s.foot_lock)) state.requests.reprepare = true;
+  tooltip("Pin feet that touch the floor so they do not slide.");
   ImGui::PopItemWidth();
 
   ImGui::Separator();
   ImGui::BeginDisabled(!m.loaded || !m.prepared);
-  if (ImGui::Checkbox("Online (frame by frame while playing)", &s.online))
-    state.requests.online_changed = true;
+  if (ImGui::Checkbox("Online (frame by frame)", &s.online)) state.requests.online_changed = true;
   ImGui::EndDisabled();
+  tooltip(
+      "Stylize one frame at a time while playing, as a live stream would (the stylized "
+      "character is then drawn as bones on the model's skeleton).");
   if (s.online) {
     ImGui::Text("Inference %.3f ms/frame (mean %.3f over %lld)", m.online_step_ms, m.online_mean_ms,
                 m.online_steps);
@@ -118,10 +155,22 @@ void draw_style_panel(EditorState& state) {
     ImGui::PopTextWrapPos();
   }
   ImGui::Separator();
-  ImGui::Checkbox("Overlay on ghosted input", &state.overlay);
-  ImGui::SameLine();
+  ImGui::Checkbox("Overlay input", &state.overlay);
+  tooltip("Draw the input as a ghost over the stylized character (O).");
+  same_line_if_fits(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x +
+                    ImGui::CalcTextSize("Follow root").x);
   ImGui::Checkbox("Follow root", &state.follow_root);
-  if (ImGui::Button("Frame character (F)")) state.requests.frame_camera = true;
+  tooltip("The cameras follow each character's hips across the floor (R).");
+  int body = static_cast<int>(state.body_display);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::Combo("##display", &body, "Mesh\0Mesh and bones\0Bones only\0"))
+    state.body_display = static_cast<BodyDisplay>(body);
+  tooltip(
+      "How characters are drawn: their own skinned mesh (glTF files that have one), the "
+      "mesh with the bones showing through, or bones only (B cycles).");
+  if (ImGui::Button("Frame character")) state.requests.frame_camera = true;
+  tooltip("Fit the camera to the character (F, or double click a viewport).");
+  ImGui::PopTextWrapPos();
   ImGui::End();
 }
 

@@ -1,6 +1,8 @@
 // Transport, scrub bar and the alpha curve, below the viewports.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include <imgui.h>
 
@@ -104,17 +106,24 @@ void draw_timeline_panel(EditorState& state) {
   }
   Playback& p = state.playback;
   if (ImGui::Button("|<")) p.seek_frame(0);
+  tooltip("First frame (Home)");
   ImGui::SameLine();
   if (ImGui::Button("<")) p.step(-1);
+  tooltip("One frame back (Left arrow; Shift: 10 frames)");
   ImGui::SameLine();
-  if (ImGui::Button(p.playing() ? "Pause" : "Play", ImVec2(60, 0))) p.toggle();
+  const float play_width = ImGui::CalcTextSize("Pause").x + 2 * ImGui::GetStyle().FramePadding.x;
+  if (ImGui::Button(p.playing() ? "Pause" : "Play", ImVec2(play_width, 0))) p.toggle();
+  tooltip("Play or pause (Space)");
   ImGui::SameLine();
   if (ImGui::Button(">")) p.step(1);
+  tooltip("One frame on (Right arrow; Shift: 10 frames)");
   ImGui::SameLine();
   if (ImGui::Button(">|")) p.seek_frame(p.num_frames() - 1);
+  tooltip("Last frame (End)");
   ImGui::SameLine();
   bool loop = p.loop();
   if (ImGui::Checkbox("Loop", &loop)) p.set_loop(loop);
+  tooltip("Start again at the end of the clip");
   ImGui::SameLine();
   float speed = p.speed();
   ImGui::SetNextItemWidth(130);
@@ -122,9 +131,17 @@ void draw_timeline_panel(EditorState& state) {
                          ImGuiSliderFlags_Logarithmic)) {
     p.set_speed(speed);
   }
+  tooltip("Playback speed (Ctrl+click to type a value)");
+  char where[120];
+  std::snprintf(where, sizeof where, "Frame %d / %d   %.2f s / %.2f s   %.0f fps clip",
+                p.frame_index(), std::max(0, p.num_frames() - 1), p.time_seconds(),
+                p.duration_seconds(), p.fps());
+  // Beside the transport when it fits, else on a line of its own.
+  const float text = ImGui::CalcTextSize(where).x;
   ImGui::SameLine();
-  ImGui::Text("Frame %d / %d   %.2f s / %.2f s   %.0f fps clip", p.frame_index(),
-              std::max(0, p.num_frames() - 1), p.time_seconds(), p.duration_seconds(), p.fps());
+  if (text > ImGui::GetContentRegionAvail().x) ImGui::NewLine();
+  check_fit(state, "timeline frame counter", text, ImGui::GetContentRegionAvail().x);
+  ImGui::TextUnformatted(where);
 
   int frame = p.frame_index();
   ImGui::SetNextItemWidth(-1);
@@ -132,27 +149,47 @@ void draw_timeline_panel(EditorState& state) {
     p.pause();
     p.seek_frame(frame);
   }
+  tooltip("Scrub: drag to any frame (pauses playback)");
   if (ImGui::Checkbox("Alpha curve", &state.style.use_curve)) state.requests.restylize = true;
+  tooltip("Let alpha follow the keys on the strip below instead of the Alpha slider");
   ImGui::SameLine();
   if (ImGui::SmallButton("Clear keys")) {
     state.style.curve_keys.clear();
     state.requests.restylize = true;
   }
+  tooltip("Delete every alpha key (Ctrl+Z brings them back)");
   const float status_height = ImGui::GetFrameHeightWithSpacing();
   draw_curve_editor(state, std::max(30.0f, ImGui::GetContentRegionAvail().y - status_height));
 
   // Status line: export progress or the latest message.
+  // One line: a message longer than the panel is shortened with "..." and shown whole in its
+  // tooltip and in the Log (View > Log).
+  auto one_line = [](const std::string& text, float width) {
+    if (ImGui::CalcTextSize(text.c_str()).x <= width) return text;
+    std::string cut = text;
+    while (!cut.empty() && ImGui::CalcTextSize((cut + "...").c_str()).x > width) cut.pop_back();
+    return cut + "...";
+  };
   if (state.progress.active) {
     ImGui::ProgressBar(state.progress.fraction, ImVec2(200, 0));
     ImGui::SameLine();
-    ImGui::TextUnformatted(state.progress.label.c_str());
+    if (ImGui::SmallButton("Cancel")) state.requests.cancel_export = true;
+    tooltip("Stop the export after the frames already rendered (Esc)");
+    ImGui::SameLine();
+    const std::string label = one_line(state.progress.label, ImGui::GetContentRegionAvail().x);
+    ImGui::TextUnformatted(label.c_str());
+    tooltip(state.progress.label.c_str());
   } else if (!state.messages.empty()) {
     const Message& m = state.messages.back();
+    const std::string text = one_line(m.text, ImGui::GetContentRegionAvail().x);
     if (m.level == Message::Level::kError) {
-      ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", m.text.c_str());
+      ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", text.c_str());
+    } else if (m.level == Message::Level::kWarning) {
+      ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.35f, 1.0f), "%s", text.c_str());
     } else {
-      ImGui::TextDisabled("%s", m.text.c_str());
+      ImGui::TextDisabled("%s", text.c_str());
     }
+    tooltip(m.text.c_str());
   }
   ImGui::End();
 }

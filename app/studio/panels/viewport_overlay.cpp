@@ -51,22 +51,22 @@ void draw_viewport_overlay(EditorState& state) {
   const ImU32 colors[3] = {IM_COL32(130, 170, 240, 255), IM_COL32(250, 150, 60, 255),
                            IM_COL32(110, 215, 130, 255)};
   for (int i = 0; i < 3; ++i) {
+    // Wrapped inside its own viewport, so a long label (a mix of two styles) is never cut.
     const ImVec2 origin(l.x + i * (column + gap) + 8.0f, l.y + 6.0f);
+    const float wrap = std::max(column - 16.0f, 20.0f);
+    const ImVec2 size = ImGui::CalcTextSize(labels[i].c_str(), nullptr, false, wrap);
+    check_fit(state, "viewport label " + std::to_string(i), size.x, wrap);
     draw->AddRectFilled(ImVec2(origin.x - 4, origin.y - 2),
-                        ImVec2(std::min(origin.x + ImGui::CalcTextSize(labels[i].c_str()).x + 4,
-                                        l.x + i * (column + gap) + column - 4),
-                               origin.y + ImGui::GetTextLineHeight() + 2),
+                        ImVec2(origin.x + size.x + 4, origin.y + size.y + 2),
                         IM_COL32(0, 0, 0, 140), 3.0f);
-    // Clipped to its own viewport, so a long label never runs into the next one.
-    draw->PushClipRect(ImVec2(l.x + i * (column + gap), l.y),
-                       ImVec2(l.x + i * (column + gap) + column - 4, l.y + l.height), true);
-    draw->AddText(origin, colors[i], labels[i].c_str());
-    draw->PopClipRect();
+    draw->AddText(nullptr, 0.0f, origin, colors[i], labels[i].c_str(), nullptr, wrap);
   }
   // Say plainly why a viewport is empty.
   auto centre_text = [&](int i, const std::string& text) {
     const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, column - 20);
-    const ImVec2 at(l.x + i * (column + gap) + 0.5f * (column - size.x), l.y + 0.45f * l.height);
+    check_fit(state, "viewport message " + std::to_string(i), size.x, column - 20);
+    const ImVec2 at(l.x + i * (column + gap) + 0.5f * (column - size.x),
+                    l.y + std::max(40.0f, 0.45f * l.height - 0.5f * size.y));
     draw->AddText(nullptr, 0.0f, at, IM_COL32(235, 235, 235, 230), text.c_str(), nullptr,
                   column - 20);
   };

@@ -1,5 +1,5 @@
 # app_studio_tests: the editor's logic without a window (playback, alpha keys, demo walk,
-# settings, scripts, characters, jobs).
+# settings, scripts, characters, jobs, undo history).
 styleerd_add_test(app_studio_tests
   SOURCES
     playback_tests.cpp
@@ -10,6 +10,7 @@ styleerd_add_test(app_studio_tests
     character_tests.cpp
     job_queue_tests.cpp
     stylize_settings_tests.cpp
+    undo_history_tests.cpp
   LIBS styleerd_studio_core)
 # The export-equality test runs the real `styleerd stylize` beside the editor's export path.
 target_compile_definitions(app_studio_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")
@@ -26,4 +27,4 @@ add_test(NAME app_studio_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/studio_smoke_test.sh
     $<TARGET_FILE:styleerd-studio> $<TARGET_FILE:studio_smoke_check>
     ${CMAKE_CURRENT_BINARY_DIR}/smoke)
-set_tests_properties(app_studio_smoke PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+set_tests_properties(app_studio_smoke PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77)

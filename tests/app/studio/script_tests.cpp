@@ -22,6 +22,10 @@ TEST_CASE("Scripts: every bad line is an error with file and line", "[script]") 
   CHECK(error_of("export-frames /tmp/out png 0\n").find("count >= 1") != std::string::npos);
   CHECK(error_of("show\n").find("needs one name") != std::string::npos);
   CHECK(error_of("curve-key 1\n").find("needs 2 number") != std::string::npos);
+  CHECK(error_of("window 100 80\n").find("from 320x240") != std::string::npos);
+  CHECK(error_of("undo 2\n").find("takes no argument") != std::string::npos);
+  CHECK(error_of("export-range 3\n").find("needs 2 number") != std::string::npos);
+  CHECK(error_of("display\n").find("needs one name") != std::string::npos);
   Result<std::vector<ScriptCommand>> missing = load_script("/nonexistent/a.script");
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.error().find("/nonexistent/a.script") != std::string::npos);
@@ -53,4 +57,22 @@ TEST_CASE("Scripts: commands, arguments, comments and paths with spaces", "[scri
   CHECK(c[4].args == std::vector<std::string>{"/tmp/out", "png", "12"});
   CHECK(c[5].verb == "quit");
   CHECK(c[5].line == 8);
+}
+
+TEST_CASE("Scripts: undo and redo and display and window and export options parse", "[script]") {
+  Result<std::vector<ScriptCommand>> script = parse_script(
+      "undo\nredo\ndisplay mesh+bones\nwindow 1920 1080\nexport-range 5 -1\n"
+      "export-view stylized\n",
+      "t.script");
+  INFO(script.error());
+  REQUIRE(script.ok());
+  const std::vector<ScriptCommand>& c = *script;
+  REQUIRE(c.size() == 6);
+  CHECK(c[0].verb == "undo");
+  CHECK(c[1].verb == "redo");
+  CHECK(c[2].args[0] == "mesh+bones");
+  CHECK(c[3].number(0) == 1920);
+  CHECK(c[3].number(1) == 1080);
+  CHECK(c[4].number(1) == -1);
+  CHECK(c[5].args[0] == "stylized");
 }

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "app/studio/playback.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -51,4 +52,43 @@ TEST_CASE("Settings round-trip through a file and keep recent files in order", "
   CHECK(back->recent_files == s.recent_files);
   CHECK(back->side_panel_width == 400.0f);
   CHECK(back->overlay);
+}
+
+TEST_CASE("Settings keep the session's look and clamp it to usable values", "[settings]") {
+  Settings s;
+  s.style_a = "elderly";
+  s.style_b = "childish";
+  s.alpha = 0.4f;
+  s.mix = 0.25f;
+  s.speed = 0.5f;
+  s.body_display = "mesh+bones";
+  s.camera_yaw_rad = 1.0f;
+  s.camera_pitch_rad = 0.3f;
+  s.camera_zoom = 2.0f;
+  Result<Settings> back = Settings::parse(s.to_json(), "s.json");
+  REQUIRE(back.ok());
+  CHECK(back->style_a == "elderly");
+  CHECK(back->style_b == "childish");
+  CHECK(back->alpha == 0.4f);
+  CHECK(back->mix == 0.25f);
+  CHECK(back->speed == 0.5f);
+  CHECK(back->body_display == "mesh+bones");
+  CHECK(back->camera_yaw_rad == 1.0f);
+  CHECK(back->camera_pitch_rad == 0.3f);
+  CHECK(back->camera_zoom == 2.0f);
+
+  Result<Settings> wild = Settings::parse(
+      R"({"alpha": 7, "mix": -1, "speed": 0, "camera_pitch_rad": 9, "camera_zoom": 1e9,
+          "body_display": "wireframe"})",
+      "s.json");
+  REQUIRE(wild.ok());
+  CHECK(wild->alpha == 1.0f);
+  CHECK(wild->mix == 0.0f);
+  CHECK(wild->speed == Playback::kMinSpeed);
+  CHECK(wild->camera_pitch_rad == 1.5f);
+  CHECK(wild->camera_zoom == 20.0f);
+  CHECK(wild->body_display == "mesh");
+  Result<Settings> typed = Settings::parse(R"({"alpha": "high"})", "s.json");
+  REQUIRE_FALSE(typed.ok());
+  CHECK(typed.error().find("alpha") != std::string::npos);
 }

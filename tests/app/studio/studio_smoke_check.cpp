@@ -5,6 +5,11 @@
 //                        the floor and background grey), not by comparing to a golden image
 //   --motion FILE        an exported clip that must load again (repeatable)
 //   --frames DIR FORMAT N  N exported frames (png or exr) that must be complete files
+//   --mesh MESH BONES BOTH three screenshots of a skinned character drawn as its mesh, as
+//                        bones only and as both: in the Input viewport the mesh must cover
+//                        clearly more pixels than the bones (they differ over > 1% of it), the
+//                        bones must show over the mesh, and the status must count mesh
+//                        triangles drawn
 // Prints what it measured; exit 1 on the first failed check.
 #include <algorithm>
 #include <cstdio>
@@ -42,12 +47,42 @@ long count_character_pixels(const unsigned char* rgb, int width, int x0, int y0,
   return n;
 }
 
+struct Image {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+};
+
+bool load_rgb(const std::string& path, Image& out) {
+  int channels = 0;
+  unsigned char* px = stbi_load(path.c_str(), &out.width, &out.height, &channels, 3);
+  if (!px) return false;
+  out.rgb.assign(px, px + static_cast<size_t>(out.width) * out.height * 3);
+  stbi_image_free(px);
+  return true;
+}
+
+// Share of the rectangle's pixels (below the label strip) whose colours differ clearly.
+double differing_share(const Image& a, const Image& b, int x0, int y0, int w, int h) {
+  long n = 0, total = 0;
+  for (int y = y0 + 30; y < y0 + h; ++y) {
+    for (int x = x0; x < x0 + w; ++x) {
+      const size_t i = 3 * (static_cast<size_t>(y) * a.width + x);
+      const int d = std::abs(a.rgb[i] - b.rgb[i]) + std::abs(a.rgb[i + 1] - b.rgb[i + 1]) +
+                    std::abs(a.rgb[i + 2] - b.rgb[i + 2]);
+      if (d > 60) ++n;
+      ++total;
+    }
+  }
+  return total > 0 ? static_cast<double>(n) / total : 0.0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string status_path, screenshot_path, frames_dir, frames_format;
   int frames_expected = 0;
   std::vector<std::string> motions;
+  std::string mesh_paths[3];
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--status" && i + 1 < argc) {
@@ -56,6 +91,8 @@ int main(int argc, char** argv) {
       screenshot_path = argv[++i];
     } else if (a == "--motion" && i + 1 < argc) {
       motions.emplace_back(argv[++i]);
+    } else if (a == "--mesh" && i + 3 < argc) {
+      for (std::string& m : mesh_paths) m = argv[++i];
     } else if (a == "--frames" && i + 3 < argc) {
       frames_dir = argv[++i];
       frames_format = argv[++i];
@@ -108,6 +145,33 @@ int main(int argc, char** argv) {
       check(share > 0.005 && share < 0.5, what);
     }
     stbi_image_free(rgb);
+  }
+  if (!mesh_paths[0].empty()) {
+    Image mesh, bones, both;
+    const bool loaded = load_rgb(mesh_paths[0], mesh) && load_rgb(mesh_paths[1], bones) &&
+                        load_rgb(mesh_paths[2], both);
+    check(loaded, "the mesh screenshots load");
+    if (!loaded || status["viewports"].empty()) return 1;
+    const auto& r = status["viewports"][0];
+    const int x = r[0], y = r[1], w = r[2], h = r[3];
+    const bool fits = mesh.width == bones.width && mesh.width == both.width &&
+                      mesh.height == bones.height && mesh.height == both.height && x >= 0 &&
+                      y >= 0 && x + w <= mesh.width && y + h <= mesh.height;
+    check(fits, "the mesh screenshots have one size and hold the Input viewport");
+    if (!fits) return 1;
+    const long long triangles = status.value("input_mesh_triangles", 0LL);
+    check(triangles > 0,
+          "the input has a skinned mesh (" + std::to_string(triangles) + " triangles)");
+    const long long drawn = status.value("mesh_triangles_drawn", 0LL);
+    check(drawn >= triangles && triangles > 0,
+          "its triangles were drawn in the last frame (" + std::to_string(drawn) + ")");
+    const double mesh_vs_bones = differing_share(mesh, bones, x, y, w, h);
+    check(mesh_vs_bones > 0.01, "Input viewport: mesh and bones differ over " +
+                                    std::to_string(100.0 * mesh_vs_bones) + "% of it (> 1%)");
+    const double bones_over = differing_share(mesh, both, x, y, w, h);
+    check(bones_over > 0.001 && bones_over < mesh_vs_bones,
+          "Input viewport: the bones over the mesh change " + std::to_string(100.0 * bones_over) +
+              "% of it (some, less than the mesh itself)");
   }
   for (const std::string& path : motions) {
     styleerd::Result<styleerd::Clip> clip = styleerd::read_motion(path);

@@ -95,6 +95,103 @@ if [ "$model_loaded" = 1 ] && [ -f "$(dirname "$0")/../../../assets/models/judge
   grep -q "\"input_content\": \"$detected\"" "$work/drop.json" ||
     { echo "drop: the detected content was not applied"; cat "$work/drop.json"; exit 1; }
 fi
+# Nothing cut off: at 1280x800, 1920x1080 and a narrow window, with a two-style mix (the
+# longest viewport label), the longest content name and the Export and Log windows open, every
+# label checked against the width it is given fits (the status lists any that did not).
+for size in "1280 800" "1920 1080" "900 640"; do
+  set -- $size
+  cat >"$work/layout.script" <<SCRIPT
+window $1 $2
+demo
+content raise-up-right-hand
+style exhausted
+style-b masculine
+mix 0.5
+show export
+show log
+play 3
+screenshot $work/layout_$1x$2.png
+quit
+SCRIPT
+  xvfb-run -a -s "-screen 0 1920x1080x24" "$studio" --script "$work/layout.script" \
+    --status "$work/layout_$1.json"
+  grep -q '"clipped_labels": \[\]' "$work/layout_$1.json" ||
+    { echo "layout $1x$2: text is cut off:"; grep -A8 clipped_labels "$work/layout_$1.json"; exit 1; }
+done
+
+# Undo and redo: two alpha edits, one undone then done again, one undone; the Edit menu's
+# label names the step. Needs no model (alpha is an edit either way).
+cat >"$work/undo.script" <<SCRIPT
+demo
+alpha 0.3
+alpha 0.6
+undo
+redo
+undo
+quit
+SCRIPT
+xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/undo.script" \
+  --status "$work/undo.json"
+grep -q '"alpha": 0.3' "$work/undo.json" || { echo "undo: alpha is not back at 0.3"; cat "$work/undo.json"; exit 1; }
+grep -q '"redo_steps": 1' "$work/undo.json" || { echo "undo: expected one step to redo"; exit 1; }
+grep -q '"undo_steps": 1' "$work/undo.json" || { echo "undo: expected one step left to undo"; exit 1; }
+grep -q '"undo_label": "alpha 0.30"' "$work/undo.json" ||
+  { echo "undo: the step is not named after the edit"; cat "$work/undo.json"; exit 1; }
+# The session's look persists: the next start reads alpha 0.3 back.
+grep -q '"alpha": 0.30*[0-9]*,' "$work/config/settings.json" ||
+  { echo "session: alpha was not saved"; cat "$work/config/settings.json"; exit 1; }
+
+# Skinned meshes. Our textured fixture always; a skin that cannot be loaded falls back to bones
+# with a warning (not an error); CesiumMan from the shared interchange files when present: its
+# mesh must cover far more of the input viewport than its bones do.
+data_dir=$(cd "$(dirname "$0")/../../data" && pwd)
+# (With a model these 2-joint fixtures fail to stylize, which is an error of its own.)
+cat >"$work/fallback.script" <<SCRIPT
+open $data_dir/gltf/textured_bad_image.gltf
+play 2
+quit
+SCRIPT
+xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/fallback.script" \
+  --status "$work/fallback.json"
+grep -q '"input_mesh_problem": ".*textured_bad_image.gltf: image 0 .*cannot be decoded' \
+  "$work/fallback.json" || { echo "mesh: the failed skin is not reported"; cat "$work/fallback.json"; exit 1; }
+grep -q '"input_mesh_triangles": 0' "$work/fallback.json" ||
+  { echo "mesh: a failed skin must leave no mesh"; exit 1; }
+grep -q '"last_error": ".*cannot be decoded' "$work/fallback.json" &&
+  { echo "mesh: a failed skin must be a warning, not an error"; exit 1; }
+cat >"$work/mesh.script" <<SCRIPT
+open $data_dir/gltf/textured_skin.gltf
+play 2
+quit
+SCRIPT
+xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/mesh.script" \
+  --status "$work/mesh.json"
+grep -q '"input_mesh_triangles": 2' "$work/mesh.json" ||
+  { echo "mesh: the fixture's quad was not loaded"; cat "$work/mesh.json"; exit 1; }
+grep -q '"mesh_triangles_drawn": [1-9]' "$work/mesh.json" ||
+  { echo "mesh: no mesh triangle was drawn"; cat "$work/mesh.json"; exit 1; }
+shared=${STYLEERD_SHARED_DATA:-$(dirname "$0")/../../../../shared/data}
+cesium=$shared/interchange/CesiumMan.gltf
+if [ -f "$cesium" ]; then
+  cat >"$work/cesium.script" <<SCRIPT
+open $cesium
+play 10
+display mesh
+screenshot $work/cesium_mesh.png
+display bones
+screenshot $work/cesium_bones.png
+display mesh+bones
+screenshot $work/cesium_both.png
+display mesh
+quit
+SCRIPT
+  xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/cesium.script" \
+    --status "$work/cesium.json"
+  "$checker" --status "$work/cesium.json" --mesh "$work/cesium_mesh.png" "$work/cesium_bones.png" \
+    "$work/cesium_both.png"
+else
+  echo "note: $cesium is missing (shared data absent); CesiumMan's mesh not checked"
+fi
 # Settings persisted beside the private config.
 test -s "$work/config/settings.json"
 echo "smoke test passed"

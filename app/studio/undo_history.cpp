@@ -1,0 +1,106 @@
+#include "app/studio/undo_history.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace styleerd::studio {
+
+namespace {
+
+std::string name_of(const std::vector<std::string>& names, int index, const char* none) {
+  return index >= 0 && index < static_cast<int>(names.size()) ? names[static_cast<size_t>(index)]
+                                                              : std::string(none);
+}
+
+std::string number(float value) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f", value);
+  return buf;
+}
+
+bool same_keys(const std::vector<AlphaKey>& a, const std::vector<AlphaKey>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].time_seconds != b[i].time_seconds || a[i].alpha != b[i].alpha) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool EditSnapshot::operator==(const EditSnapshot& o) const {
+  return same_clip(o) && input_style == o.input_style && content == o.content &&
+         style_a == o.style_a && style_b == o.style_b && alpha == o.alpha && mix == o.mix &&
+         use_curve == o.use_curve && same_keys(curve_keys, o.curve_keys) &&
+         foot_lock == o.foot_lock;
+}
+
+std::string describe_change(const EditSnapshot& before, const EditSnapshot& after,
+                            const std::vector<std::string>& styles,
+                            const std::vector<std::string>& contents) {
+  if (!before.same_clip(after)) {
+    if (after.clip_path.empty()) return "open " + after.clip_name;
+    return "open " + std::filesystem::path(after.clip_path).filename().string();
+  }
+  std::vector<std::string> changes;
+  if (before.input_style != after.input_style)
+    changes.push_back("input style " + name_of(styles, after.input_style, "?"));
+  if (before.content != after.content)
+    changes.push_back("content " + name_of(contents, after.content, "?"));
+  if (before.style_a != after.style_a)
+    changes.push_back("style A " + name_of(styles, after.style_a, "?"));
+  if (before.style_b != after.style_b)
+    changes.push_back("style B " + name_of(styles, after.style_b, "none"));
+  if (before.alpha != after.alpha) changes.push_back("alpha " + number(after.alpha));
+  if (before.mix != after.mix) changes.push_back("mix " + number(after.mix));
+  if (!same_keys(before.curve_keys, after.curve_keys)) {
+    const size_t a = before.curve_keys.size(), b = after.curve_keys.size();
+    changes.push_back(b > a ? "add alpha key" : b < a ? "delete alpha key" : "move alpha key");
+  }
+  if (before.use_curve != after.use_curve)
+    changes.push_back(after.use_curve ? "alpha curve on" : "alpha curve off");
+  if (before.foot_lock != after.foot_lock)
+    changes.push_back(after.foot_lock ? "foot lock on" : "foot lock off");
+  if (changes.empty()) return "edit";
+  // Adding the first key also turns the curve on: one edit, named by the key.
+  if (changes.size() == 2 && changes[1].starts_with("alpha curve")) return changes[0];
+  if (changes.size() == 1) return changes[0];
+  return std::to_string(changes.size()) + " settings";
+}
+
+void UndoHistory::reset(const EditSnapshot& current) {
+  baseline_ = current;
+  undo_.clear();
+  redo_.clear();
+}
+
+bool UndoHistory::observe(const EditSnapshot& current, bool interacting,
+                          const std::vector<std::string>& styles,
+                          const std::vector<std::string>& contents) {
+  if (interacting || current == baseline_) return false;
+  undo_.push_back({describe_change(baseline_, current, styles, contents), baseline_});
+  if (undo_.size() > kMaxSteps) undo_.erase(undo_.begin());
+  redo_.clear();
+  baseline_ = current;
+  return true;
+}
+
+std::optional<EditSnapshot> UndoHistory::undo(const EditSnapshot& current) {
+  if (undo_.empty()) return std::nullopt;
+  Step step = std::move(undo_.back());
+  undo_.pop_back();
+  redo_.push_back({step.label, current});
+  baseline_ = step.state;
+  return step.state;
+}
+
+std::optional<EditSnapshot> UndoHistory::redo(const EditSnapshot& current) {
+  if (redo_.empty()) return std::nullopt;
+  Step step = std::move(redo_.back());
+  redo_.pop_back();
+  undo_.push_back({step.label, current});
+  baseline_ = step.state;
+  return step.state;
+}
+
+}  // namespace styleerd::studio
