@@ -167,7 +167,7 @@ TEST_CASE("Stylizer rejects calls out of order, bad sizes, labels and skeletons"
   Clip clip = test::swinging_clip(torso, 10);
   Status st = s->prepare(clip, 1, 0);
   REQUIRE_FALSE(st.ok());
-  CHECK_THAT(st.error(), Catch::Contains("UpperLeg_L"));
+  CHECK_THAT(st.error(), Catch::Contains("not a humanoid biped"));
   CHECK_FALSE(s->prepared());
 
   CHECK_FALSE(s->prepare(test::swinging_clip(test::mixamo_like_skeleton(), 1), 1, 0).ok());

@@ -310,13 +310,20 @@ TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, 
   CHECK(c->num_frames() == input.num_frames());
   CHECK(c->validate().empty());
   CHECK(max_distance(*a, *c) > 1e-3f);
-  // A clip on the model's own joints keeps the model's rest (nothing to canonicalize).
+  // A clip on the model's own joints keeps the model's rest (nothing to canonicalize). It
+  // stands in the data's mean pose: with identity rotations the bandai2 rest lays the legs
+  // along X, which the humanoid check rightly refuses.
   Clip own;
   own.name = "own";
   own.skeleton = stylizer->model_skeleton();
   own.fps = 30.0;
   own.resize(40);
-  for (int f = 0; f < 40; ++f) own.root_translations[f] = glm::vec3(0, 0.9f, 0.02f * f);
+  const int own_joints = own.num_joints();
+  for (int f = 0; f < 40; ++f) {
+    own.root_translations[f] = glm::vec3(0, 0.9f, 0.02f * f);
+    for (int j = 0; j < own_joints; ++j)
+      own.local_rotations[static_cast<size_t>(f) * own_joints + j] = pose[j];
+  }
   REQUIRE(plain.prepare(own, {}).ok());
   REQUIRE(posed.prepare(own, {}).ok());
   Result<Clip> d = plain.run(settings), e = posed.run(settings);
