@@ -18,8 +18,10 @@ function(styleerd_add_test name)
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:styleerd_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 styleerd_warnings ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  # A test spec that matches no case makes Catch print "No tests ran" and exit 0: a failure
+  # here, and scripts/check_test_list checks that each case has exactly one entry.
   catch_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT 900)
+    PROPERTIES TIMEOUT 900 FAIL_REGULAR_EXPRESSION "No tests ran")
 endfunction()
 
 add_subdirectory(core)

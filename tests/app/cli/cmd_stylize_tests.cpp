@@ -118,7 +118,7 @@ TEST_CASE("styleerd stylize: bad labels, mix, curve and map files") {
   CHECK_FALSE(std::filesystem::exists(out));
 }
 
-TEST_CASE("styleerd stylize writes the result on the input skeleton; online agrees") {
+TEST_CASE("styleerd stylize writes the result on the input skeleton, and online agrees") {
   SKIP_WITHOUT_MODEL();
   const auto dir = temp_dir("cli-stylize");
   const std::string in = write_input(dir);

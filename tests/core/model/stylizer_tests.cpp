@@ -229,7 +229,7 @@ TEST_CASE("Online, whole-clip and the training graph agree (LibTorch within 1e-5
   CHECK(whole[L.contact_offset() + 2] == raw[L.contact_offset() + 2]);
 }
 
-TEST_CASE("The fast path matches LibTorch within 1e-4; its online and whole-clip within 1e-5") {
+TEST_CASE("The fast path matches LibTorch within 1e-4, and its online and whole-clip within 1e-5") {
   std::unique_ptr<Stylizer> s = load_tiny();
   const Clip input = test::swinging_clip(test::mixamo_like_skeleton(), 45);
   StyleCurve curve;
@@ -255,7 +255,7 @@ TEST_CASE("The fast path matches LibTorch within 1e-4; its online and whole-clip
   CHECK(max_diff_network_part(fast_whole, raw, s->layout()) > 1e-2f);
 }
 
-TEST_CASE("stylize returns the clip on the source skeleton; foot lock is switchable") {
+TEST_CASE("stylize returns the clip on the source skeleton, and foot lock is switchable") {
   std::unique_ptr<Stylizer> s = load_tiny();
   Clip input = test::swinging_clip(test::cmu_like_skeleton(), 50, 60.0);  // resampled to 30
   REQUIRE(s->prepare(input, 1, 0).ok());

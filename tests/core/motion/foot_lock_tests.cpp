@@ -77,7 +77,7 @@ TEST_CASE("apply_foot_lock rejects bad leg joints and contact sizes, leaving the
   CHECK(clip.local_rotations == before.local_rotations);
 }
 
-TEST_CASE("A sliding planted foot is held in place; a free foot is unchanged") {
+TEST_CASE("A sliding planted foot is held in place, and a free foot is unchanged") {
   Clip clip = sliding_clip();
   const Clip before = clip;
   const Legs legs = legs_of(clip.skeleton);
