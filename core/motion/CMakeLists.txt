@@ -1,5 +1,6 @@
 target_sources(styleerd_core PRIVATE
   skeleton.cpp
+  printable_text.cpp
   clip.cpp
   forward_kinematics.cpp
   resample.cpp

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/motion/printable_text.h"
+
 namespace styleerd {
 
 void Clip::resize(int frames) {
@@ -48,8 +50,8 @@ std::string Clip::validate() const {
     const glm::quat& q = local_rotations[i];
     const float len = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
     if (!std::isfinite(len) || std::abs(len - 1.0f) > 1e-3f) {
-      return "rotation of joint '" + skeleton.names[i % n] + "' at frame " + std::to_string(i / n) +
-             " is not a unit quaternion";
+      return "rotation of joint '" + printable_text(skeleton.names[i % n]) + "' at frame " +
+             std::to_string(i / n) + " is not a unit quaternion";
     }
   }
   for (const glm::vec3& t : root_translations) {

@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "core/motion/printable_text.h"
+
 namespace styleerd {
 
 int Skeleton::add_joint(std::string name, int parent, glm::vec3 rest_offset_m,
@@ -42,7 +44,7 @@ std::string Skeleton::validate() const {
   if (parents[0] != kNoParent) return "joint 0 must be the root";
   for (size_t i = 1; i < n; ++i) {
     if (parents[i] < 0 || parents[i] >= static_cast<int>(i)) {
-      return "joint '" + names[i] + "' is not stored after its parent";
+      return "joint '" + printable_text(names[i]) + "' is not stored after its parent";
     }
   }
   return {};
