@@ -5,6 +5,7 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/motion_options.h"
+#include "core/io/input_limits.h"
 #include "core/io/motion_file.h"
 #include "core/motion/resample.h"
 
@@ -61,7 +62,14 @@ int run_convert(const std::vector<std::string>& argv) {
     return 1;
   }
   print_read_warnings(warnings, "convert");
-  if (fps > 0.0 && fps != clip->fps) *clip = resample(*clip, fps);
+  if (fps > 0.0 && fps != clip->fps) {
+    if (clip->duration_seconds() * fps + 1.0 > static_cast<double>(kMaxFrames)) {
+      std::fprintf(stderr, "styleerd convert: %s: %.0f s at %g fps is more than %lld frames\n",
+                   in.c_str(), clip->duration_seconds(), fps, static_cast<long long>(kMaxFrames));
+      return 1;
+    }
+    *clip = resample(*clip, fps);
+  }
   if (Status status = write_motion(*clip, out); !status) {
     std::fprintf(stderr, "styleerd convert: %s\n", status.error().c_str());
     return 1;

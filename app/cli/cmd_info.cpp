@@ -8,6 +8,7 @@
 #include "app/cli/motion_options.h"
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/motion/printable_text.h"
 
 namespace styleerd::cli {
 
@@ -90,13 +91,14 @@ int run_info(const std::vector<std::string>& argv) {
               length_unit_name(clip->source.metres_per_unit).c_str(), clip->source.metres_per_unit);
   std::printf("animations: %zu\n", info->animation_names.size());
   for (size_t i = 0; i < info->animation_names.size(); ++i) {
-    std::printf("  [%zu] %s\n", i, info->animation_names[i].c_str());
+    std::printf("  [%zu] %s\n", i, printable_text(info->animation_names[i]).c_str());
   }
   if (args.has("joints")) {
     const Skeleton& s = clip->skeleton;
     for (int j = 0; j < s.num_joints(); ++j) {
-      std::printf("  %3d %-32s parent %s\n", j, s.names[j].c_str(),
-                  s.parents[j] < 0 ? "-" : s.names[s.parents[j]].c_str());
+      // Names come from the file: escaped, so none can drive the terminal.
+      std::printf("  %3d %-32s parent %s\n", j, printable_text(s.names[j]).c_str(),
+                  s.parents[j] < 0 ? "-" : printable_text(s.names[s.parents[j]]).c_str());
     }
   }
   return 0;

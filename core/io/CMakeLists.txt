@@ -1,5 +1,6 @@
 target_sources(styleerd_core PRIVATE
   atomic_file.cpp
+  input_limits.cpp
   motion_file.cpp
   bvh_reader.cpp
   bvh_writer.cpp

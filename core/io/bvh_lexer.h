@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/motion/printable_text.h"
+
 namespace styleerd::bvh_detail {
 
 inline bool is_space(char c) {
@@ -77,8 +79,14 @@ class Lexer {
   int line_ = 1;
 };
 
-// Parses a whole token as a finite number ("1.2e-05", "+3", ".5"). from_chars is
-// locale-independent and fast, which matters for the trainer's 600 files.
+// The largest magnitude of a number in a BVH file (lengths in file units, angles in degrees):
+// far above any real value, and small enough that every value survives float storage and the
+// writer's fixed notation. BvhWriter refuses a clip that would need more.
+inline constexpr double kMaxBvhNumber = 1e8;
+
+// Parses a whole token as a finite number of at most kMaxBvhNumber in magnitude ("1.2e-05",
+// "+3", ".5"). from_chars is locale-independent and fast, which matters for the trainer's 600
+// files.
 inline bool parse_number(std::string_view token, double* value) {
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   if (token.empty()) return false;
@@ -92,11 +100,12 @@ inline bool parse_number(std::string_view token, double* value) {
   } else if (ec != std::errc()) {
     return false;
   }
-  return std::isfinite(*value);
+  return std::isfinite(*value) && std::abs(*value) <= kMaxBvhNumber;
 }
 
+// A token from the file for a message: at most 60 bytes, escaped (core/motion/printable_text.h).
 inline std::string quote_token(std::string_view s) {
-  std::string text(s.substr(0, 60));
+  std::string text = printable_text(s.substr(0, 60));
   if (s.size() > 60) text += "...";
   return "'" + text + "'";
 }

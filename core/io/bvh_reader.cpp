@@ -11,6 +11,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/bvh_lexer.h"
 #include "core/io/euler_angles.h"
+#include "core/io/input_limits.h"
 #include "core/motion/forward_kinematics.h"
 
 namespace styleerd {
@@ -21,10 +22,6 @@ using bvh_detail::is_blank;
 using bvh_detail::Lexer;
 using bvh_detail::parse_number;
 using bvh_detail::quote_token;
-
-// A clip larger than this (frames x joints) is refused rather than allocated: 100 joints for
-// a million frames, over nine hours at 30 fps.
-constexpr uint64_t kMaxFrameJointEntries = 100'000'000;
 
 // One joint's channels as read: where the position channels go and the rotation order.
 struct JointChannels {
@@ -67,7 +64,7 @@ class Parser {
     const std::string_view t = lexer_.token();
     if (t.empty()) return fail(std::string("unexpected end of file, expected ") + what);
     if (!parse_number(t, value))
-      return fail(quote_token(t) + " is not a finite number (" + what + ")");
+      return fail(quote_token(t) + " is not a finite number within +-1e8 (" + what + ")");
     return true;
   }
 
@@ -147,6 +144,10 @@ class Parser {
       if (!read_joint_name(keyword, &joint_name, &brace)) return false;
       const int line = lexer_.line();
       if (!brace && !expect("{")) return false;
+      if (clip_.skeleton.num_joints() >= kMaxJoints) {
+        return fail("more than " + std::to_string(kMaxJoints) +
+                    " joints, the most this reader accepts");
+      }
       const int index = clip_.skeleton.add_joint(std::move(joint_name), parent, glm::vec3(0));
       offsets_.emplace_back(0.0);
       channels_.emplace_back();
@@ -263,8 +264,9 @@ class Parser {
     }
     t = lexer_.token();
     double frame_time = 0.0;
-    if (!parse_number(t, &frame_time) || frame_time <= 0.0) {
-      return fail("Frame Time " + quote_token(t) + " must be a positive number of seconds");
+    if (!parse_number(t, &frame_time) || frame_time < 1.0 / kMaxFps || frame_time > 1.0 / kMinFps) {
+      return fail("Frame Time " + quote_token(t) +
+                  " must be a number of seconds from 0.001 to 1 (1 to 1000 fps)");
     }
     fps_ = BvhReader::snap_frame_rate(frame_time, t);
 
@@ -283,7 +285,13 @@ class Parser {
                                       std::to_string(lexer_.remaining() / (2 * per_frame)) +
                                       " frames at most)");
     }
-    if (frames * std::max<uint64_t>(1, clip_.skeleton.num_joints()) > kMaxFrameJointEntries) {
+    if (static_cast<double>(frames) / fps_ > kMaxDurationSeconds) {
+      return fail_at(frames_line, "Frames: " + std::to_string(frames) + " at " +
+                                      std::to_string(fps_) + " fps last longer than the " +
+                                      std::to_string(static_cast<int>(kMaxDurationSeconds)) +
+                                      " s this reader accepts");
+    }
+    if (frames * std::max<uint64_t>(1, clip_.skeleton.num_joints()) > kMaxFrameJoints) {
       return fail_at(frames_line, "Frames: " + std::to_string(frames) + " with " +
                                       std::to_string(clip_.skeleton.num_joints()) +
                                       " joints is too large a clip");
@@ -324,7 +332,7 @@ class Parser {
         double value = 0.0;
         if (!parse_number(token, &value)) {
           return fail(quote_token(token) + " in frame " + std::to_string(f) +
-                      " is not a finite number");
+                      " is not a finite number within +-1e8");
         }
         if (++count > per_frame) break;
         values_.push_back(static_cast<float>(value));

@@ -5,12 +5,16 @@
 #include <cmath>
 
 #include "core/io/atomic_file.h"
+#include "core/io/bvh_lexer.h"
 #include "core/io/bvh_reader.h"
 #include "core/io/euler_angles.h"
+#include "core/motion/printable_text.h"
 
 namespace styleerd {
 
 namespace {
+
+using bvh_detail::kMaxBvhNumber;
 
 constexpr const char* kDefaultOrder = "ZXY";
 // Six decimals: 1e-6 of the unit for lengths, 1e-6 degree for angles, far inside the 1e-3 of
@@ -56,16 +60,30 @@ class Writer {
   explicit Writer(const Clip& clip) : clip_(clip), n_(clip.num_joints()) {}
 
   Result<std::string> write() {
-    const std::string label = "clip '" + clip_.name + "'";
+    const std::string label = "clip '" + printable_text(clip_.name) + "'";
     if (std::string problem = clip_.validate(); !problem.empty()) {
       return Error{label + ": " + problem};
     }
     metres_per_unit_ = clip_.source.metres_per_unit;
     if (!(metres_per_unit_ > 0.0f) || !std::isfinite(metres_per_unit_)) metres_per_unit_ = 1.0f;
     compute_translations();
+    // What BvhReader reads back (bvh_lexer.h): a value beyond it is refused before writing.
+    const auto writable = [](const glm::vec3& v) {
+      return std::abs(v.x) <= kMaxBvhNumber && std::abs(v.y) <= kMaxBvhNumber &&
+             std::abs(v.z) <= kMaxBvhNumber;
+    };
+    const Skeleton& s = clip_.skeleton;
+    for (int j = 0; j < n_; ++j) {
+      if (!writable(s.rest_offsets[j] / metres_per_unit_) ||
+          (s.end_sites[j] && !writable(*s.end_sites[j] / metres_per_unit_))) {
+        return Error{label + ": the offset of joint '" + printable_text(s.names[j]) +
+                     "' is not finite or beyond +-1e8 file units, which BVH cannot hold"};
+      }
+    }
     for (const glm::vec3& t : translations_) {
-      if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) {
-        return Error{label + ": a joint translation is not finite"};
+      if (!writable(t)) {
+        return Error{label + ": a joint translation is not finite or beyond +-1e8 file units," +
+                     " which BVH cannot hold"};
       }
     }
     choose_layout();
@@ -298,6 +316,10 @@ Result<std::string> BvhWriter::write_string(const Clip& clip) { return Writer(cl
 
 Status BvhWriter::write_file(const Clip& clip, const std::string& path) {
   Result<std::string> text = write_string(clip);
+  // The problem is the clip's, so the message names the file it came from.
+  if (!text && !clip.source.path.empty()) {
+    return Error{clip.source.path + ": " + text.error() + " (" + path + " not written)"};
+  }
   if (!text) return Error{path + ": " + text.error()};
   return write_file_atomically(path, *text);
 }

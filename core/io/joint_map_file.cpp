@@ -3,15 +3,20 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/atomic_file.h"
+#include "core/io/input_limits.h"
+#include "core/motion/printable_text.h"
 
 namespace styleerd {
 
 Result<JointMap> parse_joint_map(const std::string& json_text, const std::string& name) {
+  if (std::string problem = json_nesting_problem(json_text); !problem.empty()) {
+    return Error{name + ": " + problem};
+  }
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return Error{name + ": not valid JSON (" + e.what() + ")"};
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e8005
+    return Error{name + ": not valid JSON (" + printable_text(e.what()) + ")"};
   }
   if (!doc.is_object() || !doc.contains("joints") || !doc["joints"].is_object()) {
     return Error{name +
@@ -20,7 +25,7 @@ Result<JointMap> parse_joint_map(const std::string& json_text, const std::string
   JointMap map;
   for (const auto& [model_joint, source_joint] : doc["joints"].items()) {
     if (!source_joint.is_string()) {
-      return Error{name + ": joint '" + model_joint +
+      return Error{name + ": joint '" + printable_text(model_joint) +
                    "' must map to a string (a source joint name)"};
     }
     map.model_to_source[model_joint] = source_joint.get<std::string>();

@@ -21,8 +21,9 @@ struct ReadOptions {
   int animation_index = -1;
   // Metres per file unit; 0: the reader decides (BVH: from the skeleton's height).
   float metres_per_unit = 0.0f;
-  // Where a reader appends what it forgave in the file, one message each ("walk.bvh:120:
-  // Frames: says 100 but the data holds 101 frames; read all 101"); nullptr drops them.
+  // Where a reader appends what it forgave or left out in the file, one message each naming
+  // the file ("walk.bvh:120: Frames: says 100 but the data holds 101 frames; read all 101",
+  // "x.gltf: image 0 left out: ..."); nullptr drops them.
   std::vector<std::string>* warnings = nullptr;
 };
 

@@ -1,6 +1,7 @@
 #include "core/io/gltf/gltf_document.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -9,7 +10,9 @@
 #include <sstream>
 
 #include "core/io/atomic_file.h"
+#include "core/io/input_limits.h"
 #include "core/io/motion_file.h"
+#include "core/motion/printable_text.h"
 
 namespace styleerd::gltf {
 
@@ -84,6 +87,131 @@ std::string check_glb_header(const std::string& data) {
   return {};
 }
 
+// The files a glTF may name (external buffers and images): relative paths that stay inside
+// the glTF's folder once symlinks are resolved, and nothing else. tinygltf's own callbacks
+// would expand '~' and shell words, and look in the current folder too.
+struct FolderAccess {
+  std::string base_dir;                   // as passed to tinygltf
+  std::filesystem::path root;             // its canonical form
+  std::vector<std::string> refused;       // uris refused, each with the reason
+  std::vector<std::string> refused_uris;  // the same uris, as the document spells them
+
+  // The file `joined` (base_dir + "/" + uri, as tinygltf joins them) names, or "" with the
+  // reason recorded when it may not be read.
+  std::string resolve(const std::string& joined, bool record) {
+    namespace fs = std::filesystem;
+    const std::string prefix = base_dir.back() == '/' ? base_dir : base_dir + "/";
+    if (joined.compare(0, prefix.size(), prefix) != 0) return {};  // tinygltf's "." fallback
+    const std::string uri = joined.substr(prefix.size());
+    auto refuse = [&](const std::string& why) {
+      if (record &&
+          std::find(refused_uris.begin(), refused_uris.end(), uri) == refused_uris.end()) {
+        refused_uris.push_back(uri);
+        refused.push_back("uri '" + printable_text(uri) + "' " + why);
+      }
+      return std::string();
+    };
+    if (uri.empty()) return refuse("is empty");
+    if (uri[0] == '/')
+      return refuse("is an absolute path; only paths inside the glTF's folder are read");
+    const size_t colon = uri.find(':');
+    if (colon != std::string::npos && colon > 0 && uri.find('/') > colon &&
+        std::isalpha(static_cast<unsigned char>(uri[0]))) {
+      return refuse(
+          "has a URI scheme; only data: URIs and paths inside the glTF's folder are read");
+    }
+    std::error_code error;
+    const fs::path file = fs::weakly_canonical(root / uri, error);
+    if (error) return refuse("cannot be resolved (" + error.message() + ")");
+    const auto [end, _] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
+    if (end != root.end()) {
+      return refuse("leads outside the glTF's folder; only files inside it are read");
+    }
+    if (!fs::exists(file, error)) return {};  // tinygltf reports "File not found"
+    if (!fs::is_regular_file(file, error)) return refuse("is not a regular file");
+    return file.string();
+  }
+};
+
+std::string identity_path(const std::string& path, void*) { return path; }
+
+// A uri decoded as tinygltf decodes it before opening the file ('+' is a space, %XX a byte;
+// a non-hex digit counts as 0).
+std::string percent_decoded(const std::string& uri) {
+  const auto hex = [](unsigned char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return 0;
+  };
+  std::string out;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '+') {
+      out += ' ';
+    } else if (uri[i] == '%' && uri.size() > i + 2) {
+      out += static_cast<char>(hex(static_cast<unsigned char>(uri[i + 1])) * 16 +
+                               hex(static_cast<unsigned char>(uri[i + 2])));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+bool folder_file_exists(const std::string& path, void* access) {
+  return !static_cast<FolderAccess*>(access)->resolve(path, true).empty();
+}
+
+bool folder_read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                      void* access) {
+  const std::string file = static_cast<FolderAccess*>(access)->resolve(path, true);
+  if (file.empty()) {
+    if (err) *err += "not read\n";
+    return false;
+  }
+  Result<std::string> bytes = read_file_bytes(file);
+  if (!bytes) {
+    if (err) *err += bytes.error() + "\n";
+    return false;
+  }
+  out->assign(bytes->begin(), bytes->end());
+  return true;
+}
+
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "the reader writes no files\n";
+  return false;
+}
+
+// Leaves out the images whose uri was refused, with a warning each; the textures that used
+// one lose their source.
+void drop_refused_images(Model& model, const FolderAccess& access, const std::string& path,
+                         std::vector<std::string>* warnings) {
+  for (int i = static_cast<int>(model.images.size()) - 1; i >= 0; --i) {
+    const tinygltf::Image& image = model.images[i];
+    const auto refused = std::find(access.refused_uris.begin(), access.refused_uris.end(),
+                                   percent_decoded(image.uri));
+    if (image.bufferView >= 0 || !image.image.empty() || refused == access.refused_uris.end()) {
+      continue;
+    }
+    if (warnings) {
+      warnings->push_back(path + ": image " + std::to_string(i) +
+                          " left out: " + access.refused[refused - access.refused_uris.begin()]);
+    }
+    model.images.erase(model.images.begin() + i);
+    for (tinygltf::Texture& texture : model.textures) {
+      if (texture.source == i) {
+        texture.source = -1;
+        // tinygltf writes a texture with no property as null, which is not valid glTF.
+        if (texture.name.empty()) texture.name = "image left out";
+      } else if (texture.source > i) {
+        --texture.source;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Error file_error(const std::string& path, const std::string& what) {
@@ -151,7 +279,8 @@ Result<Trs> node_rest(const tinygltf::Node& node, int index, const std::string& 
   return trs;
 }
 
-Result<std::shared_ptr<Model>> load_document(const std::string& path) {
+Result<std::shared_ptr<Model>> load_document(const std::string& path,
+                                             std::vector<std::string>* warnings) {
   Result<std::string> bytes = read_file_bytes(path);
   if (!bytes) return Error{bytes.error()};
   const std::string& data = *bytes;
@@ -159,37 +288,60 @@ Result<std::shared_ptr<Model>> load_document(const std::string& path) {
   if (file_extension(path) == ".glb" && !binary) {
     return file_error(path, "not a GLB file (it does not start with 'glTF')");
   }
+  std::string_view json = data;
   if (binary) {
     if (std::string problem = check_glb_header(data); !problem.empty()) {
       return file_error(path, problem);
     }
+    json = json.substr(20, read_u32(data, 12));
   }
   if (data.size() >= std::numeric_limits<unsigned int>::max()) {
     return file_error(path, "file is too large for a glTF asset");
   }
+  // tinygltf converts JSON values recursively: deep nesting would overflow the stack.
+  if (std::string problem = json_nesting_problem(json); !problem.empty()) {
+    return file_error(path, problem);
+  }
   auto model = std::make_shared<Model>();
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keep_encoded_image, nullptr);
+  FolderAccess access;
+  access.base_dir = std::filesystem::path(path).parent_path().string();
+  if (access.base_dir.empty()) access.base_dir = ".";
+  std::error_code error;
+  access.root = std::filesystem::canonical(access.base_dir, error);
+  if (error) return file_error(path, "cannot resolve its folder (" + error.message() + ")");
+  loader.SetFsCallbacks(
+      {&folder_file_exists, &identity_path, &folder_read_file, &refuse_write, &access});
   std::string err, warn;
-  std::string base_dir = std::filesystem::path(path).parent_path().string();
-  if (base_dir.empty()) base_dir = ".";
   bool ok = false;
   try {
-    ok = binary ? loader.LoadBinaryFromMemory(model.get(), &err, &warn,
-                                              reinterpret_cast<const unsigned char*>(data.data()),
-                                              static_cast<unsigned int>(data.size()), base_dir)
-                : loader.LoadASCIIFromString(model.get(), &err, &warn, data.data(),
-                                             static_cast<unsigned int>(data.size()), base_dir);
+    ok = binary
+             ? loader.LoadBinaryFromMemory(model.get(), &err, &warn,
+                                           reinterpret_cast<const unsigned char*>(data.data()),
+                                           static_cast<unsigned int>(data.size()), access.base_dir)
+             : loader.LoadASCIIFromString(model.get(), &err, &warn, data.data(),
+                                          static_cast<unsigned int>(data.size()), access.base_dir);
   } catch (const std::exception& e) {
     ok = false;
     err = e.what();
+  } catch (...) {
+    ok = false;
+    err = "unexpected failure in tinygltf";
   }
   if (!ok) {
+    if (!access.refused.empty()) return file_error(path, access.refused.front());
     return file_error(
-        path, "not a valid glTF file: " +
-                  (err.empty() ? std::string("tinygltf could not parse it") : join_lines(err)));
+        path, "not a valid glTF file: " + (err.empty() ? std::string("tinygltf could not parse it")
+                                                       : printable_text(join_lines(err))));
   }
   if (model->nodes.empty()) return file_error(path, "the file has no nodes");
+  if (model->nodes.size() > static_cast<size_t>(kMaxGltfNodes)) {
+    return file_error(path, "the file has " + std::to_string(model->nodes.size()) +
+                                " nodes, more than the " + std::to_string(kMaxGltfNodes) +
+                                " this reader accepts");
+  }
+  drop_refused_images(*model, access, path, warnings);
   return model;
 }
 

@@ -44,8 +44,13 @@ Trs decompose(const glm::mat4& m);
 Result<Trs> node_rest(const tinygltf::Node& node, int index, const std::string& path);
 
 // Reads and parses a .gltf or .glb with its external buffers (GLB container checked first).
-// Images keep their encoded bytes. Errors start with the path; a file with no nodes is one.
-Result<std::shared_ptr<Model>> load_document(const std::string& path);
+// Images keep their encoded bytes. External files are read only from inside the glTF's folder
+// (relative paths that stay inside it after symlinks are resolved; no absolute paths, no URI
+// schemes but data:): a buffer elsewhere is an error, an image elsewhere is left out with a
+// warning. JSON nesting and the node count are bounded (core/io/input_limits.h). Errors start
+// with the path; a file with no nodes is one.
+Result<std::shared_ptr<Model>> load_document(const std::string& path,
+                                             std::vector<std::string>* warnings = nullptr);
 
 // Parent of every node (-1 for roots), after checking that the children lists form a forest.
 Result<std::vector<int>> node_parents(const Model& model, const std::string& path);

@@ -6,10 +6,12 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <unordered_set>
 #include <utility>
 
 #include "core/io/gltf/gltf_accessors.h"
 #include "core/io/gltf/gltf_document.h"
+#include "core/io/input_limits.h"
 #include "core/io/keyframe_track.h"
 
 namespace styleerd {
@@ -30,20 +32,36 @@ using gltf::to_matrix;
 using gltf::Trs;
 
 constexpr double kDefaultFps = 30.0;
-constexpr double kMaxFps = 1000.0;
-constexpr int64_t kMaxFrames = 1'000'000;
-constexpr int64_t kMaxFrameJoints = 64'000'000;
 
-int common_ancestor(const std::vector<int>& parents, int a, int b) {
-  std::vector<int> path_a = ancestors_of(parents, a);
-  path_a.push_back(a);
-  std::vector<int> path_b = ancestors_of(parents, b);
-  path_b.push_back(b);
-  int common = -1;
-  for (size_t i = 0; i < std::min(path_a.size(), path_b.size()) && path_a[i] == path_b[i]; ++i) {
-    common = path_a[i];
+// The lowest node that has every seed in its subtree (a seed may be it), or -1 when the seeds
+// lie in separate trees. Linear in the nodes: each seed's walk towards the root stops at the
+// first node an earlier walk reached, and the answer is found by descending from the top
+// while a single branch holds every seed.
+int lowest_common_ancestor(const std::vector<int>& parents, const std::vector<int>& seeds) {
+  const size_t n = parents.size();
+  std::vector<char> reached(n, 0), is_seed(n, 0);
+  std::vector<int> reached_children(n, 0), one_child(n, -1);
+  int top = -1;
+  for (int seed : seeds) {
+    is_seed[seed] = 1;
+    if (reached[seed]) continue;
+    reached[seed] = 1;
+    int child = seed;
+    int p = parents[seed];
+    for (; p != -1; child = p, p = parents[p]) {
+      ++reached_children[p];
+      one_child[p] = child;
+      if (reached[p]) break;
+      reached[p] = 1;
+    }
+    if (p == -1) {
+      if (top != -1 && top != child) return -1;
+      top = child;
+    }
   }
-  return common;
+  int root = top;
+  while (root >= 0 && !is_seed[root] && reached_children[root] == 1) root = one_child[root];
+  return root;
 }
 
 struct SkeletonLayout {
@@ -105,21 +123,19 @@ Result<SkeletonLayout> choose_layout(const Model& model, const std::vector<int>&
     }
     if (seeds.empty()) seeds.push_back(scene_roots(model, parents).front());
   }
-  int root = seeds.front();
-  for (int seed : seeds) {
-    root = common_ancestor(parents, root, seed);
-    if (root < 0) {
-      return file_error(path, skin >= 0 ? "the joints of skin " + std::to_string(skin) +
-                                              " do not share a common root node"
-                                        : "the animated nodes lie in separate node trees");
-    }
+  int root = lowest_common_ancestor(parents, seeds);
+  if (root < 0) {
+    return file_error(path, skin >= 0 ? "the joints of skin " + std::to_string(skin) +
+                                            " do not share a common root node"
+                                      : "the animated nodes lie in separate node trees");
   }
   // Without a skin the whole tree is the skeleton, from its top node down.
   while (skin < 0 && parents[root] != -1) root = parents[root];
   std::vector<char> member(n, 0);
   if (skin >= 0) {
     for (int seed : seeds) {
-      for (int p = seed; p != -1; p = parents[p]) {
+      // A node already marked has its path up to the root marked too.
+      for (int p = seed; p != -1 && !member[p]; p = parents[p]) {
         member[p] = 1;
         if (p == root) break;
       }
@@ -240,7 +256,7 @@ Result<Clip> GltfReader::read_file(const std::string& path, const ReadOptions& o
   if (!(options.metres_per_unit >= 0.0f) || !std::isfinite(options.metres_per_unit)) {
     return file_error(path, "metres per unit must be positive");
   }
-  Result<std::shared_ptr<Model>> document = load_document(path);
+  Result<std::shared_ptr<Model>> document = load_document(path, options.warnings);
   if (!document) return Error{document.error()};
   const Model& model = **document;
   const int num_animations = static_cast<int>(model.animations.size());
@@ -268,6 +284,10 @@ Result<Clip> GltfReader::read_file(const std::string& path, const ReadOptions& o
   if (!layout_result) return Error{layout_result.error()};
   const SkeletonLayout& layout = *layout_result;
   const int n = static_cast<int>(layout.nodes.size());
+  if (n > kMaxJoints) {
+    return file_error(path, "the skeleton has " + std::to_string(n) + " joints, more than the " +
+                                std::to_string(kMaxJoints) + " this reader accepts");
+  }
 
   // Tracks of the skeleton's nodes and of the nodes above its root.
   std::vector<char> tracked(num_nodes, 0);
@@ -310,7 +330,7 @@ Result<Clip> GltfReader::read_file(const std::string& path, const ReadOptions& o
   // Frame k is at k / fps; the last frame is the first at or after the last key (a hundredth
   // of a frame of slack absorbs float key times).
   const double frames_real = animation >= 0 ? std::ceil(end_seconds * fps - 0.01) + 1.0 : 1.0;
-  if (!(frames_real <= static_cast<double>(kMaxFrames)) ||
+  if (end_seconds > kMaxDurationSeconds || !(frames_real <= static_cast<double>(kMaxFrames)) ||
       frames_real * n > static_cast<double>(kMaxFrameJoints)) {
     return file_error(path, "animation lasts " + std::to_string(end_seconds) + " s, " +
                                 "more frames at " + std::to_string(fps) +
@@ -346,12 +366,14 @@ Result<Clip> GltfReader::read_file(const std::string& path, const ReadOptions& o
   };
 
   Clip clip;
-  std::vector<std::string> used_names;
+  std::unordered_set<std::string> used_names;  // hashed: a linear find per joint is quadratic
+  used_names.reserve(static_cast<size_t>(n));
   for (int j = 0; j < n; ++j) {
     const int node = layout.nodes[j];
     std::string name = model.nodes[node].name;
     if (name.empty()) name = "node_" + std::to_string(node);
-    if (clip.skeleton.find(name) >= 0) name += "_" + std::to_string(node);  // names must be unique
+    if (used_names.count(name)) name += "_" + std::to_string(node);  // names must be unique
+    used_names.insert(name);
     Trs rest = j == 0 ? root_local(rests[node], 0.0, true) : rests[node];
     clip.skeleton.add_joint(std::move(name), layout.parents[j], rest.translation * metres_per_unit,
                             rest.rotation, rest.scale);

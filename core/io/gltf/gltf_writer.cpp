@@ -12,6 +12,7 @@
 #include "core/io/gltf/gltf_accessors.h"
 #include "core/io/gltf/gltf_document.h"
 #include "core/io/motion_file.h"
+#include "core/motion/printable_text.h"
 
 namespace styleerd {
 
@@ -403,9 +404,23 @@ Status GltfWriter::write_file(std::span<const Clip> clips, const std::string& pa
   }
   if (clips.empty()) return file_error(path, "nothing to write (no clips)");
   const Clip& first = clips.front();
+  // A problem of a clip is named after the file it came from.
+  auto clip_error = [&](const Clip& clip, const std::string& problem) {
+    const std::string what = "clip '" + printable_text(clip.name) + "': " + problem;
+    if (clip.source.path.empty()) return file_error(path, what);
+    return file_error(clip.source.path, what + " (" + path + " not written)");
+  };
   for (const Clip& clip : clips) {
-    if (std::string problem = clip.validate(); !problem.empty()) {
-      return file_error(path, "clip '" + clip.name + "': " + problem);
+    if (std::string problem = clip.validate(); !problem.empty()) return clip_error(clip, problem);
+    // glTF is JSON, which must be UTF-8; names from a BVH or a file name need not be.
+    if (!is_valid_utf8(clip.name)) {
+      return clip_error(clip, "the name is not valid UTF-8, which glTF requires");
+    }
+    for (const std::string& name : clip.skeleton.names) {
+      if (!is_valid_utf8(name)) {
+        return clip_error(clip, "joint name '" + printable_text(name) +
+                                    "' is not valid UTF-8, which glTF requires");
+      }
     }
     if (clip.num_frames() == 0) return file_error(path, "clip '" + clip.name + "' has no frames");
     if (!same_skeleton(clip.skeleton, first.skeleton)) {

@@ -1,6 +1,7 @@
 # core_io_tests: readers and writers.
 styleerd_add_test(core_io_tests
   SOURCES
+    atomic_file_tests.cpp
     bvh_reader_tests.cpp
     bvh_writer_tests.cpp
     euler_angles_tests.cpp

@@ -1,10 +1,13 @@
 #include "core/io/bvh_reader.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <sstream>
 
+#include "core/io/input_limits.h"
 #include "core/motion/forward_kinematics.h"
 #include "tests/test_paths.h"
 
@@ -185,15 +188,18 @@ TEST_CASE("BVH reader: unknown keywords and channels", "[bvh]") {
 
 TEST_CASE("BVH reader: NaN and other non-numbers", "[bvh]") {
   std::string text = two_joints("Frames: 1\nFrame Time: 0.0333333\n0 100 nan 0 0 0 0 0 0\n");
-  CHECK(read_error(text) == "bad.bvh:19: 'nan' in frame 0 is not a finite number");
+  CHECK(read_error(text) == "bad.bvh:19: 'nan' in frame 0 is not a finite number within +-1e8");
   text = two_joints("Frames: 1\nFrame Time: 0.0333333\n0 100 0 0 1.#QNAN 0 0 0 0\n");
-  CHECK(read_error(text) == "bad.bvh:19: '1.#QNAN' in frame 0 is not a finite number");
+  CHECK(read_error(text) == "bad.bvh:19: '1.#QNAN' in frame 0 is not a finite number within +-1e8");
   text = two_joints("Frames: 1\nFrame Time: 0.0333333\n0 100 0 0 inf 0 0 0 0\n");
-  CHECK_THAT(read_error(text), Catch::Contains("'inf' in frame 0 is not a finite number"));
+  CHECK_THAT(read_error(text),
+             Catch::Contains("'inf' in frame 0 is not a finite number within +-1e8"));
   text = replace_all(two_joints(kTwoFrames), "OFFSET 0 50 0", "OFFSET 0 NaN 0");
-  CHECK(read_error(text) == "bad.bvh:8: 'NaN' is not a finite number (an OFFSET value)");
+  CHECK(read_error(text) ==
+        "bad.bvh:8: 'NaN' is not a finite number within +-1e8 (an OFFSET value)");
   text = replace_all(two_joints(kTwoFrames), "0.0333333", "0");
-  CHECK_THAT(read_error(text), Catch::StartsWith("bad.bvh:18: Frame Time '0' must be a positive"));
+  CHECK_THAT(read_error(text),
+             Catch::StartsWith("bad.bvh:18: Frame Time '0' must be a number of seconds"));
 }
 
 TEST_CASE("BVH reader: braces that do not match", "[bvh]") {
@@ -539,4 +545,70 @@ TEST_CASE("BVH reader: the interchange BVH files import with their quirks", "[bv
   const int hip_joint = xia->skeleton.find("LHipJoint");
   REQUIRE(hip_joint >= 0);
   CHECK(glm::length(xia->skeleton.rest_offsets[hip_joint]) == 0.0f);
+}
+
+// ---- Untrusted files (issue 16) -----------------------------------------------------------
+
+TEST_CASE("BVH reader: Frame Time outside 1 to 1000 fps is refused", "[bvh][untrusted]") {
+  // 1e9 s used to end stylize with std::length_error, 1000 s to run it for minutes.
+  for (const char* frame_time : {"1e9", "1000", "1.5", "0.0009", "0", "-1"}) {
+    INFO(frame_time);
+    const std::string text = two_joints("Frames: 2\nFrame Time: " + std::string(frame_time) +
+                                        "\n0 100 0 0 0 0 0 0 0\n1 100 0 0 0 0 0 0 90\n");
+    CHECK(read_error(text) == "bad.bvh:18: Frame Time '" + std::string(frame_time) +
+                                  "' must be a number of seconds from 0.001 to 1 (1 to 1000 fps)");
+  }
+  for (const char* frame_time : {"1", "0.001"}) {
+    const std::string text = two_joints("Frames: 2\nFrame Time: " + std::string(frame_time) +
+                                        "\n0 100 0 0 0 0 0 0 0\n1 100 0 0 0 0 0 0 90\n");
+    CHECK(BvhReader::read_string(text, "ok.bvh", centimetres()).ok());
+  }
+}
+
+TEST_CASE("BVH reader: numbers beyond 1e8 are refused, so every clip read can be written back",
+          "[bvh][untrusted]") {
+  // Finite as a double, infinite as a float: used to be read and written back as 'inf'.
+  const std::string huge_offset =
+      replace_all(two_joints(kTwoFrames), "OFFSET 0 50 0", "OFFSET 0 1e300 0");
+  CHECK(read_error(huge_offset) ==
+        "bad.bvh:8: '1e300' is not a finite number within +-1e8 (an OFFSET value)");
+  const std::string huge_value =
+      two_joints("Frames: 1\nFrame Time: 0.0333333\n0 100 0 0 0 0 0 0 1e9\n");
+  CHECK_THAT(read_error(huge_value),
+             Catch::Contains("'1e9' in frame 0 is not a finite number within +-1e8"));
+  // At the limit it reads.
+  const std::string at_limit =
+      replace_all(two_joints(kTwoFrames), "OFFSET 0 50 0", "OFFSET 0 1e8 0");
+  CHECK(BvhReader::read_string(at_limit, "ok.bvh", centimetres()).ok());
+}
+
+TEST_CASE("BVH reader: joint count and duration are bounded", "[bvh][untrusted]") {
+  std::string many = "HIERARCHY\nROOT j\n{\nOFFSET 0 0 0\nCHANNELS 0\n";
+  for (int i = 0; i < kMaxJoints; ++i) many += "JOINT j\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n";
+  many += "}\nMOTION\nFrames: 1\nFrame Time: 0.0333333\n\n";
+  CHECK_THAT(read_error(many),
+             Catch::EndsWith(": more than 10000 joints, the most this reader accepts"));
+  // 40000 s at 1 fps: longer than a clip may last (1 million frames at 30 fps, 33333 s).
+  std::string motion = "Frames: 40000\nFrame Time: 1\n";
+  for (int f = 0; f < 40'000; ++f) motion += "0 0 0 0 0 0 0 0 0\n";
+  CHECK_THAT(read_error(two_joints(motion)),
+             Catch::StartsWith("bad.bvh:17: Frames: 40000 at 1.000000 fps last longer than the "
+                               "33333 s this reader accepts"));
+}
+
+TEST_CASE("BVH reader: a FIFO is refused at once and messages escape control characters",
+          "[bvh][untrusted]") {
+  const std::filesystem::path dir = styleerd::test::temp_dir("bvh-untrusted");
+  const std::string fifo = (dir / "x.bvh").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THAT(BvhReader::read_file(fifo).error(),
+             Catch::StartsWith(fifo + ": is not a regular file"));
+  CHECK_THAT(read_motion(fifo).error(), Catch::StartsWith(fifo + ": is not a regular file"));
+  // A joint name that would clear the terminal and set its title, with a NUL in it.
+  std::string text = replace_all(two_joints(kTwoFrames), "JOINT Head",
+                                 std::string("JOINT \x1b[2J\x1b]0;owned\x07\0end", 24));
+  text = replace_all(text, "  OFFSET 0 50 0\n", "");
+  const std::string error = read_error(text);
+  CHECK(error == "bad.bvh:13: joint '\\x1b[2J\\x1b]0;owned\\x07\\x00end' has no OFFSET");
+  CHECK(error.find('\x1b') == std::string::npos);
 }

@@ -101,6 +101,31 @@ TEST_CASE("BVH writer: an invalid clip is an error naming it", "[bvh]") {
   CHECK_THAT(BvhWriter::write_string(nan_offset).error(), Catch::Contains("not finite"));
 }
 
+TEST_CASE("BVH writer: values BVH cannot hold are refused before writing, naming the source",
+          "[bvh][untrusted]") {
+  const std::filesystem::path dir = temp_dir("bvh-writer-huge");
+  const std::string out = (dir / "out.bvh").string();
+  Clip huge = spinning_clip();
+  huge.source.path = "in.gltf";
+  huge.skeleton.rest_offsets[1].x = 3e38f;  // finite in a float, beyond what BvhReader reads
+  Status status = BvhWriter::write_file(huge, out);
+  CHECK(status.error() ==
+        "in.gltf: clip 'spin': the offset of joint '" + huge.skeleton.names[1] +
+            "' is not finite or beyond +-1e8 file units, which BVH cannot hold (" + out +
+            " not written)");
+  huge = spinning_clip();
+  huge.root_translations[0].y = -2e8f;
+  CHECK_THAT(BvhWriter::write_string(huge).error(), Catch::Contains("beyond +-1e8 file units"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  // At 1e8 it is written, and reads back.
+  Clip edge = spinning_clip();
+  edge.source.metres_per_unit = 1.0f;
+  edge.root_translations[0].y = 1e8f;
+  Result<std::string> text = BvhWriter::write_string(edge);
+  REQUIRE(text.ok());
+  CHECK(BvhReader::read_string(*text, "edge.bvh").ok());
+}
+
 TEST_CASE("BVH writer: a failed write leaves an existing file untouched", "[bvh]") {
   const std::filesystem::path dir = temp_dir("bvh-writer-atomic");
   const std::string path = (dir / "out.bvh").string();

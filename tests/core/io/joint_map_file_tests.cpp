@@ -55,3 +55,20 @@ TEST_CASE("A joint map survives a write and a read, empty entries included") {
   CHECK(loaded->model_to_source == map.model_to_source);
   CHECK(joint_map_to_json(map).back() == '\n');
 }
+
+TEST_CASE("read_joint_map: overflowing numbers, deep nesting and control characters are errors",
+          "[untrusted]") {
+  const auto dir = temp_dir("joint-map-untrusted");
+  const std::string path = (dir / "map.json").string();
+  // 1e8005 overflows a double: nlohmann throws out_of_range, which used to abort stylize.
+  std::ofstream(path) << "{\"joints\": {\"Hips\": 1e8005}}";
+  Result<JointMap> map = read_joint_map(path);
+  REQUIRE_FALSE(map.ok());
+  CHECK_THAT(map.error(), Catch::StartsWith(path + ": not valid JSON"));
+  std::ofstream(path) << "{\"joints\": " << std::string(100'000, '[') << std::string(100'000, ']')
+                      << "}";
+  CHECK_THAT(read_joint_map(path).error(),
+             Catch::StartsWith(path + ": JSON nested more than 128 levels deep"));
+  std::ofstream(path) << "{\"joints\": {\"Hips\\u001b[2J\": 3}}";
+  CHECK_THAT(read_joint_map(path).error(), Catch::Contains("'Hips\\x1b[2J'"));
+}

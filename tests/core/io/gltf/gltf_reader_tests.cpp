@@ -5,7 +5,11 @@
 #include <fstream>
 #include <string>
 
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
+
+#include "core/io/input_limits.h"
 
 #include "tests/core/io/gltf/gltf_test_support.h"
 
@@ -131,6 +135,185 @@ TEST_CASE("glTF reader: bad options are errors", "[gltf]") {
   ReadOptions negative_rate;
   negative_rate.sample_fps = -30.0;
   CHECK(read_error(fixture("skinned.gltf"), negative_rate).find("sample rate") !=
+        std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------
+// Untrusted files (issue 16): nothing read outside the glTF's folder, no crash, no hang
+
+namespace {
+
+constexpr const char* kSecret = "TOP SECRET 1234567";
+
+// Two nodes, and one image and/or buffer naming `uri`.
+std::string gltf_naming(const std::string& image_uri, const std::string& buffer_uri = "") {
+  nlohmann::json doc = {
+      {"asset", {{"version", "2.0"}}},
+      {"nodes",
+       {{{"name", "hips"}, {"children", {1}}}, {{"name", "spine"}, {"translation", {0, 0.5, 0}}}}},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"scene", 0}};
+  if (!image_uri.empty()) {
+    doc["images"] = {{{"uri", image_uri}}, {{"uri", "data:image/png;base64,iVBORw0KGgo="}}};
+    doc["textures"] = {{{"source", 0}}, {{"source", 1}}};
+    doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 1}}}}}}};
+  }
+  if (!buffer_uri.empty()) doc["buffers"] = {{{"uri", buffer_uri}, {"byteLength", 18}}};
+  return doc.dump();
+}
+
+// A folder "case/" holding the glTF, beside a secret file outside it.
+struct Sandbox {
+  fs::path root, folder, secret;
+  explicit Sandbox(const std::string& tag)
+      : root(temp_dir(tag)), folder(root / "case"), secret(root / "secret.bin") {
+    fs::create_directories(folder);
+    std::ofstream(secret) << kSecret;
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string path = (folder / name).string();
+    REQUIRE(write_file_atomically(path, text).ok());
+    return path;
+  }
+};
+
+bool contains_secret(const std::string& path) {
+  Result<std::string> bytes = read_file_bytes(path);
+  REQUIRE(bytes.ok());
+  return bytes->find(kSecret) != std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("glTF reader: a buffer outside the glTF's folder is an error that reveals nothing",
+          "[gltf][untrusted]") {
+  const Sandbox box("gltf-outside-buffer");
+  fs::create_symlink(box.secret, box.folder / "link.bin");
+  struct Case {
+    std::string uri, problem;
+  };
+  const Case cases[] = {
+      {"../secret.bin", "leads outside the glTF's folder"},
+      {"..%2Fsecret.bin", "leads outside the glTF's folder"},  // decoded by tinygltf first
+      {"sub/../../secret.bin", "leads outside the glTF's folder"},
+      {box.secret.string(), "is an absolute path"},
+      {"file://" + box.secret.string(), "has a URI scheme"},
+      {"link.bin", "leads outside the glTF's folder"},  // a symlink out of the folder
+      {"~/secret.bin", "File not found"},               // no '~' expansion
+  };
+  for (const Case& c : cases) {
+    const std::string path = box.write("x.gltf", gltf_naming("", c.uri));
+    const std::string error = read_error(path);
+    INFO(c.uri << " -> " << error);
+    CHECK(error.rfind(path + ": ", 0) == 0);
+    CHECK(error.find(c.problem) != std::string::npos);
+    CHECK(error.find("18") == std::string::npos);  // not even the outside file's size
+  }
+  // Shell words are not expanded (tinygltf's default path expansion uses wordexp).
+  const fs::path marker = box.root / "expanded";
+  const std::string shell = box.write(
+      "shell.gltf",
+      gltf_naming("", "$(touch " + marker.string() + ")`touch " + marker.string() + "`.bin"));
+  CHECK_FALSE(GltfReader::read_file(shell).ok());
+  CHECK_FALSE(fs::exists(marker));
+  // Inside the folder, through a symlink that stays inside, it is read.
+  fs::create_directories(box.folder / "data");
+  std::ofstream(box.folder / "data" / "inside.bin") << kSecret;
+  fs::create_symlink(box.folder / "data" / "inside.bin", box.folder / "inside_link.bin");
+  for (const char* uri : {"data/inside.bin", "inside_link.bin", "data/../data/inside.bin"}) {
+    INFO(uri);
+    read_ok(box.write("in.gltf", gltf_naming("", uri)));
+  }
+}
+
+TEST_CASE("glTF reader and writer: an image outside the folder is left out with a warning",
+          "[gltf][untrusted]") {
+  const Sandbox box("gltf-outside-image");
+  for (const std::string& uri :
+       {std::string("../secret.bin"), std::string("../../../../../../..") + box.secret.string(),
+        box.secret.string(), "file://" + box.secret.string()}) {
+    INFO(uri);
+    const std::string path = box.write("traversal.gltf", gltf_naming(uri));
+    std::vector<std::string> warnings;
+    ReadOptions options;
+    options.warnings = &warnings;
+    const Clip clip = read_ok(path, options);
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0].rfind(path + ": image 0 left out: uri '", 0) == 0);
+    for (const char* name : {"out.glb", "out.gltf"}) {
+      const std::string out = (box.root / name).string();
+      REQUIRE(GltfWriter::write_file(clip, out).ok());
+      CHECK_FALSE(contains_secret(out));
+      const nlohmann::json doc = document_json(out);
+      CHECK(doc["images"].size() == 1);  // the data: image stays
+      CHECK(doc["textures"][0].count("source") == 0);
+      CHECK(doc["textures"][1]["source"] == 0);
+      if (validator_available()) check_validates(out);
+    }
+  }
+  // An image inside the folder is kept, bytes and all.
+  std::ofstream(box.folder / "skin.png") << "\x89PNG" << kSecret;
+  std::vector<std::string> warnings;
+  ReadOptions options;
+  options.warnings = &warnings;
+  const Clip inside = read_ok(box.write("inside.gltf", gltf_naming("skin.png")), options);
+  CHECK(warnings.empty());
+  const std::string out = (box.root / "inside.glb").string();
+  REQUIRE(GltfWriter::write_file(inside, out).ok());
+  CHECK(contains_secret(out));
+}
+
+TEST_CASE("glTF reader: deep nesting, huge node counts and FIFOs are refused, never a crash",
+          "[gltf][untrusted]") {
+  const fs::path dir = temp_dir("gltf-limits");
+  // extras nested 100k levels deep: refused before tinygltf recurses into them.
+  std::string deep = R"({"asset":{"version":"2.0"},"nodes":[{"name":"a"}],"extras":)";
+  deep += std::string(100'000, '[') + std::string(100'000, ']') + "}";
+  const std::string deep_path = (dir / "deep.gltf").string();
+  REQUIRE(write_file_atomically(deep_path, deep).ok());
+  CHECK(read_error(deep_path).find("nested more than 128 levels deep") != std::string::npos);
+  CHECK_FALSE(GltfReader::animation_names(deep_path).ok());
+  // Brackets inside strings do not count.
+  std::string brackets = R"({"asset":{"version":"2.0"},"nodes":[{"name":")";
+  brackets += std::string(1000, '[') + R"("}]})";
+  const std::string brackets_path = (dir / "brackets.gltf").string();
+  REQUIRE(write_file_atomically(brackets_path, brackets).ok());
+  CHECK(read_ok(brackets_path).skeleton.names[0] == std::string(1000, '['));
+
+  // A chain of nodes: 10000 joints read (hashed names, linear layout), 10001 are refused.
+  auto chain = [&](int n) {
+    nlohmann::json nodes = nlohmann::json::array();
+    for (int i = 0; i < n; ++i) {
+      nlohmann::json node = {{"name", "j"}, {"translation", {0, 0.01, 0}}};  // one name for all
+      if (i + 1 < n) node["children"] = {i + 1};
+      nodes.push_back(node);
+    }
+    const std::string path = (dir / ("chain_" + std::to_string(n) + ".gltf")).string();
+    REQUIRE(write_file_atomically(
+                path, nlohmann::json{{"asset", {{"version", "2.0"}}}, {"nodes", nodes}}.dump())
+                .ok());
+    return path;
+  };
+  const Clip longest = read_ok(chain(kMaxJoints));
+  CHECK(longest.num_joints() == kMaxJoints);
+  CHECK(longest.skeleton.names[9999] == "j_9999");
+  CHECK(read_error(chain(kMaxJoints + 1)).find("10001 joints, more than the 10000") !=
+        std::string::npos);
+  // A skin over a long chain: the layout is linear in the nodes too.
+  {
+    nlohmann::json doc = nlohmann::json::parse(*read_file_bytes(chain(kMaxJoints)));
+    nlohmann::json joints = nlohmann::json::array();
+    for (int i = 0; i < kMaxJoints; ++i) joints.push_back(kMaxJoints - 1 - i);
+    doc["skins"] = {{{"joints", joints}}};
+    const std::string path = (dir / "skinned_chain.gltf").string();
+    REQUIRE(write_file_atomically(path, doc.dump()).ok());
+    CHECK(read_ok(path).num_joints() == kMaxJoints);
+  }
+
+  const std::string fifo = (dir / "x.glb").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(read_error(fifo).find("is not a regular file") != std::string::npos);
+  CHECK(GltfReader::animation_names(fifo).error().find("is not a regular file") !=
         std::string::npos);
 }
 

@@ -62,6 +62,22 @@ TEST_CASE("glTF writer: a failed write leaves an existing file untouched", "[glt
   CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);
 }
 
+TEST_CASE("glTF writer: a name that is not UTF-8 is refused, naming the file it came from",
+          "[gltf][untrusted]") {
+  const fs::path dir = temp_dir("gltf-writer-utf8");
+  const std::string out = (dir / "out.glb").string();
+  Clip clip = read_ok(fixture("skinned.gltf"));
+  clip.skeleton.names[1] =
+      "H\xe9"
+      "ad";  // Latin-1 from an old BVH exporter
+  const Status status = GltfWriter::write_file(clip, out);
+  CHECK_THAT(status.error(), Catch::StartsWith(fixture("skinned.gltf") + ": clip '"));
+  CHECK_THAT(status.error(),
+             Catch::EndsWith("joint name 'H\\xe9ad' is not valid UTF-8, which glTF requires (" +
+                             out + " not written)"));
+  CHECK_FALSE(fs::exists(out));
+}
+
 // ---------------------------------------------------------------------------------------
 // Values
 
