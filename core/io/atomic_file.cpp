@@ -1,5 +1,7 @@
 #include "core/io/atomic_file.h"
 
+#include "core/io/file_safety.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -249,6 +251,10 @@ Result<std::string> read_file_bytes(const std::string& path, uint64_t max_bytes)
   }
   bytes.resize(done);
   return bytes;
+}
+
+Result<std::string> read_file_bytes(const std::string& path) {
+  return read_file_bytes(path, kMaxInputFileBytes);
 }
 
 }  // namespace styleerd

@@ -214,12 +214,10 @@ Result<ModelFile> parse_model_file(const std::string& bytes, const std::string& 
 }
 
 Result<ModelFile> read_model_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path + ": cannot open the model file"};
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return Error{path + ": read error"};
-  return parse_model_file(buffer.str(), path);
+  // read_file_bytes refuses a FIFO or device at once (an ifstream would wait on a FIFO).
+  Result<std::string> bytes = read_file_bytes(path);
+  if (!bytes) return Error{bytes.error()};
+  return parse_model_file(*bytes, path);
 }
 
 Status write_model_file(const ModelFile& file, const std::string& path) {

@@ -1,3 +1,5 @@
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -105,4 +107,59 @@ TEST_CASE("styleerd convert --unit: the output is in the input's unit", "[cli]")
       run_styleerd({"convert", test_data("bvh/six_channels.bvh"), out.string(), "--unit", "cm"});
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(slurp(out), Catch::Contains("OFFSET 0.000000 10.000000 0.000000"));
+}
+
+TEST_CASE(
+    "styleerd convert and info: untrusted files never read outside their folder, hang or "
+    "drive the terminal",
+    "[cli][untrusted]") {
+  const std::filesystem::path dir = temp_dir("cli-untrusted");
+  const std::filesystem::path folder = dir / "sent";
+  std::filesystem::create_directories(folder);
+  const std::string secret = "TOP SECRET 1234567";
+  std::ofstream(dir / "secret.txt") << secret;
+  // A glTF someone sent, whose image climbs out of its folder.
+  const std::filesystem::path traversal = folder / "traversal.gltf";
+  std::ofstream(traversal)
+      << R"({"asset":{"version":"2.0"},"nodes":[{"name":"hips","children":[1]},)"
+      << R"({"name":"spine","translation":[0,0.5,0]}],"scenes":[{"nodes":[0]}],"scene":0,)"
+      << R"("images":[{"uri":"../../../../../../../../..)" << (dir / "secret.txt").string()
+      << R"("}],"textures":[{"source":0}]})";
+  const std::filesystem::path out = dir / "out.glb";
+  const auto converted = run_styleerd({"convert", traversal.string(), out.string()});
+  INFO(converted.output);
+  CHECK(converted.exit_code == 0);
+  CHECK_THAT(converted.output,
+             Catch::Contains("warning: " + traversal.string() + ": image 0 left out"));
+  CHECK(slurp(out).find(secret) == std::string::npos);
+
+  // A FIFO named like a motion file: refused at once, not waited on.
+  const std::filesystem::path fifo = dir / "x.bvh";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  for (const char* command : {"info", "convert"}) {
+    std::vector<std::string> args = {command, fifo.string()};
+    if (std::string(command) == "convert") args.push_back((dir / "y.bvh").string());
+    const auto run = run_styleerd(args);
+    CHECK(run.exit_code == 1);
+    CHECK_THAT(run.output, Catch::Contains(fifo.string() + ": is not a regular file"));
+  }
+
+  // A joint name with terminal escapes: shown escaped by info --joints.
+  const std::filesystem::path escapes = dir / "escapes.bvh";
+  std::ofstream(escapes) << "HIERARCHY\nROOT Hips\x1b[2J\x1b]0;owned\x07\n{\n OFFSET 0 0 0\n"
+                            " CHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\nFrames: 1\n"
+                            "Frame Time: 0.0333333\n0 90 0\n";
+  const auto info = run_styleerd({"info", escapes.string(), "--joints"});
+  CHECK(info.exit_code == 0);
+  CHECK_THAT(info.output, Catch::Contains("Hips\\x1b[2J\\x1b]0;owned\\x07"));
+  CHECK(info.output.find('\x1b') == std::string::npos);
+
+  // Frame Time 1e9 used to abort stylize with std::length_error: now a message.
+  const std::filesystem::path slow = dir / "slow.bvh";
+  std::ofstream(slow) << "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition "
+                         "Yposition Zposition\n}\nMOTION\nFrames: 2\nFrame Time: 1e9\n0 90 0\n"
+                         "0 90 0\n";
+  const auto slow_run = run_styleerd({"convert", slow.string(), (dir / "slow.glb").string()});
+  CHECK(slow_run.exit_code == 1);
+  CHECK_THAT(slow_run.output, Catch::Contains("Frame Time '1e9' must be a number of seconds"));
 }

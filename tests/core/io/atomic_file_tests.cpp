@@ -2,6 +2,8 @@
 // and reading that refuses what is not a regular file.
 #include "core/io/atomic_file.h"
 
+#include "core/io/file_safety.h"
+
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
