@@ -17,6 +17,13 @@ endif()
 
 option(STYLEERD_BUILD_STUDIO "Build the editor (needs GLFW, OpenGL, Dear ImGui)" ON)
 option(STYLEERD_BUILD_TESTS "Build the tests" ON)
+# ASan + UBSan for every target (scripts/test builds the torch-free tests so in build-asan/).
+option(STYLEERD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(STYLEERD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for our own targets only (system headers are included with -isystem).
 add_library(styleerd_warnings INTERFACE)
