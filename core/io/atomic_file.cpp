@@ -168,9 +168,10 @@ Status write_file_atomically(const std::string& path,
     named = temporary_name(path);
     const std::string self = "/proc/self/fd/" + std::to_string(fd);
     if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, named.c_str(), AT_SYMLINK_FOLLOW) != 0) {
-      const int error = errno;
+      // A filesystem that makes unnamed files but cannot link them: write again, named.
       named.clear();
-      return discard(Error{path + ": cannot name the written file (" + errno_text(error) + ")"});
+      ::close(fd);
+      return write_file_atomically(path, write, TempFileKind::kNamed);
     }
   }
   if (::close(fd) != 0) {
