@@ -1,0 +1,28 @@
+// BVH reader, and the round trip: whatever it reads, BvhWriter writes and the reader reads
+// back with the same joints and frames (issue 16, item 7).
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "core/io/bvh_reader.h"
+#include "core/io/bvh_writer.h"
+#include "tests/fuzz/fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace styleerd;
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  Result<Clip> clip = BvhReader::read_string(text, "fuzz.bvh");
+  if (!clip) {
+    if (clip.error().rfind("fuzz.bvh", 0) != 0)
+      fuzz::fail("message without the file: " + clip.error());
+    return 0;
+  }
+  Result<std::string> written = BvhWriter::write_string(*clip);
+  if (!written) return 0;  // refused before writing, with a message: allowed
+  ReadOptions same_unit;
+  same_unit.metres_per_unit = clip->source.metres_per_unit;
+  Result<Clip> again = BvhReader::read_string(*written, "written.bvh", same_unit);
+  if (!again) fuzz::fail("the written BVH does not read back: " + again.error());
+  fuzz::check_same_shape(*clip, *again, "BVH");
+  return 0;
+}
