@@ -377,7 +377,8 @@ class Parser {
       }
       ++extra;
       const uint64_t total = static_cast<uint64_t>(num_frames_) + extra;
-      if (total * std::max<uint64_t>(1, clip_.skeleton.num_joints()) > kMaxFrameJointEntries) {
+      if (total * std::max<uint64_t>(1, clip_.skeleton.num_joints()) >
+          static_cast<uint64_t>(kMaxFrameJoints)) {
         return fail_at(frames_line, "the data holds more than " + std::to_string(total) +
                                         " frames, too large a clip");
       }
