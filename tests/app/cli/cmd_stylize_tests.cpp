@@ -11,6 +11,7 @@
 #include "core/motion/forward_kinematics.h"
 #include "tests/app/cli/run_cli.h"
 #include "tests/app/cli/test_model.h"
+#include "tests/core/io/joint_distance.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/test_paths.h"
 
@@ -28,16 +29,6 @@ std::string write_input(const std::filesystem::path& dir) {
   const std::string path = (dir / "walker.bvh").string();
   REQUIRE(write_motion(clip, path).ok());
   return path;
-}
-
-float max_distance(const Clip& a, const Clip& b) {
-  REQUIRE(a.num_frames() == b.num_frames());
-  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
-  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
-  REQUIRE(pa.size() == pb.size());
-  float worst = 0;
-  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
-  return worst;
 }
 
 }  // namespace
@@ -144,7 +135,7 @@ TEST_CASE("styleerd stylize writes the result on the input skeleton, and online 
   CHECK(a->num_frames() == input->num_frames());
   CHECK(a->validate().empty());
   // Both modes give the same motion (up to the BVH text's rounding, well below 1 mm).
-  CHECK(max_distance(*a, *b) < 1e-3f);
+  CHECK(test::max_joint_distance_m(*a, *b) < 1e-3f);
   // The finger helper has no model counterpart and keeps its input rotation.
   const int finger = input->skeleton.find("LeftFingerBase");
   for (int f = 0; f < a->num_frames(); ++f) {
@@ -157,7 +148,7 @@ TEST_CASE("styleerd stylize writes the result on the input skeleton, and online 
   REQUIRE(run.exit_code == 0);
   Result<Clip> c = read_motion(again);
   REQUIRE(c.ok());
-  CHECK(max_distance(*a, *c) < 1e-6f);
+  CHECK(test::max_joint_distance_m(*a, *c) < 1e-6f);
 }
 
 TEST_CASE("styleerd stylize: the input's labels come from the flags, the file name or the judges") {

@@ -1,4 +1,4 @@
-// Test helper shared by the reader/writer round-trip tests.
+// Test helpers shared by the reader/writer round-trip tests and the stylize tests.
 #pragma once
 
 #include <algorithm>
@@ -32,6 +32,18 @@ inline float max_joint_distance_units(const Clip& a, const Clip& b) {
     }
   }
   return worst / a.source.metres_per_unit;
+}
+
+// The largest distance between the world positions of joint j of two clips on the same
+// skeleton (joints in the same order), in metres.
+inline float max_joint_distance_m(const Clip& a, const Clip& b) {
+  REQUIRE(a.num_frames() == b.num_frames());
+  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+  REQUIRE(pa.size() == pb.size());
+  float worst = 0.0f;
+  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
+  return worst;
 }
 
 }  // namespace styleerd::test

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/motion/forward_kinematics.h"
+#include "tests/core/io/joint_distance.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/test_paths.h"
 
@@ -49,16 +50,6 @@ PipelineSettings settings_for(const Stylizer& s, const std::string& style, float
   PipelineSettings settings;
   settings.curve = constant_curve(control);
   return settings;
-}
-
-float max_distance(const Clip& a, const Clip& b) {
-  REQUIRE(a.num_frames() == b.num_frames());
-  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
-  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
-  REQUIRE(pa.size() == pb.size());
-  float worst = 0;
-  for (size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, glm::length(pa[i] - pb[i]));
-  return worst;
 }
 
 }  // namespace
@@ -212,7 +203,7 @@ TEST_CASE("StylizePipeline: online equals whole clip, undriven joints keep the i
   Result<Clip> online = pipeline.run(settings);
   REQUIRE(whole.ok());
   REQUIRE(online.ok());
-  CHECK(max_distance(*whole, *online) < 1e-3f);
+  CHECK(test::max_joint_distance_m(*whole, *online) < 1e-3f);
   const int finger = input.skeleton.find("LeftFingerBase");
   REQUIRE(finger >= 0);
   for (int f = 0; f < input.num_frames(); ++f) {
@@ -298,7 +289,7 @@ TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, 
   REQUIRE(wrong.prepare(input, {}).ok());
   Result<Clip> b = wrong.run(settings);
   REQUIRE(b.ok());
-  CHECK(max_distance(*a, *b) == 0.0f);
+  CHECK(test::max_joint_distance_m(*a, *b) == 0.0f);
   CHECK(canonical_pose(std::string("/no/such.model")).empty());
   const std::vector<glm::quat> pose = canonical_pose(model_for_tests());
   REQUIRE(static_cast<int>(pose.size()) == stylizer->model_skeleton().num_joints());
@@ -309,7 +300,7 @@ TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, 
   REQUIRE(c.ok());
   CHECK(c->num_frames() == input.num_frames());
   CHECK(c->validate().empty());
-  CHECK(max_distance(*a, *c) > 1e-3f);
+  CHECK(test::max_joint_distance_m(*a, *c) > 1e-3f);
   // A clip on the model's own joints keeps the model's rest (nothing to canonicalize). It
   // stands in the data's mean pose: with identity rotations the bandai2 rest lays the legs
   // along X, which the humanoid check rightly refuses.
@@ -329,5 +320,5 @@ TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, 
   Result<Clip> d = plain.run(settings), e = posed.run(settings);
   REQUIRE(d.ok());
   REQUIRE(e.ok());
-  CHECK(max_distance(*d, *e) == 0.0f);
+  CHECK(test::max_joint_distance_m(*d, *e) == 0.0f);
 }
