@@ -12,6 +12,7 @@ target_sources(styleerd_core PRIVATE
   gltf/gltf_reader.cpp
   gltf/gltf_mesh_reader.cpp
   gltf/gltf_writer.cpp
+  gltf/gltf_serialize.cpp
   keyframe_track.cpp
   joint_map_file.cpp
 )

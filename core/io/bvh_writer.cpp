@@ -46,11 +46,17 @@ struct JointLayout {
   }
 };
 
+// The name as BvhReader reads it back (the rest of the ROOT, JOINT or End Site line without
+// the blanks around it): line ends become '_', every other byte is kept. A name that ends in
+// '{' is kept too: open_block puts the block's own '{' on the same line after it.
 std::string safe_name(const std::string& name, int joint) {
-  if (name.empty()) return "joint" + std::to_string(joint);
-  std::string result = name;
+  size_t begin = 0, end = name.size();
+  while (begin < end && bvh_detail::is_blank(name[begin])) ++begin;
+  while (end > begin && bvh_detail::is_blank(name[end - 1])) --end;
+  if (begin == end) return "joint" + std::to_string(joint);
+  std::string result = name.substr(begin, end - begin);
   for (char& c : result) {
-    if (c == '\n' || c == '\r' || c == '{' || c == '}') c = '_';
+    if (c == '\n' || c == '\r') c = '_';
   }
   return result;
 }
@@ -175,6 +181,21 @@ class Writer {
 
   void indent(int depth) { out_.append(static_cast<size_t>(depth), '\t'); }
 
+  // "ROOT name", "JOINT name" or "End Site name" and the block's '{' on the next line, or on
+  // the same line when the text ends in '{': BvhReader takes a final '{' on that line for the
+  // brace, so the name's own '{' must not be the last byte of the line.
+  void open_block(int depth, const std::string& header) {
+    indent(depth);
+    out_ += header;
+    if (header.back() == '{') {
+      out_ += " {\n";
+      return;
+    }
+    out_ += '\n';
+    indent(depth);
+    out_ += "{\n";
+  }
+
   void write_offset(int depth, const glm::vec3& offset) {
     indent(depth);
     out_ += "OFFSET";
@@ -202,17 +223,14 @@ class Writer {
       const int depth = item.depth;
       if (item.close) {
         if (s.end_sites[j] || children_[j].empty()) {
-          indent(depth + 1);
-          out_ += "End Site";
+          std::string header = "End Site";
           const auto& names = clip_.source.bvh_end_site_names;
           if (clip_.source.format == SourceFormat::kBvh && static_cast<int>(names.size()) == n_ &&
               !names[j].empty()) {
-            out_ += ' ';
-            out_ += safe_name(names[j], j);
+            header += ' ';
+            header += safe_name(names[j], j);
           }
-          out_ += '\n';
-          indent(depth + 1);
-          out_ += "{\n";
+          open_block(depth + 1, header);
           write_offset(depth + 2, s.end_sites[j].value_or(glm::vec3(0)) / metres_per_unit_);
           indent(depth + 1);
           out_ += "}\n";
@@ -221,12 +239,7 @@ class Writer {
         out_ += "}\n";
         continue;
       }
-      indent(depth);
-      out_ += j == 0 ? "ROOT " : "JOINT ";
-      out_ += safe_name(s.names[j], j);
-      out_ += '\n';
-      indent(depth);
-      out_ += "{\n";
+      open_block(depth, (j == 0 ? "ROOT " : "JOINT ") + safe_name(s.names[j], j));
       write_offset(depth + 1, s.rest_offsets[j] / metres_per_unit_);
       const JointLayout& layout = layout_[j];
       indent(depth + 1);

@@ -12,6 +12,9 @@
 //   translations so that world positions are kept.
 // - Euler angles are unwrapped frame to frame (core/io/euler_angles.h): a spinning joint
 //   winds past 180 degrees instead of jumping by 360.
+// - Joint and End Site names are written as BvhReader reads them back: without blanks at
+//   either end, line ends as '_', an empty name as "joint<index>"; a name ending in '{' gets
+//   its block's '{' on the same line.
 // - Joints are written depth first; End Site blocks come back from Skeleton::end_sites (and
 //   their names from ClipSource::bvh_end_site_names); a leaf without one gets a zero End Site.
 // - Frame Time has seven decimals when BvhReader snaps that back to the clip's rate, twelve

@@ -33,7 +33,10 @@ add_library(fuzz_readers STATIC
   ${ROOT}/app/studio/script.cpp
   tinygltf_impl.cpp)
 target_include_directories(fuzz_readers PUBLIC ${ROOT})
-target_compile_definitions(fuzz_readers PUBLIC GLM_ENABLE_EXPERIMENTAL)
+# No stb in tinygltf (tinygltf_impl.cpp); defined everywhere so that the TinyGLTF class's
+# default members agree between the files that use it.
+target_compile_definitions(fuzz_readers PUBLIC GLM_ENABLE_EXPERIMENTAL TINYGLTF_NO_STB_IMAGE
+  TINYGLTF_NO_STB_IMAGE_WRITE)
 target_link_libraries(fuzz_readers PUBLIC glm::glm nlohmann_json::nlohmann_json)
 set(SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 target_compile_options(fuzz_readers PUBLIC ${SANITIZERS} -fsanitize=fuzzer-no-link

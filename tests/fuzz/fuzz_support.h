@@ -5,11 +5,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
-
-#include "core/io/atomic_file.h"
-#include "core/motion/clip.h"
+#include <system_error>
 
 namespace styleerd::fuzz {
 
@@ -19,31 +19,39 @@ namespace styleerd::fuzz {
   std::abort();
 }
 
-// A scratch folder for this process (the readers take paths).
-inline std::string scratch(const std::string& name) {
-  static const std::string dir = [] {
+// A scratch folder for this process (the readers take paths), in $TMPDIR (scripts/fuzz sets
+// it to /dev/shm, which halves the glTF target's time per input), removed at a normal exit.
+class ScratchDir {
+ public:
+  ScratchDir() {
     const char* base = std::getenv("TMPDIR");
-    std::string d =
-        std::string(base && *base ? base : "/tmp") + "/styleerd-fuzz-" + std::to_string(::getpid());
-    std::string command = "mkdir -p '" + d + "'";
-    if (std::system(command.c_str()) != 0) fail("cannot create " + d);
-    return d;
-  }();
-  return dir + "/" + name;
-}
-
-inline void write_scratch(const std::string& path, std::string_view bytes) {
-  if (!write_file_atomically(path, bytes).ok()) fail("cannot write " + path);
-}
-
-// What a write -> read round trip keeps exactly.
-inline void check_same_shape(const Clip& a, const Clip& b, const std::string& what) {
-  if (a.num_joints() != b.num_joints() || a.num_frames() != b.num_frames() ||
-      a.skeleton.parents != b.skeleton.parents) {
-    fail(what + ": the clip read back has another shape (" + std::to_string(a.num_joints()) +
-         " joints x " + std::to_string(a.num_frames()) + " frames before, " +
-         std::to_string(b.num_joints()) + " x " + std::to_string(b.num_frames()) + " after)");
+    dir_ = std::filesystem::path(base && *base ? base : "/tmp") /
+           ("styleerd-fuzz-" + std::to_string(::getpid()));
+    std::error_code error;
+    std::filesystem::create_directories(dir_, error);
+    if (error) fail("cannot create " + dir_.string() + ": " + error.message());
   }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+inline std::string scratch(const std::string& name) {
+  static const ScratchDir dir;
+  return dir.path(name);
+}
+
+// A plain write: the input need not survive a crash, and an atomic write's temporary file and
+// rename would cost more than the reading does.
+inline void write_scratch(const std::string& path, std::string_view bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out.flush()) fail("cannot write " + path);
 }
 
 }  // namespace styleerd::fuzz

@@ -52,6 +52,13 @@ Result<Trs> node_rest(const tinygltf::Node& node, int index, const std::string& 
 Result<std::shared_ptr<Model>> load_document(const std::string& path,
                                              std::vector<std::string>* warnings = nullptr);
 
+// The document as .gltf text (pretty-printed, buffers as data URIs) or .glb bytes, by
+// tinygltf, with every array element that tinygltf writes as `null` (an element whose every
+// property has its default value, such as a node with no transform, name or children) written
+// as `{}` instead: glTF does not allow null there and load_document refuses it
+// (gltf_serialize.cpp). Images keep their uri or bufferView. Errors start with the path.
+Result<std::string> serialize_document(const Model& model, bool binary, const std::string& path);
+
 // Parent of every node (-1 for roots), after checking that the children lists form a forest.
 Result<std::vector<int>> node_parents(const Model& model, const std::string& path);
 

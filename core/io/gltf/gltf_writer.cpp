@@ -3,9 +3,7 @@
 #include "core/io/gltf/gltf_writer.h"
 
 #include <algorithm>
-#include <exception>
 #include <map>
-#include <sstream>
 #include <utility>
 
 #include "core/io/atomic_file.h"
@@ -48,13 +46,6 @@ void set_node_transform(tinygltf::Node& node, const Trs& trs) {
   const glm::quat q = glm::normalize(trs.rotation);
   if (q != glm::quat(1.0f, 0.0f, 0.0f, 0.0f)) node.rotation = {q.x, q.y, q.z, q.w};
   if (trs.scale != glm::vec3(1.0f)) node.scale = {trs.scale.x, trs.scale.y, trs.scale.z};
-}
-
-// The image writer tinygltf calls while serializing: every image we write lives in a
-// bufferView already; anything else keeps its original uri.
-bool keep_image_uri(const std::string*, const std::string*, const tinygltf::Image*, bool,
-                    std::string*, void*) {
-  return false;
 }
 
 // Where a clip's joints go in the written document, and how its values map to node values.
@@ -473,18 +464,9 @@ Status GltfWriter::write_file(std::span<const Clip> clips, const std::string& pa
     add_animation(out, clips[i], static_cast<int>(i), node_rests, target, inputs, kept[i]);
   }
 
-  const bool binary = ext == ".glb";
-  tinygltf::TinyGLTF writer;
-  writer.SetImageWriter(&keep_image_uri, nullptr);
-  std::ostringstream stream;
-  bool ok = false;
-  try {
-    ok = writer.WriteGltfSceneToStream(&out, stream, !binary, binary);
-  } catch (const std::exception& e) {
-    return file_error(path, std::string("cannot serialize the glTF document: ") + e.what());
-  }
-  if (!ok) return file_error(path, "cannot serialize the glTF document");
-  return write_file_atomically(path, stream.str());
+  Result<std::string> bytes = gltf::serialize_document(out, ext == ".glb", path);
+  if (!bytes) return Status(Error{bytes.error()});
+  return write_file_atomically(path, *bytes);
 }
 
 }  // namespace styleerd

@@ -11,6 +11,7 @@
 #include "core/io/euler_angles.h"
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/io/joint_distance.h"
+#include "tests/core/io/round_trip.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -218,6 +219,44 @@ TEST_CASE("BVH writer: read -> write -> read keeps joint positions within 1e-3 o
     CHECK(max_joint_distance_units(clip, again) < kRoundTripUnits);
     CHECK(again.has_local_translations() == clip.has_local_translations());
   }
+}
+
+// Found by fuzz_bvh: the writer replaced '{' and '}' in names by '_', so "Lef} Up Leg.001"
+// came back as "Lef_ Up Leg.001". A name ending in '{' needs its block's brace on its line.
+TEST_CASE("BVH writer: joint and End Site names read back as they were, braces included",
+          "[bvh][untrusted]") {
+  const std::string text =
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 90 0\n  CHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\n  JOINT Lef} Up Leg.001\n  {\n    OFFSET 0 0 0\n"
+      "    CHANNELS 3 Zrotation Xrotation Yrotation\n    JOINT tip{ {\n      OFFSET 0 -40 0\n"
+      "      CHANNELS 3 Zrotation Xrotation Yrotation\n      End Site toe{ {\n"
+      "        OFFSET 0 -5 0\n      }\n    }\n  }\n  JOINT {a}\n  {\n    OFFSET 0 9 0\n"
+      "    CHANNELS 0\n    End Site\n    {\n      OFFSET 0 1 0\n    }\n  }\n}\n"
+      "MOTION\nFrames: 1\nFrame Time: 0.0333333\n0 90 0 0 0 0 10 0 0 0 20 0\n";
+  Result<Clip> clip = BvhReader::read_string(text, "braces.bvh");
+  REQUIRE(clip.ok());
+  REQUIRE(clip->skeleton.names ==
+          std::vector<std::string>{"Hips", "Lef} Up Leg.001", "tip{", "{a}"});
+  REQUIRE(clip->source.bvh_end_site_names[2] == "toe{");
+  const Clip again = round_trip(*clip);
+  CHECK(again.skeleton.names == clip->skeleton.names);
+  CHECK(again.source.bvh_end_site_names == clip->source.bvh_end_site_names);
+  CHECK(test::round_trip_difference(*clip, again).empty());
+  // The block of a name ending in '{' opens on its own line; other names keep theirs apart.
+  const std::string written = *BvhWriter::write_string(*clip);
+  CHECK_THAT(written, Catch::Contains("JOINT tip{ {\n"));
+  CHECK_THAT(written, Catch::Contains("End Site toe{ {\n"));
+  CHECK_THAT(written, Catch::Contains("JOINT Lef} Up Leg.001\n"));
+}
+
+TEST_CASE("BVH writer: names from elsewhere are written as the reader will read them", "[bvh]") {
+  Clip clip = spinning_clip();
+  clip.skeleton.names = {" \troot  ", "left\narm\r"};
+  Clip again = round_trip(clip);
+  CHECK(again.skeleton.names == std::vector<std::string>{"root", "left_arm_"});
+  clip.skeleton.names = {"root", " \t "};  // nothing but blanks: a generated name
+  again = round_trip(clip);
+  CHECK(again.skeleton.names == std::vector<std::string>{"root", "joint1"});
 }
 
 TEST_CASE("BVH writer: a clip from elsewhere gets channels where it needs them", "[bvh]") {

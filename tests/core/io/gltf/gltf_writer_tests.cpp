@@ -11,6 +11,7 @@
 #include "core/io/bvh_reader.h"
 #include "core/io/bvh_writer.h"
 #include "tests/core/io/gltf/gltf_test_support.h"
+#include "tests/core/io/round_trip.h"
 
 namespace styleerd {
 
@@ -80,6 +81,36 @@ TEST_CASE("glTF writer: a name that is not UTF-8 is refused, naming the file it 
 
 // ---------------------------------------------------------------------------------------
 // Values
+
+// Found by fuzz_gltf: tinygltf writes a node with no property at all (here a joint with no
+// name, transform or children, and a node that is not a joint) and a scene without nodes as
+// `null`, which glTF forbids and the reader refused ("`nodes' does not contain an JSON
+// object"), so `convert` wrote a file it could not read back.
+TEST_CASE("glTF writer: elements with only default values are written as {} and read back",
+          "[gltf][untrusted]") {
+  const fs::path dir = temp_dir("gltf-writer-empty-elements");
+  const std::string in = (dir / "in.gltf").string();
+  REQUIRE(write_file_atomically(in,
+                                R"({"asset": {"version": "2.0"}, "scene": 0,
+    "scenes": [{"nodes": [0]}, {}],
+    "nodes": [{"name": "root", "children": [1, 2]}, {"name": "tip", "translation": [0, 1, 0]},
+              {}, {"bufferView": 1, "type": "VEC4"}]})")
+              .ok());
+  const Clip clip = read_ok(in);
+  REQUIRE(clip.num_joints() == 3);
+  CHECK(clip.skeleton.names[2] == "node_2");
+  for (const char* name : {"out.glb", "out.gltf"}) {
+    INFO(name);
+    const std::string out = (dir / name).string();
+    REQUIRE(GltfWriter::write_file(clip, out).ok());
+    const nlohmann::json doc = document_json(out);
+    REQUIRE(doc["nodes"].size() == 4);
+    for (const nlohmann::json& node : doc["nodes"]) CHECK(node.is_object());
+    CHECK(doc["scenes"][1] == nlohmann::json::object());
+    const Clip again = read_ok(out);
+    CHECK(round_trip_difference(clip, again).empty());
+  }
+}
 
 TEST_CASE("glTF writer: write -> read keeps joints, skin, meshes and materials", "[gltf]") {
   for (int animation : {0, 1}) {
