@@ -8,8 +8,10 @@ target_compile_definitions(styleerd_core PUBLIC GLM_ENABLE_EXPERIMENTAL)
 add_subdirectory(motion)
 add_subdirectory(io)
 
-# core/model (styleerd_model: what the editor runs, LibTorch inside) and core/train
+# core/model (styleerd_model: what the editor runs, LibTorch inside), core/judge
+# (styleerd_judge: the motion judges and label detector, plain C++) and core/train
 # (styleerd_train: offline tooling) define their own libraries.
 add_subdirectory(model)
+add_subdirectory(judge)
 add_subdirectory(pipeline)
 add_subdirectory(train)

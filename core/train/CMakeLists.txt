@@ -15,5 +15,5 @@ add_library(styleerd_train STATIC
 )
 target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(styleerd_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(styleerd_train PUBLIC styleerd_model PRIVATE styleerd_warnings)
+target_link_libraries(styleerd_train PUBLIC styleerd_model styleerd_judge PRIVATE styleerd_warnings)
 target_precompile_headers(styleerd_train REUSE_FROM styleerd_model)

@@ -1,5 +1,5 @@
-// Labelled clips for evaluation and for training the judges (issue 4), and the perturbations
-// the judges must be robust to (DESIGN.md "Measures of quality").
+// Labelled clips for evaluation and for training the judges (issue 4); the perturbations
+// the judges must be robust to are in core/judge/perturbation.h.
 //
 // Torch-free. Clips are read with read_motion, put on the model skeleton with
 // to_model_skeleton and turned into features with extract_features; labels come from
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/judge/perturbation.h"  // add_rotation_noise, blur_clip
 #include "core/model/features.h"
 #include "core/motion/clip.h"
 #include "core/motion/result.h"
@@ -36,14 +37,5 @@ struct LoadOptions {
 // and when the folder holds no clip at all.
 Result<std::vector<LabeledClip>> load_labeled_clips(const std::string& folder,
                                                     const LoadOptions& options = {});
-
-// The clip with every local rotation (root included) turned by a random rotation: uniform
-// axis, angle ~ N(0, sigma_degrees). Deterministic for a seed.
-Clip add_rotation_noise(const Clip& clip, float sigma_degrees, uint32_t seed);
-
-// A centred moving average over `frames` frames (odd, >= 1) of every local rotation (signs
-// aligned to the centre frame, renormalized) and of the root translation; windows are cut at
-// the clip's ends.
-Clip blur_clip(const Clip& clip, int frames);
 
 }  // namespace styleerd

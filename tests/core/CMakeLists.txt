@@ -13,6 +13,7 @@ styleerd_add_test(core_motion_tests
   LIBS styleerd_core)
 
 add_subdirectory(io)
+add_subdirectory(judge)
 add_subdirectory(model)
 add_subdirectory(pipeline)
 add_subdirectory(train)
