@@ -1,13 +1,17 @@
 // styleerd eval: judges, FMD, style and content accuracy, responsiveness and foot slide of a
 // Style-ERD model on a folder of test clips (core/train/evaluation.h).
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "core/io/atomic_file.h"
+#include "core/judge/motion_judges.h"
 #include "core/model/stylizer.h"
 #include "core/model/torch_util.h"
 #include "core/train/evaluation.h"
@@ -17,21 +21,32 @@ namespace styleerd::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: styleerd eval --data DIR [--model MODEL] [options]\n"
+    "usage: styleerd eval [--data DIR] [--model MODEL] [options]\n"
     "\n"
-    "Evaluates MODEL on the labelled clips in DIR (e.g. bandai2/test): the judges' accuracy on\n"
-    "real clips (clean, with rotation noise, blurred), then per target style FMD beside the\n"
-    "identity and real-vs-real floors, style and content accuracy for each alpha,\n"
-    "responsiveness (first 10 frames) and foot slide. Without --model: judges and floors only.\n"
-    "The judges (denoising autoencoder, style and content classifiers) are trained once on\n"
-    "TRAIN_DIR and saved to JUDGES; later runs load them.\n"
+    "Evaluates MODEL on the labelled clips in DIR (default bandai2/val: choose by val/, measure\n"
+    "test/ once at the end): the judges' accuracy on real clips (clean, with rotation noise,\n"
+    "blurred), then per target style FMD beside the identity and real-vs-real floors, style\n"
+    "and content accuracy for each alpha, the target style x content cells, responsiveness\n"
+    "(first 10 frames) and foot slide. Without --model: judges and floors only.\n"
+    "Two families of judges: the conv judges (denoising autoencoder, style and content\n"
+    "classifiers; trained once on TRAIN_DIR and saved to JUDGES) and the motion judges\n"
+    "(hand-made motion features, logistic regression; MOTION_JUDGES, also the stylizer's label\n"
+    "detector). Every accuracy is given by both; the headline is the lower of the two.\n"
     "\n"
-    "  --data DIR            labelled test clips\n"
+    "  --data DIR            labelled clips (default: $STYLEERD_SHARED_DATA/bandai2/val, else\n"
+    "                        ../shared/data/bandai2/val beside the source tree)\n"
     "  --model MODEL         Style-ERD model file to evaluate\n"
     "  --out FILE            also write the tables as Markdown to FILE\n"
     "  --judges JUDGES       judges file (default: judges.model beside the default model,\n"
     "                        assets/models/ in the source tree)\n"
     "  --train-judges        train the judges even when JUDGES exists\n"
+    "  --motion-judges F     motion judges file (default: motion_judges.txt beside the\n"
+    "                        default model)\n"
+    "  --train-motion-judges train the motion judges on TRAIN_DIR, calibrate them on VAL_DIR\n"
+    "                        and save them to F (also done when F does not exist)\n"
+    "  --val-data DIR        held-out clips for the motion judges' calibration (default\n"
+    "                        DIR/../val)\n"
+    "  --seed N              the motion judges' augmentation seed (default 1)\n"
     "  --train-data DIR      clips to train the judges on (default DIR/../train)\n"
     "  --judge-epochs N      judge training epochs (default 8)\n"
     "  --judge-minutes M     stop judge training after the epoch that passes M minutes\n"
@@ -42,6 +57,41 @@ constexpr const char* kHelp =
     "  --threads N           LibTorch threads (default 1: the judges are small, and more\n"
     "                        threads only wait on each other on a busy machine)\n"
     "  --quiet               no progress output\n";
+
+// bandai2/val of the shared data: $STYLEERD_SHARED_DATA, else ../shared/data beside the
+// source tree (the default model's assets/models/ is in it).
+std::string default_val_dir() {
+  if (const char* env = std::getenv("STYLEERD_SHARED_DATA"); env && *env) {
+    return (std::filesystem::path(env) / "bandai2" / "val").string();
+  }
+  const std::filesystem::path root =
+      std::filesystem::path(default_model_path()).parent_path().parent_path().parent_path();
+  return (root.parent_path() / "shared" / "data" / "bandai2" / "val").lexically_normal().string();
+}
+
+// Trains the motion judges on train_dir, calibrated on val_dir, and saves them to `path`.
+Result<MotionJudges> train_motion_judges(const std::string& train_dir, const std::string& val_dir,
+                                         const LoadOptions& load, const MotionJudgeOptions& options,
+                                         const std::string& path,
+                                         const std::function<void(const std::string&)>& log) {
+  log("motion judges: training on " + train_dir + ", calibrating on " + val_dir);
+  auto train = load_labeled_clips(train_dir, load);
+  if (!train) return Error{train.error()};
+  auto held = load_labeled_clips(val_dir, load);
+  if (!held) return Error{held.error()};
+  auto takes = [](const std::vector<LabeledClip>& clips) {
+    std::vector<JudgeTake> out;
+    for (const LabeledClip& c : clips) out.push_back({&c.model_clip, c.style, c.content});
+    return out;
+  };
+  log("motion judges: " + std::to_string(train->size()) + " training and " +
+      std::to_string(held->size()) + " held-out clips loaded");
+  Result<MotionJudges> judges = MotionJudges::train(takes(*train), takes(*held), options, log);
+  if (!judges) return Error{judges.error()};
+  if (Status s = judges->save(path); !s) return Error{s.error()};
+  log("motion judges: saved to " + path);
+  return judges;
+}
 
 std::string command_line(const std::vector<std::string>& argv) {
   std::string line = "styleerd eval";
@@ -54,22 +104,19 @@ std::string command_line(const std::vector<std::string>& argv) {
 int run_eval(const std::vector<std::string>& argv) {
   Args args(argv,
             {"data", "model", "out", "judges", "train-data", "judge-epochs", "judge-minutes",
-             "max-per-group", "neutral", "threads"},
-            {"train-judges", "no-foot-lock", "quiet"});
+             "max-per-group", "neutral", "threads", "motion-judges", "val-data", "seed"},
+            {"train-judges", "no-foot-lock", "quiet", "train-motion-judges"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
     return 0;
   }
-  if (!args.ok() || !args.positional().empty() || !args.has("data")) {
+  if (!args.ok() || !args.positional().empty()) {
     std::fprintf(stderr, "styleerd eval: %s\n\n%s",
-                 !args.ok()                   ? args.error().c_str()
-                 : !args.positional().empty() ? "unexpected positional argument"
-                                              : "--data is required",
-                 kHelp);
+                 !args.ok() ? args.error().c_str() : "unexpected positional argument", kHelp);
     return 2;
   }
   std::string error;
-  const std::string data_dir = *args.value("data");
+  const std::string data_dir = args.value_or("data", default_val_dir());
   // Beside the default model (assets/models/ of the source tree), wherever eval is run from.
   const std::string judges_path = args.value_or(
       "judges",
@@ -77,6 +124,14 @@ int run_eval(const std::vector<std::string>& argv) {
   const std::string train_dir = args.value_or(
       "train-data",
       (std::filesystem::path(data_dir).lexically_normal().parent_path() / "train").string());
+  const std::string val_dir = args.value_or(
+      "val-data",
+      (std::filesystem::path(data_dir).lexically_normal().parent_path() / "val").string());
+  const std::string motion_path = args.value_or(
+      "motion-judges",
+      (std::filesystem::path(default_model_path()).parent_path() / "motion_judges.txt").string());
+  MotionJudgeOptions motion_options;
+  motion_options.seed = static_cast<uint32_t>(args.number_or("seed", 1, &error));
   JudgeOptions judge_options;
   judge_options.epochs =
       static_cast<int>(args.number_or("judge-epochs", judge_options.epochs, &error));
@@ -137,6 +192,25 @@ int run_eval(const std::vector<std::string>& argv) {
     log("judges: " + judges->training_summary() + "; saved to " + judges_path);
   }
 
+  std::optional<MotionJudges> motion;
+  if (!args.has("train-motion-judges") && std::filesystem::exists(motion_path)) {
+    Result<MotionJudges> loaded = MotionJudges::load(motion_path);
+    if (!loaded) {
+      std::fprintf(stderr, "styleerd eval: %s\n", loaded.error().c_str());
+      return 1;
+    }
+    motion = std::move(loaded).value();
+    log("motion judges: loaded " + motion_path);
+  } else {
+    Result<MotionJudges> trained =
+        train_motion_judges(train_dir, val_dir, load_options, motion_options, motion_path, log);
+    if (!trained) {
+      std::fprintf(stderr, "styleerd eval: %s\n", trained.error().c_str());
+      return 1;
+    }
+    motion = std::move(trained).value();
+  }
+
   auto test = load_labeled_clips(data_dir, load_options);
   if (!test) {
     std::fprintf(stderr, "styleerd eval: %s\n", test.error().c_str());
@@ -174,6 +248,7 @@ int run_eval(const std::vector<std::string>& argv) {
   EvalOptions eval_options;
   eval_options.neutral_style = args.value_or("neutral", eval_options.neutral_style);
   eval_options.log = log;
+  eval_options.motion_judges = &*motion;
   auto report = evaluate(*judges, *test, transfer, eval_options);
   if (!report) {
     std::fprintf(stderr, "styleerd eval: %s\n", report.error().c_str());

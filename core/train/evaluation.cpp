@@ -58,6 +58,37 @@ Result<Judged> judge_clip(const Judges& judges, const ClipFeatures& features, in
   return out;
 }
 
+// What the motion judges say about one clip's windows (their window length, `stride` apart).
+struct MotionJudged {
+  std::vector<int> styles, contents;
+};
+
+Result<MotionJudged> judge_motion(const MotionJudges* judges, const ClipFeatures& features,
+                                  int stride) {
+  MotionJudged out;
+  if (!judges) return out;
+  const int length = motion_window_length(features.num_frames, judges->window_frames());
+  const std::vector<int> starts = motion_window_starts(features.num_frames, length, stride);
+  if (starts.empty()) return out;
+  auto styles = judges->classify(MotionLabel::kStyle, features, starts, length);
+  if (!styles) return Error{styles.error()};
+  auto contents = judges->classify(MotionLabel::kContent, features, starts, length);
+  if (!contents) return Error{contents.error()};
+  out.styles = std::move(*styles);
+  out.contents = std::move(*contents);
+  return out;
+}
+
+// Windows judged something other than `expected`.
+struct Misread {
+  int64_t other = 0, total = 0;
+  void add(const std::vector<int>& predicted, int expected) {
+    for (int p : predicted) other += p != expected ? 1 : 0;
+    total += static_cast<int64_t>(predicted.size());
+  }
+  double share() const { return total > 0 ? static_cast<double>(other) / total : 0.0; }
+};
+
 Result<int> judge_first_frames(const Judges& judges, const ClipFeatures& features, int frames) {
   if (features.num_frames < frames) return -1;
   auto styles = judges.classify(JudgeKind::kStyle, features, {0}, frames);
@@ -92,8 +123,14 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     if (judges.find_content(c.content) < 0) {
       return Error{c.path + ": content '" + c.content + "' is unknown to the judges"};
     }
+    if (options.motion_judges && (options.motion_judges->find_style(c.style) < 0 ||
+                                  options.motion_judges->find_content(c.content) < 0)) {
+      return Error{c.path + ": style '" + c.style + "' or content '" + c.content +
+                   "' is unknown to the motion judges"};
+    }
     style_set.insert(c.style);
   }
+  const MotionJudges* motion = options.motion_judges;
   if (!style_set.count(options.neutral_style)) {
     return Error{"evaluation: no test clip has the neutral style '" + options.neutral_style + "'"};
   }
@@ -106,6 +143,11 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
   report.response_frames = options.response_frames;
   report.judges_summary = judges.training_summary();
   report.has_transfer = static_cast<bool>(transfer);
+  report.has_motion = motion != nullptr;
+  if (motion) report.motion_summary = motion->training_summary();
+  auto motion_style = [&](const std::string& s) { return motion ? motion->find_style(s) : -1; };
+  auto motion_content = [&](const std::string& c) { return motion ? motion->find_content(c) : -1; };
+  Misread neutral_misread, motion_neutral_misread;
 
   // --- The judges on real test clips, clean and perturbed ---------------------------------
   struct Condition {
@@ -121,10 +163,18 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
                                   harshest};
   std::map<std::string, FeatureRows> real_rows, real_half[2];
   std::map<std::string, Counts> real_response, clean_per_style, clean_per_content;
+  std::map<std::string, Counts> motion_clean_per_style, motion_clean_per_content;
   std::map<std::string, int> real_clips;
   std::vector<FeatureRows> clean_rows(test.size());
   for (const Condition& condition : conditions) {
-    Counts style_hits, content_hits;
+    const bool detector_condition =
+        motion && ((condition.noise_degrees == 0.0f && condition.blur_frames == 0) ||
+                   (condition.noise_degrees == harshest.noise_degrees &&
+                    condition.blur_frames == harshest.blur_frames));
+    DetectorAccuracy detector;
+    detector.condition = condition.name;
+    int neutral_clips = 0, neutral_misread_clips = 0;
+    Counts style_hits, content_hits, motion_style_hits, motion_content_hits;
     for (size_t i = 0; i < test.size(); ++i) {
       const LabeledClip& c = test[i];
       const bool clean = condition.noise_degrees == 0.0f && condition.blur_frames == 0;
@@ -144,7 +194,37 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
       if (!judged) return Error{c.path + ": " + judged.error()};
       style_hits.add(judged->styles, judges.find_style(c.style));
       content_hits.add(judged->contents, judges.find_content(c.content));
+      auto motion_judged =
+          judge_motion(motion, clean ? c.features : perturbed, options.stride_frames);
+      if (!motion_judged) return Error{c.path + ": " + motion_judged.error()};
+      motion_style_hits.add(motion_judged->styles, motion_style(c.style));
+      motion_content_hits.add(motion_judged->contents, motion_content(c.content));
+      if (detector_condition) {
+        auto read = motion->read_clip(clean ? c.features : perturbed);
+        if (read) {
+          ++detector.clips;
+          const bool style_ok = read->style == c.style, content_ok = read->content == c.content;
+          detector.style_right += style_ok ? 1.0 : 0.0;
+          detector.content_right += content_ok ? 1.0 : 0.0;
+          detector.style_uncertain += read->style_uncertain ? 1.0 : 0.0;
+          detector.content_uncertain += read->content_uncertain ? 1.0 : 0.0;
+          const bool confident_wrong =
+              (!style_ok && !read->style_uncertain && read->style_confidence > 0.8) ||
+              (!content_ok && !read->content_uncertain && read->content_confidence > 0.8);
+          detector.wrong_and_confident += confident_wrong ? 1 : 0;
+          if (c.style == options.neutral_style) {
+            ++neutral_clips;
+            neutral_misread_clips += !style_ok && !read->style_uncertain ? 1 : 0;
+          }
+        }
+      }
       if (clean) {
+        motion_clean_per_style[c.style].add(motion_judged->styles, motion_style(c.style));
+        motion_clean_per_content[c.content].add(motion_judged->contents, motion_content(c.content));
+        if (c.style == options.neutral_style) {
+          neutral_misread.add(judged->styles, judges.find_style(c.style));
+          motion_neutral_misread.add(motion_judged->styles, motion_style(c.style));
+        }
         clean_per_style[c.style].add(judged->styles, judges.find_style(c.style));
         clean_per_content[c.content].add(judged->contents, judges.find_content(c.content));
         FeatureRows& all = real_rows[c.style];
@@ -160,11 +240,28 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         if (*first >= 0) real_response[c.style].add({*first}, judges.find_style(c.style));
       }
     }
+    if (detector_condition && detector.clips > 0) {
+      const double n = detector.clips;
+      detector.style_right /= n;
+      detector.content_right /= n;
+      detector.style_uncertain /= n;
+      detector.content_uncertain /= n;
+      detector.neutral_read_as_style =
+          neutral_clips > 0 ? static_cast<double>(neutral_misread_clips) / neutral_clips : 0.0;
+      report.detector.push_back(detector);
+    }
     report.judges.push_back({condition.name, style_hits.share(), content_hits.share(),
-                             static_cast<int>(style_hits.total)});
+                             static_cast<int>(style_hits.total), motion_style_hits.share(),
+                             motion_content_hits.share(),
+                             static_cast<int>(motion_style_hits.total)});
     log(std::string("judges on real test clips, ") + condition.name + ": style " +
-        std::to_string(style_hits.share()) + ", content " + std::to_string(content_hits.share()));
+        std::to_string(style_hits.share()) + ", content " + std::to_string(content_hits.share()) +
+        (motion ? "; motion judges: style " + std::to_string(motion_style_hits.share()) +
+                      ", content " + std::to_string(motion_content_hits.share())
+                : std::string()));
   }
+  report.neutral_read_as_style = neutral_misread.share();
+  report.motion_neutral_read_as_style = motion_neutral_misread.share();
   {
     Counts first;
     for (const auto& [style, counts] : real_response) {
@@ -177,7 +274,9 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
   }
   for (const std::string& s : styles) {
     report.judges_per_style.push_back({"style: " + s, clean_per_style[s].share(), 0.0,
-                                       static_cast<int>(clean_per_style[s].total)});
+                                       static_cast<int>(clean_per_style[s].total),
+                                       motion_clean_per_style[s].share(), 0.0,
+                                       static_cast<int>(motion_clean_per_style[s].total)});
   }
 
   // --- Floors: identity (inputs untouched) and real vs real --------------------------------
@@ -224,7 +323,13 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     const size_t num_alphas = options.alphas.size();
     std::map<std::string, std::vector<FeatureRows>> rows;
     std::map<std::string, std::vector<Counts>> style_hits, content_hits;
+    std::map<std::string, std::vector<Counts>> motion_style_hits, motion_content_hits;
     std::map<std::string, Counts> response, perturbed_style, perturbed_content;
+    std::map<std::string, Counts> motion_perturbed_style, motion_perturbed_content;
+    std::map<std::string, Counts> motion_content_kept;  // per input content, first alpha
+    // Per (target, input content), first alpha: style and content hits by each family.
+    std::map<std::pair<std::string, std::string>, Counts> cell_style, cell_content,
+        cell_motion_style, cell_motion_content;
     std::map<std::string, SlideSum> slide_out;
     // Per input content, at the first alpha: windows judged each content.
     std::map<std::string, std::vector<int64_t>> content_judged;
@@ -234,6 +339,8 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
       rows[s].resize(num_alphas);
       style_hits[s].resize(num_alphas);
       content_hits[s].resize(num_alphas);
+      motion_style_hits[s].resize(num_alphas);
+      motion_content_hits[s].resize(num_alphas);
     }
     int done = 0;
     for (size_t i = 0; i < test.size(); ++i) {
@@ -254,7 +361,21 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
           content_hits[target][a].add(judged->contents, judges.find_content(input.content));
           rows[target][a].dim = judged->fmd.dim;
           rows[target][a].append(judged->fmd);
+          auto motion_judged = judge_motion(motion, *features, options.stride_frames);
+          if (!motion_judged) {
+            return Error{input.path + " -> " + target + ": " + motion_judged.error()};
+          }
+          motion_style_hits[target][a].add(motion_judged->styles, motion_style(target));
+          motion_content_hits[target][a].add(motion_judged->contents,
+                                             motion_content(input.content));
           if (a == 0) {
+            const auto cell = std::make_pair(target, input.content);
+            cell_style[cell].add(judged->styles, judges.find_style(target));
+            cell_content[cell].add(judged->contents, judges.find_content(input.content));
+            cell_motion_style[cell].add(motion_judged->styles, motion_style(target));
+            cell_motion_content[cell].add(motion_judged->contents, motion_content(input.content));
+            motion_content_kept[input.content].add(motion_judged->contents,
+                                                   motion_content(input.content));
             std::vector<int64_t>& judged_styles = style_judged[target];
             judged_styles.resize(judges.styles().size(), 0);
             for (int k : judged->styles) {
@@ -286,6 +407,13 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
             if (!rejudged) return Error{input.path + " -> " + target + ": " + rejudged.error()};
             perturbed_style[target].add(rejudged->styles, judges.find_style(target));
             perturbed_content[target].add(rejudged->contents, judges.find_content(input.content));
+            auto motion_rejudged = judge_motion(motion, *perturbed_features, options.stride_frames);
+            if (!motion_rejudged) {
+              return Error{input.path + " -> " + target + ": " + motion_rejudged.error()};
+            }
+            motion_perturbed_style[target].add(motion_rejudged->styles, motion_style(target));
+            motion_perturbed_content[target].add(motion_rejudged->contents,
+                                                 motion_content(input.content));
           }
         }
       }
@@ -303,11 +431,16 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         ar.style_accuracy = style_hits[r.style][a].share();
         ar.content_accuracy = content_hits[r.style][a].share();
         ar.windows = static_cast<int>(style_hits[r.style][a].total);
+        ar.motion_style_accuracy = motion_style_hits[r.style][a].share();
+        ar.motion_content_accuracy = motion_content_hits[r.style][a].share();
+        ar.motion_windows = static_cast<int>(motion_style_hits[r.style][a].total);
         r.alphas.push_back(ar);
       }
       r.response_accuracy = response[r.style].share();
       r.perturbed_style_accuracy = perturbed_style[r.style].share();
       r.perturbed_content_accuracy = perturbed_content[r.style].share();
+      r.motion_perturbed_style_accuracy = motion_perturbed_style[r.style].share();
+      r.motion_perturbed_content_accuracy = motion_perturbed_content[r.style].share();
       {
         const std::vector<int64_t>& counts = style_judged[r.style];
         const int expected = judges.find_style(r.style);
@@ -327,6 +460,8 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
       cr.content = content;
       cr.real_windows = static_cast<int>(clean_per_content[content].total);
       cr.real_accuracy = clean_per_content[content].share();
+      cr.motion_real_accuracy = motion_clean_per_content[content].share();
+      cr.motion_transferred_accuracy = motion_content_kept[content].share();
       const int expected = judges.find_content(content);
       int64_t total = 0, worst = 0, family = 0;
       for (size_t k = 0; k < counts.size(); ++k) {
@@ -346,6 +481,18 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
       }
       report.contents.push_back(cr);
     }
+    for (const auto& [cell, counts] : cell_style) {
+      CellResult c;
+      c.target = cell.first;
+      c.content = cell.second;
+      c.windows = static_cast<int>(counts.total);
+      c.style_accuracy = counts.share();
+      c.content_accuracy = cell_content[cell].share();
+      c.motion_windows = static_cast<int>(cell_motion_style[cell].total);
+      c.motion_style_accuracy = cell_motion_style[cell].share();
+      c.motion_content_accuracy = cell_motion_content[cell].share();
+      report.cells.push_back(c);
+    }
   }
   report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -362,6 +509,15 @@ std::string fixed(double v, int digits) {
 std::string percent(double share) { return fixed(100.0 * share, 1) + "%"; }
 
 }  // namespace
+
+double AlphaResult::headline_style_accuracy() const {
+  return motion_windows > 0 ? std::min(style_accuracy, motion_style_accuracy) : style_accuracy;
+}
+
+double AlphaResult::headline_content_accuracy() const {
+  return motion_windows > 0 ? std::min(content_accuracy, motion_content_accuracy)
+                            : content_accuracy;
+}
 
 std::string content_family(const std::string& content) {
   for (const char* prefix : {"raise-up-", "wave-"}) {
@@ -380,21 +536,78 @@ std::string content_family(const std::string& content) {
 std::string format_markdown(const EvalReport& report) {
   // A stream rather than chains of std::string + (GCC 12 warns falsely on those).
   std::ostringstream md;
+  if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
+    // The headline: the mean over target styles at the first alpha, by each family, and the
+    // lower of the two (issue 14 item 2).
+    double sums[6] = {0, 0, 0, 0, 0, 0};
+    for (const StyleResult& r : report.styles) {
+      const AlphaResult& a = r.alphas.front();
+      sums[0] += a.style_accuracy;
+      sums[1] += a.content_accuracy;
+      sums[2] += a.motion_style_accuracy;
+      sums[3] += a.motion_content_accuracy;
+      sums[4] += a.headline_style_accuracy();
+      sums[5] += a.headline_content_accuracy();
+    }
+    const double count = static_cast<double>(report.styles.size());
+    md << "### Headline (alpha " << fixed(report.styles.front().alphas.front().alpha, 1)
+       << ", mean over target styles)\n\n| judges | style accuracy | content accuracy "
+          "|\n|---|---:|---:|\n| conv judges | "
+       << percent(sums[0] / count) << " | " << percent(sums[1] / count) << " |\n";
+    if (report.has_motion) {
+      md << "| motion judges | " << percent(sums[2] / count) << " | " << percent(sums[3] / count)
+         << " |\n";
+    }
+    md << "| **headline** (per target, the lower of the families) | **" << percent(sums[4] / count)
+       << "** | **" << percent(sums[5] / count) << "** |\n\n";
+  }
   md << "### Judges on real test clips\n\n"
      << "Windows of " << report.window_frames << " frames, stride " << report.stride_frames << ", "
-     << report.test_clips << " test clips. Judges " << report.judges_summary << ".\n\n"
-     << "| condition | windows | style accuracy | content accuracy |\n|---|---:|---:|---:|\n";
+     << report.test_clips << " test clips. Judges " << report.judges_summary << ".";
+  const bool motion = report.has_motion;
+  if (motion) {
+    md << " Motion judges (hand-made features, logistic regression; their own windows every "
+       << report.stride_frames << " frames): " << report.motion_summary << ".";
+  }
+  md << "\n\n| condition | windows | style accuracy | content accuracy |"
+     << (motion ? " motion windows | motion style | motion content |" : "")
+     << "\n|---|---:|---:|---:|" << (motion ? "---:|---:|---:|" : "") << "\n";
   for (const JudgeAccuracy& j : report.judges) {
     const bool style_only = j.condition.find("(style)") != std::string::npos;
     md << "| " << j.condition << " | " << j.windows << " | " << percent(j.style_accuracy) << " | "
-       << (style_only ? std::string("-") : percent(j.content_accuracy)) << " |\n";
+       << (style_only ? std::string("-") : percent(j.content_accuracy)) << " |";
+    if (motion && style_only) md << " - | - | - |";
+    if (motion && !style_only) {
+      md << " " << j.motion_windows << " | " << percent(j.motion_style_accuracy) << " | "
+         << percent(j.motion_content_accuracy) << " |";
+    }
+    md << "\n";
   }
   md << "\nStyle judge per real style (clean): ";
   for (size_t i = 0; i < report.judges_per_style.size(); ++i) {
     const JudgeAccuracy& j = report.judges_per_style[i];
     md << (i ? ", " : "") << j.condition.substr(7) << " " << percent(j.style_accuracy);
+    if (motion) md << " (motion " << percent(j.motion_style_accuracy) << ")";
   }
-  md << ".\n\n### Per target style\n\n";
+  md << ". Real neutral windows judged another style: " << percent(report.neutral_read_as_style);
+  if (motion) md << " (motion judges " << percent(report.motion_neutral_read_as_style) << ")";
+  md << ".\n\n";
+  if (!report.detector.empty()) {
+    md << "### The motion judges as the label detector, whole real clips\n\n"
+       << "Each clip read once (its windows every 15 frames averaged): labels right, called "
+          "uncertain (a guess, not used), and wrong while certain above 80% confidence.\n\n"
+       << "| condition | clips | style right | content right | style uncertain | content "
+          "uncertain | wrong and certain > 80% | neutral read as a style |\n"
+          "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const DetectorAccuracy& d : report.detector) {
+      md << "| " << d.condition << " | " << d.clips << " | " << percent(d.style_right) << " | "
+         << percent(d.content_right) << " | " << percent(d.style_uncertain) << " | "
+         << percent(d.content_uncertain) << " | " << d.wrong_and_confident << " | "
+         << percent(d.neutral_read_as_style) << " |\n";
+    }
+    md << "\n";
+  }
+  md << "### Per target style\n\n";
 
   const size_t num_alphas =
       report.has_transfer && !report.styles.empty() ? report.styles.front().alphas.size() : 0;
@@ -402,17 +615,19 @@ std::string format_markdown(const EvalReport& report) {
   for (size_t a = 0; a < num_alphas; ++a) {
     const std::string al = fixed(report.styles.front().alphas[a].alpha, 1);
     md << " FMD a=" << al << " | style acc a=" << al << " | content acc a=" << al << " |";
+    if (motion) md << " motion style a=" << al << " | motion content a=" << al << " |";
   }
   md << " style acc first " << report.response_frames
      << " frames (real / transferred) | foot slide cm/s (input / output) |\n|---|---:|---:|---:|";
-  for (size_t a = 0; a < num_alphas; ++a) md << "---:|---:|---:|";
+  for (size_t a = 0; a < num_alphas; ++a)
+    md << (motion ? "---:|---:|---:|---:|---:|" : "---:|---:|---:|");
   md << "---:|---:|\n";
 
   auto or_dash = [&](const std::string& text) {
     return report.has_transfer ? text : std::string("-");
   };
   double sums[6] = {0, 0, 0, 0, 0, 0};
-  std::vector<double> alpha_sums(3 * num_alphas, 0.0);
+  std::vector<double> alpha_sums(5 * num_alphas, 0.0);
   for (const StyleResult& r : report.styles) {
     md << "| " << r.style << " | " << r.inputs << " | " << fixed(r.fmd_real_vs_real, 2) << " | "
        << fixed(r.fmd_identity, 2) << " |";
@@ -420,9 +635,15 @@ std::string format_markdown(const EvalReport& report) {
       const AlphaResult& ar = r.alphas[a];
       md << " " << fixed(ar.fmd, 2) << " | " << percent(ar.style_accuracy) << " | "
          << percent(ar.content_accuracy) << " |";
-      alpha_sums[3 * a] += ar.fmd;
-      alpha_sums[3 * a + 1] += ar.style_accuracy;
-      alpha_sums[3 * a + 2] += ar.content_accuracy;
+      if (motion) {
+        md << " " << percent(ar.motion_style_accuracy) << " | "
+           << percent(ar.motion_content_accuracy) << " |";
+      }
+      alpha_sums[5 * a] += ar.fmd;
+      alpha_sums[5 * a + 1] += ar.style_accuracy;
+      alpha_sums[5 * a + 2] += ar.content_accuracy;
+      alpha_sums[5 * a + 3] += ar.motion_style_accuracy;
+      alpha_sums[5 * a + 4] += ar.motion_content_accuracy;
     }
     md << " " << percent(r.real_response_accuracy) << " / " << or_dash(percent(r.response_accuracy))
        << " | " << fixed(r.foot_slide_input_cm_s, 2) << " / "
@@ -437,8 +658,12 @@ std::string format_markdown(const EvalReport& report) {
   const double n = static_cast<double>(std::max<size_t>(1, report.styles.size()));
   md << "| **mean** | | " << fixed(sums[0] / n, 2) << " | " << fixed(sums[1] / n, 2) << " |";
   for (size_t a = 0; a < num_alphas; ++a) {
-    md << " " << fixed(alpha_sums[3 * a] / n, 2) << " | " << percent(alpha_sums[3 * a + 1] / n)
-       << " | " << percent(alpha_sums[3 * a + 2] / n) << " |";
+    md << " " << fixed(alpha_sums[5 * a] / n, 2) << " | " << percent(alpha_sums[5 * a + 1] / n)
+       << " | " << percent(alpha_sums[5 * a + 2] / n) << " |";
+    if (motion) {
+      md << " " << percent(alpha_sums[5 * a + 3] / n) << " | " << percent(alpha_sums[5 * a + 4] / n)
+         << " |";
+    }
   }
   md << " " << percent(sums[2] / n) << " / " << or_dash(percent(sums[3] / n)) << " | "
      << fixed(sums[4] / n, 2) << " / " << or_dash(fixed(sums[5] / n, 2)) << " |\n";
@@ -468,26 +693,57 @@ std::string format_markdown(const EvalReport& report) {
           "rests on patterns too fine to be motion (an adversarial pattern for the judges) would "
           "not survive it.\n\n"
        << "| target | style acc | style acc, noise + blur | content acc | content acc, noise + "
-          "blur |\n|---|---:|---:|---:|---:|\n";
-    double robust_sums[4] = {0, 0, 0, 0};
+          "blur |"
+       << (motion ? " motion style | motion style, noise + blur | motion content | motion "
+                    "content, noise + blur |"
+                  : "")
+       << "\n|---|---:|---:|---:|---:|" << (motion ? "---:|---:|---:|---:|" : "") << "\n";
+    double robust_sums[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (const StyleResult& r : report.styles) {
       const AlphaResult& ar = r.alphas.front();
-      md << "| " << r.style << " | " << percent(ar.style_accuracy) << " | "
-         << percent(r.perturbed_style_accuracy) << " | " << percent(ar.content_accuracy) << " | "
-         << percent(r.perturbed_content_accuracy) << " |\n";
-      robust_sums[0] += ar.style_accuracy;
-      robust_sums[1] += r.perturbed_style_accuracy;
-      robust_sums[2] += ar.content_accuracy;
-      robust_sums[3] += r.perturbed_content_accuracy;
+      const double values[8] = {ar.style_accuracy,          r.perturbed_style_accuracy,
+                                ar.content_accuracy,        r.perturbed_content_accuracy,
+                                ar.motion_style_accuracy,   r.motion_perturbed_style_accuracy,
+                                ar.motion_content_accuracy, r.motion_perturbed_content_accuracy};
+      md << "| " << r.style << " |";
+      for (int k = 0; k < (motion ? 8 : 4); ++k) {
+        md << " " << percent(values[k]) << " |";
+        robust_sums[k] += values[k];
+      }
+      md << "\n";
     }
-    md << "| **mean** | " << percent(robust_sums[0] / n) << " | " << percent(robust_sums[1] / n)
-       << " | " << percent(robust_sums[2] / n) << " | " << percent(robust_sums[3] / n) << " |\n";
+    md << "| **mean** |";
+    for (int k = 0; k < (motion ? 8 : 4); ++k) md << " " << percent(robust_sums[k] / n) << " |";
+    md << "\n";
+  }
+  if (!report.cells.empty()) {
+    // Target style x input content: where a transfer fails, all or nothing (issue 14).
+    const std::string al = fixed(report.styles.front().alphas.front().alpha, 1);
+    md << "\n### Target style x input content (alpha " << al << ")\n\n"
+       << "Share of each cell's transferred windows judged the target style, and the input's "
+          "content, by the conv judges"
+       << (motion ? " and the motion judges; lowest: the lower style figure" : "") << ".\n\n"
+       << "| target | content | windows | style | content |"
+       << (motion ? " motion windows | motion style | motion content | lowest style |" : "")
+       << "\n|---|---|---:|---:|---:|" << (motion ? "---:|---:|---:|---:|" : "") << "\n";
+    for (const CellResult& c : report.cells) {
+      md << "| " << c.target << " | " << c.content << " | " << c.windows << " | "
+         << percent(c.style_accuracy) << " | " << percent(c.content_accuracy) << " |";
+      if (motion) {
+        md << " " << c.motion_windows << " | " << percent(c.motion_style_accuracy) << " | "
+           << percent(c.motion_content_accuracy) << " | "
+           << percent(std::min(c.style_accuracy, c.motion_style_accuracy)) << " |";
+      }
+      md << "\n";
+    }
   }
   if (!report.contents.empty()) {
     const std::string al = fixed(report.styles.front().alphas.front().alpha, 1);
     md << "\n### Content kept, per input content (all targets, alpha " << al << ")\n\n"
        << "| content | real windows | judge on real | transferred windows | content acc | "
-          "same family | most often judged instead |\n|---|---:|---:|---:|---:|---:|---|\n";
+          "same family | most often judged instead |"
+       << (motion ? " motion judge on real | motion content acc |" : "")
+       << "\n|---|---:|---:|---:|---:|---:|---|" << (motion ? "---:|---:|" : "") << "\n";
     for (const ContentResult& c : report.contents) {
       md << "| " << c.content << " | " << c.real_windows << " | " << percent(c.real_accuracy)
          << " | " << c.transferred_windows << " | " << percent(c.transferred_accuracy) << " | "
@@ -495,7 +751,12 @@ std::string format_markdown(const EvalReport& report) {
          << (c.most_confused.empty()
                  ? std::string("-")
                  : c.most_confused + " (" + percent(c.most_confused_share) + ")")
-         << " |\n";
+         << " |";
+      if (motion) {
+        md << " " << percent(c.motion_real_accuracy) << " | "
+           << percent(c.motion_transferred_accuracy) << " |";
+      }
+      md << "\n";
     }
   }
   return md.str();

@@ -1,6 +1,9 @@
 // The evaluation of issue 4 (DESIGN.md "Measures of quality"): judge accuracies on real test
 // clips (clean and perturbed), then per target style FMD beside its two floors, style and
 // content accuracy of transferred windows for each alpha, responsiveness and foot slide.
+// Two families of judges (issue 14 item 2) where the motion judges are given: the conv nets of
+// judges.h and the motion judges of core/judge (hand-made features, logistic regression); every
+// accuracy is reported by both, and the headline figure is the lower of the two.
 // Torch-free header; `styleerd eval` drives it and supplies the generator as a callback.
 #pragma once
 
@@ -8,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/judge/motion_judges.h"
 #include "core/motion/clip.h"
 #include "core/motion/result.h"
 #include "core/train/eval_data.h"
@@ -28,6 +32,9 @@ struct EvalOptions {
   int response_frames = 10;  // responsiveness: the first frames only
   float contact_height_m = 0.025f;
   std::function<void(const std::string&)> log;  // progress lines; may be empty
+  // The second family of judges; null: the conv judges only. Judged every stride_frames with
+  // the motion judges' own window length.
+  const MotionJudges* motion_judges = nullptr;
 };
 
 // Accuracy of the judges on real test windows under one condition ("clean", "noise 1 deg", ...).
@@ -36,6 +43,8 @@ struct JudgeAccuracy {
   double style_accuracy = 0.0;
   double content_accuracy = 0.0;
   int windows = 0;
+  double motion_style_accuracy = 0.0, motion_content_accuracy = 0.0;  // the motion judges
+  int motion_windows = 0;
 };
 
 struct AlphaResult {
@@ -44,6 +53,11 @@ struct AlphaResult {
   double style_accuracy = 0.0;    // share of transferred windows judged the target style
   double content_accuracy = 0.0;  // share judged the input's content
   int windows = 0;
+  double motion_style_accuracy = 0.0, motion_content_accuracy = 0.0;  // the motion judges
+  int motion_windows = 0;
+  // The lower of the two families (the conv judges' alone without motion judges).
+  double headline_style_accuracy() const;
+  double headline_content_accuracy() const;
 };
 
 struct StyleResult {
@@ -62,6 +76,7 @@ struct StyleResult {
   // too fine to be motion, an adversarial pattern for the judges, does not survive it.
   double perturbed_style_accuracy = 0.0;
   double perturbed_content_accuracy = 0.0;
+  double motion_perturbed_style_accuracy = 0.0, motion_perturbed_content_accuracy = 0.0;
   double foot_slide_input_cm_s = 0.0;   // over the inputs
   double foot_slide_output_cm_s = 0.0;  // over the outputs at alphas[0]
 };
@@ -79,6 +94,28 @@ struct ContentResult {
   // Share judged a content of the same family (content_family): the action kept, a finer
   // distinction (waving or a held raise, straight or turning) lost.
   double family_accuracy = 0.0;
+  double motion_real_accuracy = 0.0, motion_transferred_accuracy = 0.0;  // the motion judges
+};
+
+// The motion judges as the runtime label detector (MotionJudges::read_clip) on whole real
+// clips under one condition: shares of clips whose labels it reads right, that it calls
+// uncertain, and that it gets wrong while certain above 80% confidence.
+struct DetectorAccuracy {
+  std::string condition;
+  int clips = 0;
+  double style_right = 0.0, content_right = 0.0;
+  double style_uncertain = 0.0, content_uncertain = 0.0;
+  int wrong_and_confident = 0;         // a label wrong, not uncertain, confidence above 0.8
+  double neutral_read_as_style = 0.0;  // neutral clips read (certain) as another style
+};
+
+// One cell of the target style x input content table, at the first alpha: the share of the
+// transferred windows judged the target style and the input's content, by each family.
+struct CellResult {
+  std::string target, content;
+  int windows = 0, motion_windows = 0;
+  double style_accuracy = 0.0, content_accuracy = 0.0;
+  double motion_style_accuracy = 0.0, motion_content_accuracy = 0.0;
 };
 
 // The family of a bandai2 content: "raise-up-left-hand" and "wave-left-hand" are "left-hand",
@@ -93,9 +130,15 @@ struct EvalReport {
   std::string judges_summary;
   std::vector<JudgeAccuracy> judges;
   std::vector<JudgeAccuracy> judges_per_style;  // clean, per real style ("style: name")
+  bool has_motion = false;                      // the motion judges were given
+  std::string motion_summary;
+  // Windows of real neutral clips judged some other style (clean), by each family.
+  double neutral_read_as_style = 0.0, motion_neutral_read_as_style = 0.0;
+  std::vector<DetectorAccuracy> detector;  // clean and noise + blur; empty without motion judges
   bool has_transfer = false;
   std::vector<StyleResult> styles;
   std::vector<ContentResult> contents;  // empty without a generator
+  std::vector<CellResult> cells;        // target x content; empty without a generator
   double seconds = 0.0;
 };
 

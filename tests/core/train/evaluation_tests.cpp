@@ -1,5 +1,7 @@
 #include "core/train/evaluation.h"
 
+#include <algorithm>
+
 #include <catch2/catch.hpp>
 
 #include "tests/test_paths.h"
@@ -124,4 +126,71 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
   CHECK(floors->styles[0].alphas.empty());
   CHECK(floors->contents.empty());
   CHECK(floors->styles[0].fmd_identity == Approx(report->styles[0].fmd_identity).margin(1e-9));
+}
+
+TEST_CASE("Evaluation reports both judge families, the cells and the label detector",
+          "[evaluation]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/val");
+  auto judges = Judges::load((test::source_dir() / "assets/models/judges.model").string());
+  REQUIRE(judges);
+  auto motion =
+      MotionJudges::load((test::source_dir() / "assets/models/motion_judges.txt").string());
+  REQUIRE(motion);
+  LoadOptions load;
+  load.max_per_group = 1;
+  auto clips = load_labeled_clips((test::shared_data() / "bandai2/val").string(), load);
+  REQUIRE(clips);
+  TransferFn identity = [](const LabeledClip& input, const std::string&, float) -> Result<Clip> {
+    return input.model_clip;
+  };
+  EvalOptions options;
+  options.alphas = {1.0f};
+  options.motion_judges = &*motion;
+  auto report = evaluate(**judges, *clips, identity, options);
+  REQUIRE(report);
+  CHECK(report->has_motion);
+  REQUIRE(report->judges.size() == 6);
+  CHECK(report->judges[0].motion_windows > 0);
+  // The motion judges read real held-out clips (docs/RESULTS.md: 100% style, 96% content).
+  CHECK(report->judges[0].motion_style_accuracy > 0.95);
+  CHECK(report->judges[0].motion_content_accuracy > 0.85);
+  CHECK(report->motion_neutral_read_as_style < 0.05);
+  // The identity keeps the input's style: judged the target only when it is the input's.
+  for (const StyleResult& r : report->styles) {
+    INFO(r.style);
+    const AlphaResult& a = r.alphas.front();
+    CHECK(a.motion_windows > 0);
+    if (r.style != "normal") CHECK(a.motion_style_accuracy < 0.1);
+    CHECK(a.motion_content_accuracy > 0.8);
+    CHECK(a.headline_style_accuracy() == std::min(a.style_accuracy, a.motion_style_accuracy));
+    CHECK(a.headline_content_accuracy() == std::min(a.content_accuracy, a.motion_content_accuracy));
+  }
+  // A cell per (target, input content): 6 styled targets x 10 contents of the normal inputs,
+  // and normal x 10 contents of the styled ones.
+  CHECK(report->cells.size() == 70);
+  for (const CellResult& c : report->cells) {
+    INFO(c.target << " " << c.content);
+    CHECK(c.windows > 0);
+    CHECK(c.motion_windows > 0);
+    CHECK(c.motion_style_accuracy >= 0.0);
+    CHECK(c.motion_style_accuracy <= 1.0);
+  }
+  // The label detector on whole clips, clean and under noise + blur.
+  REQUIRE(report->detector.size() == 2);
+  CHECK(report->detector[0].condition == "clean");
+  CHECK(report->detector[1].condition == "noise 2 deg + 5-frame blur");
+  for (const DetectorAccuracy& d : report->detector) {
+    INFO(d.condition);
+    CHECK(d.clips == static_cast<int>(clips->size()));
+    CHECK(d.style_right > 0.95);
+    CHECK(d.wrong_and_confident <= 2);
+    CHECK(d.neutral_read_as_style == 0.0);
+  }
+  const std::string md = format_markdown(*report);
+  CHECK_THAT(md, Catch::Contains("### Headline (alpha 1.0, mean over target styles)") &&
+                     Catch::Contains("| motion judges |") &&
+                     Catch::Contains("| motion style a=1.0 |") &&
+                     Catch::Contains("### Target style x input content (alpha 1.0)") &&
+                     Catch::Contains("| elderly | wave-left-hand |") &&
+                     Catch::Contains("### The motion judges as the label detector"));
 }
