@@ -9,11 +9,9 @@
 #include "app/cli/motion_options.h"
 #include "core/io/joint_map_file.h"
 #include "core/io/motion_file.h"
-#include "core/model/features.h"
 #include "core/model/stylizer.h"
+#include "core/pipeline/label_detector.h"
 #include "core/pipeline/stylize_pipeline.h"
-#include "core/train/detect_labels.h"
-#include "core/train/judges.h"
 
 namespace styleerd::cli {
 
@@ -40,7 +38,8 @@ constexpr const char* kHelp =
     "  --content C          content label of the input (walk, run, wave-left-hand, ...)\n"
     "                       Without these flags the labels come from the file name\n"
     "                       (dataset-2_walk_elderly_001.bvh: walk, elderly), else from the\n"
-    "                       judges' reading of the motion (judges.model beside the model),\n"
+    "                       label detector's reading of the motion (motion_judges.txt\n"
+    "                       beside the model; a reading it is uncertain of is only shown),\n"
     "                       else a neutral walk; the command prints which it used.\n"
     "  --online             run frame by frame (streaming) instead of the cached whole clip\n"
     "  --no-foot-lock       do not hold planted feet in place\n"
@@ -64,20 +63,17 @@ std::string vocabulary(const std::vector<std::string>& names) {
   return out;
 }
 
-// The label detector of the judges stored beside the model, loaded when first asked.
-LabelDetector judges_detector(const std::string& model_path) {
-  const std::filesystem::path judges_path =
-      std::filesystem::path(model_path).parent_path() / "judges.model";
-  if (!std::filesystem::is_regular_file(judges_path)) return {};
-  return [path = judges_path.string()](const Clip& model_clip) -> Result<LabelReading> {
-    Result<std::unique_ptr<Judges>> judges = Judges::load(path);
-    if (!judges) return Error{judges.error()};
-    Result<ClipFeatures> features = extract_features(model_clip);
-    if (!features) return Error{features.error()};
-    Result<DetectedLabels> d = detect_labels(**judges, *features);
-    if (!d) return Error{d.error()};
-    return LabelReading{d->style, d->style_share, d->content, d->content_share, d->windows};
-  };
+// The label detector stored beside the model (motion_judges.txt); none when it is absent, a
+// warning when it cannot be read.
+LabelDetector detector_beside(const std::string& model_path) {
+  const std::string path = label_detector_path(model_path);
+  if (!std::filesystem::is_regular_file(path)) return {};
+  Result<LabelDetector> detector = load_label_detector(path);
+  if (!detector) {
+    std::fprintf(stderr, "styleerd stylize: label detector off: %s\n", detector.error().c_str());
+    return {};
+  }
+  return std::move(detector).value();
 }
 
 }  // namespace
@@ -146,7 +142,7 @@ int run_stylize(const std::vector<std::string>& argv) {
       }
     }
   }
-  // The input's labels: the flags, else the file name, else the judges (the pipeline).
+  // The input's labels: the flags, else the file name, else the detector (the pipeline).
   const std::string& in_path = args.positional()[0];
   LabelRequest labels;
   labels.file_name = in_path;
@@ -190,7 +186,7 @@ int run_stylize(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "styleerd stylize: %s\n", none.c_str());
     return 1;
   }
-  StylizePipeline pipeline(stylizer, judges_detector(model_path));
+  StylizePipeline pipeline(stylizer, detector_beside(model_path));
   if (args.has("canonical-rest")) pipeline.set_canonical_pose(canonical_pose(model_path));
   if (Status s = pipeline.prepare(*input, labels, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());

@@ -295,6 +295,8 @@ void Editor::set_input(Character input, const std::string& name) {
   state_.style.use_curve = false;
   state_.style.detected_style.clear();
   state_.style.detected_content.clear();
+  state_.style.detected_style_uncertain = state_.style.detected_content_uncertain = false;
+  state_.style.detected_uncertain_reason.clear();
   ++input_generation_;
   guess_input_labels();
   frame_camera();

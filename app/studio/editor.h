@@ -116,7 +116,7 @@ class Editor {
   render::OffscreenTarget offscreen_;
 
   // Worker-thread objects (touched only inside jobs). The pipeline's label detector is the
-  // judges beside the model, when they are there.
+  // motion judges beside the model, when they are there.
   std::unique_ptr<Stylizer> worker_stylizer_;
   std::unique_ptr<StylizePipeline> worker_pipeline_;
   // Main-thread objects.

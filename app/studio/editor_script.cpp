@@ -221,6 +221,8 @@ void Editor::write_status_file() const {
   j["input_content"] = label(labels.contents, labels.content);
   j["detected_style"] = labels.detected_style;
   j["detected_content"] = labels.detected_content;
+  j["detected_style_uncertain"] = labels.detected_style_uncertain;
+  j["detected_content_uncertain"] = labels.detected_content_uncertain;
   int errors = 0;
   std::string last_error;
   for (const Message& m : state_.messages) {

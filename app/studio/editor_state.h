@@ -62,10 +62,13 @@ struct StyleSettings {
   int input_style = -1;  // indices into styles / contents
   int content = -1;
   bool labels_from_file_name = false;  // input_style / content came from the file name
-  // The evaluation judges' reading of the input (core/train/detect_labels.h), once per clip;
-  // empty names until it ran, or when assets/models/judges.model is absent.
+  // The label detector's reading of the input (core/pipeline/label_detector.h), once per clip;
+  // empty names until it ran, or when assets/models/motion_judges.txt is absent. Uncertain
+  // labels are guesses: shown as such, not applied.
   std::string detected_style, detected_content;
-  double detected_style_share = 0.0, detected_content_share = 0.0;
+  double detected_style_share = 0.0, detected_content_share = 0.0;  // calibrated confidence
+  bool detected_style_uncertain = false, detected_content_uncertain = false;
+  std::string detected_uncertain_reason;
   int style_a = -1;
   float alpha = 1.0f;
   int style_b = -1;  // -1: no mixing

@@ -10,7 +10,7 @@
 #include "app/studio/stylize_settings.h"
 #include "core/model/clip_labels.h"
 #include "core/motion/forward_kinematics.h"
-#include "core/train/detect_labels.h"
+#include "core/pipeline/label_detector.h"
 
 namespace styleerd::studio {
 
@@ -85,28 +85,19 @@ void Editor::load_model(const std::string& path) {
       skeleton = worker_stylizer_->model_skeleton();
     }
     std::string error = worker ? (online ? "" : online.error()) : worker.error();
-    // The label detector: the evaluation judges stored beside the model, when they are there.
+    // The label detector: the motion judges stored beside the model, when they are there.
     std::string judges_note;
-    const std::filesystem::path judges_path =
-        std::filesystem::path(path).parent_path() / "judges.model";
+    const std::string judges_path = label_detector_path(path);
     if (error.empty() && std::filesystem::is_regular_file(judges_path)) {
-      Result<std::unique_ptr<Judges>> judges = Judges::load(judges_path.string());
-      if (judges) {
-        std::shared_ptr<const Judges> shared(std::move(judges).value());
-        worker_pipeline_ = std::make_unique<StylizePipeline>(
-            *worker_stylizer_, [shared](const Clip& model_clip) -> Result<LabelReading> {
-              Result<ClipFeatures> features = extract_features(model_clip);
-              if (!features) return Error{features.error()};
-              Result<DetectedLabels> d = detect_labels(*shared, *features);
-              if (!d) return Error{d.error()};
-              return LabelReading{d->style, d->style_share, d->content, d->content_share,
-                                  d->windows};
-            });
+      Result<LabelDetector> detector = load_label_detector(judges_path);
+      if (detector) {
+        worker_pipeline_ =
+            std::make_unique<StylizePipeline>(*worker_stylizer_, std::move(detector).value());
       } else {
-        judges_note = "Label detector off: " + judges.error();
+        judges_note = "Label detector off: " + detector.error();
       }
     } else if (error.empty()) {
-      judges_note = "Label detector off: no " + judges_path.string();
+      judges_note = "Label detector off: no " + judges_path;
     }
     std::shared_ptr<Stylizer> online_shared(online ? std::move(online).value().release() : nullptr);
     jobs_.post([this, path, error, styles, contents, neutral, skeleton, online_shared,
@@ -228,12 +219,18 @@ void Editor::show_labels(const InputLabels& labels) {
   s.detected_content = labels.detected_content;
   s.detected_style_share = labels.style_share;
   s.detected_content_share = labels.content_share;
+  s.detected_style_uncertain = labels.style_uncertain;
+  s.detected_content_uncertain = labels.content_uncertain;
+  s.detected_uncertain_reason = labels.uncertain_reason;
   if (!labels.detector_error.empty()) state_.info("Label detector: " + labels.detector_error);
   if (first_reading) {
     char line[200];
-    std::snprintf(line, sizeof line, "Detected: %s (%.0f%% of %d windows), %s (%.0f%%)",
-                  labels.detected_style.c_str(), 100.0 * labels.style_share, labels.windows,
-                  labels.detected_content.c_str(), 100.0 * labels.content_share);
+    std::snprintf(
+        line, sizeof line, "Detected: %s (%.0f%%%s, %d windows), %s (%.0f%%%s)%s%s",
+        labels.detected_style.c_str(), 100.0 * labels.style_share,
+        labels.style_uncertain ? ", a guess" : "", labels.windows, labels.detected_content.c_str(),
+        100.0 * labels.content_share, labels.content_uncertain ? ", a guess" : "",
+        labels.uncertain_reason.empty() ? "" : "; uncertain: ", labels.uncertain_reason.c_str());
     state_.info(line);
   }
   if (content_changed) rescan_references();

@@ -17,9 +17,23 @@ namespace {
 glm::quat yaw(float radians) { return glm::angleAxis(radians, glm::vec3(0, 1, 0)); }
 
 std::string detected_text(double share, int windows) {
-  char text[64];
-  std::snprintf(text, sizeof text, "detected, %.0f%% of %d windows", 100.0 * share, windows);
+  char text[80];
+  std::snprintf(text, sizeof text, "detected, %.0f%% confidence over %d windows", 100.0 * share,
+                windows);
   return text;
+}
+
+// The default's source text, with the detector's guess when it was uncertain.
+std::string default_text(const InputLabels& l, const std::string& guess, double share,
+                         bool uncertain, const char* flag) {
+  std::string text = "default";
+  if (uncertain && !guess.empty()) {
+    char confidence[32];
+    std::snprintf(confidence, sizeof confidence, " %.0f%%", 100.0 * share);
+    text += " (the detector is uncertain: " + guess + confidence +
+            (l.uncertain_reason.empty() ? std::string() : ", " + l.uncertain_reason) + ")";
+  }
+  return text + "; pass " + flag + " to set it";
 }
 
 LegJoints leg_of(const Skeleton& s, int ankle, int toe) {
@@ -80,7 +94,7 @@ std::string InputLabels::style_source_text() const {
     case LabelSource::kDefault:
       break;
   }
-  return "default; pass --input-style to set it";
+  return default_text(*this, detected_style, style_share, style_uncertain, "--input-style");
 }
 
 std::string InputLabels::content_source_text() const {
@@ -94,7 +108,7 @@ std::string InputLabels::content_source_text() const {
     case LabelSource::kDefault:
       break;
   }
-  return "default; pass --content to set it";
+  return default_text(*this, detected_content, content_share, content_uncertain, "--content");
 }
 
 std::vector<glm::quat> canonical_pose(const std::vector<float>& mean, int num_joints) {
@@ -251,12 +265,18 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
       labels.windows = read->windows;
       labels.style_share = read->style_share;
       labels.content_share = read->content_share;
+      labels.style_uncertain = read->style_uncertain;
+      labels.content_uncertain = read->content_uncertain;
+      labels.uncertain_reason = read->uncertain_reason;
       const int before_style = labels.style, before_content = labels.content;
-      if (const int s = stylizer_.find_style(read->style); style_open && s >= 0) {
+      // An uncertain reading is a guess: shown, never used (the default stays).
+      if (const int s = stylizer_.find_style(read->style);
+          style_open && s >= 0 && !read->style_uncertain) {
         labels.style = s;
         labels.style_source = LabelSource::kDetected;
       }
-      if (const int c = stylizer_.find_content(read->content); content_open && c >= 0) {
+      if (const int c = stylizer_.find_content(read->content);
+          content_open && c >= 0 && !read->content_uncertain) {
         labels.content = c;
         labels.content_source = LabelSource::kDetected;
       }

@@ -46,13 +46,18 @@ namespace styleerd {
 enum class LabelSource { kGiven, kFileName, kDetected, kDefault };
 
 // What a label detector read from the input on the model skeleton: label names (they need not
-// be in the model's vocabulary; unknown ones are ignored) and the share of windows that agree.
+// be in the model's vocabulary; unknown ones are ignored) and the detector's confidence in
+// each (label_detector.h: the calibrated probability, mean over its windows). An uncertain
+// label (the clip is unlike the detector's training data, or its confidence is low) is a
+// guess: the pipeline shows it but keeps its default.
 struct LabelReading {
   std::string style;
   double style_share = 0.0;
   std::string content;
   double content_share = 0.0;
   int windows = 0;
+  bool style_uncertain = false, content_uncertain = false;
+  std::string uncertain_reason;  // "unlike the training data (...)", "" when certain
 };
 
 // Reads the labels of a clip already on the model skeleton (at the model's rate). Injected so
@@ -69,13 +74,18 @@ struct LabelRequest {
 struct InputLabels {
   int style = -1, content = -1;
   LabelSource style_source = LabelSource::kDefault, content_source = LabelSource::kDefault;
-  // What the detector read, when it ran (used or not): names, shares of its windows.
+  // What the detector read, when it ran (used or not): names, confidences, windows, and
+  // whether each was only a guess (then the default was kept).
   std::string detected_style, detected_content;
   double style_share = 0.0, content_share = 0.0;
   int windows = 0;
+  bool style_uncertain = false, content_uncertain = false;
+  std::string uncertain_reason;
   std::string detector_error;  // why the detector could not read the clip, "" otherwise
 
-  // "given", "file name", "detected, 93% of 12 windows", "default; pass --input-style ..."
+  // "given", "file name", "detected, 93% confidence over 12 windows", "default; pass
+  // --input-style to set it", "default (the detector is uncertain: active 45%, unlike the
+  // training data); pass --input-style to set it"
   std::string style_source_text() const;
   std::string content_source_text() const;
 };

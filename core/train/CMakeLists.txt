@@ -1,9 +1,8 @@
 # styleerd_train: offline tooling (datasets, discriminator, classifiers, losses, trainer,
-# evaluation, judges). The editor links it only for the judges' label detector.
+# evaluation, judges).
 add_library(styleerd_train STATIC
   content_classifier.cpp
   dataset.cpp
-  detect_labels.cpp
   discriminator.cpp
   eval_data.cpp
   eval_metrics.cpp

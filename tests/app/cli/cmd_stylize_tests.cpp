@@ -172,17 +172,20 @@ TEST_CASE("styleerd stylize: the input's labels come from the flags, the file na
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.output,
              Catch::Contains("input labels: style masculine (given), content walk (given)"));
-  // A name without labels: the judges beside the model read them, or the defaults apply
-  // and the command says how to set them.
+  // A name without labels: the label detector beside the model reads them (a label it is
+  // uncertain of is shown as a guess, the default kept), or the defaults apply and the command
+  // says how to set them.
   run = run_styleerd({"stylize", walker, "-o", out, "--style", "elderly", "--model", model});
   REQUIRE(run.exit_code == 0);
-  if (fs::is_regular_file(fs::path(model).parent_path() / "judges.model")) {
-    CHECK_THAT(run.output, Catch::Contains("(detected, ") && Catch::Contains("% of "));
+  if (fs::is_regular_file(fs::path(model).parent_path() / "motion_judges.txt")) {
+    CHECK_THAT(run.output, Catch::Contains("input labels: style ") &&
+                               (Catch::Contains("% confidence over ") ||
+                                Catch::Contains("(default (the detector is uncertain: ")));
   } else {
     CHECK_THAT(run.output, Catch::Contains("(default; pass --input-style to set it)") &&
                                Catch::Contains("(default; pass --content to set it)"));
   }
-  // A model folder without judges: the defaults, said so.
+  // A model folder without a detector: the defaults, said so.
   const fs::path lone = dir / "lone";
   fs::create_directories(lone);
   fs::copy_file(model, lone / "m.model", fs::copy_options::overwrite_existing);

@@ -86,14 +86,21 @@ grep -q '"last_error": "Cannot open .*no such file.bvh' "$work/drop.json" ||
   { echo "drop: the error does not name the missing file"; cat "$work/drop.json"; exit 1; }
 grep -q "\"input_name\": \"$(basename "$fixture" .bvh)\"" "$work/drop.json" ||
   { echo "drop: the dropped file is not the input"; cat "$work/drop.json"; exit 1; }
-# With a model (and the judges beside it), the label detector read the dropped clip, whose
-# name carries no labels, and its reading became the input's labels.
-if [ "$model_loaded" = 1 ] && [ -f "$(dirname "$0")/../../../assets/models/judges.model" ]; then
+# With a model (and the motion judges beside it), the label detector read the dropped clip,
+# whose name carries no labels: a certain reading became the input's content, an uncertain one
+# left the default walk.
+if [ "$model_loaded" = 1 ] && [ -f "$(dirname "$0")/../../../assets/models/motion_judges.txt" ]; then
   grep -q '"detected_style": "[a-z]' "$work/drop.json" ||
     { echo "drop: the label detector did not run"; cat "$work/drop.json"; exit 1; }
-  detected=$(sed -n 's/.*"detected_content": "\(.*\)".*/\1/p' "$work/drop.json")
+  if grep -q '"detected_content_uncertain": false' "$work/drop.json"; then
+    detected=$(sed -n 's/.*"detected_content": "\(.*\)".*/\1/p' "$work/drop.json")
+  else
+    grep -q '"detected_content_uncertain": true' "$work/drop.json" ||
+      { echo "drop: no detected_content_uncertain"; cat "$work/drop.json"; exit 1; }
+    detected=walk
+  fi
   grep -q "\"input_content\": \"$detected\"" "$work/drop.json" ||
-    { echo "drop: the detected content was not applied"; cat "$work/drop.json"; exit 1; }
+    { echo "drop: the input content is not $detected"; cat "$work/drop.json"; exit 1; }
 fi
 # Nothing cut off: at 1280x800, 1920x1080 and a narrow window, with a two-style mix (the
 # longest viewport label), the longest content name and the Export and Log windows open, every

@@ -5,10 +5,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
+#include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/pipeline/label_detector.h"
 #include "tests/core/io/joint_distance.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/test_paths.h"
@@ -103,7 +106,7 @@ TEST_CASE("StylizePipeline: labels come from the request, the file name, the det
   std::unique_ptr<Stylizer> stylizer = load_model();
   const Stylizer& s = *stylizer;
   int detector_calls = 0;
-  LabelReading reading{"elderly", 0.75, "run", 0.5, 8};
+  LabelReading reading{"elderly", 0.75, "run", 0.5, 8, false, false, ""};
   std::string failure;
   StylizePipeline pipeline(*stylizer, [&](const Clip& model_clip) -> Result<LabelReading> {
     ++detector_calls;
@@ -140,14 +143,14 @@ TEST_CASE("StylizePipeline: labels come from the request, the file name, the det
   REQUIRE(pipeline.prepare(input, half).ok());
   CHECK(detector_calls == 1);
   CHECK(pipeline.labels().style == s.find_style("elderly"));
-  CHECK(pipeline.labels().style_source_text() == "detected, 75% of 8 windows");
+  CHECK(pipeline.labels().style_source_text() == "detected, 75% confidence over 8 windows");
   CHECK(pipeline.labels().content == s.find_content("walk"));
   CHECK(pipeline.labels().content_source == LabelSource::kGiven);
   CHECK(pipeline.prepared_input()->labels.style == s.find_style("elderly"));
 
   // A reading outside the vocabulary is ignored; a failing detector leaves the defaults and
   // says why.
-  reading = {"dancing", 0.9, "swim", 0.9, 3};
+  reading = {"dancing", 0.9, "swim", 0.9, 3, false, false, ""};
   REQUIRE(pipeline.prepare(input, {}).ok());
   CHECK(pipeline.labels().style == s.neutral_style());
   CHECK(pipeline.labels().content == s.find_content("walk"));
@@ -157,6 +160,32 @@ TEST_CASE("StylizePipeline: labels come from the request, the file name, the det
   REQUIRE(pipeline.prepare(input, {}).ok());
   CHECK(pipeline.labels().detector_error == failure);
   CHECK(pipeline.labels().content_source_text() == "default; pass --content to set it");
+
+  // An uncertain reading is a guess: shown with its reason, the defaults kept.
+  failure.clear();
+  reading = {"elderly", 0.97, "run", 0.95,
+             5,         true, true,  "unlike the training data (distance 3.00, limit 2.00)"};
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  CHECK(pipeline.labels().style == s.neutral_style());
+  CHECK(pipeline.labels().content == s.find_content("walk"));
+  CHECK(pipeline.labels().style_source == LabelSource::kDefault);
+  CHECK(pipeline.labels().detected_style == "elderly");
+  CHECK(pipeline.labels().style_uncertain);
+  CHECK(pipeline.labels().style_source_text() ==
+        "default (the detector is uncertain: elderly 97%, unlike the training data (distance "
+        "3.00, limit 2.00)); pass --input-style to set it");
+  // Only the content uncertain: the style is used, the content stays the default.
+  reading.style_uncertain = false;
+  reading.uncertain_reason = "confidence under 50%";
+  reading.content_share = 0.4;
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  CHECK(pipeline.labels().style == s.find_style("elderly"));
+  CHECK(pipeline.labels().style_source == LabelSource::kDetected);
+  CHECK(pipeline.labels().content == s.find_content("walk"));
+  CHECK(pipeline.labels().content_source_text() ==
+        "default (the detector is uncertain: run 40%, confidence under 50%); pass --content to "
+        "set it");
+  CHECK(pipeline.prepared_input()->labels.style == s.find_style("elderly"));
 
   // Without a detector: the defaults.
   StylizePipeline plain(*stylizer);
@@ -321,4 +350,65 @@ TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, 
   REQUIRE(d.ok());
   REQUIRE(e.ok());
   CHECK(test::max_joint_distance_m(*d, *e) == 0.0f);
+}
+
+TEST_CASE("StylizePipeline with the committed label detector on other tools' neutral walks") {
+  // Issue 13 item 4: on the interchange neutral walks (Xia, CMU, m21, CesiumMan; their names
+  // are not read) the detector asserts no wrong label above 80% confidence: a label it gets
+  // wrong is at most a guess, and the input stays a normal walk. Prints, per walk, how far the
+  // elderly result with the detected labels is from the one with the given labels (normal,
+  // walk), and how far it would be had the guesses been used.
+  SKIP_WITHOUT_MODEL();
+  SKIP_WITHOUT_SHARED_DATA("interchange");
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const Stylizer& s = *stylizer;
+  Result<LabelDetector> detector = load_label_detector(label_detector_path(model_for_tests()));
+  REQUIRE(detector);
+  StylizePipeline detected(*stylizer, *detector);
+  StylizePipeline given(*stylizer);
+  const PipelineSettings settings = settings_for(s, "elderly", 1.0f);
+  auto mean_distance_cm = [](const Clip& a, const Clip& b) {
+    REQUIRE(a.num_frames() == b.num_frames());
+    const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+    const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+    REQUIRE(pa.size() == pb.size());
+    double sum = 0.0;
+    for (size_t i = 0; i < pa.size(); ++i) sum += glm::length(pa[i] - pb[i]);
+    return 100.0 * sum / static_cast<double>(pa.size());
+  };
+  for (const char* name : {"neutral_01_000.bvh", "131_01.bvh", "m21_walk.bvh", "CesiumMan.gltf"}) {
+    INFO(name);
+    Result<Clip> input = read_motion((test::shared_data() / "interchange" / name).string());
+    REQUIRE(input);
+    REQUIRE(detected.prepare(*input, {}).ok());
+    const InputLabels& l = detected.labels();
+    CHECK(l.detector_error.empty());
+    CHECK_FALSE(l.detected_style.empty());
+    // Every label used is right; a wrong one was only a guess.
+    CHECK(s.styles()[static_cast<size_t>(l.style)] == "normal");
+    CHECK(s.contents()[static_cast<size_t>(l.content)] == "walk");
+    if (l.detected_style != "normal") CHECK(l.style_uncertain);
+    if (l.detected_content != "walk") CHECK(l.content_uncertain);
+    if (l.style_source == LabelSource::kDetected) CHECK(l.detected_style == "normal");
+    if (l.content_source == LabelSource::kDetected) CHECK(l.detected_content == "walk");
+    REQUIRE(detected.run(settings).ok());
+    const Clip with_detected = detected.model_result();
+    LabelRequest normal_walk{s.neutral_style(), s.find_content("walk"), ""};
+    REQUIRE(given.prepare(*input, normal_walk).ok());
+    REQUIRE(given.run(settings).ok());
+    const double change_cm = mean_distance_cm(with_detected, given.model_result());
+    CHECK(change_cm == 0.0);  // the labels used are the given ones
+    // Had the guesses been taken:
+    LabelRequest guessed{std::max(0, s.find_style(l.detected_style)),
+                         std::max(0, s.find_content(l.detected_content)), ""};
+    REQUIRE(given.prepare(*input, guessed).ok());
+    REQUIRE(given.run(settings).ok());
+    const double guess_cm = mean_distance_cm(given.model_result(), with_detected);
+    std::printf(
+        "%s: detected style %s %.0f%%%s, content %s %.0f%%%s (%s); elderly result with the "
+        "detected vs the given labels: %.2f cm mean joint distance; with the guesses: %.2f cm\n",
+        name, l.detected_style.c_str(), 100.0 * l.style_share, l.style_uncertain ? " (guess)" : "",
+        l.detected_content.c_str(), 100.0 * l.content_share, l.content_uncertain ? " (guess)" : "",
+        l.uncertain_reason.c_str(), change_cm, guess_cm);
+  }
 }

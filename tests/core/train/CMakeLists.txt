@@ -2,7 +2,6 @@ styleerd_add_test(core_train_tests
   SOURCES
     content_classifier_tests.cpp
     dataset_tests.cpp
-    detect_labels_tests.cpp
     discriminator_tests.cpp
     eval_data_tests.cpp
     eval_metrics_tests.cpp
