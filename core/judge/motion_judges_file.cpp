@@ -38,7 +38,10 @@ constexpr int kVersion = 1;
 constexpr int kMaxNames = 1000;
 constexpr int kMaxWindowFrames = 3600;
 constexpr uint64_t kMaxFileBytes = 16u << 20;
-constexpr double kMaxMagnitude = 1e30;
+// Every number's magnitude (a trained weight or statistic is far smaller; this keeps every
+// logit finite in float), and the least standard deviation (the training floor is 1e-3).
+constexpr double kMaxMagnitude = 1e6;
+constexpr double kMinPositive = 1e-6;
 
 struct Line {
   int number = 0;
@@ -114,8 +117,11 @@ Result<double> number(const Cursor& c, const std::string& token, const std::stri
   if (end == begin || *end != '\0') {
     return c.bad(what + ": '" + printable_text(token) + "' is not a number");
   }
-  if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude) {
+  if (!std::isfinite(v)) {
     return c.bad(what + ": " + printable_text(token) + " is not a finite number");
+  }
+  if (std::abs(v) > kMaxMagnitude) {
+    return c.bad(what + ": " + printable_text(token) + " is out of range (at most 1e6 in size)");
   }
   return v;
 }
@@ -131,7 +137,7 @@ Result<int> count(const Cursor& c, const std::string& token, const std::string& 
   return static_cast<int>(*v);
 }
 
-// `n` numbers from tokens [first, first + n) of a line; `positive`: each > 0.
+// `n` numbers from tokens [first, first + n) of a line; `positive`: each at least 1e-6.
 Result<std::vector<float>> numbers(const Cursor& c, const Line& line, size_t first, int n,
                                    const std::string& what, bool positive = false) {
   if (line.tokens.size() != first + static_cast<size_t>(n)) {
@@ -143,8 +149,8 @@ Result<std::vector<float>> numbers(const Cursor& c, const Line& line, size_t fir
   for (size_t i = first; i < line.tokens.size(); ++i) {
     Result<double> v = number(c, line.tokens[i], what);
     if (!v) return Error{v.error()};
-    if (positive && !(*v > 0.0)) {
-      return c.bad(what + ": value " + std::to_string(i - first + 1) + " must be above 0");
+    if (positive && !(*v >= kMinPositive)) {
+      return c.bad(what + ": value " + std::to_string(i - first + 1) + " must be at least 1e-6");
     }
     out.push_back(static_cast<float>(*v));
   }

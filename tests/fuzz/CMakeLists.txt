@@ -25,7 +25,8 @@ get_filename_component(ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 file(GLOB READER_SOURCES CONFIGURE_DEPENDS
   ${ROOT}/core/motion/*.cpp
   ${ROOT}/core/io/*.cpp
-  ${ROOT}/core/io/gltf/*.cpp)
+  ${ROOT}/core/io/gltf/*.cpp
+  ${ROOT}/core/judge/*.cpp)
 add_library(fuzz_readers STATIC
   ${READER_SOURCES}
   ${ROOT}/core/model/model_file.cpp
@@ -43,7 +44,7 @@ target_compile_options(fuzz_readers PUBLIC ${SANITIZERS} -fsanitize=fuzzer-no-li
   -fno-omit-frame-pointer -g -O1 -Wall -Wextra)
 target_link_options(fuzz_readers PUBLIC ${SANITIZERS})
 
-foreach(target bvh gltf model_file joint_map script)
+foreach(target bvh gltf model_file joint_map script motion_judges)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE fuzz_readers)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
