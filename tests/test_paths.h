@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace styleerd::test {
@@ -16,10 +17,13 @@ std::filesystem::path source_dir();
 std::string test_data(const std::string& name);
 std::filesystem::path shared_data();
 
-// A fresh empty folder under the system temp dir for one test's outputs.
+// A fresh empty folder under the system temp dir for one test's outputs, one per checkout and
+// tag, so the suites of two checkouts (worktrees, a CI clone) running at once never share one.
 inline std::filesystem::path temp_dir(const std::string& tag) {
   namespace fs = std::filesystem;
-  fs::path dir = fs::temp_directory_path() / ("styleerd-test-" + tag);
+  const size_t checkout = std::hash<std::string>{}(source_dir().string()) % 1000000;
+  fs::path dir =
+      fs::temp_directory_path() / ("styleerd-test-" + std::to_string(checkout) + "-" + tag);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

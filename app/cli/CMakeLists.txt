@@ -1,17 +1,23 @@
 # The `styleerd` command. Each subcommand lives in its own cmd_<name>.cpp and is listed once
-# in commands.h / main.cpp.
-add_executable(styleerd
-  main.cpp
+# in main.cpp's kCommands. Two binaries (commands.h, docs/ARCHITECTURE.md):
+# - styleerd: the runtime commands, no LibTorch;
+# - styleerd-train: every command plus train, eval and --torch, with LibTorch; `styleerd`
+#   runs it (from its own folder) for those.
+add_library(styleerd_cli STATIC
   cli_args.cpp
   cmd_info.cpp
   cmd_convert.cpp
   cmd_stylize.cpp
   cmd_map.cpp
   cmd_bench.cpp
-  cmd_eval.cpp
-  cmd_train.cpp
 )
-target_link_libraries(styleerd PRIVATE styleerd_core styleerd_model styleerd_pipeline styleerd_warnings)
-if(TARGET styleerd_train)
-  target_link_libraries(styleerd PRIVATE styleerd_train)
-endif()
+target_include_directories(styleerd_cli PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(styleerd_cli PUBLIC styleerd_core styleerd_model styleerd_pipeline
+  PRIVATE styleerd_warnings)
+
+add_executable(styleerd main.cpp)
+target_link_libraries(styleerd PRIVATE styleerd_cli styleerd_warnings)
+
+add_executable(styleerd-train main.cpp cmd_eval.cpp cmd_train.cpp)
+target_link_libraries(styleerd-train PRIVATE styleerd_cli styleerd_train styleerd_warnings)
+target_compile_definitions(styleerd-train PRIVATE STYLEERD_TRAIN_BINARY)

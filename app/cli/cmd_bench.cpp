@@ -16,7 +16,6 @@
 #include "app/cli/commands.h"
 #include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
-#include "core/model/torch_util.h"
 #include "core/motion/resample.h"
 
 namespace styleerd::cli {
@@ -24,20 +23,22 @@ namespace styleerd::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: styleerd bench [--model M] [--clip F] [--repeats N]\n"
+    "usage: styleerd bench [--model M] [--clip F] [--repeats N] [--torch]\n"
     "\n"
-    "Measures the stylizer on one thread: microseconds per frame online (LibTorch and the\n"
-    "fast path), whole-clip time for 60, 90, 120 and 300 frames (prepare = retarget,\n"
+    "Measures the stylizer on one thread: microseconds per frame online (the fast path, and\n"
+    "LibTorch with --torch), whole-clip time for 60, 90, 120 and 300 frames (prepare = retarget,\n"
     "features, encoder and every branch; stylize = weighted sum, decoder, clip rebuild,\n"
     "foot lock, retarget back), the time to re-stylize a cached 300-frame clip after a\n"
-    "slider change, the largest difference between the two backends, and peak memory.\n"
+    "slider change, with --torch the largest difference between the two backends, and peak\n"
+    "memory.\n"
     "Times are wall-clock medians over the repeats (the minimum in brackets), and the\n"
     "thread's CPU time (what one free core would take on a loaded machine).\n"
     "\n"
     "  --model M    model file (default: $STYLEERD_MODEL or the built-in default)\n"
     "  --clip F     motion file to stylize, tiled to 300 frames (default: a synthetic\n"
     "               swinging motion on the model skeleton)\n"
-    "  --repeats N  repetitions per measurement (default 9)\n";
+    "  --repeats N  repetitions per measurement (default 9)\n"
+    "  --torch      also time LibTorch (runs the LibTorch tools, styleerd-train)\n";
 
 using Clock = std::chrono::steady_clock;
 
@@ -122,8 +123,8 @@ std::string cpu_name() {
 
 }  // namespace
 
-int run_bench(const std::vector<std::string>& argv) {
-  Args args(argv, {"model", "clip", "repeats"}, {});
+int run_bench(const std::vector<std::string>& argv, const CliContext& context) {
+  Args args(argv, {"model", "clip", "repeats"}, {"torch"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
     return 0;
@@ -147,7 +148,30 @@ int run_bench(const std::vector<std::string>& argv) {
     return 1;
   }
   Stylizer& s = **loaded;
-  set_torch_threads(1);
+  // The backends to time: LibTorch first when asked (and this binary has it), then the fast
+  // path, which stays selected at the end of each loop.
+  std::vector<bool> fast_flags = {true};
+  if (args.has("torch")) {
+    if (context.torch_generator == nullptr) {
+      std::fprintf(stderr, "styleerd bench: --torch needs the LibTorch tools (styleerd-train)\n");
+      return 1;
+    }
+    fast_flags = {false, true};
+  }
+  auto use_backend = [&](bool fast) -> bool {
+    if (fast) {
+      s.set_generator(nullptr);
+      return true;
+    }
+    Result<std::unique_ptr<GeneratorBackend>> torch = context.torch_generator(s.model());
+    if (!torch) {
+      std::fprintf(stderr, "styleerd bench: %s\n", torch.error().c_str());
+      return false;
+    }
+    s.set_generator(std::move(torch).value());
+    return true;
+  };
+  auto backend_name = [](bool fast) { return fast ? "fast path" : "LibTorch"; };
 
   Clip base;
   if (std::optional<std::string> clip_path = args.value("clip")) {
@@ -188,14 +212,14 @@ int run_bench(const std::vector<std::string>& argv) {
   std::vector<float> online_out[2];
   std::printf("online, per frame (%d-frame stream):\n", T);
   std::vector<float> scratch(frames.size());
-  for (int config = 0; config < 4; ++config) {
+  for (int config = 0; config < 2 * static_cast<int>(fast_flags.size()); ++config) {
     // all branches advancing (exact style switching), then the active ones only
-    const Backend backend = config % 2 == 0 ? Backend::kTorch : Backend::kFast;
-    const bool active_only = config >= 2;
-    s.set_backend(backend);
+    const bool fast = fast_flags[config % fast_flags.size()];
+    const bool active_only = config >= static_cast<int>(fast_flags.size());
+    if (!use_backend(fast)) return 1;
     s.set_options({.foot_lock = true, .online_active_branches_only = active_only});
     std::vector<double> per_frame_us, per_frame_cpu_us;
-    std::vector<float>& keep = active_only ? scratch : online_out[backend == Backend::kFast];
+    std::vector<float>& keep = active_only ? scratch : online_out[fast];
     keep.assign(frames.size(), 0.0f);
     for (int r = 0; r < repeats + 1; ++r) {
       if (Status st = s.reset(input_style, content); !st) return 1;
@@ -216,23 +240,25 @@ int run_bench(const std::vector<std::string>& argv) {
     }
     const Stat st = stat_of(per_frame_us), cpu = stat_of(per_frame_cpu_us);
     std::printf("  %-9s %-22s %9.1f us/frame [%.1f]   cpu %9.1f us/frame [%.1f]\n",
-                backend == Backend::kFast ? "fast path" : "LibTorch",
-                active_only ? "active branches only" : "all branches", st.median, st.min,
-                cpu.median, cpu.min);
+                backend_name(fast), active_only ? "active branches only" : "all branches",
+                st.median, st.min, cpu.median, cpu.min);
   }
   s.set_options({});
-  float max_diff = 0;
-  for (int f = 0; f < T; ++f) {
-    for (int k = 0; k < s.layout().contact_offset(); ++k) {
-      const size_t i = static_cast<size_t>(f) * F + k;
-      max_diff = std::max(max_diff, std::abs(online_out[0][i] - online_out[1][i]));
+  if (fast_flags.size() == 2) {
+    float max_diff = 0;
+    for (int f = 0; f < T; ++f) {
+      for (int k = 0; k < s.layout().contact_offset(); ++k) {
+        const size_t i = static_cast<size_t>(f) * F + k;
+        max_diff = std::max(max_diff, std::abs(online_out[0][i] - online_out[1][i]));
+      }
     }
+    std::printf("  largest |fast - LibTorch| over the stream's frame vectors: %.2e\n", max_diff);
   }
-  std::printf("  largest |fast - LibTorch| over the stream's frame vectors: %.2e\n\n", max_diff);
+  std::printf("\n");
 
   std::printf("whole clip, ms (prepare + stylize = total):\n");
-  for (Backend backend : {Backend::kTorch, Backend::kFast}) {
-    s.set_backend(backend);
+  for (const bool fast : fast_flags) {
+    if (!use_backend(fast)) return 1;
     for (int n : {60, 90, 120, 300}) {
       const Clip clip = tiled(base, n);
       std::vector<double> prep, styl, total, cpu;
@@ -252,22 +278,19 @@ int run_bench(const std::vector<std::string>& argv) {
       }
       const Stat a = stat_of(prep), b = stat_of(styl), c = stat_of(total), d = stat_of(cpu);
       std::printf("  %-9s %3d frames: %7.2f + %7.2f = %7.2f [%.2f]   cpu %7.2f [%.2f]\n",
-                  backend == Backend::kFast ? "fast path" : "LibTorch", n, a.median, b.median,
-                  c.median, c.min, d.median, d.min);
+                  backend_name(fast), n, a.median, b.median, c.median, c.min, d.median, d.min);
     }
   }
 
   std::printf("\nslider change on the cached 300-frame clip, ms:\n");
-  for (Backend backend : {Backend::kTorch, Backend::kFast}) {
-    s.set_backend(backend);
+  for (const bool fast : fast_flags) {
+    if (!use_backend(fast)) return 1;
     if (Status st = s.prepare(base, input_style, content); !st) return 1;
     std::vector<float> buffer(static_cast<size_t>(s.prepared_num_frames()) * F);
     std::vector<double> network, full, network_cpu, full_cpu;
-    StyleCurve curve;
-    curve.control = control;
     for (int r = 0; r < repeats; ++r) {
-      curve.control.alpha = 0.5f + 0.05f * r;  // a new slider value each time
-      curve.keys = {{0.0, curve.control.alpha}};
+      // a new slider value each time
+      const StyleCurve curve = StyleCurve::constant({control.style_a, 0.5f + 0.05f * r, -1, 0.0f});
       auto t0 = Clock::now();
       double c0 = thread_cpu_seconds();
       if (Status st = s.stylize_features(curve, buffer); !st) return 1;
@@ -282,7 +305,7 @@ int run_bench(const std::vector<std::string>& argv) {
     }
     const Stat a = stat_of(network), b = stat_of(full);
     const Stat ac = stat_of(network_cpu), bc = stat_of(full_cpu);
-    const char* name = backend == Backend::kFast ? "fast path" : "LibTorch";
+    const char* name = backend_name(fast);
     std::printf("  %-9s weighted sum + decoder: %6.2f [%.2f]   cpu %6.2f [%.2f]\n", name, a.median,
                 a.min, ac.median, ac.min);
     std::printf(

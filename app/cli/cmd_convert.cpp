@@ -28,7 +28,7 @@ constexpr const char* kHelp =
 
 }  // namespace
 
-int run_convert(const std::vector<std::string>& argv) {
+int run_convert(const std::vector<std::string>& argv, const CliContext& /*context*/) {
   Args args(argv, {"fps", "animation", "unit"}, {});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);

@@ -101,7 +101,7 @@ std::string command_line(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-int run_eval(const std::vector<std::string>& argv) {
+int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/) {
   Args args(argv,
             {"data", "model", "out", "judges", "train-data", "judge-epochs", "judge-minutes",
              "max-per-group", "neutral", "threads", "motion-judges", "val-data", "seed"},

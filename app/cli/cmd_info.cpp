@@ -42,7 +42,7 @@ float frame_height_m(const Clip& clip, int frame) {
 
 }  // namespace
 
-int run_info(const std::vector<std::string>& argv) {
+int run_info(const std::vector<std::string>& argv, const CliContext& /*context*/) {
   Args args(argv, {"fps", "animation", "unit"}, {"joints"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);

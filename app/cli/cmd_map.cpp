@@ -35,7 +35,7 @@ constexpr const char* kHelp =
 
 }  // namespace
 
-int run_map(const std::vector<std::string>& argv) {
+int run_map(const std::vector<std::string>& argv, const CliContext& /*context*/) {
   Args args(argv, {"save-map", "map", "animation", "unit", "model"}, {});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);

@@ -46,7 +46,8 @@ constexpr const char* kHelp =
     "  --canonical-rest     retarget a foreign skeleton onto the model posed as the training\n"
     "                       data stands (experimental: better step timing on Xia and m21\n"
     "                       walks, see docs/RESULTS.md)\n"
-    "  --torch              compute with LibTorch instead of the fast path\n"
+    "  --torch              compute with LibTorch instead of the fast path (runs the\n"
+    "                       LibTorch tools, styleerd-train)\n"
     "  --animation I        which glTF animation to read (default 0)\n"
     "  --unit U             the BVH input's length unit: cm, m, mm, inch or metres per unit\n"
     "                       (default: guessed from the character's height)\n"
@@ -78,7 +79,7 @@ LabelDetector detector_beside(const std::string& model_path) {
 
 }  // namespace
 
-int run_stylize(const std::vector<std::string>& argv) {
+int run_stylize(const std::vector<std::string>& argv, const CliContext& context) {
   std::vector<std::string> expanded;
   for (const std::string& a : argv) expanded.push_back(a == "-o" ? "--output" : a);
   Args args(expanded,
@@ -111,7 +112,18 @@ int run_stylize(const std::vector<std::string>& argv) {
     return 1;
   }
   Stylizer& stylizer = **loaded;
-  stylizer.set_backend(args.has("torch") ? Backend::kTorch : Backend::kFast);
+  if (args.has("torch")) {
+    if (context.torch_generator == nullptr) {
+      std::fprintf(stderr, "styleerd stylize: --torch needs the LibTorch tools (styleerd-train)\n");
+      return 1;
+    }
+    Result<std::unique_ptr<GeneratorBackend>> torch = context.torch_generator(stylizer.model());
+    if (!torch) {
+      std::fprintf(stderr, "styleerd stylize: %s\n", torch.error().c_str());
+      return 1;
+    }
+    stylizer.set_generator(std::move(torch).value());
+  }
 
   auto style_index = [&](const std::string& name, const char* flag) {
     const int i = stylizer.find_style(name);
@@ -122,22 +134,21 @@ int run_stylize(const std::vector<std::string>& argv) {
     return i;
   };
   StyleCurve curve;
-  curve.control.style_a = style_index(*style_name, "--style");
-  curve.control.alpha = static_cast<float>(alpha);
+  curve.target.style_a = style_index(*style_name, "--style");
   if (std::optional<std::string> mix = args.value("mix"); mix && error.empty()) {
     const size_t colon = mix->rfind(':');
     if (colon == std::string::npos) {
       error = "--mix expects STYLE:WEIGHT, got '" + *mix + "'";
     } else {
-      curve.control.style_b = style_index(mix->substr(0, colon), "--mix");
+      curve.target.style_b = style_index(mix->substr(0, colon), "--mix");
       try {
         size_t used = 0;
-        curve.control.mix = std::stof(mix->substr(colon + 1), &used);
+        curve.target.mix = std::stof(mix->substr(colon + 1), &used);
         if (used != mix->size() - colon - 1) throw std::invalid_argument("trailing");
       } catch (const std::exception&) {
         error = "--mix: '" + mix->substr(colon + 1) + "' is not a number";
       }
-      if (error.empty() && !(curve.control.mix >= 0.0f && curve.control.mix <= 1.0f)) {
+      if (error.empty() && !(curve.target.mix >= 0.0f && curve.target.mix <= 1.0f)) {
         error = "--mix: the weight must be in [0, 1]";
       }
     }
@@ -157,7 +168,7 @@ int run_stylize(const std::vector<std::string>& argv) {
     }
   }
   if (!error.empty()) return usage_error(error);
-  curve.keys = {{0.0, curve.control.alpha}};
+  curve.keys = {{0.0, static_cast<float>(alpha)}};
   if (std::optional<std::string> f = args.value("alpha-curve")) {
     Result<std::vector<AlphaKey>> keys = StyleCurve::load_keys(*f);
     if (!keys) {
@@ -220,9 +231,8 @@ int run_stylize(const std::vector<std::string>& argv) {
   std::printf(
       "%s -> %s: %s from %s (%s), alpha %g%s%s, %d frames at %g fps, %s, %s\n", in_path.c_str(),
       out_path->c_str(), style_name->c_str(), styles[chosen.style].c_str(),
-      stylizer.contents()[chosen.content].c_str(), curve.control.alpha,
-      args.has("alpha-curve") ? " (curve)" : "",
-      curve.control.style_b >= 0 ? (" mixed with " + styles[curve.control.style_b]).c_str() : "",
+      stylizer.contents()[chosen.content].c_str(), alpha, args.has("alpha-curve") ? " (curve)" : "",
+      curve.target.style_b >= 0 ? (" mixed with " + styles[curve.target.style_b]).c_str() : "",
       result->num_frames(), result->fps, online ? "online" : "whole clip",
       args.has("torch") ? "LibTorch" : "fast path");
   std::printf("input labels: style %s (%s), content %s (%s)\n", styles[chosen.style].c_str(),

@@ -59,7 +59,7 @@ constexpr const char* kHelp =
 
 }  // namespace
 
-int run_train(const std::vector<std::string>& argv) {
+int run_train(const std::vector<std::string>& argv, const CliContext& /*context*/) {
   Args args(
       argv, {"data",        "out",           "epochs",     "time-limit-min",
              "batch",       "seed",          "resume",     "classifier-epochs",

@@ -1,15 +1,34 @@
-// styleerd: the editor's work without a window.
+// styleerd: the editor's work without a window. This file builds two binaries (commands.h):
+// `styleerd`, the runtime without LibTorch, and `styleerd-train` (STYLEERD_TRAIN_BINARY),
+// the offline tools with it. The runtime hands offline commands and --torch to
+// styleerd-train beside it.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "app/cli/commands.h"
 
+#ifdef STYLEERD_TRAIN_BINARY
+#include "core/model/torch_generator.h"
+#include "core/model/torch_util.h"
+#define OFFLINE(run) run
+#else
+#define OFFLINE(run) nullptr
+#endif
+
 namespace {
+
+using styleerd::cli::CliContext;
 
 struct Command {
   const char* name;
-  int (*run)(const std::vector<std::string>&);
+  // null: an offline command, run by styleerd-train
+  int (*run)(const std::vector<std::string>&, const CliContext&);
   const char* summary;
 };
 
@@ -20,14 +39,48 @@ constexpr Command kCommands[] = {
     {"stylize", styleerd::cli::run_stylize, "stylize a motion file with a Style-ERD model"},
     {"map", styleerd::cli::run_map, "show how a file's skeleton maps onto the model's"},
     {"bench", styleerd::cli::run_bench, "measure the stylizer's speed on this machine"},
-    {"eval", styleerd::cli::run_eval, "evaluate a Style-ERD model (FMD, style/content accuracy)"},
-    {"train", styleerd::cli::run_train, "train a Style-ERD model on a folder of BVH files"},
+    {"eval", OFFLINE(styleerd::cli::run_eval),
+     "evaluate a Style-ERD model (FMD, style/content accuracy)"},
+    {"train", OFFLINE(styleerd::cli::run_train),
+     "train a Style-ERD model on a folder of BVH files"},
 };
+
+constexpr const char* kOfflineTools = "styleerd-train";
 
 void print_usage(std::FILE* out) {
   std::fprintf(out, "usage: styleerd COMMAND [options]\n\ncommands:\n");
   for (const Command& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
   std::fprintf(out, "\n'styleerd COMMAND --help' describes a command.\n");
+}
+
+#ifdef STYLEERD_TRAIN_BINARY
+// The LibTorch generator on one thread, as the stylizer runs.
+styleerd::Result<std::unique_ptr<styleerd::GeneratorBackend>> torch_generator(
+    const styleerd::StylizerModel& model) {
+  styleerd::set_torch_threads(1);
+  return styleerd::make_torch_generator(model);
+}
+#endif
+
+// Runs the same command line with styleerd-train from this binary's folder.
+int run_offline_tools(int argc, char** argv, const std::string& why) {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  const std::filesystem::path tools = self.parent_path() / kOfflineTools;
+  if (error || ::access(tools.c_str(), X_OK) != 0) {
+    std::fprintf(stderr,
+                 "styleerd: %s needs the LibTorch tools (%s), which are not installed beside "
+                 "%s\n",
+                 why.c_str(), kOfflineTools, error ? "this program" : self.c_str());
+    return 1;
+  }
+  std::vector<char*> args(argv, argv + argc);
+  const std::string tools_path = tools.string();
+  args[0] = const_cast<char*>(tools_path.c_str());
+  args.push_back(nullptr);
+  ::execv(tools_path.c_str(), args.data());
+  std::fprintf(stderr, "styleerd: cannot run %s: %s\n", tools_path.c_str(), std::strerror(errno));
+  return 1;
 }
 
 }  // namespace
@@ -42,9 +95,21 @@ int main(int argc, char** argv) {
     print_usage(stdout);
     return 0;
   }
+  CliContext context;
+#ifdef STYLEERD_TRAIN_BINARY
+  context.torch_generator = torch_generator;
+#endif
   const std::vector<std::string> args(argv + 2, argv + argc);
   for (const Command& c : kCommands) {
-    if (name == c.name) return c.run(args);
+    if (name != c.name) continue;
+    if (c.run == nullptr) return run_offline_tools(argc, argv, "'styleerd " + name + "'");
+    if (context.torch_generator == nullptr) {
+      for (const std::string& a : args) {
+        if (a == "--") break;
+        if (a == "--torch") return run_offline_tools(argc, argv, "--torch");
+      }
+    }
+    return c.run(args, context);
   }
   std::fprintf(stderr, "styleerd: unknown command '%s'\n\n", name.c_str());
   print_usage(stderr);

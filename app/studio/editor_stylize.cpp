@@ -70,21 +70,22 @@ void Editor::load_model(const std::string& path) {
   state_.model.message = "Loading model " + path + " ...";
   ++pending_jobs_;
   jobs_.submit([this, path] {
-    Result<std::unique_ptr<Stylizer>> worker = Stylizer::load(path);
-    Result<std::unique_ptr<Stylizer>> online =
-        worker ? Stylizer::load(path) : Result<std::unique_ptr<Stylizer>>(Error{worker.error()});
+    // One model, read once; the worker and the online stream each run on it.
+    Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(path);
     std::vector<std::string> styles, contents;
     int neutral = -1;
     Skeleton skeleton;
-    if (worker && online) {
-      worker_stylizer_ = std::move(worker).value();
+    std::shared_ptr<Stylizer> online_shared;
+    if (model) {
+      worker_stylizer_ = std::make_unique<Stylizer>(*model);
+      online_shared = std::make_shared<Stylizer>(*model);
       worker_pipeline_ = std::make_unique<StylizePipeline>(*worker_stylizer_);
       styles = worker_stylizer_->styles();
       contents = worker_stylizer_->contents();
       neutral = worker_stylizer_->neutral_style();
       skeleton = worker_stylizer_->model_skeleton();
     }
-    std::string error = worker ? (online ? "" : online.error()) : worker.error();
+    std::string error = model ? "" : model.error();
     // The label detector: the motion judges stored beside the model, when they are there.
     std::string judges_note;
     const std::string judges_path = label_detector_path(path);
@@ -99,7 +100,6 @@ void Editor::load_model(const std::string& path) {
     } else if (error.empty()) {
       judges_note = "Label detector off: no " + judges_path;
     }
-    std::shared_ptr<Stylizer> online_shared(online ? std::move(online).value().release() : nullptr);
     jobs_.post([this, path, error, styles, contents, neutral, skeleton, online_shared,
                 judges_note]() mutable {
       if (!error.empty()) {

@@ -8,7 +8,7 @@ StyleCurve style_curve(const StyleSettings& s) {
   control.alpha = s.alpha;
   control.style_b = s.style_b;
   control.mix = s.style_b >= 0 ? s.mix : 0.0f;
-  StyleCurve curve = constant_curve(control);
+  StyleCurve curve = StyleCurve::constant(control);
   if (s.use_curve && !s.curve_keys.empty()) curve.keys = s.curve_keys;
   return curve;
 }

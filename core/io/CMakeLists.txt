@@ -1,5 +1,6 @@
 target_sources(styleerd_core PRIVATE
   atomic_file.cpp
+  crc32.cpp
   input_limits.cpp
   motion_file.cpp
   bvh_reader.cpp

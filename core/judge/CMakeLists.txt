@@ -10,6 +10,5 @@ add_library(styleerd_judge STATIC
   perturbation.cpp
 )
 target_include_directories(styleerd_judge PUBLIC ${CMAKE_SOURCE_DIR})
-# styleerd_model for core/model/features.h only (extract_features, Normalizer); it links
-# LibTorch until core/model is made torch-free, but nothing here includes it.
+# styleerd_model for core/model/features.h (extract_features, Normalizer): torch-free.
 target_link_libraries(styleerd_judge PUBLIC styleerd_model PRIVATE styleerd_warnings)

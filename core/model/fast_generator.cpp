@@ -82,7 +82,7 @@ void lstm_update(float* g, float* c, float* h, int H) {
 
 }  // namespace
 
-FastGenerator::FastGenerator(FastWeights weights) : w_(std::move(weights)) {
+FastGenerator::FastGenerator(const FastWeights& weights) : w_(weights) {
   size_t widest = static_cast<size_t>(w_.frame_dim + w_.num_styles + w_.num_contents);
   for (const DenseWeights* d :
        {&w_.encoder1, &w_.encoder2, &w_.decoder1, &w_.decoder2, &w_.decoder3, &w_.decoder4}) {

@@ -5,12 +5,15 @@
 //
 // Computes exactly what networks.h defines (encoder, LSTM branches with torch's gate order
 // i, f, g, o and both biases, decoder with the rotation statistics), matching LibTorch within
-// float rounding (the tests ask 1e-4). Torch-free: the stylizer fills FastWeights from the
-// LibTorch parameters.
+// float rounding (the tests ask 1e-4). Torch-free: model_weights.h fills FastWeights from a
+// model file. The weights are shared and read-only (a StylizerModel holds them); a
+// FastGenerator holds only its labels' bias and scratch, so every stream has its own.
 #pragma once
 
 #include <span>
 #include <vector>
+
+#include "core/model/generator_backend.h"
 
 namespace styleerd {
 
@@ -45,36 +48,25 @@ struct FastWeights {
   std::vector<float> rotation_mean, rotation_std;       // 4J, the rotations' statistics
 };
 
-// LSTM state of one branch: layers * hidden floats each.
-struct BranchState {
-  std::vector<float> h, c;
-};
-
-class FastGenerator {
+class FastGenerator final : public GeneratorBackend {
  public:
-  FastGenerator() = default;
-  explicit FastGenerator(FastWeights weights);
+  // `weights` must outlive the generator.
+  explicit FastGenerator(const FastWeights& weights);
 
   const FastWeights& weights() const { return w_; }
   int num_branches() const { return static_cast<int>(w_.styles.size()); }
 
-  // Encoder for one frame with the labels' one-hot columns folded into the bias:
-  // set_labels once, then encode per frame. x_norm frame_dim floats, z latent floats.
-  void set_labels(int style, int content);
-  void encode(const float* x_norm, float* z);
-
-  // branch -1 is the neutral branch. init_state sizes `state` (allocates once).
-  void init_state(int branch, int initial_state_index, BranchState& state) const;
-  // One frame through a branch: updates the state, writes hidden floats to out.
-  void branch_step(int branch, const float* z, BranchState& state, float* out);
-
-  // Decoder for one frame: z' (latent) and the style weights (num_styles) -> rotations
-  // (4J, unit length per joint) and normalized velocities (3J).
+  // The encoder's label one-hot columns are folded into its bias: set_labels once, then
+  // encode per frame.
+  void set_labels(int style, int content) override;
+  void encode(const float* x_norm, float* z) override;
+  void init_state(int branch, int initial_state_index, BranchState& state) const override;
+  void branch_step(int branch, const float* z, BranchState& state, float* out) override;
   void decode(const float* z_prime, const float* style_weights, float* rotations,
-              float* velocities_norm);
+              float* velocities_norm) override;
 
  private:
-  FastWeights w_;
+  const FastWeights& w_;
   std::vector<float> encoder_bias_;  // encoder1 bias plus the label columns
   // Scratch, sized at construction.
   std::vector<float> hidden_a_, hidden_b_, gates_, input_;

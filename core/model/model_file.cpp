@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/atomic_file.h"
+#include "core/io/crc32.h"
 
 namespace styleerd {
 
@@ -117,9 +118,9 @@ int ModelFile::content_index(const std::string& content) const {
 }
 
 std::string ModelFile::validate() const {
-  if (format_version != kModelFormatVersion) {
+  if (format_version < kOldestModelFormatVersion || format_version > kModelFormatVersion) {
     return "format version " + std::to_string(format_version) + ", expected " +
-           std::to_string(kModelFormatVersion);
+           std::to_string(kOldestModelFormatVersion) + " to " + std::to_string(kModelFormatVersion);
   }
   if (styles.size() < 2) return "the style vocabulary needs at least 2 styles";
   if (contents.empty()) return "the content vocabulary is empty";
@@ -164,11 +165,12 @@ std::string ModelFile::validate() const {
 std::string serialize_model_file(const ModelFile& file) {
   const std::string metadata = to_json(file).dump();
   std::string out(kModelMagic, sizeof(kModelMagic));
-  append_pod(out, file.format_version);
+  append_pod(out, kModelFormatVersion);
   append_pod(out, static_cast<uint64_t>(metadata.size()));
   out += metadata;
   append_pod(out, static_cast<uint64_t>(file.weights.size()));
   out += file.weights;
+  append_pod(out, crc32(out));
   return out;
 }
 
@@ -181,23 +183,39 @@ Result<ModelFile> parse_model_file(const std::string& bytes, const std::string& 
   if (bytes.size() < header) return Error{name + ": truncated model file (header)"};
   ModelFile file;
   file.format_version = read_pod<uint32_t>(bytes, sizeof(kModelMagic));
-  if (file.format_version != kModelFormatVersion) {
+  if (file.format_version < kOldestModelFormatVersion ||
+      file.format_version > kModelFormatVersion) {
     return Error{name + ": model format version " + std::to_string(file.format_version) +
-                 ", this program reads version " + std::to_string(kModelFormatVersion)};
+                 ", this program reads versions " + std::to_string(kOldestModelFormatVersion) +
+                 " to " + std::to_string(kModelFormatVersion)};
   }
+  // Format 2 ends in a CRC-32 of everything before it; checked first, so a flipped byte
+  // anywhere (lengths included) is reported as corruption.
+  const size_t checksum_size = file.format_version >= 2 ? sizeof(uint32_t) : 0;
+  if (checksum_size > 0) {
+    if (bytes.size() < header + checksum_size) {
+      return Error{name + ": truncated model file (header)"};
+    }
+    const size_t body = bytes.size() - checksum_size;
+    const uint32_t stored = read_pod<uint32_t>(bytes, body);
+    if (crc32(std::string_view(bytes).substr(0, body)) != stored) {
+      return Error{name +
+                   ": model file corrupt (its checksum does not match its contents; "
+                   "the file was damaged or cut short)"};
+    }
+  }
+  const size_t end = bytes.size() - checksum_size;
   const uint64_t metadata_size = read_pod<uint64_t>(bytes, header - sizeof(uint64_t));
-  if (metadata_size > kMaxMetadataBytes ||
-      header + metadata_size + sizeof(uint64_t) > bytes.size()) {
+  if (metadata_size > kMaxMetadataBytes || header + metadata_size + sizeof(uint64_t) > end) {
     return Error{name + ": truncated model file (metadata)"};
   }
   const size_t weights_at = header + metadata_size + sizeof(uint64_t);
   const uint64_t weights_size = read_pod<uint64_t>(bytes, weights_at - sizeof(uint64_t));
-  if (weights_size > bytes.size() - weights_at) {
-    return Error{name +
-                 ": truncated model file (weights: " + std::to_string(bytes.size() - weights_at) +
+  if (weights_size > end - weights_at) {
+    return Error{name + ": truncated model file (weights: " + std::to_string(end - weights_at) +
                  " of " + std::to_string(weights_size) + " bytes)"};
   }
-  if (weights_size != bytes.size() - weights_at) {
+  if (weights_size != end - weights_at) {
     return Error{name + ": unexpected bytes after the weights"};
   }
   try {
@@ -209,7 +227,7 @@ Result<ModelFile> parse_model_file(const std::string& bytes, const std::string& 
   if (const std::string problem = file.validate(); !problem.empty()) {
     return Error{name + ": " + problem};
   }
-  file.weights = bytes.substr(weights_at);
+  file.weights = bytes.substr(weights_at, weights_size);
   return file;
 }
 

@@ -5,11 +5,13 @@
 //   uint32    format version (kModelFormatVersion)
 //   uint64    metadata length N, then N bytes of JSON metadata (vocabularies, skeleton,
 //             layout, normalization statistics, network sizes, training notes)
-//   uint64    weights length M, then M bytes: the generator's parameters (networks.h)
-// Reading checks magic, version, both lengths against the file size, and the metadata's
-// consistency (vocabulary sizes, skeleton, statistics sizes) before anything reaches torch,
-// so a wrong, truncated or mismatched file is an Error naming the file and the problem.
-// This header is torch-free; networks.h turns `weights` into a generator.
+//   uint64    weights length M, then M bytes: the generator's parameters (model_weights.h)
+//   uint32    (format 2) CRC-32 (crc32.h) of every byte before it
+// Reading checks magic, version, both lengths against the file size, the checksum (format 1
+// files, written before it existed, have none and still load), and the metadata's
+// consistency (vocabulary sizes, skeleton, statistics sizes) before the weights are used,
+// so a wrong, truncated, corrupt or mismatched file is an Error naming the file and the
+// problem. Torch-free; model_weights.h reads `weights` into the fast path's layout.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +24,8 @@
 
 namespace styleerd {
 
-inline constexpr uint32_t kModelFormatVersion = 1;
+inline constexpr uint32_t kModelFormatVersion = 2;  // written; 1 and 2 are read
+inline constexpr uint32_t kOldestModelFormatVersion = 1;
 inline constexpr char kModelMagic[8] = {'S', 'T', 'Y', 'L', 'E', 'E', 'R', 'D'};
 
 // Hyper-parameters of the generator (paper supplementary A).
@@ -37,9 +40,9 @@ struct NetworkConfig {
 };
 
 struct ModelFile {
-  uint32_t format_version = kModelFormatVersion;
-  std::vector<std::string> styles;    // sorted vocabulary; one-hot order
-  std::vector<std::string> contents;  // sorted vocabulary; one-hot order
+  uint32_t format_version = kModelFormatVersion;  // as read; writing gives the current one
+  std::vector<std::string> styles;                // sorted vocabulary; one-hot order
+  std::vector<std::string> contents;              // sorted vocabulary; one-hot order
   std::string neutral_style = "normal";
   Skeleton skeleton;  // the model skeleton: names, parents, rest offsets (metres)
   FeatureLayout layout;
@@ -59,7 +62,7 @@ struct ModelFile {
 Result<ModelFile> read_model_file(const std::string& path);
 // Parses the bytes of a model file; `name` is used in error messages.
 Result<ModelFile> parse_model_file(const std::string& bytes, const std::string& name);
-// Serializes (validate() must pass) and writes atomically.
+// Serializes in the current format (validate() must pass) and writes atomically.
 Status write_model_file(const ModelFile& file, const std::string& path);
 std::string serialize_model_file(const ModelFile& file);
 

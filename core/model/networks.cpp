@@ -1,8 +1,7 @@
 #include "core/model/networks.h"
 
-#include <cstring>
-
 #include "core/model/model_file.h"
+#include "core/model/model_weights.h"
 #include "core/model/torch_util.h"
 
 namespace styleerd {
@@ -222,103 +221,39 @@ GeneratorOutput StyleErdImpl::forward(const torch::Tensor& x_norm,
 
 // ------------------------------------------------------------------------------ weight bytes
 
-namespace {
-
-template <typename T>
-void append_pod(std::string& out, const T& value) {
-  out.append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-
-// Reads from a byte string with bounds checks; any overrun sets `failed`.
-struct ByteReader {
-  const std::string& bytes;
-  size_t pos = 0;
-  bool failed = false;
-
-  template <typename T>
-  T pod() {
-    T value{};
-    if (pos + sizeof(T) > bytes.size()) {
-      failed = true;
-      return value;
-    }
-    std::memcpy(&value, bytes.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return value;
-  }
-  bool read(void* dst, size_t n) {
-    if (pos + n > bytes.size()) {
-      failed = true;
-      return false;
-    }
-    std::memcpy(dst, bytes.data() + pos, n);
-    pos += n;
-    return true;
-  }
-};
-
-}  // namespace
-
 std::string save_generator_weights(StyleErd& generator) {
-  std::string out;
-  const auto params = generator->named_parameters(true);
-  append_pod(out, static_cast<uint32_t>(params.size()));
-  for (const auto& item : params) {
+  std::vector<NamedTensor> tensors;
+  for (const auto& item : generator->named_parameters(true)) {
     const torch::Tensor t = item.value().detach().to(torch::kFloat32).contiguous();
-    append_pod(out, static_cast<uint32_t>(item.key().size()));
-    out += item.key();
-    append_pod(out, static_cast<uint32_t>(t.dim()));
-    for (int64_t d : t.sizes()) append_pod(out, d);
-    out.append(reinterpret_cast<const char*>(t.data_ptr<float>()), t.numel() * sizeof(float));
+    NamedTensor n;
+    n.name = item.key();
+    n.sizes.assign(t.sizes().begin(), t.sizes().end());
+    n.values.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+    tensors.push_back(std::move(n));
   }
-  return out;
+  return serialize_weights(tensors);
 }
 
 Status load_generator_weights(StyleErd& generator, const std::string& bytes,
                               const std::string& context) {
-  ByteReader in{bytes};
+  Result<std::vector<NamedTensor>> parsed = parse_weights(bytes, context);
+  if (!parsed) return Error{parsed.error()};
   auto params = generator->named_parameters(true);
-  const uint32_t count = in.pod<uint32_t>();
-  if (in.failed) return Error{context + ": weights are truncated"};
-  if (count != params.size()) {
-    return Error{context + ": weights hold " + std::to_string(count) + " parameters, the network " +
-                 std::to_string(params.size())};
+  if (parsed->size() != params.size()) {
+    return Error{context + ": weights hold " + std::to_string(parsed->size()) +
+                 " parameters, the network " + std::to_string(params.size())};
   }
   torch::NoGradGuard no_grad;
-  for (uint32_t i = 0; i < count; ++i) {
-    const uint32_t name_len = in.pod<uint32_t>();
-    if (in.failed || name_len > 4096) return Error{context + ": weights are truncated or corrupt"};
-    std::string name(name_len, '\0');
-    in.read(name.data(), name_len);
-    const uint32_t rank = in.pod<uint32_t>();
-    if (in.failed || rank > 8) return Error{context + ": weights are truncated or corrupt"};
-    std::vector<int64_t> sizes(rank);
-    int64_t numel = 1;
-    for (uint32_t d = 0; d < rank; ++d) {
-      sizes[d] = in.pod<int64_t>();
-      if (sizes[d] < 0 || sizes[d] > (int64_t{1} << 24)) {
-        return Error{context + ": weights are truncated or corrupt"};
-      }
-      numel *= sizes[d];
-    }
-    if (in.failed) return Error{context + ": weights are truncated"};
-    torch::Tensor* param = params.find(name);
-    if (param == nullptr) return Error{context + ": unexpected parameter '" + name + "'"};
-    if (param->sizes() != torch::IntArrayRef(sizes)) {
-      return Error{context + ": parameter '" + name + "' has shape " +
-                   c10::str(torch::IntArrayRef(sizes)) + ", the network expects " +
+  for (NamedTensor& t : *parsed) {
+    torch::Tensor* param = params.find(t.name);
+    if (param == nullptr) return Error{context + ": unexpected parameter '" + t.name + "'"};
+    if (param->sizes() != torch::IntArrayRef(t.sizes)) {
+      return Error{context + ": parameter '" + t.name + "' has shape " +
+                   c10::str(torch::IntArrayRef(t.sizes)) + ", the network expects " +
                    c10::str(param->sizes())};
     }
-    torch::Tensor values = torch::empty(sizes, torch::kFloat32);
-    if (!in.read(values.data_ptr<float>(), static_cast<size_t>(numel) * sizeof(float))) {
-      return Error{context + ": weights are truncated in parameter '" + name + "'"};
-    }
-    if (!torch::isfinite(values).all().item<bool>()) {
-      return Error{context + ": parameter '" + name + "' holds non-finite values"};
-    }
-    param->copy_(values);
+    param->copy_(torch::from_blob(t.values.data(), t.sizes, torch::kFloat32));
   }
-  if (in.pos != bytes.size()) return Error{context + ": unexpected bytes after the weights"};
   return Status::Ok();
 }
 

@@ -18,6 +18,8 @@
 // - LSTM states (h, c) are [layers, B, hidden], as torch::nn::LSTM takes them.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <torch/torch.h>
 
 #include <string>

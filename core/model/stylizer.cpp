@@ -1,7 +1,5 @@
 #include "core/model/stylizer.h"
 
-#include <torch/torch.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -10,8 +8,6 @@
 
 #include "core/io/atomic_file.h"
 #include "core/model/fast_generator.h"
-#include "core/model/networks.h"
-#include "core/model/torch_util.h"
 #include "core/motion/foot_lock.h"
 #include "core/motion/humanoid_match.h"
 #include "core/motion/resample.h"
@@ -22,15 +18,27 @@ namespace styleerd {
 
 std::vector<float> StyleControl::weights(int num_styles, int neutral_style) const {
   std::vector<float> w(num_styles, 0.0f);
+  fill_weights(neutral_style, w);
+  return w;
+}
+
+void StyleControl::fill_weights(int neutral_style, std::span<float> w) const {
+  std::fill(w.begin(), w.end(), 0.0f);
   const float b_share = style_b >= 0 ? mix : 0.0f;
   w[neutral_style] += 1.0f - alpha;
   w[style_a] += alpha * (1.0f - b_share);
   if (style_b >= 0) w[style_b] += alpha * b_share;
-  return w;
+}
+
+StyleCurve StyleCurve::constant(const StyleControl& control) {
+  StyleCurve curve;
+  curve.target = {control.style_a, control.style_b, control.mix};
+  curve.keys = {AlphaKey{0.0, control.alpha}};
+  return curve;
 }
 
 float StyleCurve::alpha_at(double t) const {
-  if (keys.empty()) return control.alpha;
+  if (keys.empty()) return 1.0f;
   if (t <= keys.front().time_seconds) return keys.front().alpha;
   if (t >= keys.back().time_seconds) return keys.back().alpha;
   const auto next = std::upper_bound(
@@ -41,11 +49,7 @@ float StyleCurve::alpha_at(double t) const {
   return static_cast<float>(a.alpha + u * (b.alpha - a.alpha));
 }
 
-StyleControl StyleCurve::at(double t) const {
-  StyleControl c = control;
-  c.alpha = alpha_at(t);
-  return c;
-}
+StyleControl StyleCurve::at(double t) const { return target.with_alpha(alpha_at(t)); }
 
 Result<std::vector<AlphaKey>> StyleCurve::parse_keys(std::string_view text,
                                                      const std::string& name) {
@@ -88,99 +92,29 @@ Result<std::vector<AlphaKey>> StyleCurve::load_keys(const std::string& path) {
 
 // ---------------------------------------------------------------------------------- Impl
 
-namespace {
-
-std::vector<float> to_vector(const torch::Tensor& t) {
-  const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
-  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
-}
-
-// torch Linear [out, in] -> transposed layout.
-DenseWeights dense_from(const torch::OrderedDict<std::string, torch::Tensor>& p,
-                        const std::string& prefix) {
-  const torch::Tensor w = p[prefix + ".weight"].detach().contiguous();
-  DenseWeights d;
-  d.out = static_cast<int>(w.size(0));
-  d.in = static_cast<int>(w.size(1));
-  d.w = to_vector(w.t().contiguous());
-  d.b = to_vector(p[prefix + ".bias"]);
-  return d;
-}
-
-BranchWeights branch_from(const torch::OrderedDict<std::string, torch::Tensor>& p,
-                          const std::string& prefix, int num_layers) {
-  BranchWeights b;
-  for (int l = 0; l < num_layers; ++l) {
-    const std::string k = std::to_string(l);
-    const torch::Tensor wih = p[prefix + ".lstm.weight_ih_l" + k];
-    const torch::Tensor whh = p[prefix + ".lstm.weight_hh_l" + k];
-    LstmWeights layer;
-    layer.hidden = static_cast<int>(whh.size(1));
-    layer.in = static_cast<int>(wih.size(1));
-    layer.w = to_vector(torch::cat({wih, whh}, 1).t().contiguous());
-    layer.b = to_vector(p[prefix + ".lstm.bias_ih_l" + k] + p[prefix + ".lstm.bias_hh_l" + k]);
-    b.layers.push_back(std::move(layer));
-  }
-  if (p.contains(prefix + ".h0")) {
-    const torch::Tensor h0 = p[prefix + ".h0"];
-    b.num_initial_states = static_cast<int>(h0.size(0));
-    b.h0 = to_vector(h0);
-    b.c0 = to_vector(p[prefix + ".c0"]);
-  }
-  return b;
-}
-
-FastWeights fast_weights_from(StyleErd& g) {
-  torch::OrderedDict<std::string, torch::Tensor> p = g->named_parameters(true);
-  for (const auto& item : g->named_buffers(true)) p.insert(item.key(), item.value());
-  const GeneratorShape& s = g->shape();
-  FastWeights w;
-  w.frame_dim = s.frame_dim;
-  w.num_styles = s.num_styles;
-  w.num_contents = s.num_contents;
-  w.num_joints = s.num_joints;
-  w.latent = s.config.latent_dim;
-  w.encoder1 = dense_from(p, "encoder.fc1");
-  w.encoder2 = dense_from(p, "encoder.fc2");
-  w.neutral = branch_from(p, "neutral_branch", s.config.neutral_layers);
-  for (int b = 0; b < s.num_branches(); ++b) {
-    w.styles.push_back(
-        branch_from(p, "style_branches." + std::to_string(b), s.config.style_layers));
-  }
-  w.decoder1 = dense_from(p, "decoder.fc1");
-  w.decoder2 = dense_from(p, "decoder.fc2");
-  w.decoder3 = dense_from(p, "decoder.fc3");
-  w.decoder4 = dense_from(p, "decoder.fc4");
-  w.rotation_mean = to_vector(p["decoder.rotation_mean"]);
-  w.rotation_std = to_vector(p["decoder.rotation_std"]);
-  return w;
-}
-
-}  // namespace
-
 struct Stylizer::Impl {
-  ModelFile file;
-  StyleErd generator{nullptr};
+  std::shared_ptr<const StylizerModel> model;
+  const ModelFile& file;
   FastGenerator fast;
-  GeneratorShape shape;
-  Backend backend = Backend::kFast;
+  std::unique_ptr<GeneratorBackend> custom;  // set_generator(); null: the fast path
+  GeneratorBackend* generator = nullptr;     // fast or custom
   StylizeOptions options;
   int frame_dim = 0, latent = 0, num_branches = 0;
   int vel_offset = 0, contact_offset = 0;
-  LegJoints left_leg, right_leg;
 
   // Online state.
   bool stream_ready = false;
   int stream_style = -1, stream_content = -1;
-  std::vector<LstmState> torch_states;   // neutral first, then branches
-  std::vector<BranchState> fast_states;  // same order
-  std::vector<char> branch_running;      // per branch: stepped on the previous frame
+  std::vector<BranchState> states;   // neutral first, then branches
+  std::vector<char> branch_running;  // per branch: stepped on the previous frame
   std::vector<float> x_norm, z, z_prime, branch_out, weights, rotations, velocities;
 
   // Whole-clip state.
   bool prepared = false;
   int input_style = -1, content = -1;
-  Clip input, source_at_fps, model_clip, last_model_clip;
+  Clip input, resampled_input, model_clip, last_model_clip;
+  bool resampled = false;  // the input is not at the model's rate: resampled_input holds it
+  const Clip& source_at_fps() const { return resampled ? resampled_input : input; }
   std::optional<Retargeter> retargeter;
   ClipFeatures features;
   std::vector<float> neutral_out;       // T * latent
@@ -188,6 +122,23 @@ struct Stylizer::Impl {
   std::vector<float> frame_weights;     // T * num_styles, scratch
   std::vector<float> stylized;          // T * frame_dim, scratch
   std::vector<float> stylized_z_prime;  // T * latent, scratch
+
+  explicit Impl(std::shared_ptr<const StylizerModel> m)
+      : model(std::move(m)), file(model->file()), fast(model->weights()), generator(&fast) {
+    frame_dim = file.layout.frame_dim();
+    latent = file.network.latent_dim;
+    num_branches = model->num_branches();
+    vel_offset = file.layout.velocity_offset();
+    contact_offset = file.layout.contact_offset();
+    x_norm.assign(frame_dim, 0.0f);
+    z.assign(latent, 0.0f);
+    z_prime.assign(latent, 0.0f);
+    branch_out.assign(latent, 0.0f);
+    weights.assign(file.styles.size(), 0.0f);
+    rotations.assign(4 * file.layout.num_joints, 0.0f);
+    velocities.assign(3 * file.layout.num_joints, 0.0f);
+    states.resize(1 + num_branches);
+  }
 
   Status check_control(const StyleControl& c) const {
     const int n = static_cast<int>(file.styles.size());
@@ -210,12 +161,6 @@ struct Stylizer::Impl {
       return Error{"content index " + std::to_string(content) + " out of range"};
     }
     return Status::Ok();
-  }
-
-  torch::Tensor onehot(int index, int size) const {
-    torch::Tensor t = torch::zeros({1, size});
-    t[0][index] = 1.0f;
-    return t;
   }
 
   // Rotations (4J, unit) -> root-relative positions in the heading frame (as
@@ -259,64 +204,34 @@ struct Stylizer::Impl {
   Result<Clip> finish_clip();
 };
 
-Stylizer::Stylizer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Stylizer::Stylizer(std::shared_ptr<const StylizerModel> model)
+    : impl_(std::make_unique<Impl>(std::move(model))) {}
 Stylizer::~Stylizer() = default;
 
 Result<std::unique_ptr<Stylizer>> Stylizer::load(const std::string& path) {
-  Result<LoadedModel> loaded = load_model(path);
-  if (!loaded) return Error{loaded.error()};
-  auto impl = std::make_unique<Impl>();
-  impl->file = std::move(loaded->file);
-  impl->generator = loaded->generator;
-  Status built = guard_torch(path, [&] {
-    impl->shape = impl->generator->shape();
-    impl->fast = FastGenerator(fast_weights_from(impl->generator));
-  });
-  if (!built) return Error{built.error()};
-  Impl& m = *impl;
-  if (m.file.skeleton.num_joints() > 64) return Error{path + ": more than 64 model joints"};
-  m.frame_dim = m.file.layout.frame_dim();
-  m.latent = m.shape.config.latent_dim;
-  m.num_branches = m.shape.num_branches();
-  m.vel_offset = m.file.layout.velocity_offset();
-  m.contact_offset = m.file.layout.contact_offset();
-  const FootJoints feet = find_foot_joints(m.file.skeleton);
-  if (!feet.valid()) return Error{path + ": the model skeleton has no Foot/Toes joints"};
-  auto leg = [&](int ankle, int toe) {
-    LegJoints l;
-    l.ankle = ankle;
-    l.toe = toe;
-    l.knee = m.file.skeleton.parents[ankle];
-    l.hip = l.knee >= 0 ? m.file.skeleton.parents[l.knee] : -1;
-    return l;
-  };
-  m.left_leg = leg(feet.left_heel, feet.left_toe);
-  m.right_leg = leg(feet.right_heel, feet.right_toe);
-  m.x_norm.assign(m.frame_dim, 0.0f);
-  m.z.assign(m.latent, 0.0f);
-  m.z_prime.assign(m.latent, 0.0f);
-  m.branch_out.assign(m.latent, 0.0f);
-  m.weights.assign(m.file.styles.size(), 0.0f);
-  m.rotations.assign(4 * m.file.layout.num_joints, 0.0f);
-  m.velocities.assign(3 * m.file.layout.num_joints, 0.0f);
-  m.fast_states.resize(1 + m.num_branches);
-  return std::unique_ptr<Stylizer>(new Stylizer(std::move(impl)));
+  Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(path);
+  if (!model) return Error{model.error()};
+  return std::make_unique<Stylizer>(std::move(model).value());
 }
 
 const std::vector<std::string>& Stylizer::styles() const { return impl_->file.styles; }
 const std::vector<std::string>& Stylizer::contents() const { return impl_->file.contents; }
-int Stylizer::neutral_style() const { return impl_->file.neutral_index(); }
-int Stylizer::find_style(std::string_view name) const {
-  return impl_->file.style_index(std::string(name));
-}
-int Stylizer::find_content(std::string_view name) const {
-  return impl_->file.content_index(std::string(name));
-}
+int Stylizer::neutral_style() const { return impl_->model->neutral_style(); }
+int Stylizer::find_style(std::string_view name) const { return impl_->model->find_style(name); }
+int Stylizer::find_content(std::string_view name) const { return impl_->model->find_content(name); }
 const Skeleton& Stylizer::model_skeleton() const { return impl_->file.skeleton; }
 const FeatureLayout& Stylizer::layout() const { return impl_->file.layout; }
 double Stylizer::fps() const { return impl_->file.fps; }
-void Stylizer::set_backend(Backend backend) { impl_->backend = backend; }
-Backend Stylizer::backend() const { return impl_->backend; }
+const StylizerModel& Stylizer::model() const { return *impl_->model; }
+const std::shared_ptr<const StylizerModel>& Stylizer::shared_model() const { return impl_->model; }
+void Stylizer::set_generator(std::unique_ptr<GeneratorBackend> generator) {
+  Impl& m = *impl_;
+  m.custom = std::move(generator);
+  m.generator = m.custom ? m.custom.get() : &m.fast;
+  m.stream_ready = false;
+  m.prepared = false;
+}
+bool Stylizer::uses_fast_path() const { return impl_->generator == &impl_->fast; }
 void Stylizer::set_options(const StylizeOptions& options) { impl_->options = options; }
 const StylizeOptions& Stylizer::options() const { return impl_->options; }
 
@@ -327,21 +242,10 @@ Status Stylizer::reset(int input_style, int content) {
   if (Status s = m.check_labels(input_style, content); !s) return s;
   m.stream_style = input_style;
   m.stream_content = content;
-  m.fast.set_labels(input_style, content);
-  m.fast.init_state(-1, content, m.fast_states[0]);
+  m.generator->set_labels(input_style, content);
+  m.generator->init_state(-1, content, m.states[0]);
   m.branch_running.assign(m.num_branches, 1);
-  for (int b = 0; b < m.num_branches; ++b) m.fast.init_state(b, 0, m.fast_states[1 + b]);
-  Status s = guard_torch("stylizer", [&] {
-    torch::NoGradGuard no_grad;
-    m.torch_states.clear();
-    m.torch_states.push_back(
-        m.generator->neutral_branch->initial_state(torch::tensor({int64_t{content}})));
-    for (int b = 0; b < m.num_branches; ++b) {
-      m.torch_states.push_back(
-          m.generator->style_branch(b)->initial_state(torch::zeros({1}, torch::kInt64)));
-    }
-  });
-  if (!s) return s;
+  for (int b = 0; b < m.num_branches; ++b) m.generator->init_state(b, 0, m.states[1 + b]);
   m.stream_ready = true;
   return Status::Ok();
 }
@@ -356,73 +260,29 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
                  std::to_string(frame.size()) + " in and " + std::to_string(out.size()) + " out"};
   }
   if (Status s = m.check_control(control); !s) return s;
-  // Weights into the preallocated buffer (StyleControl::weights would allocate).
-  std::fill(m.weights.begin(), m.weights.end(), 0.0f);
-  {
-    const float b_share = control.style_b >= 0 ? control.mix : 0.0f;
-    m.weights[m.shape.neutral_style] += 1.0f - control.alpha;
-    m.weights[control.style_a] += control.alpha * (1.0f - b_share);
-    if (control.style_b >= 0) m.weights[control.style_b] += control.alpha * b_share;
-  }
+  control.fill_weights(m.model->neutral_style(), m.weights);
   for (int k = 0; k < m.frame_dim; ++k) {
     m.x_norm[k] = (frame[k] - m.file.normalizer.mean[k]) / m.file.normalizer.std[k];
   }
-  if (m.backend == Backend::kFast) {
-    m.fast.encode(m.x_norm.data(), m.z.data());
-    m.fast.branch_step(-1, m.z.data(), m.fast_states[0], m.z_prime.data());
-    // Every branch advances, so a style change later in the stream finds its state current
-    // (unless the options ask for active branches only).
-    for (int b = 0; b < m.num_branches; ++b) {
-      const float w = m.weights[m.shape.style_of_branch(b)];
-      if (m.options.online_active_branches_only) {
-        const bool active = w != 0.0f;
-        if (!active) {
-          if (m.branch_running[b]) m.fast.init_state(b, 0, m.fast_states[1 + b]);
-          m.branch_running[b] = false;
-          continue;
-        }
-        m.branch_running[b] = true;
+  GeneratorBackend& g = *m.generator;
+  g.encode(m.x_norm.data(), m.z.data());
+  g.branch_step(-1, m.z.data(), m.states[0], m.z_prime.data());
+  // Every branch advances, so a style change later in the stream finds its state current
+  // (unless the options ask for active branches only).
+  for (int b = 0; b < m.num_branches; ++b) {
+    const float w = m.weights[m.model->style_of_branch(b)];
+    if (m.options.online_active_branches_only) {
+      if (w == 0.0f) {
+        if (m.branch_running[b]) g.init_state(b, 0, m.states[1 + b]);
+        m.branch_running[b] = false;
+        continue;
       }
-      m.fast.branch_step(b, m.z.data(), m.fast_states[1 + b], m.branch_out.data());
-      for (int k = 0; k < m.latent; ++k) m.z_prime[k] += w * m.branch_out[k];
+      m.branch_running[b] = true;
     }
-    m.fast.decode(m.z_prime.data(), m.weights.data(), m.rotations.data(), m.velocities.data());
-  } else {
-    Status s = guard_torch("stylizer", [&] {
-      torch::NoGradGuard no_grad;
-      const torch::Tensor x =
-          torch::from_blob(m.x_norm.data(), {1, 1, m.frame_dim}, torch::kFloat32);
-      const torch::Tensor z =
-          m.generator->encoder(x, m.onehot(m.stream_style, m.shape.num_styles),
-                               m.onehot(m.stream_content, m.shape.num_contents));
-      BranchOutput n = m.generator->neutral_branch(z, m.torch_states[0]);
-      m.torch_states[0] = n.state;
-      torch::Tensor zp = n.output;
-      for (int b = 0; b < m.num_branches; ++b) {
-        if (m.options.online_active_branches_only &&
-            m.weights[m.shape.style_of_branch(b)] == 0.0f) {
-          if (m.branch_running[b]) {
-            m.torch_states[1 + b] =
-                m.generator->style_branch(b)->initial_state(torch::zeros({1}, torch::kInt64));
-          }
-          m.branch_running[b] = false;
-          continue;
-        }
-        m.branch_running[b] = true;
-        BranchOutput o = m.generator->style_branch(b)(z, m.torch_states[1 + b]);
-        m.torch_states[1 + b] = o.state;
-        zp = zp + m.weights[m.shape.style_of_branch(b)] * o.output;
-      }
-      const torch::Tensor w = torch::from_blob(
-          m.weights.data(), {1, static_cast<int64_t>(m.weights.size())}, torch::kFloat32);
-      DecoderOutput d = m.generator->decoder(zp, w);
-      const torch::Tensor rot = d.rotations.contiguous();
-      const torch::Tensor vel = d.velocities_norm.contiguous();
-      std::copy_n(rot.data_ptr<float>(), m.rotations.size(), m.rotations.data());
-      std::copy_n(vel.data_ptr<float>(), m.velocities.size(), m.velocities.data());
-    });
-    if (!s) return s;
+    g.branch_step(b, m.z.data(), m.states[1 + b], m.branch_out.data());
+    for (int k = 0; k < m.latent; ++k) m.z_prime[k] += w * m.branch_out[k];
   }
+  g.decode(m.z_prime.data(), m.weights.data(), m.rotations.data(), m.velocities.data());
   m.assemble(m.rotations.data(), m.velocities.data(), frame.data(), out.data());
   return Status::Ok();
 }
@@ -441,12 +301,13 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   Result<HumanoidMatch> matched = match_humanoid(input.skeleton, m.file.skeleton, map, &input);
   if (!matched) return Error{where + ": " + matched.error()};
   m.input = input;
-  m.source_at_fps = std::abs(input.fps - m.file.fps) > 1e-6 ? resample(input, m.file.fps) : input;
+  m.resampled = std::abs(input.fps - m.file.fps) > 1e-6;
+  m.resampled_input = m.resampled ? resample(input, m.file.fps) : Clip{};
   Result<Retargeter> rt =
-      Retargeter::create(input.skeleton, m.file.skeleton, matched->map, &m.source_at_fps);
+      Retargeter::create(input.skeleton, m.file.skeleton, matched->map, &m.source_at_fps());
   if (!rt) return Error{where + ": " + rt.error()};
   m.retargeter = std::move(rt).value();
-  Result<Clip> on_model = m.retargeter->to_model(m.source_at_fps);
+  Result<Clip> on_model = m.retargeter->to_model(m.source_at_fps());
   if (!on_model) return Error{where + ": " + on_model.error()};
   m.model_clip = std::move(on_model).value();
   Result<ClipFeatures> features = extract_features(m.model_clip);
@@ -460,48 +321,26 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   }
   m.neutral_out.assign(static_cast<size_t>(T) * L, 0.0f);
   m.branches_out.assign(static_cast<size_t>(m.num_branches) * T * L, 0.0f);
-  if (m.backend == Backend::kFast) {
-    std::vector<float> z(static_cast<size_t>(T) * L);
-    m.fast.set_labels(input_style, content);
-    for (int f = 0; f < T; ++f) m.fast.encode(&x_norm[static_cast<size_t>(f) * F], &z[f * L]);
-    BranchState state;
-    m.fast.init_state(-1, content, state);
-    for (int f = 0; f < T; ++f) {
-      m.fast.branch_step(-1, &z[f * L], state, &m.neutral_out[static_cast<size_t>(f) * L]);
-    }
-    for (int b = 0; b < m.num_branches; ++b) {
-      m.fast.init_state(b, 0, state);
-      float* out = &m.branches_out[static_cast<size_t>(b) * T * L];
-      for (int f = 0; f < T; ++f) m.fast.branch_step(b, &z[f * L], state, out + f * L);
-    }
-  } else {
-    Status s = guard_torch(where, [&] {
-      torch::NoGradGuard no_grad;
-      const torch::Tensor x = torch::from_blob(x_norm.data(), {1, T, F}, torch::kFloat32);
-      const torch::Tensor z = m.generator->encoder(x, m.onehot(input_style, m.shape.num_styles),
-                                                   m.onehot(content, m.shape.num_contents));
-      const torch::Tensor n =
-          m.generator
-              ->neutral_branch(
-                  z, m.generator->neutral_branch->initial_state(torch::tensor({int64_t{content}})))
-              .output.contiguous();
-      std::copy_n(n.data_ptr<float>(), m.neutral_out.size(), m.neutral_out.data());
-      for (int b = 0; b < m.num_branches; ++b) {
-        RecurrentBranch branch = m.generator->style_branch(b);
-        const torch::Tensor o =
-            branch(z, branch->initial_state(torch::zeros({1}, torch::kInt64))).output.contiguous();
-        std::copy_n(o.data_ptr<float>(), static_cast<size_t>(T) * L,
-                    &m.branches_out[static_cast<size_t>(b) * T * L]);
-      }
-    });
-    if (!s) return s;
+  GeneratorBackend& g = *m.generator;
+  std::vector<float> z(static_cast<size_t>(T) * L);
+  g.set_labels(input_style, content);
+  for (int f = 0; f < T; ++f) g.encode(&x_norm[static_cast<size_t>(f) * F], &z[f * L]);
+  BranchState state;
+  g.init_state(-1, content, state);
+  for (int f = 0; f < T; ++f) {
+    g.branch_step(-1, &z[f * L], state, &m.neutral_out[static_cast<size_t>(f) * L]);
   }
-  // The fast encoder's label bias belongs to the stream, if one runs.
-  if (m.stream_ready) m.fast.set_labels(m.stream_style, m.stream_content);
+  for (int b = 0; b < m.num_branches; ++b) {
+    g.init_state(b, 0, state);
+    float* out = &m.branches_out[static_cast<size_t>(b) * T * L];
+    for (int f = 0; f < T; ++f) g.branch_step(b, &z[f * L], state, out + f * L);
+  }
+  // The encoder's labels belong to the stream, if one runs.
+  if (m.stream_ready) g.set_labels(m.stream_style, m.stream_content);
   m.input_style = input_style;
   m.content = content;
   m.frame_weights.assign(static_cast<size_t>(T) * m.file.styles.size(), 0.0f);
-  m.stylized.assign(static_cast<size_t>(T) * F, 0.0f);
+  m.stylized.clear();  // sized by stylize() and stylize_online(), which need it
   m.prepared = true;
   return Status::Ok();
 }
@@ -518,7 +357,8 @@ std::span<const float> Stylizer::prepared_features() const { return impl_->featu
 
 Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<float> out) {
   if (!prepared) return Error{"stylizer: stylize() before prepare()"};
-  if (Status s = check_control(curve.control); !s) return s;
+  if (curve.keys.empty()) return Error{"stylizer: the alpha curve has no keys"};
+  if (Status s = check_control(curve.at(0.0)); !s) return s;
   const int T = features.num_frames, F = frame_dim, L = latent;
   const int S = static_cast<int>(file.styles.size());
   if (out.size() != static_cast<size_t>(T) * F) {
@@ -528,18 +368,14 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
   for (int f = 0; f < T; ++f) {
     const StyleControl c = curve.at(f / features.fps);
     if (!std::isfinite(c.alpha)) return Error{"stylizer: the alpha curve is not finite"};
-    float* w = &frame_weights[static_cast<size_t>(f) * S];
-    std::fill(w, w + S, 0.0f);
-    const float b_share = c.style_b >= 0 ? c.mix : 0.0f;
-    w[shape.neutral_style] += 1.0f - c.alpha;
-    w[c.style_a] += c.alpha * (1.0f - b_share);
-    if (c.style_b >= 0) w[c.style_b] += c.alpha * b_share;
+    c.fill_weights(model->neutral_style(),
+                   std::span(frame_weights).subspan(static_cast<size_t>(f) * S, S));
   }
   // z'_t = r_0(z)_t + sum_s w_s(t) r_s(z)_t over the cached branch outputs.
   std::vector<float>& zp = stylized_z_prime;
   zp.assign(neutral_out.begin(), neutral_out.end());
   for (int b = 0; b < num_branches; ++b) {
-    const int s = shape.style_of_branch(b);
+    const int s = model->style_of_branch(b);
     const float* o = &branches_out[static_cast<size_t>(b) * T * L];
     for (int f = 0; f < T; ++f) {
       const float w = frame_weights[static_cast<size_t>(f) * S + s];
@@ -547,30 +383,13 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
       for (int k = 0; k < L; ++k) zp[f * L + k] += w * o[f * L + k];
     }
   }
-  const int J = file.layout.num_joints;
-  if (backend == Backend::kFast) {
-    for (int f = 0; f < T; ++f) {
-      fast.decode(&zp[static_cast<size_t>(f) * L], &frame_weights[static_cast<size_t>(f) * S],
-                  rotations.data(), velocities.data());
-      assemble(rotations.data(), velocities.data(), &features.frames[static_cast<size_t>(f) * F],
-               &out[static_cast<size_t>(f) * F]);
-    }
-    return Status::Ok();
+  for (int f = 0; f < T; ++f) {
+    generator->decode(&zp[static_cast<size_t>(f) * L], &frame_weights[static_cast<size_t>(f) * S],
+                      rotations.data(), velocities.data());
+    assemble(rotations.data(), velocities.data(), &features.frames[static_cast<size_t>(f) * F],
+             &out[static_cast<size_t>(f) * F]);
   }
-  return guard_torch("stylizer", [&] {
-    torch::NoGradGuard no_grad;
-    // One sample per frame, so every frame has its own weights.
-    const torch::Tensor z = torch::from_blob(zp.data(), {T, 1, L}, torch::kFloat32);
-    const torch::Tensor w = torch::from_blob(frame_weights.data(), {T, S}, torch::kFloat32);
-    DecoderOutput d = generator->decoder(z, w);
-    const torch::Tensor rot = d.rotations.contiguous();
-    const torch::Tensor vel = d.velocities_norm.contiguous();
-    for (int f = 0; f < T; ++f) {
-      assemble(rot.data_ptr<float>() + static_cast<size_t>(f) * 4 * J,
-               vel.data_ptr<float>() + static_cast<size_t>(f) * 3 * J,
-               &features.frames[static_cast<size_t>(f) * F], &out[static_cast<size_t>(f) * F]);
-    }
-  });
+  return Status::Ok();
 }
 
 Status Stylizer::stylize_features(const StyleCurve& curve, std::span<float> out) {
@@ -578,14 +397,12 @@ Status Stylizer::stylize_features(const StyleCurve& curve, std::span<float> out)
 }
 
 Result<Clip> Stylizer::stylize(const StyleControl& control) {
-  StyleCurve curve;
-  curve.control = control;
-  curve.keys = {{0.0, control.alpha}};
-  return stylize(curve);
+  return stylize(StyleCurve::constant(control));
 }
 
 Result<Clip> Stylizer::stylize(const StyleCurve& curve) {
   Impl& m = *impl_;
+  m.stylized.resize(static_cast<size_t>(m.features.num_frames) * m.frame_dim);
   if (Status s = m.run_stylize_features(curve, m.stylized); !s) return Error{s.error()};
   return m.finish_clip();
 }
@@ -595,6 +412,7 @@ Result<Clip> Stylizer::stylize_online(const StyleCurve& curve) {
   if (!m.prepared) return Error{"stylizer: stylize_online() before prepare()"};
   if (Status s = reset(m.input_style, m.content); !s) return Error{s.error()};
   const int F = m.frame_dim;
+  m.stylized.resize(static_cast<size_t>(m.features.num_frames) * F);
   for (int f = 0; f < m.features.num_frames; ++f) {
     Status s = step(m.features.frame(f), curve.at(f / m.features.fps),
                     std::span(m.stylized).subspan(static_cast<size_t>(f) * F, F));
@@ -616,11 +434,12 @@ Result<Clip> Stylizer::Impl::finish_clip() {
       std::copy_n(&m.features.frames[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
                   FeatureLayout::kNumContacts, &contacts[static_cast<size_t>(f) * 4]);
     }
-    if (Status s = apply_foot_lock(model_clip, m.left_leg, m.right_leg, contacts); !s) {
+    if (Status s = apply_foot_lock(model_clip, m.model->left_leg(), m.model->right_leg(), contacts);
+        !s) {
       return Error{s.error()};
     }
   }
-  Result<Clip> back = m.retargeter->to_source(model_clip, m.source_at_fps);
+  Result<Clip> back = m.retargeter->to_source(model_clip, m.source_at_fps());
   if (!back) return Error{back.error()};
   m.last_model_clip = std::move(model_clip);
   return back;

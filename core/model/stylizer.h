@@ -13,16 +13,21 @@
 //   (retargeted back, foot lock applied).
 // Both give the training graph's output (within 1e-5) for the same inputs.
 //
-// Two backends compute the networks: LibTorch (Backend::kTorch) and a hand-written fast path
-// (Backend::kFast: weights laid out once at load, plain loops, no allocation per frame) that
-// matches LibTorch within 1e-4. kFast is the default.
+// The networks run on a GeneratorBackend (generator_backend.h): the fast path (FastGenerator:
+// weights laid out once at load, plain loops, no allocation per frame) unless
+// set_generator() gives another, such as the LibTorch oracle of the offline library
+// (torch_generator.h) that the tests compare it with (within 1e-4). No LibTorch here.
+//
+// Weights and vocabularies live in a shared, read-only StylizerModel (stylizer_model.h); a
+// Stylizer is one stream on it (its LSTM states, caches and scratch), so the editor loads the
+// model once and runs any number of streams.
 //
 // Style weights are over the whole style vocabulary and sum to 1 (networks.h):
 //   w = alpha * ((1 - mix) e_A + mix e_B) + (1 - alpha) e_neutral
 // so alpha = 0 gives the neutral branch alone and alpha = 1, mix = 0 plain transfer to A.
 //
-// Threading: a Stylizer is not thread-safe; use one per thread (they are small). No method
-// throws; bad input gives an Error naming the problem.
+// Threading: a Stylizer is not thread-safe; use one per thread, all on one StylizerModel. No
+// method throws; bad input gives an Error naming the problem.
 #pragma once
 
 #include <memory>
@@ -32,6 +37,8 @@
 #include <vector>
 
 #include "core/model/features.h"
+#include "core/model/generator_backend.h"
+#include "core/model/stylizer_model.h"
 #include "core/motion/clip.h"
 #include "core/motion/result.h"
 #include "core/motion/retarget.h"
@@ -49,20 +56,33 @@ struct StyleControl {
   // The weight vector over num_styles styles (see the header comment). Indices out of range
   // are the caller's mistake (Stylizer checks them and returns an Error).
   std::vector<float> weights(int num_styles, int neutral_style) const;
+  // The same into `out` (num_styles floats), allocating nothing: the one place the rule is.
+  void fill_weights(int neutral_style, std::span<float> out) const;
+};
+
+// The target style without its intensity: what a StyleCurve holds beside its alpha keys.
+struct StyleTarget {
+  int style_a = 0;   // index into Stylizer::styles()
+  int style_b = -1;  // second style for mixing, -1 for none
+  float mix = 0.0f;  // share of style_b in [0, 1]; ignored when style_b < 0
+
+  StyleControl with_alpha(float alpha) const { return {style_a, alpha, style_b, mix}; }
 };
 
 // alpha over time as keyframes, piecewise linear, held constant before the first and after
-// the last key. The styles and the mix come from `control` (its alpha is ignored).
+// the last key; the styles and the mix from `target`. alpha is stored once, in the keys.
 struct AlphaKey {
   double time_seconds = 0.0;
   float alpha = 1.0f;
 };
 
 struct StyleCurve {
-  StyleControl control;
-  std::vector<AlphaKey> keys;  // sorted by time_seconds, at least one
+  StyleTarget target;
+  std::vector<AlphaKey> keys;  // sorted by time_seconds, at least one (stylize checks)
 
-  float alpha_at(double time_seconds) const;
+  // A constant control: its target and one key holding its alpha.
+  static StyleCurve constant(const StyleControl& control);
+  float alpha_at(double time_seconds) const;  // 1 (full style) when there are no keys
   StyleControl at(double time_seconds) const;
 
   // Keyframes from text: one "time_seconds alpha" pair per line, '#' starts a comment.
@@ -70,8 +90,6 @@ struct StyleCurve {
   static Result<std::vector<AlphaKey>> parse_keys(std::string_view text, const std::string& name);
   static Result<std::vector<AlphaKey>> load_keys(const std::string& path);
 };
-
-enum class Backend { kTorch, kFast };
 
 struct StylizeOptions {
   bool foot_lock = true;  // hold planted input feet in place in the output (foot_lock.h)
@@ -88,8 +106,11 @@ std::string default_model_path();
 
 class Stylizer {
  public:
-  // Reads a model file (model_file.h) and builds both backends. Errors name the file.
+  // Reads a model file (StylizerModel::load) and starts one stream on it. Errors name the
+  // file.
   static Result<std::unique_ptr<Stylizer>> load(const std::string& path);
+  // A stream on a loaded model (not null).
+  explicit Stylizer(std::shared_ptr<const StylizerModel> model);
   ~Stylizer();
   Stylizer(const Stylizer&) = delete;
   Stylizer& operator=(const Stylizer&) = delete;
@@ -103,9 +124,13 @@ class Stylizer {
   const Skeleton& model_skeleton() const;
   const FeatureLayout& layout() const;
   double fps() const;  // the frame rate the model was trained at
+  const StylizerModel& model() const;
+  const std::shared_ptr<const StylizerModel>& shared_model() const;
 
-  void set_backend(Backend backend);
-  Backend backend() const;
+  // Runs the networks on `generator` instead of the fast path (tests, the LibTorch tools);
+  // nullptr goes back to the fast path. Ends any stream and preparation in progress.
+  void set_generator(std::unique_ptr<GeneratorBackend> generator);
+  bool uses_fast_path() const;
   void set_options(const StylizeOptions& options);
   const StylizeOptions& options() const;
 
@@ -151,7 +176,6 @@ class Stylizer {
 
  private:
   struct Impl;
-  explicit Stylizer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -2,6 +2,8 @@
 // This header itself includes no torch header; torch_util_impl.h (below) does.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <functional>
 #include <string>
 

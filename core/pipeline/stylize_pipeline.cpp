@@ -126,13 +126,6 @@ std::vector<glm::quat> canonical_pose(const std::string& model_path) {
   return canonical_pose(file->normalizer.mean, file->skeleton.num_joints());
 }
 
-StyleCurve constant_curve(const StyleControl& control) {
-  StyleCurve curve;
-  curve.control = control;
-  curve.keys = {AlphaKey{0.0, control.alpha}};
-  return curve;
-}
-
 void pose_frame(const PreparedInput& p, int k, std::span<const float> row,
                 std::span<glm::quat> local, glm::vec3& root_translation) {
   const int joints = p.layout.num_joints;
@@ -395,48 +388,58 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   if (last < 0 || last >= frames) last = frames - 1;
   r.slide_input_cm_s = 100.0f * mean_contact_slide_m_s(input, left, right, contacts);
   r.slide_output_cm_s = 100.0f * mean_contact_slide_m_s(output, left, right, contacts);
-  const std::vector<glm::vec3> in = world_positions_all_frames(input);
-  const std::vector<glm::vec3> out = world_positions_all_frames(output);
-  auto lowest = [&](const std::vector<glm::vec3>& w, int a, int b) {
-    float y = 1e30f;
-    for (int f = 0; f < frames; ++f) {
-      y = std::min({y, w[static_cast<size_t>(f) * n + a].y, w[static_cast<size_t>(f) * n + b].y});
+  // One pass over the frames, forward kinematics a frame at a time (memory per joint, not per
+  // joint and frame: a 100k-frame clip would otherwise hold every world position twice).
+  std::vector<glm::vec3> pi(static_cast<size_t>(n)), po(pi.size());
+  std::vector<glm::quat> ri(pi.size()), ro(pi.size());
+  float in_heel = 1e30f, out_heel = 1e30f, in_toe = 1e30f, out_toe = 1e30f;
+  std::vector<float> ankle_in[2], ankle_out[2];
+  for (int side = 0; side < 2; ++side) {
+    ankle_in[side].resize(static_cast<size_t>(frames));
+    ankle_out[side].resize(static_cast<size_t>(frames));
+  }
+  std::vector<float> in_lowest(static_cast<size_t>(frames)), out_lowest(in_lowest.size());
+  double distance = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    forward_kinematics(input, f, pi, ri);
+    forward_kinematics(output, f, po, ro);
+    in_heel = std::min({in_heel, pi[left.ankle].y, pi[right.ankle].y});
+    out_heel = std::min({out_heel, po[left.ankle].y, po[right.ankle].y});
+    in_toe = std::min({in_toe, pi[left.toe].y, pi[right.toe].y});
+    out_toe = std::min({out_toe, po[left.toe].y, po[right.toe].y});
+    float lowest_in = 1e30f, lowest_out = 1e30f;
+    for (int j = 0; j < n; ++j) {
+      lowest_in = std::min(lowest_in, pi[j].y);
+      lowest_out = std::min(lowest_out, po[j].y);
+      distance += glm::length(po[j] - pi[j]);
     }
-    return 100.0f * y;
-  };
-  r.lowest_heel_input_cm = lowest(in, left.ankle, right.ankle);
-  r.lowest_heel_output_cm = lowest(out, left.ankle, right.ankle);
-  r.lowest_toe_input_cm = lowest(in, left.toe, right.toe);
-  r.lowest_toe_output_cm = lowest(out, left.toe, right.toe);
+    in_lowest[f] = lowest_in;
+    out_lowest[f] = lowest_out;
+    ankle_in[0][f] = pi[left.ankle].y;
+    ankle_in[1][f] = pi[right.ankle].y;
+    ankle_out[0][f] = po[left.ankle].y;
+    ankle_out[1][f] = po[right.ankle].y;
+    if (f >= first && f <= last) {
+      r.deepest_knee_input_deg =
+          std::max({r.deepest_knee_input_deg, knee_bend_deg(pi, left), knee_bend_deg(pi, right)});
+      r.deepest_knee_output_deg =
+          std::max({r.deepest_knee_output_deg, knee_bend_deg(po, left), knee_bend_deg(po, right)});
+    }
+  }
+  r.lowest_heel_input_cm = 100.0f * in_heel;
+  r.lowest_heel_output_cm = 100.0f * out_heel;
+  r.lowest_toe_input_cm = 100.0f * in_toe;
+  r.lowest_toe_output_cm = 100.0f * out_toe;
   r.floor_cm = std::min(r.lowest_heel_input_cm, r.lowest_toe_input_cm);
   const float limit_m = (r.floor_cm - 2.0f) / 100.0f;
-  auto under = [&](const std::vector<glm::vec3>& w, int f) {
-    for (int j = 0; j < n; ++j)
-      if (w[static_cast<size_t>(f) * n + j].y < limit_m) return true;
-    return false;
-  };
   for (int f = 0; f < frames; ++f) {
-    r.frames_under_input += under(in, f) ? 1 : 0;
-    r.frames_under_output += under(out, f) ? 1 : 0;
+    r.frames_under_input += in_lowest[f] < limit_m ? 1 : 0;
+    r.frames_under_output += out_lowest[f] < limit_m ? 1 : 0;
   }
-  double distance = 0.0;
-  for (size_t i = 0; i < in.size(); ++i) distance += glm::length(out[i] - in[i]);
-  r.mean_joint_distance_cm = static_cast<float>(100.0 * distance / static_cast<double>(in.size()));
-  for (const int ankle : {left.ankle, right.ankle}) {
-    std::vector<float> a(frames), b(frames);
-    for (int f = 0; f < frames; ++f) {
-      a[f] = in[static_cast<size_t>(f) * n + ankle].y;
-      b[f] = out[static_cast<size_t>(f) * n + ankle].y;
-    }
-    r.foot_height_correlation += 0.5f * correlation(a, b);
-  }
-  for (int f = first; f <= last; ++f) {
-    const std::span<const glm::vec3> pi(in.data() + static_cast<size_t>(f) * n, n);
-    const std::span<const glm::vec3> po(out.data() + static_cast<size_t>(f) * n, n);
-    r.deepest_knee_input_deg =
-        std::max({r.deepest_knee_input_deg, knee_bend_deg(pi, left), knee_bend_deg(pi, right)});
-    r.deepest_knee_output_deg =
-        std::max({r.deepest_knee_output_deg, knee_bend_deg(po, left), knee_bend_deg(po, right)});
+  r.mean_joint_distance_cm =
+      static_cast<float>(100.0 * distance / (static_cast<double>(frames) * n));
+  for (int side = 0; side < 2; ++side) {
+    r.foot_height_correlation += 0.5f * correlation(ankle_in[side], ankle_out[side]);
   }
   return r;
 }

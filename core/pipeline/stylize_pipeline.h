@@ -91,7 +91,7 @@ struct InputLabels {
 };
 
 struct PipelineSettings {
-  StyleCurve curve;       // styles and mix from curve.control, alpha from curve.keys
+  StyleCurve curve;       // styles and mix from curve.target, alpha from curve.keys
   bool online = false;    // frame by frame through reset/step instead of the cached branches
   bool foot_lock = true;  // hold the input's planted feet (foot_lock.h)
 };
@@ -102,9 +102,6 @@ std::vector<glm::quat> canonical_pose(const std::vector<float>& feature_mean, in
 // The same from the model file at `model_path` (what the CLI and the editor set); empty when
 // the file cannot be read.
 std::vector<glm::quat> canonical_pose(const std::string& model_path);
-
-// A constant control as a curve with one key.
-StyleCurve constant_curve(const StyleControl& control);
 
 // The input as the model sees it, fixed once prepared.
 struct PreparedInput {

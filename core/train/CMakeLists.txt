@@ -1,5 +1,5 @@
 # styleerd_train: offline tooling (datasets, discriminator, classifiers, losses, trainer,
-# evaluation, judges).
+# evaluation, judges), on LibTorch. Offline: the runtime and the editor never link it.
 add_library(styleerd_train STATIC
   content_classifier.cpp
   dataset.cpp
@@ -13,6 +13,5 @@ add_library(styleerd_train STATIC
   trainer.cpp
 )
 target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})
-target_include_directories(styleerd_train SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(styleerd_train PUBLIC styleerd_model styleerd_judge PRIVATE styleerd_warnings)
-target_precompile_headers(styleerd_train REUSE_FROM styleerd_model)
+target_link_libraries(styleerd_train PUBLIC styleerd_model_torch styleerd_judge PRIVATE styleerd_warnings)
+target_precompile_headers(styleerd_train REUSE_FROM styleerd_model_torch)

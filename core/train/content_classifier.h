@@ -15,6 +15,8 @@
 // convolution block's output [B, C_l, T_l].
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <torch/torch.h>
 
 #include <vector>

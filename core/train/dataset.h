@@ -14,6 +14,8 @@
 // Torch-free: the trainer turns the float arrays into tensors.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <optional>
 #include <string>
 #include <vector>

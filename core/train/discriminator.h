@@ -10,6 +10,8 @@
 // Output: one score per sample [B]. Convention (DESIGN.md "Losses"): real -> +1, fake -> -1.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <torch/torch.h>
 
 #include <vector>

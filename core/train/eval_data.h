@@ -6,6 +6,8 @@
 // labels.csv in the folder when present, else from file names (labels.h).
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -2,6 +2,8 @@
 // distance behind FMD and foot slide. Torch-free header.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <string>
 #include <vector>
 

@@ -7,6 +7,8 @@
 // Torch-free header; `styleerd eval` drives it and supplies the generator as a callback.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <functional>
 #include <string>
 #include <vector>

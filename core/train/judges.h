@@ -19,6 +19,8 @@
 // judge, they do not supply style-free features.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <cstdint>
 #include <functional>
 #include <memory>

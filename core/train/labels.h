@@ -7,6 +7,8 @@
 // labels.csv in a data folder overrides names: lines "file,style,content" (header optional).
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <map>
 #include <optional>
 #include <string>

@@ -5,6 +5,8 @@
 // the trainer.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <torch/torch.h>
 
 #include <vector>

@@ -24,6 +24,8 @@
 // Torch-free header.
 #pragma once
 
+#include "core/model/offline_only.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -9,7 +9,16 @@ styleerd_add_test(app_cli_tests
     cli/cmd_train_tests.cpp
   LIBS styleerd_core)
 target_compile_definitions(app_cli_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")
-add_dependencies(app_cli_tests styleerd)
+add_dependencies(app_cli_tests styleerd styleerd-train)
+
+# The runtime binaries hold no LibTorch (docs/ARCHITECTURE.md): ldd and nm on each.
+if(STYLEERD_BUILD_STUDIO)
+  set(runtime_binaries $<TARGET_FILE:styleerd> $<TARGET_FILE:styleerd-studio>)
+else()
+  set(runtime_binaries $<TARGET_FILE:styleerd>)
+endif()
+add_test(NAME runtime_binaries_have_no_libtorch
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_no_libtorch ${runtime_binaries})
 
 # app_studio_tests and the editor's GUI smoke test.
 if(STYLEERD_BUILD_STUDIO)

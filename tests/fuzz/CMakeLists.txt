@@ -30,6 +30,7 @@ file(GLOB READER_SOURCES CONFIGURE_DEPENDS
 add_library(fuzz_readers STATIC
   ${READER_SOURCES}
   ${ROOT}/core/model/model_file.cpp
+  ${ROOT}/core/model/model_weights.cpp
   ${ROOT}/core/model/features.cpp
   ${ROOT}/app/studio/script.cpp
   tinygltf_impl.cpp)

@@ -17,7 +17,7 @@ std::vector<std::string> commands_in_main_cpp() {
   std::ostringstream text;
   text << in.rdbuf();
   const std::string source = text.str();
-  const std::regex entry(R"re(\{\s*"([a-z0-9-]+)"\s*,\s*styleerd::cli::run_)re");
+  const std::regex entry(R"re(\{\s*"([a-z0-9-]+)"\s*,\s*(?:OFFLINE\()?styleerd::cli::run_)re");
   std::vector<std::string> names;
   for (auto it = std::sregex_iterator(source.begin(), source.end(), entry);
        it != std::sregex_iterator(); ++it) {

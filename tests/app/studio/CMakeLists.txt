@@ -14,7 +14,7 @@ styleerd_add_test(app_studio_tests
   LIBS styleerd_studio_core)
 # The export-equality test runs the real `styleerd stylize` beside the editor's export path.
 target_compile_definitions(app_studio_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")
-add_dependencies(app_studio_tests styleerd)
+add_dependencies(app_studio_tests styleerd styleerd-train)
 
 # The GUI smoke test: the real editor under Xvfb runs a script (open, style, alpha, play,
 # screenshot, export), then studio_smoke_check looks at the screenshot (a character in each

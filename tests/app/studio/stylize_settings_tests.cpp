@@ -65,8 +65,8 @@ TEST_CASE("Editor stylize settings: the curve, the mode and the labels the user 
   s.content = 3;
   // No mix without a second style; one key from the slider while the curve is off.
   PipelineSettings p = pipeline_settings(s);
-  CHECK(p.curve.control.style_a == 2);
-  CHECK(p.curve.control.mix == 0.0f);
+  CHECK(p.curve.target.style_a == 2);
+  CHECK(p.curve.target.mix == 0.0f);
   REQUIRE(p.curve.keys.size() == 1);
   CHECK(p.curve.alpha_at(5.0) == 0.4f);
   CHECK_FALSE(p.online);
@@ -80,8 +80,8 @@ TEST_CASE("Editor stylize settings: the curve, the mode and the labels the user 
   s.online = true;
   s.foot_lock = false;
   p = pipeline_settings(s);
-  CHECK(p.curve.control.style_b == 0);
-  CHECK(p.curve.control.mix == 0.7f);
+  CHECK(p.curve.target.style_b == 0);
+  CHECK(p.curve.target.mix == 0.7f);
   CHECK(p.online);
   CHECK_FALSE(p.foot_lock);
   // Labels not given are left to the pipeline.

@@ -2,10 +2,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cstring>
 #include <fstream>
 
 #include "core/io/atomic_file.h"
-#include "core/model/networks.h"
+#include "core/io/crc32.h"
+#include "core/model/model_weights.h"
+#include "core/model/stylizer_model.h"
 #include "tests/core/model/network_fixture.h"
 #include "tests/test_paths.h"
 
@@ -13,12 +17,26 @@ namespace styleerd {
 namespace {
 
 std::string saved_model_bytes() {
-  torch::manual_seed(7);
-  const ModelFile file = test::model_file_fixture();
-  StyleErd net(file);
-  ModelFile with_weights = file;
-  with_weights.weights = save_generator_weights(net);
-  return serialize_model_file(with_weights);
+  ModelFile file = test::model_file_fixture();
+  file.weights = test::random_weights(file, 7);
+  return serialize_model_file(file);
+}
+
+// `bytes` (a format-2 file whose body was edited) with its checksum made right again, so
+// the reader's later checks are reached.
+std::string resealed(const std::string& bytes) {
+  std::string body = bytes.substr(0, bytes.size() - sizeof(uint32_t));
+  const uint32_t sum = crc32(body);
+  body.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+  return body;
+}
+
+// A format-1 file (no checksum) with the same contents: what older programs wrote.
+std::string version_1_bytes(const std::string& version_2) {
+  std::string old = version_2.substr(0, version_2.size() - sizeof(uint32_t));
+  const uint32_t one = 1;
+  std::memcpy(old.data() + 8, &one, sizeof(one));
+  return old;
 }
 
 void write_bytes(const std::string& path, const std::string& bytes) {
@@ -47,9 +65,14 @@ TEST_CASE("Model file: missing, non-model and truncated files are clear errors")
     REQUIRE_FALSE(truncated.ok());
     CHECK_THAT(truncated.error(), Catch::Contains("cut.model"));
   }
+  // Trailing bytes: corruption in format 2, and in format 1 (no checksum) "unexpected bytes".
   Result<ModelFile> trailing = parse_model_file(bytes + "xx", "long.model");
   REQUIRE_FALSE(trailing.ok());
-  CHECK_THAT(trailing.error(), Catch::Contains("unexpected bytes"));
+  CHECK_THAT(trailing.error(), Catch::Contains("long.model") && Catch::Contains("corrupt"));
+  Result<ModelFile> trailing_v1 = parse_model_file(version_1_bytes(bytes) + "xx", "long1.model");
+  REQUIRE_FALSE(trailing_v1.ok());
+  CHECK_THAT(trailing_v1.error(),
+             Catch::Contains("long1.model") && Catch::Contains("unexpected bytes"));
 }
 
 TEST_CASE("Model file: wrong version and inconsistent metadata are rejected") {
@@ -81,52 +104,78 @@ TEST_CASE("Model file: wrong version and inconsistent metadata are rejected") {
   const size_t brace = corrupt.find('{');
   REQUIRE(brace != std::string::npos);
   corrupt[brace] = '#';
-  Result<ModelFile> c = parse_model_file(corrupt, "corrupt.model");
+  Result<ModelFile> c = parse_model_file(resealed(corrupt), "corrupt.model");
   REQUIRE_FALSE(c.ok());
-  CHECK_THAT(c.error(), Catch::Contains("metadata"));
+  CHECK_THAT(c.error(), Catch::Contains("corrupt.model") && Catch::Contains("metadata"));
 }
 
-TEST_CASE("Model file: weights that do not match the network are rejected") {
-  torch::manual_seed(8);
+TEST_CASE("Model file: a checksum catches every flipped byte, and format 1 files still load") {
+  const std::string bytes = saved_model_bytes();
+  REQUIRE(parse_model_file(bytes, "good.model").ok());
+  // The stored CRC-32 is that of everything before it.
+  uint32_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 4, 4);
+  CHECK(stored == crc32(std::string_view(bytes).substr(0, bytes.size() - 4)));
+  CHECK(crc32("123456789") == 0xCBF43926u);
+
+  // A flipped bit anywhere after the version (metadata, lengths, weights, the checksum
+  // itself) is reported as corruption, never loaded.
+  const size_t step = std::max<size_t>(1, bytes.size() / 400);
+  int corrupt = 0, tried = 0;
+  for (size_t at = 12; at < bytes.size(); at += step) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+    Result<ModelFile> r = parse_model_file(flipped, "flipped.model");
+    ++tried;
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error(), Catch::Contains("flipped.model"));
+    if (r.error().find("corrupt") != std::string::npos) ++corrupt;
+  }
+  CHECK(corrupt == tried);
+
+  // Format 1 (no checksum) loads with the same contents; writing it again gives format 2.
+  const std::string old = version_1_bytes(bytes);
+  Result<ModelFile> v1 = parse_model_file(old, "v1.model");
+  REQUIRE(v1.ok());
+  CHECK(v1->format_version == 1);
+  CHECK(v1->weights == parse_model_file(bytes, "v2.model")->weights);
+  CHECK(serialize_model_file(*v1) == bytes);
+}
+
+TEST_CASE("Model file: weights that do not match the metadata are rejected at load") {
+  const auto dir = test::temp_dir("model-file-mismatch");
   ModelFile file = test::model_file_fixture();
-  StyleErd small(file);
   ModelFile other = file;
   other.network.style_layers = 2;  // the stored network has fewer layers
-  StyleErd different(other);
-  const std::string weights = save_generator_weights(different);
-  Status loaded = load_generator_weights(small, weights, "mismatch.model");
-  REQUIRE_FALSE(loaded.ok());
-  CHECK_THAT(loaded.error(), Catch::Contains("mismatch.model"));
-
-  const std::string good = save_generator_weights(small);
-  Status cut = load_generator_weights(small, good.substr(0, good.size() - 3), "cut.model");
-  REQUIRE_FALSE(cut.ok());
-  CHECK_THAT(cut.error(), Catch::Contains("truncated"));
-
-  // A model file whose metadata and weights disagree fails in load_model, not later.
-  const auto dir = test::temp_dir("model-file-mismatch");
-  other.weights = weights;
   ModelFile lying = file;
-  lying.weights = weights;
+  lying.weights = test::random_weights(other, 8);
   REQUIRE(write_model_file(lying, (dir / "lying.model").string()).ok());
-  Result<LoadedModel> model = load_model((dir / "lying.model").string());
+  Result<std::shared_ptr<const StylizerModel>> model =
+      StylizerModel::load((dir / "lying.model").string());
   REQUIRE_FALSE(model.ok());
   CHECK_THAT(model.error(), Catch::Contains("lying.model") && Catch::Contains("parameter"));
+
+  file.weights = test::random_weights(file, 8);
+  REQUIRE(fast_weights_from(file, "good.model").ok());
+  file.weights.resize(file.weights.size() - 3);
+  Result<FastWeights> cut = fast_weights_from(file, "cut.model");
+  REQUIRE_FALSE(cut.ok());
+  CHECK_THAT(cut.error(), Catch::Contains("cut.model") && Catch::Contains("truncated"));
 }
 
-TEST_CASE("Model file: save then load gives identical metadata and outputs") {
-  torch::manual_seed(9);
+TEST_CASE("Model file: save then load gives identical metadata and weights") {
   ModelFile file = test::model_file_fixture();
   file.normalizer.mean[5] = 0.25f;
   file.normalizer.std[7] = 2.5f;
-  StyleErd net(file);
+  file.weights = test::random_weights(file, 9);
   const auto dir = test::temp_dir("model-file-roundtrip");
   const std::string path = (dir / "m.model").string();
-  REQUIRE(save_model(file, net, path).ok());
+  REQUIRE(write_model_file(file, path).ok());
 
-  Result<LoadedModel> loaded = load_model(path);
+  Result<ModelFile> loaded = read_model_file(path);
   REQUIRE(loaded.ok());
-  const ModelFile& back = loaded->file;
+  const ModelFile& back = *loaded;
+  CHECK(back.format_version == kModelFormatVersion);
   CHECK(back.styles == file.styles);
   CHECK(back.contents == file.contents);
   CHECK(back.neutral_style == file.neutral_style);
@@ -137,18 +186,7 @@ TEST_CASE("Model file: save then load gives identical metadata and outputs") {
   CHECK(back.normalizer.std == file.normalizer.std);
   CHECK(back.layout.frame_dim() == file.layout.frame_dim());
   CHECK(back.notes == "test fixture");
-
-  net->eval();
-  torch::NoGradGuard no_grad;
-  const torch::Tensor x = torch::randn({2, 9, file.layout.frame_dim()});
-  const torch::Tensor s = torch::one_hot(torch::tensor({0, 1}), 3).to(torch::kFloat32);
-  const torch::Tensor c = torch::one_hot(torch::tensor({1, 0}), 2).to(torch::kFloat32);
-  const torch::Tensor w = torch::tensor({{0.0f, 0.4f, 0.6f}, {1.0f, 0.0f, 0.0f}});
-  const GeneratorOutput a = net(x, s, c, w);
-  const GeneratorOutput b = loaded->generator(x, s, c, w);
-  CHECK(torch::equal(a.rotations, b.rotations));
-  CHECK(torch::equal(a.positions_m, b.positions_m));
-  CHECK(torch::equal(a.velocities_norm, b.velocities_norm));
+  CHECK(back.weights == file.weights);
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ PipelineSettings settings_for(const Stylizer& s, const std::string& style, float
   control.alpha = alpha;
   REQUIRE(control.style_a >= 0);
   PipelineSettings settings;
-  settings.curve = constant_curve(control);
+  settings.curve = StyleCurve::constant(control);
   return settings;
 }
 
@@ -96,7 +96,7 @@ TEST_CASE("StylizePipeline: calls out of order, bad labels and unmappable skelet
   glm::vec3 root;
   REQUIRE(stream.reset().ok());
   Status outside = stream.step(pipeline.prepared_input()->num_model_frames(),
-                               settings.curve.control, pose, root);
+                               settings.curve.at(0.0), pose, root);
   REQUIRE_FALSE(outside.ok());
   CHECK_THAT(outside.error(), Catch::Contains("outside the clip"));
 }

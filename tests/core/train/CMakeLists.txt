@@ -11,5 +11,4 @@ styleerd_add_test(core_train_tests
     losses_tests.cpp
     trainer_tests.cpp
   LIBS styleerd_train)
-target_include_directories(core_train_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_precompile_headers(core_train_tests REUSE_FROM styleerd_model)
+target_precompile_headers(core_train_tests REUSE_FROM styleerd_model_torch)
