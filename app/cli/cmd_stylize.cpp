@@ -221,23 +221,28 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     std::fprintf(stderr, "styleerd stylize: %s\n", result.error().c_str());
     return 1;
   }
+  // What is printed below, kept; then the caches of a long clip are freed before the output
+  // is written (the writer holds the file's text beside the clip).
+  const InputLabels chosen_labels = chosen;
+  const FeetReport feet = pipeline.feet_report();
+  pipeline.release();
+  *input = Clip{};
   if (Status s = write_motion(*result, *out_path); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;
   }
 
-  const FeetReport& feet = pipeline.feet_report();
   const std::vector<std::string>& styles = stylizer.styles();
   std::printf(
       "%s -> %s: %s from %s (%s), alpha %g%s%s, %d frames at %g fps, %s, %s\n", in_path.c_str(),
-      out_path->c_str(), style_name->c_str(), styles[chosen.style].c_str(),
-      stylizer.contents()[chosen.content].c_str(), alpha, args.has("alpha-curve") ? " (curve)" : "",
+      out_path->c_str(), style_name->c_str(), styles[chosen_labels.style].c_str(),
+      stylizer.contents()[chosen_labels.content].c_str(), alpha, args.has("alpha-curve") ? " (curve)" : "",
       curve.target.style_b >= 0 ? (" mixed with " + styles[curve.target.style_b]).c_str() : "",
       result->num_frames(), result->fps, online ? "online" : "whole clip",
       args.has("torch") ? "LibTorch" : "fast path");
-  std::printf("input labels: style %s (%s), content %s (%s)\n", styles[chosen.style].c_str(),
-              chosen.style_source_text().c_str(), stylizer.contents()[chosen.content].c_str(),
-              chosen.content_source_text().c_str());
+  std::printf("input labels: style %s (%s), content %s (%s)\n", styles[chosen_labels.style].c_str(),
+              chosen_labels.style_source_text().c_str(), stylizer.contents()[chosen_labels.content].c_str(),
+              chosen_labels.content_source_text().c_str());
   if (feet.on_source_skeleton) {
     std::printf("foot slide while planted (cm/s): input %.2f, output %.2f%s\n",
                 feet.slide_input_cm_s, feet.slide_output_cm_s,

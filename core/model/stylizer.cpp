@@ -112,11 +112,14 @@ struct Stylizer::Impl {
   // Whole-clip state.
   bool prepared = false;
   int input_style = -1, content = -1;
-  Clip input, resampled_input, model_clip, last_model_clip;
+  std::shared_ptr<const Clip> input;  // as given (shared with the pipeline)
+  std::shared_ptr<const Clip> model_clip;  // on the model skeleton at fps() (shared too)
+  Clip resampled_input, last_model_clip;
   bool resampled = false;  // the input is not at the model's rate: resampled_input holds it
-  const Clip& source_at_fps() const { return resampled ? resampled_input : input; }
+  const Clip& source_at_fps() const { return resampled ? resampled_input : *input; }
   std::optional<Retargeter> retargeter;
-  ClipFeatures features;
+  ClipFeatures features;  // its frames live in `frames` (shared with the pipeline)
+  std::shared_ptr<std::vector<float>> frames;  // raw frame vectors, T * frame_dim
   std::vector<float> neutral_out;       // T * latent
   std::vector<float> branches_out;      // branch * T * latent
   std::vector<float> frame_weights;     // T * num_styles, scratch
@@ -198,7 +201,8 @@ struct Stylizer::Impl {
     std::copy_n(input_raw + contact_offset, FeatureLayout::kNumContacts, out + contact_offset);
   }
 
-  Status run_stylize_features(const StyleCurve& curve, std::span<float> out);
+  // Frames [first, first + out.size() / frame_dim) of the prepared clip into `out`.
+  Status run_stylize_features(const StyleCurve& curve, std::span<float> out, int first);
   // `stylized` frames -> clip on the model skeleton (trajectory of the input), foot lock,
   // back onto the source skeleton.
   Result<Clip> finish_clip();
@@ -300,7 +304,7 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   // The clip's first frame decides where its rest pose says nothing of the body (bandai2).
   Result<HumanoidMatch> matched = match_humanoid(input.skeleton, m.file.skeleton, map, &input);
   if (!matched) return Error{where + ": " + matched.error()};
-  m.input = input;
+  m.input = std::make_shared<const Clip>(input);
   m.resampled = std::abs(input.fps - m.file.fps) > 1e-6;
   m.resampled_input = m.resampled ? resample(input, m.file.fps) : Clip{};
   Result<Retargeter> rt =
@@ -309,22 +313,26 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   m.retargeter = std::move(rt).value();
   Result<Clip> on_model = m.retargeter->to_model(m.source_at_fps());
   if (!on_model) return Error{where + ": " + on_model.error()};
-  m.model_clip = std::move(on_model).value();
-  Result<ClipFeatures> features = extract_features(m.model_clip);
+  m.model_clip = std::make_shared<const Clip>(std::move(on_model).value());
+  Result<ClipFeatures> features = extract_features(*m.model_clip);
   if (!features) return Error{where + ": " + features.error()};
   m.features = std::move(features).value();
+  m.frames = std::make_shared<std::vector<float>>(std::move(m.features.frames));
+  m.features.frames.clear();
 
   const int T = m.features.num_frames, F = m.frame_dim, L = m.latent;
-  std::vector<float> x_norm(m.features.frames);
-  for (int f = 0; f < T; ++f) {
-    m.file.normalizer.normalize(std::span(x_norm).subspan(static_cast<size_t>(f) * F, F));
-  }
+  const std::vector<float>& raw = *m.frames;
   m.neutral_out.assign(static_cast<size_t>(T) * L, 0.0f);
   m.branches_out.assign(static_cast<size_t>(m.num_branches) * T * L, 0.0f);
   GeneratorBackend& g = *m.generator;
   std::vector<float> z(static_cast<size_t>(T) * L);
   g.set_labels(input_style, content);
-  for (int f = 0; f < T; ++f) g.encode(&x_norm[static_cast<size_t>(f) * F], &z[f * L]);
+  // Normalized a frame at a time into the stream's buffer (no second copy of the clip).
+  for (int f = 0; f < T; ++f) {
+    std::copy_n(&raw[static_cast<size_t>(f) * F], F, m.x_norm.begin());
+    m.file.normalizer.normalize(m.x_norm);
+    g.encode(m.x_norm.data(), &z[static_cast<size_t>(f) * L]);
+  }
   BranchState state;
   g.init_state(-1, content, state);
   for (int f = 0; f < T; ++f) {
@@ -339,7 +347,6 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   if (m.stream_ready) g.set_labels(m.stream_style, m.stream_content);
   m.input_style = input_style;
   m.content = content;
-  m.frame_weights.assign(static_cast<size_t>(T) * m.file.styles.size(), 0.0f);
   m.stylized.clear();  // sized by stylize() and stylize_online(), which need it
   m.prepared = true;
   return Status::Ok();
@@ -349,51 +356,85 @@ bool Stylizer::prepared() const { return impl_->prepared; }
 int Stylizer::prepared_num_frames() const {
   return impl_->prepared ? impl_->features.num_frames : 0;
 }
-const Clip& Stylizer::prepared_input() const { return impl_->input; }
-const Clip& Stylizer::prepared_model_clip() const { return impl_->model_clip; }
+std::shared_ptr<const Clip> Stylizer::shared_prepared_input() const { return impl_->input; }
+const Clip& Stylizer::prepared_model_clip() const { return *impl_->model_clip; }
+std::shared_ptr<const Clip> Stylizer::shared_prepared_model_clip() const {
+  return impl_->model_clip;
+}
 const Retargeter& Stylizer::prepared_retargeter() const { return *impl_->retargeter; }
 const Clip& Stylizer::last_model_clip() const { return impl_->last_model_clip; }
-std::span<const float> Stylizer::prepared_features() const { return impl_->features.frames; }
+std::span<const float> Stylizer::prepared_features() const {
+  return impl_->frames ? std::span<const float>(*impl_->frames) : std::span<const float>();
+}
+std::shared_ptr<const std::vector<float>> Stylizer::shared_prepared_features() const {
+  return impl_->frames;
+}
 
-Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<float> out) {
+void Stylizer::release_prepared() {
+  Impl& m = *impl_;
+  m.prepared = false;
+  m.input.reset();
+  m.resampled_input = Clip{};
+  m.model_clip.reset();
+  m.last_model_clip = Clip{};
+  m.retargeter.reset();
+  m.features = ClipFeatures{};
+  m.frames.reset();
+  for (std::vector<float>* v : {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.stylized,
+                                &m.stylized_z_prime}) {
+    std::vector<float>().swap(*v);
+  }
+}
+
+Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<float> out,
+                                            int first) {
   if (!prepared) return Error{"stylizer: stylize() before prepare()"};
   if (curve.keys.empty()) return Error{"stylizer: the alpha curve has no keys"};
   if (Status s = check_control(curve.at(0.0)); !s) return s;
   const int T = features.num_frames, F = frame_dim, L = latent;
   const int S = static_cast<int>(file.styles.size());
-  if (out.size() != static_cast<size_t>(T) * F) {
-    return Error{"stylizer: output buffer of " + std::to_string(out.size()) + " floats, expected " +
-                 std::to_string(static_cast<size_t>(T) * F)};
+  const size_t count = out.size() / F;
+  if (out.size() % F != 0 || first < 0 || first + count > static_cast<size_t>(T)) {
+    return Error{"stylizer: output buffer of " + std::to_string(out.size()) +
+                 " floats from frame " + std::to_string(first) + ", the clip has " +
+                 std::to_string(T) + " frames of " + std::to_string(F)};
   }
-  for (int f = 0; f < T; ++f) {
-    const StyleControl c = curve.at(f / features.fps);
+  frame_weights.resize(count * S);
+  for (size_t i = 0; i < count; ++i) {
+    const StyleControl c = curve.at((first + static_cast<double>(i)) / features.fps);
     if (!std::isfinite(c.alpha)) return Error{"stylizer: the alpha curve is not finite"};
-    c.fill_weights(model->neutral_style(),
-                   std::span(frame_weights).subspan(static_cast<size_t>(f) * S, S));
+    c.fill_weights(model->neutral_style(), std::span(frame_weights).subspan(i * S, S));
   }
   // z'_t = r_0(z)_t + sum_s w_s(t) r_s(z)_t over the cached branch outputs.
   std::vector<float>& zp = stylized_z_prime;
-  zp.assign(neutral_out.begin(), neutral_out.end());
+  const size_t at = static_cast<size_t>(first) * L;
+  zp.assign(neutral_out.begin() + at, neutral_out.begin() + at + count * L);
   for (int b = 0; b < num_branches; ++b) {
     const int s = model->style_of_branch(b);
-    const float* o = &branches_out[static_cast<size_t>(b) * T * L];
-    for (int f = 0; f < T; ++f) {
-      const float w = frame_weights[static_cast<size_t>(f) * S + s];
+    const float* o = &branches_out[static_cast<size_t>(b) * T * L + at];
+    for (size_t i = 0; i < count; ++i) {
+      const float w = frame_weights[i * S + s];
       if (w == 0.0f) continue;
-      for (int k = 0; k < L; ++k) zp[f * L + k] += w * o[f * L + k];
+      for (int k = 0; k < L; ++k) zp[i * L + k] += w * o[i * L + k];
     }
   }
-  for (int f = 0; f < T; ++f) {
-    generator->decode(&zp[static_cast<size_t>(f) * L], &frame_weights[static_cast<size_t>(f) * S],
-                      rotations.data(), velocities.data());
-    assemble(rotations.data(), velocities.data(), &features.frames[static_cast<size_t>(f) * F],
-             &out[static_cast<size_t>(f) * F]);
+  for (size_t i = 0; i < count; ++i) {
+    generator->decode(&zp[i * L], &frame_weights[i * S], rotations.data(), velocities.data());
+    assemble(rotations.data(), velocities.data(), &(*frames)[(first + i) * F], &out[i * F]);
   }
   return Status::Ok();
 }
 
 Status Stylizer::stylize_features(const StyleCurve& curve, std::span<float> out) {
-  return impl_->run_stylize_features(curve, out);
+  if (prepared() && out.size() != static_cast<size_t>(prepared_num_frames()) * layout().frame_dim()) {
+    return Error{"stylizer: output buffer of " + std::to_string(out.size()) + " floats, expected " +
+                 std::to_string(static_cast<size_t>(prepared_num_frames()) * layout().frame_dim())};
+  }
+  return impl_->run_stylize_features(curve, out, 0);
+}
+
+Status Stylizer::stylize_features(const StyleCurve& curve, std::span<float> out, int first_frame) {
+  return impl_->run_stylize_features(curve, out, first_frame);
 }
 
 Result<Clip> Stylizer::stylize(const StyleControl& control) {
@@ -403,7 +444,7 @@ Result<Clip> Stylizer::stylize(const StyleControl& control) {
 Result<Clip> Stylizer::stylize(const StyleCurve& curve) {
   Impl& m = *impl_;
   m.stylized.resize(static_cast<size_t>(m.features.num_frames) * m.frame_dim);
-  if (Status s = m.run_stylize_features(curve, m.stylized); !s) return Error{s.error()};
+  if (Status s = m.run_stylize_features(curve, m.stylized, 0); !s) return Error{s.error()};
   return m.finish_clip();
 }
 
@@ -414,7 +455,8 @@ Result<Clip> Stylizer::stylize_online(const StyleCurve& curve) {
   const int F = m.frame_dim;
   m.stylized.resize(static_cast<size_t>(m.features.num_frames) * F);
   for (int f = 0; f < m.features.num_frames; ++f) {
-    Status s = step(m.features.frame(f), curve.at(f / m.features.fps),
+    Status s = step(std::span<const float>(*m.frames).subspan(static_cast<size_t>(f) * F, F),
+                    curve.at(f / m.features.fps),
                     std::span(m.stylized).subspan(static_cast<size_t>(f) * F, F));
     if (!s) return Error{s.error()};
   }
@@ -426,12 +468,12 @@ Result<Clip> Stylizer::Impl::finish_clip() {
   ClipFeatures out = m.features;
   out.frames = m.stylized;
   Clip model_clip = features_to_clip(out, m.file.skeleton);
-  model_clip.name = m.input.name;
+  model_clip.name = m.input->name;
   if (m.options.foot_lock) {
     const int T = m.features.num_frames;
     std::vector<float> contacts(static_cast<size_t>(T) * FeatureLayout::kNumContacts);
     for (int f = 0; f < T; ++f) {
-      std::copy_n(&m.features.frames[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
+      std::copy_n(&(*m.frames)[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
                   FeatureLayout::kNumContacts, &contacts[static_cast<size_t>(f) * 4]);
     }
     if (Status s = apply_foot_lock(model_clip, m.model->left_leg(), m.model->right_leg(), contacts);

@@ -152,8 +152,10 @@ class Stylizer {
   Status prepare(const Clip& input, int input_style, int content, const JointMap* map = nullptr);
   bool prepared() const;
   int prepared_num_frames() const;          // frames at fps()
-  const Clip& prepared_input() const;       // the input as given
+  // The input as given (read-only, shared: the pipeline keeps it without a copy).
+  std::shared_ptr<const Clip> shared_prepared_input() const;
   const Clip& prepared_model_clip() const;  // the input on the model skeleton, at fps()
+  std::shared_ptr<const Clip> shared_prepared_model_clip() const;  // the same, shared
   const Retargeter& prepared_retargeter() const;
 
   // Re-runs the weighted sum and the decoder over the prepared clip and returns the result
@@ -170,9 +172,18 @@ class Stylizer {
   // The network part alone (weighted sum and decoder, no clip rebuild), into `out`
   // (prepared_num_frames() * frame_dim floats, raw); for benchmarks and tests.
   Status stylize_features(const StyleCurve& curve, std::span<float> out);
+  // The same for frames [first_frame, first_frame + out.size() / frame_dim) only, so a long
+  // clip can be decoded in pieces (the alpha curve is evaluated at each frame's own time).
+  Status stylize_features(const StyleCurve& curve, std::span<float> out, int first_frame);
 
-  // The prepared input's features (raw), prepared_num_frames() * frame_dim floats.
+  // The prepared input's features (raw), prepared_num_frames() * frame_dim floats; the same
+  // buffer shared (read-only) by whoever keeps the prepared input beyond the next prepare().
   std::span<const float> prepared_features() const;
+  std::shared_ptr<const std::vector<float>> shared_prepared_features() const;
+
+  // Frees everything prepare() built (caches of a long clip: about 2 KB per frame); the
+  // stream's state and the model stay. prepared() is false afterwards.
+  void release_prepared();
 
  private:
   struct Impl;

@@ -137,7 +137,7 @@ void pose_frame(const PreparedInput& p, int k, std::span<const float> row,
     local[j] = j == 0 ? glm::normalize(yaw(p.heading_rad[k]) * r) : r;
   }
   // The trajectory is carried from the input (DESIGN.md), so the root follows its path.
-  root_translation = p.model_clip.root_translations[k];
+  root_translation = p.model_clip->root_translations[k];
 }
 
 // ------------------------------------------------------------------------------ stream
@@ -283,13 +283,14 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
   }
 
   auto p = std::make_shared<PreparedInput>();
-  p->input = input;
-  p->model_clip = stylizer_.prepared_model_clip();
-  const std::span<const float> f = stylizer_.prepared_features();
-  p->features.assign(f.begin(), f.end());
+  // The stylizer's copy of the input when it was given the input itself (no second copy).
+  p->input = prepared_clip == &input ? stylizer_.shared_prepared_input()
+                                     : std::make_shared<const Clip>(input);
+  p->model_clip = stylizer_.shared_prepared_model_clip();
+  p->features = stylizer_.shared_prepared_features();
   p->layout = stylizer_.layout();
   p->labels = labels;
-  const int frames = p->model_clip.num_frames(), joints = p->model_clip.num_joints();
+  const int frames = p->model_clip->num_frames(), joints = p->model_clip->num_joints();
   const int dim = p->layout.frame_dim();
   p->contacts.resize(static_cast<size_t>(frames) * FeatureLayout::kNumContacts);
   p->heading_rad.resize(static_cast<size_t>(frames));
@@ -298,14 +299,15 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
   for (int k = 0; k < frames; ++k) {
     for (int c = 0; c < FeatureLayout::kNumContacts; ++c) {
       p->contacts[static_cast<size_t>(k) * FeatureLayout::kNumContacts + c] =
-          p->features[static_cast<size_t>(k) * dim + p->layout.contact_offset() + c];
+          (*p->features)[static_cast<size_t>(k) * dim + p->layout.contact_offset() + c];
     }
-    forward_kinematics(p->model_clip, k, world, world_rotations);
-    p->heading_rad[k] = heading_from_positions(p->model_clip.skeleton, world);
+    forward_kinematics(*p->model_clip, k, world, world_rotations);
+    p->heading_rad[k] = heading_from_positions(p->model_clip->skeleton, world);
   }
-  const FootJoints feet = find_foot_joints(p->model_clip.skeleton);
-  p->left_leg = leg_of(p->model_clip.skeleton, feet.left_heel, feet.left_toe);
-  p->right_leg = leg_of(p->model_clip.skeleton, feet.right_heel, feet.right_toe);
+  const Skeleton& model_skeleton = p->model_clip->skeleton;
+  const FootJoints feet = find_foot_joints(model_skeleton);
+  p->left_leg = leg_of(model_skeleton, feet.left_heel, feet.left_toe);
+  p->right_leg = leg_of(model_skeleton, feet.right_heel, feet.right_toe);
   const Retargeter& r = retargeter();
   source_left_ = source_leg(r, input.skeleton, p->left_leg);
   source_right_ = source_leg(r, input.skeleton, p->right_leg);
@@ -328,10 +330,9 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
   const PreparedInput& p = *prepared_;
   const int frames = p.num_model_frames();
   const size_t dim = static_cast<size_t>(p.layout.frame_dim());
-  out_features_.resize(static_cast<size_t>(frames) * dim);
   Clip model;
-  model.name = p.input.name;
-  model.skeleton = p.model_clip.skeleton;
+  model.name = p.input->name;
+  model.skeleton = p.model_clip->skeleton;
   model.fps = p.model_fps();
   model.resize(frames);
   if (settings.online) {
@@ -343,11 +344,19 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
         return Error{s.error()};
     }
   } else {
-    if (Status s = stylizer_.stylize_features(settings.curve, out_features_); !s)
-      return Error{s.error()};
-    for (int k = 0; k < frames; ++k) {
-      pose_frame(p, k, std::span<const float>(out_features_).subspan(k * dim, dim),
-                 model.rotations(k), model.root_translations[k]);
+    // Decoded in pieces of kChunkFrames, so the output's frame vectors are never all held.
+    constexpr int kChunkFrames = 2048;
+    out_features_.resize(static_cast<size_t>(std::min(frames, kChunkFrames)) * dim);
+    for (int first = 0; first < frames; first += kChunkFrames) {
+      const int count = std::min(kChunkFrames, frames - first);
+      const std::span<float> chunk(out_features_.data(), static_cast<size_t>(count) * dim);
+      if (Status s = stylizer_.stylize_features(settings.curve, chunk, first); !s)
+        return Error{s.error()};
+      for (int i = 0; i < count; ++i) {
+        const int k = first + i;
+        pose_frame(p, k, std::span<const float>(chunk).subspan(i * dim, dim), model.rotations(k),
+                   model.root_translations[k]);
+      }
     }
   }
   const bool on_source = source_left_.valid() && source_right_.valid();
@@ -356,27 +365,37 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
       return Error{s.error()};
   }
   // Every input frame, at the input's rate (the model runs at its own).
-  Clip at_input_rate = resample(model, p.input.fps, p.input.num_frames());
+  Clip at_input_rate = resample(model, p.input->fps, p.input->num_frames());
   if (canonical_) at_input_rate.skeleton.rest_rotations = canonical_pose_;
-  Result<Clip> back = retargeter().to_source(at_input_rate, p.input);
+  Result<Clip> back = retargeter().to_source(at_input_rate, *p.input);
   if (!back) return Error{back.error()};
   Clip out = std::move(back).value();
-  out.name = p.input.name;
+  out.name = p.input->name;
   if (settings.foot_lock && on_source) {
     FootLockOptions lock;
-    lock.reference = &p.input;
+    lock.reference = p.input.get();
     lock.keep_above_reference_floor = true;
     if (Status s = apply_foot_lock(out, source_left_, source_right_, source_contacts_, lock); !s)
       return Error{s.error()};
   }
   model_result_ = std::move(model);
   if (on_source) {
-    feet_ = measure_feet(p.input, out, source_left_, source_right_, source_contacts_);
+    feet_ = measure_feet(*p.input, out, source_left_, source_right_, source_contacts_);
   } else {
     feet_ = FeetReport{};
     feet_.on_source_skeleton = false;
   }
   return out;
+}
+
+void StylizePipeline::release() {
+  prepared_.reset();
+  canonical_.reset();
+  std::vector<float>().swap(out_features_);
+  model_result_ = Clip{};
+  std::vector<float>().swap(source_contacts_);
+  feet_ = FeetReport{};
+  stylizer_.release_prepared();
 }
 
 FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& left,

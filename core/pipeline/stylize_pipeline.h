@@ -105,18 +105,19 @@ std::vector<glm::quat> canonical_pose(const std::string& model_path);
 
 // The input as the model sees it, fixed once prepared.
 struct PreparedInput {
-  Clip input;                      // as given, on its own skeleton
-  Clip model_clip;                 // on the model skeleton, at the model's rate
-  std::vector<float> features;     // raw frame vectors, num_model_frames * frame_dim
+  std::shared_ptr<const Clip> input;  // as given, on its own skeleton (shared with the stylizer)
+  std::shared_ptr<const Clip> model_clip;  // on the model skeleton, at its rate (shared)
+  // Raw frame vectors, num_model_frames * frame_dim: the stylizer's own buffer, shared.
+  std::shared_ptr<const std::vector<float>> features;
   std::vector<float> contacts;     // 4 per model frame (features.h order)
   std::vector<float> heading_rad;  // per model frame, the input's heading
   FeatureLayout layout;
   InputLabels labels;
   LegJoints left_leg, right_leg;  // on the model skeleton
-  int num_model_frames() const { return model_clip.num_frames(); }
-  double model_fps() const { return model_clip.fps; }
+  int num_model_frames() const { return model_clip->num_frames(); }
+  double model_fps() const { return model_clip->fps; }
   std::span<const float> frame(int k) const {
-    return {features.data() + static_cast<size_t>(k) * layout.frame_dim(),
+    return {features->data() + static_cast<size_t>(k) * layout.frame_dim(),
             static_cast<size_t>(layout.frame_dim())};
   }
 };
@@ -194,6 +195,9 @@ class StylizePipeline {
 
   // The stylized clip on the input's skeleton, with the input's frame count at its frame rate.
   Result<Clip> run(const PipelineSettings& settings);
+  // Frees the prepared input and the stylizer's caches (a long clip's memory) once no more
+  // runs are needed; labels(), feet_report() and model_result() are cleared too.
+  void release();
   // The last run's model-skeleton clip at the model's rate (after foot lock).
   const Clip& model_result() const { return model_result_; }
   // The last run's feet against the input's (measure_feet over the whole clip).

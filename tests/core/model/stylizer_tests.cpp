@@ -200,3 +200,40 @@ TEST_CASE("Streams on one shared model are independent and equal to separate loa
   CHECK(max_abs_diff(out_b, run_online(*alone, raw, 1, 1, proud)) == 0.0f);
   CHECK(max_abs_diff(out_a, out_b) > 1e-3f);
 }
+
+TEST_CASE("Decoding a prepared clip in pieces equals decoding it whole; release frees it") {
+  std::unique_ptr<Stylizer> s = load_tiny();
+  REQUIRE(s->prepare(test::walking_fixture(50), 1, 0).ok());
+  const int F = s->layout().frame_dim(), T = s->prepared_num_frames();
+  StyleCurve curve;
+  curve.target = {0, 2, 0.3f};
+  curve.keys = {{0.0, 0.2f}, {1.0, 1.0f}};  // alpha changes, so each piece needs its own times
+  std::vector<float> whole(static_cast<size_t>(T) * F);
+  REQUIRE(s->stylize_features(curve, whole).ok());
+  std::vector<float> pieces(whole.size());
+  for (int first = 0; first < T; first += 7) {
+    const int count = std::min(7, T - first);
+    REQUIRE(s->stylize_features(curve,
+                                std::span(pieces).subspan(static_cast<size_t>(first) * F,
+                                                          static_cast<size_t>(count) * F),
+                                first)
+                .ok());
+  }
+  CHECK(max_abs_diff(whole, pieces) == 0.0f);
+  // Out of the clip, or not a whole number of frames.
+  std::vector<float> two(2 * static_cast<size_t>(F));
+  CHECK_THAT(s->stylize_features(curve, two, T - 1).error(), Catch::Contains("frames"));
+  CHECK_FALSE(s->stylize_features(curve, std::span(two).subspan(1), 0).ok());
+  CHECK_FALSE(s->stylize_features(curve, two).ok());  // the whole-clip form wants T frames
+
+  const std::shared_ptr<const std::vector<float>> kept = s->shared_prepared_features();
+  s->release_prepared();
+  CHECK_FALSE(s->prepared());
+  CHECK(s->prepared_features().empty());
+  CHECK_THAT(s->stylize_features(curve, whole).error(), Catch::Contains("prepare"));
+  CHECK(kept->size() == whole.size());  // a holder of the shared features keeps them
+  // The stream still runs after a release.
+  std::vector<float> out(static_cast<size_t>(F));
+  REQUIRE(s->reset(1, 0).ok());
+  CHECK(s->step(std::span(*kept).subspan(0, F), curve.at(0.0), out).ok());
+}

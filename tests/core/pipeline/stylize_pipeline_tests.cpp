@@ -219,6 +219,38 @@ TEST_CASE("StylizePipeline: every input frame at the input's rate, 24 to 120 fps
   }
 }
 
+TEST_CASE("StylizePipeline: the prepared input shares the stylizer's buffers; release frees them") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  const PipelineSettings settings = settings_for(*stylizer, "elderly", 0.8f);
+  // Longer than one decoding piece (2048 model frames), at another rate than the model's.
+  const Clip input = walker(2600 * 2, 60.0);
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  const std::shared_ptr<const PreparedInput> prepared = pipeline.prepared_input();
+  CHECK(prepared->features.get() == stylizer->shared_prepared_features().get());
+  CHECK(prepared->model_clip.get() == stylizer->shared_prepared_model_clip().get());
+  CHECK(prepared->input.get() == stylizer->shared_prepared_input().get());
+  Result<Clip> out = pipeline.run(settings);
+  REQUIRE(out.ok());
+  CHECK(out->num_frames() == input.num_frames());
+  // The pieces join without a seam: the same as the online stream frame by frame.
+  PipelineSettings online = settings;
+  online.online = true;
+  Result<Clip> streamed = pipeline.run(online);
+  REQUIRE(streamed.ok());
+  CHECK(test::max_joint_distance_m(*out, *streamed) < 1e-3f);
+
+  pipeline.release();
+  CHECK_FALSE(pipeline.prepared());
+  CHECK_FALSE(stylizer->prepared());
+  CHECK(pipeline.model_result().num_frames() == 0);
+  CHECK_THAT(pipeline.run(settings).error(), Catch::Contains("prepare"));
+  // What a holder kept (the editor's online stream) is still whole.
+  CHECK(prepared->features->size() ==
+        static_cast<size_t>(prepared->num_model_frames()) * stylizer->layout().frame_dim());
+}
+
 TEST_CASE("StylizePipeline: online equals whole clip, undriven joints keep the input animation") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
