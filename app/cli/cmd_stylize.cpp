@@ -236,12 +236,14 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
   std::printf(
       "%s -> %s: %s from %s (%s), alpha %g%s%s, %d frames at %g fps, %s, %s\n", in_path.c_str(),
       out_path->c_str(), style_name->c_str(), styles[chosen_labels.style].c_str(),
-      stylizer.contents()[chosen_labels.content].c_str(), alpha, args.has("alpha-curve") ? " (curve)" : "",
+      stylizer.contents()[chosen_labels.content].c_str(), alpha,
+      args.has("alpha-curve") ? " (curve)" : "",
       curve.target.style_b >= 0 ? (" mixed with " + styles[curve.target.style_b]).c_str() : "",
       result->num_frames(), result->fps, online ? "online" : "whole clip",
       args.has("torch") ? "LibTorch" : "fast path");
   std::printf("input labels: style %s (%s), content %s (%s)\n", styles[chosen_labels.style].c_str(),
-              chosen_labels.style_source_text().c_str(), stylizer.contents()[chosen_labels.content].c_str(),
+              chosen_labels.style_source_text().c_str(),
+              stylizer.contents()[chosen_labels.content].c_str(),
               chosen_labels.content_source_text().c_str());
   if (feet.on_source_skeleton) {
     std::printf("foot slide while planted (cm/s): input %.2f, output %.2f%s\n",

@@ -112,7 +112,7 @@ struct Stylizer::Impl {
   // Whole-clip state.
   bool prepared = false;
   int input_style = -1, content = -1;
-  std::shared_ptr<const Clip> input;  // as given (shared with the pipeline)
+  std::shared_ptr<const Clip> input;       // as given (shared with the pipeline)
   std::shared_ptr<const Clip> model_clip;  // on the model skeleton at fps() (shared too)
   Clip resampled_input, last_model_clip;
   bool resampled = false;  // the input is not at the model's rate: resampled_input holds it
@@ -120,11 +120,11 @@ struct Stylizer::Impl {
   std::optional<Retargeter> retargeter;
   ClipFeatures features;  // its frames live in `frames` (shared with the pipeline)
   std::shared_ptr<std::vector<float>> frames;  // raw frame vectors, T * frame_dim
-  std::vector<float> neutral_out;       // T * latent
-  std::vector<float> branches_out;      // branch * T * latent
-  std::vector<float> frame_weights;     // T * num_styles, scratch
-  std::vector<float> stylized;          // T * frame_dim, scratch
-  std::vector<float> stylized_z_prime;  // T * latent, scratch
+  std::vector<float> neutral_out;              // T * latent
+  std::vector<float> branches_out;             // branch * T * latent
+  std::vector<float> frame_weights;            // T * num_styles, scratch
+  std::vector<float> stylized;                 // T * frame_dim, scratch
+  std::vector<float> stylized_z_prime;         // T * latent, scratch
 
   explicit Impl(std::shared_ptr<const StylizerModel> m)
       : model(std::move(m)), file(model->file()), fast(model->weights()), generator(&fast) {
@@ -380,8 +380,8 @@ void Stylizer::release_prepared() {
   m.retargeter.reset();
   m.features = ClipFeatures{};
   m.frames.reset();
-  for (std::vector<float>* v : {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.stylized,
-                                &m.stylized_z_prime}) {
+  for (std::vector<float>* v :
+       {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.stylized, &m.stylized_z_prime}) {
     std::vector<float>().swap(*v);
   }
 }
@@ -426,7 +426,8 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
 }
 
 Status Stylizer::stylize_features(const StyleCurve& curve, std::span<float> out) {
-  if (prepared() && out.size() != static_cast<size_t>(prepared_num_frames()) * layout().frame_dim()) {
+  if (prepared() &&
+      out.size() != static_cast<size_t>(prepared_num_frames()) * layout().frame_dim()) {
     return Error{"stylizer: output buffer of " + std::to_string(out.size()) + " floats, expected " +
                  std::to_string(static_cast<size_t>(prepared_num_frames()) * layout().frame_dim())};
   }

@@ -151,7 +151,7 @@ class Stylizer {
   // missing joints), on fewer than 2 frames, or bad indices.
   Status prepare(const Clip& input, int input_style, int content, const JointMap* map = nullptr);
   bool prepared() const;
-  int prepared_num_frames() const;          // frames at fps()
+  int prepared_num_frames() const;  // frames at fps()
   // The input as given (read-only, shared: the pipeline keeps it without a copy).
   std::shared_ptr<const Clip> shared_prepared_input() const;
   const Clip& prepared_model_clip() const;  // the input on the model skeleton, at fps()

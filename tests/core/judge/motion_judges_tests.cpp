@@ -196,7 +196,17 @@ TEST_CASE("Motion judges are deterministic for a seed", "[motion_judges]") {
   const TakeSet train = make_takes(100, 6), held = make_takes(500, 2);
   Result<MotionJudges> again = MotionJudges::train(train.takes, held.takes, small_options());
   REQUIRE(again);
-  CHECK(again->serialize() == trained().serialize());
+  // Everything but the summary line, which states how many seconds training took.
+  auto without_summary = [](const std::string& text) {
+    std::string out;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("summary ", 0) != 0) out += line + "\n";
+    }
+    return out;
+  };
+  CHECK(without_summary(again->serialize()) == without_summary(trained().serialize()));
+  CHECK(without_summary(again->serialize()).size() > 1000);
 }
 
 TEST_CASE("Motion judges call a clip unlike their training data uncertain", "[motion_judges]") {

@@ -201,7 +201,7 @@ TEST_CASE("Streams on one shared model are independent and equal to separate loa
   CHECK(max_abs_diff(out_a, out_b) > 1e-3f);
 }
 
-TEST_CASE("Decoding a prepared clip in pieces equals decoding it whole; release frees it") {
+TEST_CASE("Decoding a prepared clip in pieces equals decoding it whole, and release frees it") {
   std::unique_ptr<Stylizer> s = load_tiny();
   REQUIRE(s->prepare(test::walking_fixture(50), 1, 0).ok());
   const int F = s->layout().frame_dim(), T = s->prepared_num_frames();

@@ -219,7 +219,8 @@ TEST_CASE("StylizePipeline: every input frame at the input's rate, 24 to 120 fps
   }
 }
 
-TEST_CASE("StylizePipeline: the prepared input shares the stylizer's buffers; release frees them") {
+TEST_CASE(
+    "StylizePipeline: the prepared input shares the stylizer's buffers, and release frees them") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
   StylizePipeline pipeline(*stylizer);
