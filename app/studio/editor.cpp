@@ -121,7 +121,10 @@ Status Editor::init(const EditorOptions& options) {
     script_ = std::move(script).value();
   }
 
+  // --model, then $STYLEERD_MODEL (as for the CLI), then the last session's, then the
+  // default beside the executable.
   std::string model = options.model_path;
+  if (model.empty()) model = model_path_from_environment();
   if (model.empty()) model = state_.settings.model_path;
   if (model.empty()) {
     model = find_beside_executable(options.executable_path, "assets/models/styleerd_default.model",

@@ -25,7 +25,8 @@ void print_usage() {
       "usage: styleerd-studio [--script FILE] [--model FILE] [--status FILE] [FILE...]\n"
       "  FILE            motion files to open (.bvh, .gltf, .glb); none: the demo walk\n"
       "  --script FILE   drive the editor with a script (see app/studio/script.h), then quit\n"
-      "  --model FILE    the model to load instead of assets/models/styleerd_default.model\n"
+      "  --model FILE    the model to load instead of $STYLEERD_MODEL or\n"
+      "                  assets/models/styleerd_default.model\n"
       "  --status FILE   write a JSON status (layout, model, counts) when quitting\n");
 }
 

@@ -103,6 +103,9 @@ struct StylizeOptions {
 // The model a command or the editor loads when given none: $STYLEERD_MODEL when set, else
 // assets/models/styleerd_default.model in the source tree this was built from.
 std::string default_model_path();
+// $STYLEERD_MODEL, or "" when it is unset or empty (the editor tries it before its own
+// search beside the executable).
+std::string model_path_from_environment();
 
 class Stylizer {
  public:

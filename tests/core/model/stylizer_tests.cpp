@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 
 #include "core/motion/forward_kinematics.h"
@@ -236,4 +237,23 @@ TEST_CASE("Decoding a prepared clip in pieces equals decoding it whole, and rele
   std::vector<float> out(static_cast<size_t>(F));
   REQUIRE(s->reset(1, 0).ok());
   CHECK(s->step(std::span(*kept).subspan(0, F), curve.at(0.0), out).ok());
+}
+
+TEST_CASE("The model lookup: $STYLEERD_MODEL first, else the built-in default") {
+  const char* saved = std::getenv("STYLEERD_MODEL");
+  const std::string kept = saved ? saved : "";
+  ::unsetenv("STYLEERD_MODEL");
+  CHECK(model_path_from_environment().empty());
+  CHECK_THAT(default_model_path(), Catch::EndsWith("assets/models/styleerd_default.model"));
+  ::setenv("STYLEERD_MODEL", "", 1);
+  CHECK(model_path_from_environment().empty());
+  CHECK_THAT(default_model_path(), Catch::EndsWith("styleerd_default.model"));
+  ::setenv("STYLEERD_MODEL", "/models/mine.model", 1);
+  CHECK(model_path_from_environment() == "/models/mine.model");
+  CHECK(default_model_path() == "/models/mine.model");
+  if (saved) {
+    ::setenv("STYLEERD_MODEL", kept.c_str(), 1);
+  } else {
+    ::unsetenv("STYLEERD_MODEL");
+  }
 }
