@@ -54,9 +54,26 @@ std::string Clip::validate() const {
              std::to_string(i / n) + " is not a unit quaternion";
     }
   }
+  const auto finite = [](const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
   for (const glm::vec3& t : root_translations) {
-    if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z)) {
-      return "root translation is not finite";
+    if (!finite(t)) return "root translation is not finite";
+  }
+  // A reader can make these from finite keys: a CUBICSPLINE with huge tangents overflows.
+  const auto not_finite = [&](const char* what, size_t i) {
+    return std::string(what) + " of joint '" + printable_text(skeleton.names[i % n]) +
+           "' at frame " + std::to_string(i / n) + " is not finite";
+  };
+  for (size_t i = 0; i < local_translations.size(); ++i) {
+    if (!finite(local_translations[i])) return not_finite("translation", i);
+  }
+  for (size_t i = 0; i < local_scales.size(); ++i) {
+    if (!finite(local_scales[i])) return not_finite("scale", i);
+  }
+  for (size_t j = 0; j < n; ++j) {
+    if (!finite(skeleton.rest_offsets[j]) || !finite(skeleton.rest_scales[j])) {
+      return "the rest pose of joint '" + printable_text(skeleton.names[j]) + "' is not finite";
     }
   }
   return {};

@@ -82,8 +82,8 @@ struct Clip {
   glm::vec3 translation(int frame, int joint) const;
   glm::vec3 scale(int frame, int joint) const;
 
-  // An empty string when sizes agree and every rotation is finite and unit length (1e-3),
-  // otherwise what is wrong.
+  // An empty string when sizes agree, every rotation is finite and unit length (1e-3) and
+  // every translation, scale and rest offset is finite, otherwise what is wrong.
   std::string validate() const;
 };
 

@@ -1,5 +1,8 @@
 #include "core/motion/clip.h"
 
+#include <cmath>
+#include <limits>
+
 #include <catch2/catch.hpp>
 
 using namespace styleerd;
@@ -33,6 +36,25 @@ TEST_CASE("Clip validate catches mismatched sizes and bad rotations", "[clip]") 
   Clip bad_translations = clip;
   bad_translations.local_translations.resize(1);
   CHECK_FALSE(bad_translations.validate().empty());
+}
+
+TEST_CASE("Clip validate catches translations, scales and rest offsets that are not finite",
+          "[clip][untrusted]") {
+  Clip clip = two_joint_clip(3);
+  clip.local_translations.assign(6, glm::vec3(0, 1, 0));
+  clip.local_scales.assign(6, glm::vec3(1));
+  REQUIRE(clip.validate().empty());
+  Clip bad = clip;
+  bad.local_translations[5].x = std::numeric_limits<float>::infinity();
+  CHECK(bad.validate() ==
+        "translation of joint '" + clip.skeleton.names[1] + "' at frame 2 is not finite");
+  bad = clip;
+  bad.local_scales[2].z = std::nanf("");
+  CHECK(bad.validate() ==
+        "scale of joint '" + clip.skeleton.names[0] + "' at frame 1 is not finite");
+  bad = clip;
+  bad.skeleton.rest_offsets[1].y = -std::numeric_limits<float>::infinity();
+  CHECK(bad.validate() == "the rest pose of joint '" + clip.skeleton.names[1] + "' is not finite");
 }
 
 TEST_CASE("Clip resize and translation fallbacks", "[clip]") {

@@ -263,6 +263,32 @@ TEST_CASE("glTF reader and writer: an image outside the folder is left out with 
   CHECK(contains_secret(out));
 }
 
+// Found by fuzz_gltf: finite keys of a CUBICSPLINE whose tangents, scaled by a long key
+// interval, overflow a float gave an infinite translation; the clip was accepted, and the file
+// our writer made from it did not read back ("value of key 1 is not finite").
+TEST_CASE("glTF reader: a spline that overflows between finite keys is an error",
+          "[gltf][untrusted]") {
+  const fs::path dir = temp_dir("gltf-spline-overflow");
+  // Times 0 and 10 s; per key: in-tangent, value, out-tangent (VEC3). 10 x 3e38 is infinite.
+  const float data[] = {0, 10, 0, 0, 0, 0, 0, 0, 3e38f, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  {
+    std::ofstream bin(dir / "spline.bin", std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(data), sizeof(data));
+  }
+  const std::string path = (dir / "spline.gltf").string();
+  REQUIRE(write_file_atomically(path, R"({"asset": {"version": "2.0"},
+    "nodes": [{"name": "root", "children": [1]}, {"name": "spine"}],
+    "buffers": [{"byteLength": 80, "uri": "spline.bin"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 72}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [10]},
+      {"bufferView": 1, "componentType": 5126, "count": 6, "type": "VEC3"}],
+    "animations": [{"samplers": [{"input": 0, "output": 1, "interpolation": "CUBICSPLINE"}],
+      "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]}]})")
+              .ok());
+  CHECK(read_error(path) == path + ": translation of joint 'spine' at frame 1 is not finite");
+}
+
 TEST_CASE("glTF reader: deep nesting, huge node counts and FIFOs are refused, never a crash",
           "[gltf][untrusted]") {
   const fs::path dir = temp_dir("gltf-limits");
