@@ -32,6 +32,11 @@ add_library(fuzz_readers STATIC
   ${ROOT}/core/model/model_file.cpp
   ${ROOT}/core/model/model_weights.cpp
   ${ROOT}/core/model/features.cpp
+  # The alpha-curve parser (StyleCurve, stylizer.h) and what stylizer.cpp needs to link.
+  ${ROOT}/core/model/stylizer.cpp
+  ${ROOT}/core/model/stylizer_model.cpp
+  ${ROOT}/core/model/fast_generator.cpp
+  ${ROOT}/core/model/clip_labels.cpp
   ${ROOT}/app/studio/script.cpp
   tinygltf_impl.cpp)
 target_include_directories(fuzz_readers PUBLIC ${ROOT})
@@ -45,7 +50,7 @@ target_compile_options(fuzz_readers PUBLIC ${SANITIZERS} -fsanitize=fuzzer-no-li
   -fno-omit-frame-pointer -g -O1 -Wall -Wextra)
 target_link_options(fuzz_readers PUBLIC ${SANITIZERS})
 
-foreach(target bvh gltf model_file joint_map script motion_judges)
+foreach(target bvh gltf model_file joint_map script motion_judges alpha_curve)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE fuzz_readers)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
