@@ -39,6 +39,9 @@ struct ByteReader {
       failed = true;
       return false;
     }
+    // A tensor with a zero dimension has no values, and its empty vector's data() may be
+    // null, which memcpy must not get even for 0 bytes (UBSan, fuzz_model_file).
+    if (n == 0) return true;
     std::memcpy(dst, bytes.data() + pos, n);
     pos += n;
     return true;

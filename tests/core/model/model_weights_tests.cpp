@@ -72,6 +72,18 @@ TEST_CASE("Weights: malformed bytes are errors naming the file, never a crash") 
              Catch::Contains("unexpected bytes"));
 }
 
+// Found by fuzz_model_file (UBSan: memcpy from a null pointer): a tensor with a zero
+// dimension holds no values; it reads as an empty tensor.
+TEST_CASE("Weights: a tensor with a zero dimension reads as an empty one") {
+  Result<std::vector<NamedTensor>> r = parse_weights(one_tensor("empty", {0, 3}, 0), "m.model");
+  INFO(r.error());
+  REQUIRE(r.ok());
+  REQUIRE(r->size() == 1);
+  CHECK((*r)[0].name == "empty");
+  CHECK((*r)[0].sizes == std::vector<int64_t>{0, 3});
+  CHECK((*r)[0].values.empty());
+}
+
 TEST_CASE("Weights: the fast layout needs every parameter once with its shape") {
   ModelFile file = test::model_file_fixture();
   const std::vector<NamedTensor> shapes = generator_parameter_shapes(file);
