@@ -1,6 +1,7 @@
 #include "core/model/model_file.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -24,6 +25,25 @@ constexpr uint64_t kMaxMetadataBytes = 64ull << 20;
 int index_of(const std::vector<std::string>& values, const std::string& value) {
   const auto it = std::find(values.begin(), values.end(), value);
   return it == values.end() ? -1 : static_cast<int>(it - values.begin());
+}
+
+// An integer from metadata: a JSON integer within int's range. nlohmann's get<int>() converts
+// a float such as 4.07e25 with a cast that is undefined behaviour (UBSan, fuzz_model_file).
+int to_int(const json& v, const std::string& what) {
+  if (!v.is_number_integer()) throw std::runtime_error(what + " must be an integer");
+  if (v.is_number_unsigned() ? v.get<uint64_t>() > static_cast<uint64_t>(INT_MAX)
+                             : (v.get<int64_t>() < INT_MIN || v.get<int64_t>() > INT_MAX)) {
+    throw std::runtime_error(what + " is out of range");
+  }
+  return static_cast<int>(v.get<int64_t>());
+}
+
+std::vector<int> to_ints(const json& v, const std::string& what) {
+  if (!v.is_array()) throw std::runtime_error(what + " must be a list of integers");
+  std::vector<int> out;
+  out.reserve(v.size());
+  for (const json& e : v) out.push_back(to_int(e, what));
+  return out;
 }
 
 json to_json(const ModelFile& file) {
@@ -64,7 +84,7 @@ void from_json(const json& j, ModelFile& file) {
   file.neutral_style = j.at("neutral_style").get<std::string>();
   const json& s = j.at("skeleton");
   const auto names = s.at("names").get<std::vector<std::string>>();
-  const auto parents = s.at("parents").get<std::vector<int>>();
+  const auto parents = to_ints(s.at("parents"), "skeleton parents");
   const auto offsets = s.at("rest_offsets_m").get<std::vector<std::vector<float>>>();
   if (parents.size() != names.size() || offsets.size() != names.size()) {
     throw std::runtime_error("skeleton names, parents and offsets differ in count");
@@ -78,8 +98,8 @@ void from_json(const json& j, ModelFile& file) {
     }
     file.skeleton.add_joint(names[i], parent, {offsets[i][0], offsets[i][1], offsets[i][2]});
   }
-  file.layout.num_joints = j.at("num_joints").get<int>();
-  if (j.at("frame_dim").get<int>() != file.layout.frame_dim()) {
+  file.layout.num_joints = to_int(j.at("num_joints"), "num_joints");
+  if (to_int(j.at("frame_dim"), "frame_dim") != file.layout.frame_dim()) {
     throw std::runtime_error("frame_dim does not match the feature layout of " +
                              std::to_string(file.layout.num_joints) + " joints");
   }
@@ -87,12 +107,12 @@ void from_json(const json& j, ModelFile& file) {
   file.normalizer.mean = j.at("normalizer").at("mean").get<std::vector<float>>();
   file.normalizer.std = j.at("normalizer").at("std").get<std::vector<float>>();
   const json& n = j.at("network");
-  file.network.latent_dim = n.at("latent_dim").get<int>();
-  file.network.encoder_hidden = n.at("encoder_hidden").get<int>();
-  file.network.lstm_hidden = n.at("lstm_hidden").get<int>();
-  file.network.neutral_layers = n.at("neutral_layers").get<int>();
-  file.network.style_layers = n.at("style_layers").get<int>();
-  file.network.decoder_hidden = n.at("decoder_hidden").get<std::vector<int>>();
+  file.network.latent_dim = to_int(n.at("latent_dim"), "latent_dim");
+  file.network.encoder_hidden = to_int(n.at("encoder_hidden"), "encoder_hidden");
+  file.network.lstm_hidden = to_int(n.at("lstm_hidden"), "lstm_hidden");
+  file.network.neutral_layers = to_int(n.at("neutral_layers"), "neutral_layers");
+  file.network.style_layers = to_int(n.at("style_layers"), "style_layers");
+  file.network.decoder_hidden = to_ints(n.at("decoder_hidden"), "decoder_hidden");
   file.network.learned_initial_states = n.at("learned_initial_states").get<bool>();
   file.notes = j.value("notes", std::string());
 }

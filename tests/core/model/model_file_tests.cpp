@@ -191,3 +191,42 @@ TEST_CASE("Model file: save then load gives identical metadata and weights") {
 
 }  // namespace
 }  // namespace styleerd
+
+namespace styleerd {
+namespace {
+
+TEST_CASE("Model file: integers in the metadata that are floats or out of range are errors") {
+  // The metadata rewritten with `from` replaced by `to`, its length and checksum made right.
+  const std::string bytes = saved_model_bytes();
+  auto edited = [&](const std::string& from, const std::string& to) {
+    uint64_t size = 0;
+    std::memcpy(&size, bytes.data() + 12, sizeof(size));
+    std::string metadata = bytes.substr(20, size);
+    const size_t at = metadata.find(from);
+    REQUIRE(at != std::string::npos);
+    metadata.replace(at, from.size(), to);
+    std::string out = bytes.substr(0, 12);
+    const uint64_t new_size = metadata.size();
+    out.append(reinterpret_cast<const char*>(&new_size), sizeof(new_size));
+    out += metadata;
+    out += bytes.substr(20 + size);
+    return resealed(out);
+  };
+  const ModelFile fixture = test::model_file_fixture();
+  const std::string joints = "\"num_joints\":" + std::to_string(fixture.layout.num_joints);
+  for (const std::string& bad :
+       {std::string("\"num_joints\":4.07e25"), std::string("\"num_joints\":-4.07e25"),
+        std::string("\"num_joints\":99999999999"), std::string("\"num_joints\":2.5")}) {
+    INFO(bad);
+    Result<ModelFile> r = parse_model_file(edited(joints, bad), "ints.model");
+    REQUIRE_FALSE(r.ok());
+    CHECK_THAT(r.error(), Catch::Contains("ints.model") && Catch::Contains("num_joints"));
+  }
+  Result<ModelFile> layers =
+      parse_model_file(edited("\"decoder_hidden\":[", "\"decoder_hidden\":[1e30,"), "d.model");
+  REQUIRE_FALSE(layers.ok());
+  CHECK_THAT(layers.error(), Catch::Contains("decoder_hidden"));
+}
+
+}  // namespace
+}  // namespace styleerd
