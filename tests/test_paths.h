@@ -6,10 +6,12 @@
 //   need it call SKIP_WITHOUT_SHARED_DATA first, so the suite passes without it.
 #pragma once
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace styleerd::test {
 
@@ -27,6 +29,16 @@ inline std::filesystem::path temp_dir(const std::string& tag) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+// The names of every entry in a folder, sorted (a temporary file of an interrupted write
+// would show here).
+inline std::vector<std::string> file_names(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(dir))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 }  // namespace styleerd::test

@@ -8,6 +8,7 @@ add_library(styleerd_cli STATIC
   cmd_info.cpp
   cmd_convert.cpp
   cmd_stylize.cpp
+  cmd_stylize_batch.cpp
   cmd_map.cpp
   cmd_bench.cpp
 )

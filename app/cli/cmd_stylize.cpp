@@ -1,4 +1,5 @@
-// styleerd stylize IN -o OUT --style S: the Style-ERD transfer of one motion file.
+// styleerd stylize IN -o OUT --style S: the Style-ERD transfer of one motion file; with
+// several inputs, a folder or -o a folder, the batch form (cmd_stylize_batch.cpp).
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -7,6 +8,7 @@
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/motion_options.h"
+#include "app/cli/stylize_options.h"
 #include "core/io/joint_map_file.h"
 #include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
@@ -15,17 +17,22 @@
 
 namespace styleerd::cli {
 
-namespace {
-
-constexpr const char* kHelp =
+const char* const kStylizeHelp =
     "usage: styleerd stylize IN -o OUT --style S [options]\n"
+    "       styleerd stylize DIR_OR_FILES... -o OUT_DIR --style S [options]\n"
     "\n"
     "Stylizes a motion file (BVH, glTF, GLB; any humanoid skeleton) with a Style-ERD model\n"
     "and writes the result on the input's skeleton, format by OUT's extension, at the\n"
     "input's frame rate. Joints the model does not know (fingers, extra spine joints) keep\n"
     "their input animation.\n"
     "\n"
-    "  -o, --output OUT     the file to write\n"
+    "With several inputs, a folder (its .bvh, .gltf and .glb files), or -o naming an existing\n"
+    "folder, each input is written into OUT_DIR under its own name, on every core; one line\n"
+    "per file and a summary (written, failed, seconds, takes per second). The exit status is\n"
+    "1 when any file failed; a failed file leaves no output. Refused before any work: OUT_DIR\n"
+    "an existing file, two inputs that would write the same name, an output that is an input.\n"
+    "\n"
+    "  -o, --output OUT     the file to write (the folder, in the batch form)\n"
     "  --style S            target style (see the list the command prints on a bad name)\n"
     "  --alpha A            intensity, 0 = neutral .. 1 = full style (default 1)\n"
     "  --mix S2:W           mix a second style S2 with share W in [0, 1]\n"
@@ -33,7 +40,7 @@ constexpr const char* kHelp =
     "                       keys (overrides --alpha)\n"
     "  --map M.json         joint map {\"joints\": {\"<model joint>\": \"<input joint>\"}}\n"
     "                       overriding the automatic matching\n"
-    "  --save-map M.json    write the joint map that was used\n"
+    "  --save-map M.json    write the joint map that was used (one input only)\n"
     "  --input-style S      style of the input\n"
     "  --content C          content label of the input (walk, run, wave-left-hand, ...)\n"
     "                       Without these flags the labels come from the file name\n"
@@ -51,12 +58,14 @@ constexpr const char* kHelp =
     "  --animation I        which glTF animation to read (default 0)\n"
     "  --unit U             the BVH input's length unit: cm, m, mm, inch or metres per unit\n"
     "                       (default: guessed from the character's height)\n"
-    "  --model M            model file (default: $STYLEERD_MODEL or the built-in default)\n";
+    "  --model M            model file (default: $STYLEERD_MODEL or the built-in default)\n"
+    "batch form only:\n"
+    "  --ext E              write every output as E (bvh, gltf or glb; default: the input's)\n"
+    "  --recursive          read folders' subfolders too (outputs keep their subfolders)\n"
+    "  --jobs N             threads (default: every hardware thread); the summary's seconds\n"
+    "                       count from the first file to the last, not the model's loading\n";
 
-int usage_error(const std::string& message) {
-  std::fprintf(stderr, "styleerd stylize: %s\n\n%s", message.c_str(), kHelp);
-  return 2;
-}
+namespace {
 
 std::string vocabulary(const std::vector<std::string>& names) {
   std::string out;
@@ -64,8 +73,22 @@ std::string vocabulary(const std::vector<std::string>& names) {
   return out;
 }
 
-// The label detector stored beside the model (motion_judges.txt); none when it is absent, a
-// warning when it cannot be read.
+}  // namespace
+
+Args stylize_args(const std::vector<std::string>& argv) {
+  std::vector<std::string> expanded;
+  for (const std::string& a : argv) expanded.push_back(a == "-o" ? "--output" : a);
+  return Args(expanded,
+              {"output", "style", "alpha", "mix", "alpha-curve", "map", "save-map", "input-style",
+               "content", "animation", "unit", "model", "ext", "jobs"},
+              {"online", "no-foot-lock", "torch", "canonical-rest", "recursive"});
+}
+
+int stylize_usage_error(const std::string& message) {
+  std::fprintf(stderr, "styleerd stylize: %s\n\n%s", message.c_str(), kStylizeHelp);
+  return 2;
+}
+
 LabelDetector detector_beside(const std::string& model_path) {
   const std::string path = label_detector_path(model_path);
   if (!std::filesystem::is_regular_file(path)) return {};
@@ -77,54 +100,43 @@ LabelDetector detector_beside(const std::string& model_path) {
   return std::move(detector).value();
 }
 
-}  // namespace
+bool is_batch_request(const Args& args) {
+  if (args.positional().size() > 1) return true;
+  std::error_code ec;
+  if (args.positional().size() == 1 && std::filesystem::is_directory(args.positional()[0], ec))
+    return true;
+  const std::optional<std::string> out = args.value("output");
+  return out && (std::filesystem::is_directory(*out, ec) || out->ends_with('/'));
+}
 
-int run_stylize(const std::vector<std::string>& argv, const CliContext& context) {
-  std::vector<std::string> expanded;
-  for (const std::string& a : argv) expanded.push_back(a == "-o" ? "--output" : a);
-  Args args(expanded,
-            {"output", "style", "alpha", "mix", "alpha-curve", "map", "save-map", "input-style",
-             "content", "animation", "unit", "model"},
-            {"online", "no-foot-lock", "torch", "canonical-rest"});
-  if (args.has("help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  if (!args.ok()) return usage_error(args.error());
-  if (args.positional().size() != 1) return usage_error("expected one input file");
-  const std::optional<std::string> out_path = args.value("output");
-  if (!out_path) return usage_error("-o OUT is required");
-  const std::optional<std::string> style_name = args.value("style");
-  if (!style_name) return usage_error("--style is required");
+std::string parse_plain_flags(const Args& args, StylizeFlags& flags) {
+  flags.style_name = args.value_or("style", "");
   std::string error;
-  const double alpha = args.number_or("alpha", 1.0, &error);
-  ReadOptions read_options;
-  std::vector<std::string> warnings;
-  read_options.warnings = &warnings;
-  read_options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
-  apply_unit_option(args, &read_options, &error);
-  if (!error.empty()) return usage_error(error);
+  flags.alpha = args.number_or("alpha", 1.0, &error);
+  flags.read_options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
+  apply_unit_option(args, &flags.read_options, &error);
+  flags.model_path = args.value_or("model", default_model_path());
+  flags.online = args.has("online");
+  flags.foot_lock = !args.has("no-foot-lock");
+  flags.canonical_rest = args.has("canonical-rest");
+  flags.torch = args.has("torch");
+  return error;
+}
 
-  const std::string model_path = args.value_or("model", default_model_path());
-  Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(model_path);
-  if (!loaded) {
-    std::fprintf(stderr, "styleerd stylize: %s\n", loaded.error().c_str());
-    return 1;
+std::string use_torch_if_asked(const StylizeFlags& flags, const CliContext& context,
+                               Stylizer& stylizer) {
+  if (!flags.torch) return "";
+  if (context.torch_generator == nullptr) {
+    return "--torch needs the LibTorch tools (styleerd-train)";
   }
-  Stylizer& stylizer = **loaded;
-  if (args.has("torch")) {
-    if (context.torch_generator == nullptr) {
-      std::fprintf(stderr, "styleerd stylize: --torch needs the LibTorch tools (styleerd-train)\n");
-      return 1;
-    }
-    Result<std::unique_ptr<GeneratorBackend>> torch = context.torch_generator(stylizer.model());
-    if (!torch) {
-      std::fprintf(stderr, "styleerd stylize: %s\n", torch.error().c_str());
-      return 1;
-    }
-    stylizer.set_generator(std::move(torch).value());
-  }
+  Result<std::unique_ptr<GeneratorBackend>> torch = context.torch_generator(stylizer.model());
+  if (!torch) return torch.error();
+  stylizer.set_generator(std::move(torch).value());
+  return "";
+}
 
+int parse_model_flags(const Args& args, const Stylizer& stylizer, StylizeFlags& flags) {
+  std::string error;
   auto style_index = [&](const std::string& name, const char* flag) {
     const int i = stylizer.find_style(name);
     if (i < 0) {
@@ -133,8 +145,8 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     }
     return i;
   };
-  StyleCurve curve;
-  curve.target.style_a = style_index(*style_name, "--style");
+  StyleCurve& curve = flags.curve;
+  curve.target.style_a = style_index(flags.style_name, "--style");
   if (std::optional<std::string> mix = args.value("mix"); mix && error.empty()) {
     const size_t colon = mix->rfind(':');
     if (colon == std::string::npos) {
@@ -154,9 +166,7 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     }
   }
   // The input's labels: the flags, else the file name, else the detector (the pipeline).
-  const std::string& in_path = args.positional()[0];
-  LabelRequest labels;
-  labels.file_name = in_path;
+  LabelRequest& labels = flags.labels;
   if (std::optional<std::string> s = args.value("input-style"); s && error.empty()) {
     labels.style = style_index(*s, "--input-style");
   }
@@ -167,8 +177,8 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
               vocabulary(stylizer.contents()) + ")";
     }
   }
-  if (!error.empty()) return usage_error(error);
-  curve.keys = {{0.0, static_cast<float>(alpha)}};
+  if (!error.empty()) return stylize_usage_error(error);
+  curve.keys = {{0.0, static_cast<float>(flags.alpha)}};
   if (std::optional<std::string> f = args.value("alpha-curve")) {
     Result<std::vector<AlphaKey>> keys = StyleCurve::load_keys(*f);
     if (!keys) {
@@ -177,15 +187,60 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     }
     curve.keys = *keys;
   }
-  std::optional<JointMap> map;
   if (std::optional<std::string> m = args.value("map")) {
     Result<JointMap> loaded_map = read_joint_map(*m);
     if (!loaded_map) {
       std::fprintf(stderr, "styleerd stylize: %s\n", loaded_map.error().c_str());
       return 1;
     }
-    map = std::move(loaded_map).value();
+    flags.map = std::move(loaded_map).value();
   }
+  return 0;
+}
+
+int run_stylize(const std::vector<std::string>& argv, const CliContext& context) {
+  Args args = stylize_args(argv);
+  if (args.has("help")) {
+    std::fputs(kStylizeHelp, stdout);
+    return 0;
+  }
+  if (!args.ok()) return stylize_usage_error(args.error());
+  if (args.positional().empty()) return stylize_usage_error("expected an input file or folder");
+  const std::optional<std::string> out_path = args.value("output");
+  if (!out_path) return stylize_usage_error("-o OUT is required");
+  const std::optional<std::string> style_name = args.value("style");
+  if (!style_name) return stylize_usage_error("--style is required");
+  StylizeFlags flags;
+  if (std::string error = parse_plain_flags(args, flags); !error.empty())
+    return stylize_usage_error(error);
+  if (is_batch_request(args)) return run_stylize_batch(args, std::move(flags), context);
+  for (const char* batch_only : {"ext", "jobs", "recursive"}) {
+    if (args.has(batch_only)) {
+      return stylize_usage_error(std::string("--") + batch_only +
+                                 " applies to a batch (several inputs, a folder, or -o a folder)");
+    }
+  }
+  std::vector<std::string> warnings;
+  flags.read_options.warnings = &warnings;
+
+  Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(flags.model_path);
+  if (!loaded) {
+    std::fprintf(stderr, "styleerd stylize: %s\n", loaded.error().c_str());
+    return 1;
+  }
+  Stylizer& stylizer = **loaded;
+  if (std::string error = use_torch_if_asked(flags, context, stylizer); !error.empty()) {
+    std::fprintf(stderr, "styleerd stylize: %s\n", error.c_str());
+    return 1;
+  }
+  if (int code = parse_model_flags(args, stylizer, flags); code != 0) return code;
+  const StyleCurve& curve = flags.curve;
+  const double alpha = flags.alpha;
+  const std::string& in_path = args.positional()[0];
+  LabelRequest labels = flags.labels;
+  labels.file_name = in_path;
+  const std::optional<JointMap>& map = flags.map;
+  const ReadOptions& read_options = flags.read_options;
 
   Result<Clip> input = read_motion(in_path, read_options);
   if (!input) {
@@ -197,8 +252,8 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     std::fprintf(stderr, "styleerd stylize: %s\n", none.c_str());
     return 1;
   }
-  StylizePipeline pipeline(stylizer, detector_beside(model_path));
-  if (args.has("canonical-rest")) pipeline.set_canonical_pose(canonical_pose(model_path));
+  StylizePipeline pipeline(stylizer, detector_beside(flags.model_path));
+  if (args.has("canonical-rest")) pipeline.set_canonical_pose(canonical_pose(flags.model_path));
   if (Status s = pipeline.prepare(*input, labels, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;

@@ -18,6 +18,11 @@ std::string file_extension(const std::string& path) {
   return ext;
 }
 
+bool is_motion_file(const std::string& path) {
+  const std::string ext = file_extension(path);
+  return ext == ".bvh" || ext == ".gltf" || ext == ".glb";
+}
+
 Result<Clip> read_motion(const std::string& path, const ReadOptions& options) {
   const std::string ext = file_extension(path);
   if (ext == ".bvh") return BvhReader::read_file(path, options);

@@ -43,5 +43,7 @@ Status write_motion(const Clip& clip, const std::string& path);
 
 // Lower-case extension with the dot (".bvh"), or "" when there is none.
 std::string file_extension(const std::string& path);
+// True for the extensions read_motion and write_motion know: .bvh, .gltf, .glb (any case).
+bool is_motion_file(const std::string& path);
 
 }  // namespace styleerd

@@ -5,6 +5,7 @@ styleerd_add_test(app_cli_tests
     cli/cmd_info_tests.cpp
     cli/cmd_convert_tests.cpp
     cli/cmd_stylize_tests.cpp
+    cli/cmd_stylize_batch_tests.cpp
     cli/cmd_map_tests.cpp
     cli/cmd_train_tests.cpp
   LIBS styleerd_core)

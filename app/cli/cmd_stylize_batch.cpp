@@ -1,0 +1,156 @@
+// styleerd stylize DIR_OR_FILES... -o OUT_DIR --style S: many takes at once, one thread per
+// core, every thread a Stylizer and a StylizePipeline on one shared StylizerModel.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/cli/motion_options.h"
+#include "app/cli/stylize_options.h"
+#include "core/model/stylizer_model.h"
+#include "core/pipeline/batch_plan.h"
+#include "core/pipeline/batch_runner.h"
+
+namespace styleerd::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// One input stylized into its output; `line` is what the command prints for it.
+Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& stylizer,
+                    StylizePipeline& pipeline, std::string& line) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> warnings;
+  ReadOptions read_options = flags.read_options;
+  read_options.warnings = &warnings;
+  Result<Clip> input = read_motion(item.input, read_options);
+  for (const std::string& w : warnings) line += "warning: " + w + "\n";
+  if (!input) return Error{input.error()};
+  if (const std::string none = missing_animation(*input, item.input); !none.empty())
+    return Error{none};
+  LabelRequest labels = flags.labels;
+  labels.file_name = item.input;
+  if (Status s = pipeline.prepare(*input, labels, flags.map ? &*flags.map : nullptr); !s) return s;
+  const InputLabels chosen = pipeline.labels();
+  Result<Clip> result =
+      pipeline.run({.curve = flags.curve, .online = flags.online, .foot_lock = flags.foot_lock});
+  pipeline.release();
+  *input = Clip{};
+  if (!result) return Error{result.error()};
+  std::error_code ec;
+  const fs::path folder = fs::path(item.output).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder, ec) && !fs::create_directories(folder, ec)) {
+    return Error{folder.string() + ": cannot create the folder: " + ec.message()};
+  }
+  if (Status s = write_motion(*result, item.output); !s) return s;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char text[160];
+  std::snprintf(text, sizeof text, ": from %s %s, %d frames at %g fps, %.2f s",
+                stylizer.styles()[chosen.style].c_str(),
+                stylizer.contents()[chosen.content].c_str(), result->num_frames(), result->fps,
+                seconds);
+  line += "ok     " + item.input + " -> " + item.output + text;
+  return Status::Ok();
+}
+
+}  // namespace
+
+int run_stylize_batch(const Args& args, StylizeFlags flags, const CliContext& context) {
+  if (args.has("save-map")) {
+    return stylize_usage_error("--save-map writes the map of one input; give one input file");
+  }
+  std::string ext;
+  if (std::optional<std::string> e = args.value("ext")) {
+    Result<std::string> parsed = parse_motion_extension(*e);
+    if (!parsed) return stylize_usage_error("--ext: " + parsed.error());
+    ext = *parsed;
+  }
+  int threads = default_batch_threads();
+  if (args.has("jobs")) {
+    std::string error;
+    const double jobs = args.number_or("jobs", 0, &error);
+    if (!error.empty()) return stylize_usage_error(error);
+    if (!(jobs >= 1 && jobs <= 1024 && std::floor(jobs) == jobs)) {
+      return stylize_usage_error("--jobs: '" + *args.value("jobs") +
+                                 "' is not a thread count (a whole number from 1 to 1024)");
+    }
+    threads = static_cast<int>(jobs);
+  }
+  const std::string out_dir = *args.value("output");
+  Result<std::vector<BatchSource>> sources =
+      expand_batch_inputs(args.positional(), args.has("recursive"));
+  if (!sources) {
+    std::fprintf(stderr, "styleerd stylize: %s\n", sources.error().c_str());
+    return 1;
+  }
+  Result<std::vector<BatchItem>> items = plan_batch_outputs(*sources, out_dir, ext);
+  if (!items) {
+    std::fprintf(stderr, "styleerd stylize: %s\n", items.error().c_str());
+    return 1;
+  }
+
+  Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(flags.model_path);
+  if (!model) {
+    std::fprintf(stderr, "styleerd stylize: %s\n", model.error().c_str());
+    return 1;
+  }
+  {
+    // The names the flags give are checked once, before any thread starts.
+    Stylizer probe(*model);
+    if (int code = parse_model_flags(args, probe, flags); code != 0) return code;
+  }
+  std::error_code ec;
+  if (!fs::is_directory(out_dir, ec) && !fs::create_directories(out_dir, ec)) {
+    std::fprintf(stderr, "styleerd stylize: %s: cannot create the folder: %s\n", out_dir.c_str(),
+                 ec.message().c_str());
+    return 1;
+  }
+  const LabelDetector detector = detector_beside(flags.model_path);
+  const std::vector<glm::quat> canonical =
+      flags.canonical_rest ? canonical_pose(flags.model_path) : std::vector<glm::quat>{};
+  std::vector<std::string> lines(items->size());
+
+  const auto start = std::chrono::steady_clock::now();
+  auto make_work = [&]() -> BatchWork {
+    // Each thread's stream on the shared model; what they share is read-only.
+    auto stylizer = std::make_shared<Stylizer>(*model);
+    std::string error = use_torch_if_asked(flags, context, *stylizer);
+    if (!error.empty()) {
+      return [error](size_t) -> Status { return Error{error}; };
+    }
+    auto pipeline = std::make_shared<StylizePipeline>(*stylizer, detector);
+    if (!canonical.empty()) pipeline->set_canonical_pose(canonical);
+    return [&, stylizer, pipeline](size_t i) -> Status {
+      return stylize_item((*items)[i], flags, *stylizer, *pipeline, lines[i]);
+    };
+  };
+  auto done = [&](size_t i, const Status& status) {
+    const BatchItem& item = (*items)[i];
+    if (status) {
+      std::printf("%s\n", lines[i].c_str());
+      std::fflush(stdout);
+    } else {
+      // The message names the file; the line starts with it too, for grep.
+      std::fprintf(stderr, "%sfailed %s: %s\n", lines[i].c_str(), item.input.c_str(),
+                   status.error().c_str());
+      std::fflush(stderr);
+    }
+  };
+  const BatchCounts counts = run_batch(items->size(), threads, make_work, done);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int used = static_cast<int>(std::min<size_t>(static_cast<size_t>(threads), items->size()));
+  std::printf("%zu written, %zu failed, %.2f s, %.2f takes/s (%d thread%s, %s, %s)\n",
+              counts.done - counts.failed, counts.failed, seconds,
+              seconds > 0 ? static_cast<double>(counts.done) / seconds : 0.0, used,
+              used == 1 ? "" : "s", flags.online ? "online" : "whole clip",
+              flags.torch ? "LibTorch" : "fast path");
+  return counts.failed > 0 ? 1 : 0;
+}
+
+}  // namespace styleerd::cli
