@@ -11,6 +11,8 @@ add_library(styleerd_studio_core STATIC
   job_queue.cpp
   stylize_settings.cpp
   undo_history.cpp
+  clip_bin.cpp
+  batch_export.cpp
 )
 target_include_directories(styleerd_studio_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_studio_core
@@ -24,6 +26,7 @@ add_executable(styleerd-studio
   editor_render.cpp
   editor_script.cpp
   editor_undo.cpp
+  editor_bin.cpp
   panels/panels.cpp
   panels/menu_bar.cpp
   panels/keyboard_shortcuts.cpp
@@ -34,6 +37,7 @@ add_executable(styleerd-studio
   panels/file_browser_panel.cpp
   panels/export_panel.cpp
   panels/messages_panel.cpp
+  panels/clip_bin_panel.cpp
 )
 target_link_libraries(styleerd-studio PRIVATE
   styleerd_studio_core styleerd_render imgui_backends styleerd_warnings

@@ -7,6 +7,7 @@
 #include "app/studio/demo_walk.h"
 #include "core/io/motion_file.h"
 #include "core/model/clip_labels.h"
+#include "core/pipeline/batch_plan.h"
 #include "render/shader_program.h"
 
 namespace styleerd::studio {
@@ -33,11 +34,6 @@ std::string find_beside_executable(const std::string& executable_path, const std
       return candidate.string();
   }
   return "";
-}
-
-bool is_motion_file(const fs::path& p) {
-  const std::string ext = file_extension(p.string());
-  return ext == ".bvh" || ext == ".gltf" || ext == ".glb";
 }
 
 }  // namespace
@@ -170,6 +166,7 @@ void Editor::begin_frame(double dt_seconds) {
     state_.camera.target.z = root.z;
   }
   if (frame_export_.active) continue_frame_export();
+  poll_export_all();
   step_script();
 
   // Render rate over the last second.
@@ -208,6 +205,10 @@ void Editor::process_requests() {
     state_.requests.screenshot = r.screenshot;  // taken in end_frame, after ImGui drew
   }
   if (r.frame_camera) frame_camera();
+  if (r.select_take >= 0) switch_take(r.select_take);
+  if (r.remove_take >= 0) remove_take(r.remove_take);
+  if (r.export_all_dir) export_all(*r.export_all_dir, r.export_all_extension);
+  if (r.cancel_export) batch_export_.cancel();
   if (r.cancel_export && frame_export_.active) {
     // Frames already handed to the worker are finished; none is started after this.
     frame_export_.end = frame_export_.next;
@@ -244,6 +245,23 @@ void Editor::drop_files(const std::vector<std::string>& paths) {
 }
 
 void Editor::open_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    // A folder (dropped, or from the file browser): every motion file in it, by name.
+    Result<std::vector<BatchSource>> files = expand_batch_inputs({path}, false);
+    if (!files) {
+      state_.error("Cannot open " + files.error());
+      ++script_failures_;
+      return;
+    }
+    for (const BatchSource& f : *files) open_file(f.path);
+    return;
+  }
+  // A take already in the bin is switched to, not read again.
+  if (const int open = state_.bin.find(path, fs::path(path).stem().string()); open >= 0) {
+    switch_take(open);
+    return;
+  }
   state_.loading = true;
   ++pending_jobs_;
   jobs_.submit([this, path] {
@@ -281,12 +299,28 @@ void Editor::open_file(const std::string& path) {
 }
 
 void Editor::open_demo() {
+  if (const int open = state_.bin.find("", kDemoName); open >= 0) {
+    switch_take(open);
+    return;
+  }
   Character demo = make_character(make_demo_walk(), "");
-  set_input(std::move(demo), "demo_walk_normal");
+  set_input(std::move(demo), kDemoName);
   state_.info("Built-in demo: a procedural neutral walk");
 }
 
 void Editor::set_input(Character input, const std::string& name) {
+  // A new take in the bin, current from now on. The demo walk only stands in for a file: the
+  // first file opened takes its place (undo brings it back).
+  stash_current_take();
+  if (const int demo = state_.bin.find("", kDemoName); demo >= 0 && !input.path.empty()) {
+    state_.bin.remove(demo);
+  }
+  Take take;
+  take.path = input.path;
+  take.name = name;
+  take.num_frames = input.num_frames();
+  take.fps = input.clip.fps;
+  state_.bin.add(std::move(take));
   state_.input = std::move(input);
   state_.input_name = name;
   state_.stylized = Character{};
@@ -316,7 +350,7 @@ void Editor::rescan_references() {
   const StyleSettings& s = state_.style;
   std::vector<std::string> same_content, same_style;
   for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
-    if (!e.is_regular_file(ec) || !is_motion_file(e.path())) continue;
+    if (!e.is_regular_file(ec) || !is_motion_file(e.path().string())) continue;
     const GuessedLabels labels = guess_labels(e.path().string(), s.styles, s.contents);
     if (s.style_a < 0 || labels.style != s.style_a) continue;
     (labels.content == s.content && s.content >= 0 ? same_content : same_style)

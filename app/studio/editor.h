@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "app/studio/batch_export.h"
 #include "app/studio/editor_state.h"
 #include "app/studio/job_queue.h"
 #include "app/studio/script.h"
@@ -33,6 +34,9 @@ struct EditorOptions {
   std::string model_path;          // "" for settings / the default model
   std::string status_path;         // JSON written at exit (layout, model, counts), for tests
 };
+
+// The built-in demo walk's name (its take in the bin has no path).
+inline constexpr const char* kDemoName = "demo_walk_normal";
 
 class Editor {
  public:
@@ -77,6 +81,14 @@ class Editor {
   void rescan_references();
   void load_reference(const std::string& path);
   void export_motion(const std::string& path);
+  // The clip bin (editor_bin.cpp): the current take's clip and settings into its slot, another
+  // take out of its slot, removing one, and Export all.
+  void stash_current_take();
+  void switch_take(int index);
+  void show_take(int index);  // makes a take that is out of its slot the live one
+  void remove_take(int index);
+  void export_all(const std::string& folder, const std::string& extension);
+  void poll_export_all();
   // Model and stylization (editor_stylize.cpp).
   void load_model(const std::string& path);
   void apply_vocabulary(const std::vector<std::string>& styles,
@@ -123,7 +135,10 @@ class Editor {
   std::shared_ptr<Stylizer> online_stylizer_;
   std::unique_ptr<StylizeStream> online_stream_;
   std::shared_ptr<const PreparedInput> prepared_;  // the worker's last prepare, shared
-  InputLabels chosen_labels_;                      // what the pipeline chose for the current input
+  LabelDetector detector_;  // the worker pipeline's label detector, for Export all's threads
+  BatchExport batch_export_;
+  bool export_all_reported_ = true;  // the last Export all's end has been shown
+  InputLabels chosen_labels_;        // what the pipeline chose for the current input
   bool style_given_ = false, content_given_ = false;  // picked by the user since it opened
   int neutral_style_ = -1;
   Skeleton model_skeleton_;

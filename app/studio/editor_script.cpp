@@ -1,6 +1,7 @@
 // The Editor's script runner (script.h) and the status file that tests read.
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -23,8 +24,8 @@ int find_name(const std::vector<std::string>& names, const std::string& name) {
 bool Editor::busy() const {
   return pending_jobs_ > 0 || !state_.requests.open_files.empty() || state_.loading ||
          state_.model.preparing || state_.model.stylizing || frame_export_.active ||
-         screenshot_pending_ || script_play_frames_ > 0 || measure_frames_ > 0 ||
-         profile_frames_ > 0;
+         screenshot_pending_ || !export_all_reported_ || script_play_frames_ > 0 ||
+         measure_frames_ > 0 || profile_frames_ > 0;
 }
 
 bool Editor::script_waiting() const { return busy() || frames_rendered_ < 3; }
@@ -162,6 +163,23 @@ void Editor::step_script() {
     screenshot_pending_ = true;
   } else if (c.verb == "export") {
     state_.requests.export_motion = arg;
+  } else if (c.verb == "export-all") {
+    state_.requests.export_all_dir = arg;
+  } else if (c.verb == "take") {
+    int index = -1;
+    for (size_t i = 0; i < state_.bin.size(); ++i)
+      if (state_.bin.take(i).name == arg) index = static_cast<int>(i);
+    char* end = nullptr;
+    const long n = std::strtol(arg.c_str(), &end, 10);
+    if (index < 0 && end && *end == '\0' && n >= 1 && n <= static_cast<long>(state_.bin.size()))
+      index = static_cast<int>(n - 1);
+    if (index < 0) {
+      fail("no take '" + arg + "' in the bin (" + std::to_string(state_.bin.size()) + " takes)");
+      return;
+    }
+    state_.requests.select_take = index;
+  } else if (c.verb == "remove-take") {
+    state_.requests.remove_take = state_.bin.current();
   } else if (c.verb == "export-frames") {
     state_.requests.export_frames_dir = arg;
     state_.requests.export_frames_format = c.args[1];
@@ -212,6 +230,10 @@ void Editor::write_status_file() const {
   j["model_message"] = state_.model.message;
   j["input_frames"] = state_.input.num_frames();
   j["input_name"] = state_.input_name;
+  nlohmann::json takes = nlohmann::json::array();
+  for (const Take& t : state_.bin.takes()) takes.push_back(t.name);
+  j["takes"] = takes;
+  j["current_take"] = state_.bin.current();
   const StyleSettings& labels = state_.style;
   auto label = [](const std::vector<std::string>& names, int i) {
     return i >= 0 && i < static_cast<int>(names.size()) ? names[static_cast<size_t>(i)]

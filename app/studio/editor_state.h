@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/studio/character.h"
+#include "app/studio/clip_bin.h"
 #include "app/studio/playback.h"
 #include "app/studio/settings.h"
 #include "core/model/stylizer.h"
@@ -40,19 +41,31 @@ struct Requests {
   bool undo = false;  // Ctrl+Z, Edit > Undo
   bool redo = false;  // Ctrl+Shift+Z, Ctrl+Y, Edit > Redo
   bool online_changed = false;
-  bool cancel_export = false;               // stop a frame export (the frames written so far stay)
-  int window_width = 0, window_height = 0;  // > 0: resize the window (scripts' `window`)
+  bool cancel_export = false;  // stop a frame export or Export all (what is written stays)
+  int select_take = -1;        // the clip bin's take to make current
+  int remove_take = -1;        // the take to take out of the bin
+  std::optional<std::string> export_all_dir;  // every take with its settings, into a folder
+  std::string export_all_extension;           // ".bvh", ".gltf", ".glb"; "": each input's
+  int window_width = 0, window_height = 0;    // > 0: resize the window (scripts' `window`)
   bool quit = false;
 };
 
 // The file browser's state (panels/file_browser_panel.cpp).
 struct FileBrowser {
-  enum class Purpose { kOpenMotion, kChooseReferenceFolder, kExportMotion, kExportFrames };
+  enum class Purpose {
+    kOpenMotion,
+    kChooseReferenceFolder,
+    kExportMotion,
+    kExportFrames,
+    kExportAll
+  };
   bool open = false;
   Purpose purpose = Purpose::kOpenMotion;
   std::string folder;
   char file_name[256] = "";
   std::string frames_format = "png";  // for kExportFrames
+  std::vector<std::string> selected;  // kOpenMotion: the files ticked with Ctrl+click
+  int export_all_format = 0;          // kExportAll: 0 each input's, 1 BVH, 2 glTF, 3 GLB
   std::string error;
 };
 
@@ -120,6 +133,7 @@ const char* body_display_name(BodyDisplay display);  // "mesh", "mesh+bones", "b
 
 struct EditorState {
   // Documents.
+  ClipBin bin;  // the open takes; the current one's clip and settings are the ones below
   Character input;
   std::string input_name;  // shown in labels and used for export names
   Character stylized;      // on the input's source skeleton, from the cached decoder

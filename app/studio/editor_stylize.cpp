@@ -88,10 +88,12 @@ void Editor::load_model(const std::string& path) {
     std::string error = model ? "" : model.error();
     // The label detector: the motion judges stored beside the model, when they are there.
     std::string judges_note;
+    LabelDetector detector_copy;
     const std::string judges_path = label_detector_path(path);
     if (error.empty() && std::filesystem::is_regular_file(judges_path)) {
       Result<LabelDetector> detector = load_label_detector(judges_path);
       if (detector) {
+        detector_copy = *detector;  // shares the judges (read-only) with Export all
         worker_pipeline_ =
             std::make_unique<StylizePipeline>(*worker_stylizer_, std::move(detector).value());
       } else {
@@ -100,14 +102,15 @@ void Editor::load_model(const std::string& path) {
     } else if (error.empty()) {
       judges_note = "Label detector off: no " + judges_path;
     }
-    jobs_.post([this, path, error, styles, contents, neutral, skeleton, online_shared,
-                judges_note]() mutable {
+    jobs_.post([this, path, error, styles, contents, neutral, skeleton, online_shared, judges_note,
+                detector_copy]() mutable {
       if (!error.empty()) {
         state_.model.message = "No model loaded: " + error;
         state_.error(state_.model.message);
         return;
       }
       online_stylizer_ = online_shared;
+      detector_ = detector_copy;
       model_skeleton_ = skeleton;
       state_.model.loaded = true;
       state_.model.path = path;

@@ -1,5 +1,6 @@
-// The Editor's undo and redo (undo_history.h): what a snapshot holds, restoring one (reopening
-// the clip it names first when that differs), and watching for edits once a frame.
+// The Editor's undo and redo (undo_history.h): what a snapshot holds, restoring one (switching
+// to the take it names first when that differs, or reopening a take no longer in the bin), and
+// watching for edits once a frame.
 #include "app/studio/editor.h"
 
 namespace styleerd::studio {
@@ -48,7 +49,14 @@ void Editor::restore_snapshot(const EditSnapshot& e) {
     restore_settings(e);
     return;
   }
-  // Another clip: open it, and put its settings back once it is loaded (begin_frame).
+  // Another take still in the bin: switch to it and put the snapshot's settings back.
+  if (const int take = state_.bin.find(e.clip_path, e.clip_name); take >= 0) {
+    switch_take(take);
+    restore_settings(e);
+    return;
+  }
+  // Another clip (a take removed since): open it again, and put its settings back once it is
+  // loaded (begin_frame).
   pending_restore_ = e;
   if (e.clip_path.empty()) {
     open_demo();

@@ -17,6 +17,9 @@
 //   wait                    until background work (load, stylize, export) is done
 //   screenshot PATH.png     the whole window
 //   export PATH             the stylized clip on its source skeleton (.bvh, .gltf, .glb)
+//   take N|NAME             make a take of the clip bin current (N from 1, or its name)
+//   remove-take             take the current take out of the bin
+//   export-all DIR          every take with its own settings into DIR (waits until written)
 //   export-frames DIR png|exr [N]   frames of the viewports as images in DIR (all, or the
 //                           first N)
 //   export-range FIRST LAST frames the next export-frames writes (LAST -1: the clip's last)

@@ -23,4 +23,9 @@ PipelineSettings pipeline_settings(const StyleSettings& s);
 LabelRequest label_request(const StyleSettings& s, bool style_given, bool content_given,
                            const std::string& file_name);
 
+// What a take of the clip bin keeps of the settings (clip_bin.h), and the reverse, which keeps
+// s's vocabularies and online mode. chosen, style_given and content_given are the Editor's.
+TakeSettings take_settings(const StyleSettings& s);
+void apply_take_settings(const TakeSettings& t, StyleSettings& s);
+
 }  // namespace styleerd::studio

@@ -9,19 +9,13 @@
 #include <imgui.h>
 
 #include "app/studio/panels/panels.h"
+#include "core/io/motion_file.h"
 
 namespace styleerd::studio {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-bool is_motion(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext == ".bvh" || ext == ".gltf" || ext == ".glb";
-}
 
 const char* title(FileBrowser::Purpose purpose) {
   switch (purpose) {
@@ -33,6 +27,8 @@ const char* title(FileBrowser::Purpose purpose) {
       return "Export stylized motion###browser";
     case FileBrowser::Purpose::kExportFrames:
       return "Export frames to folder###browser";
+    case FileBrowser::Purpose::kExportAll:
+      return "Export all takes to folder###browser";
   }
   return "Files###browser";
 }
@@ -44,13 +40,15 @@ void open_file_browser(EditorState& state, FileBrowser::Purpose purpose) {
   b.open = true;
   b.purpose = purpose;
   b.error.clear();
+  b.selected.clear();
   if (purpose == FileBrowser::Purpose::kChooseReferenceFolder && !state.reference_folder.empty())
     b.folder = state.reference_folder;
   // Opening and exporting start beside the open file, where its takes usually are.
   std::error_code ec;
   const fs::path current = fs::path(state.input.path).parent_path();
   if ((purpose == FileBrowser::Purpose::kOpenMotion ||
-       purpose == FileBrowser::Purpose::kExportMotion) &&
+       purpose == FileBrowser::Purpose::kExportMotion ||
+       purpose == FileBrowser::Purpose::kExportAll) &&
       !state.input.path.empty() && fs::is_directory(current, ec))
     b.folder = current.string();
   if (purpose == FileBrowser::Purpose::kExportMotion && b.file_name[0] == '\0') {
@@ -83,7 +81,7 @@ void draw_file_browser_panel(EditorState& state) {
     if (e.path().filename().string().starts_with(".")) continue;
     if (e.is_directory(e2)) {
       folders.push_back(e);
-    } else if (e.is_regular_file(e2) && is_motion(e.path())) {
+    } else if (e.is_regular_file(e2) && is_motion_file(e.path().string())) {
       files.push_back(e);
     }
   }
@@ -94,7 +92,8 @@ void draw_file_browser_panel(EditorState& state) {
   std::sort(folders.begin(), folders.end(), by_name);
   std::sort(files.begin(), files.end(), by_name);
 
-  const float footer = ImGui::GetFrameHeightWithSpacing() * 2.5f;
+  const float footer = ImGui::GetFrameHeightWithSpacing() *
+                       (b.purpose == FileBrowser::Purpose::kOpenMotion ? 3.5f : 2.5f);
   ImGui::BeginChild("entries", ImVec2(0, -footer), true);
   std::string enter;
   for (const fs::directory_entry& e : folders) {
@@ -106,13 +105,26 @@ void draw_file_browser_panel(EditorState& state) {
       enter = e.path().string();
     }
   }
+  const bool opening = b.purpose == FileBrowser::Purpose::kOpenMotion;
   for (const fs::directory_entry& e : files) {
     const std::string name = e.path().filename().string();
-    const bool selected = name == b.file_name;
+    auto ticked = std::find(b.selected.begin(), b.selected.end(), name);
+    const bool selected = name == b.file_name || ticked != b.selected.end();
     if (ImGui::Selectable(name.c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick)) {
+      if (opening && ImGui::GetIO().KeyCtrl) {
+        // Ctrl+click ticks several files to open into the bin at once.
+        if (b.selected.empty() && b.file_name[0] != '\0' && name != b.file_name)
+          b.selected.push_back(b.file_name);
+        if (ticked != b.selected.end()) {
+          b.selected.erase(ticked);
+        } else {
+          b.selected.push_back(name);
+        }
+      } else {
+        b.selected.clear();
+      }
       std::snprintf(b.file_name, sizeof(b.file_name), "%s", name.c_str());
-      if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) &&
-          b.purpose == FileBrowser::Purpose::kOpenMotion) {
+      if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && opening) {
         state.requests.open_files.push_back(e.path().string());
         b.open = false;
       }
@@ -125,21 +137,63 @@ void draw_file_browser_panel(EditorState& state) {
   switch (b.purpose) {
     case FileBrowser::Purpose::kOpenMotion:
     case FileBrowser::Purpose::kExportMotion: {
-      ImGui::SetNextItemWidth(-120);
-      ImGui::InputText("##name", b.file_name, sizeof(b.file_name));
-      tooltip("The file's name in this folder (double click a file to open it)");
-      ImGui::SameLine();
       const bool open = b.purpose == FileBrowser::Purpose::kOpenMotion;
-      if (ImGui::Button(open ? "Open" : "Export", ImVec2(-1, 0)) && b.file_name[0] != '\0') {
-        if (open) {
+      if (open && b.selected.size() > 1) {
+        const std::string names = std::to_string(b.selected.size()) + " files ticked";
+        ImGui::TextDisabled("%s", names.c_str());
+        tooltip("Ctrl+click a file to tick or untick it; Open adds them all to the bin");
+      } else {
+        ImGui::SetNextItemWidth(-120);
+        ImGui::InputText("##name", b.file_name, sizeof(b.file_name));
+        tooltip(
+            "The file's name in this folder (double click a file to open it, Ctrl+click "
+            "several to open them together)");
+      }
+      ImGui::SameLine();
+      if (ImGui::Button(open ? "Open" : "Export", ImVec2(-1, 0)) &&
+          (b.file_name[0] != '\0' || !b.selected.empty())) {
+        if (open && b.selected.size() > 1) {
+          for (const std::string& name : b.selected)
+            state.requests.open_files.push_back((fs::path(b.folder) / name).string());
+        } else if (open) {
           state.requests.open_files.push_back(chosen.string());
         } else {
           state.requests.export_motion = chosen.string();
         }
         b.open = false;
       }
-      tooltip(open ? "Open the chosen file as the input" : "Write the stylized clip to this file");
+      tooltip(open ? "Open the chosen files into the clip bin; the last becomes the input"
+                   : "Write the stylized clip to this file");
       if (!open) ImGui::TextDisabled("The extension picks the format: .bvh, .gltf or .glb");
+      if (open) {
+        const std::string all = "Open all " + std::to_string(files.size()) + " in this folder";
+        ImGui::BeginDisabled(files.empty());
+        if (ImGui::Button(all.c_str(), ImVec2(-1, 0))) {
+          state.requests.open_files.push_back(b.folder);
+          b.open = false;
+        }
+        ImGui::EndDisabled();
+        tooltip("Every .bvh, .gltf and .glb file here into the clip bin, by name");
+      }
+      break;
+    }
+    case FileBrowser::Purpose::kExportAll: {
+      ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
+      ImGui::Combo("Format", &b.export_all_format, "Each take's own\0BVH\0glTF\0GLB\0");
+      tooltip(
+          "The format of every file written; each take's own keeps its input's (the demo: BVH)");
+      const std::string label =
+          "Export all " + std::to_string(state.bin.size()) + " takes into this folder";
+      if (ImGui::Button(label.c_str(), ImVec2(-1, 0))) {
+        const char* ext[] = {"", ".bvh", ".gltf", ".glb"};
+        state.requests.export_all_dir = b.folder;
+        state.requests.export_all_extension = ext[std::clamp(b.export_all_format, 0, 3)];
+        b.open = false;
+      }
+      tooltip(
+          "Each take stylized with its own labels and settings, written as <take name>.<ext> in "
+          "this folder, in the background (a take with the same name as another, or that would "
+          "overwrite its own input, is refused before anything is written)");
       break;
     }
     case FileBrowser::Purpose::kChooseReferenceFolder:

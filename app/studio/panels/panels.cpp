@@ -64,6 +64,7 @@ void draw_panels(EditorState& state) {
   draw_viewport_overlay(state);
   draw_timeline_panel(state);
   draw_style_panel(state);
+  draw_clip_bin_panel(state);
   draw_reference_panel(state);
   if (state.show_export) draw_export_panel(state);
   if (state.browser.open) draw_file_browser_panel(state);

@@ -14,11 +14,17 @@ void draw_menu_bar(EditorState& state);
 void draw_viewport_overlay(EditorState& state);
 void draw_timeline_panel(EditorState& state);
 void draw_style_panel(EditorState& state);
+void draw_clip_bin_panel(EditorState& state);
 void draw_reference_panel(EditorState& state);
 void draw_file_browser_panel(EditorState& state);
 void draw_export_panel(EditorState& state);
 void draw_messages_panel(EditorState& state);
 void handle_keyboard_shortcuts(EditorState& state);
+
+// The inspector on the right, top to bottom: Style, the clip bin (Takes), Reference; shares of
+// the height below the menu bar.
+inline constexpr float kStylePanelShare = 0.56f;
+inline constexpr float kClipBinPanelShare = 0.20f;
 
 // Opens the file browser for a purpose (used by several panels).
 void open_file_browser(EditorState& state, FileBrowser::Purpose purpose);

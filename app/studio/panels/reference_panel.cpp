@@ -10,7 +10,8 @@ namespace styleerd::studio {
 
 void draw_reference_panel(EditorState& state) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  const float top = state.layout.menu_height + (display.y - state.layout.menu_height) * 0.58f;
+  const float top = state.layout.menu_height + (display.y - state.layout.menu_height) *
+                                                   (kStylePanelShare + kClipBinPanelShare);
   ImGui::SetNextWindowPos(ImVec2(display.x - state.settings.side_panel_width, top));
   ImGui::SetNextWindowSize(ImVec2(state.settings.side_panel_width, display.y - top));
   const ImGuiWindowFlags flags =

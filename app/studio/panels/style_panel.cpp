@@ -38,7 +38,7 @@ bool name_combo(const char* label, int& index, const std::vector<std::string>& n
 void draw_style_panel(EditorState& state) {
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   const float top = state.layout.menu_height;
-  const float height = (display.y - top) * 0.58f;
+  const float height = (display.y - top) * kStylePanelShare;
   ImGui::SetNextWindowPos(ImVec2(display.x - state.settings.side_panel_width, top));
   ImGui::SetNextWindowSize(ImVec2(state.settings.side_panel_width, height));
   const ImGuiWindowFlags flags =

@@ -1,5 +1,5 @@
 # app_studio_tests: the editor's logic without a window (playback, alpha keys, demo walk,
-# settings, scripts, characters, jobs, undo history).
+# settings, scripts, characters, jobs, undo history, the clip bin and Export all).
 styleerd_add_test(app_studio_tests
   SOURCES
     playback_tests.cpp
@@ -11,6 +11,8 @@ styleerd_add_test(app_studio_tests
     job_queue_tests.cpp
     stylize_settings_tests.cpp
     undo_history_tests.cpp
+    clip_bin_tests.cpp
+    batch_export_tests.cpp
   LIBS styleerd_studio_core)
 # The export-equality test runs the real `styleerd stylize` beside the editor's export path.
 target_compile_definitions(app_studio_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")

@@ -102,6 +102,71 @@ if [ "$model_loaded" = 1 ] && [ -f "$(dirname "$0")/../../../assets/models/motio
   grep -q "\"input_content\": \"$detected\"" "$work/drop.json" ||
     { echo "drop: the input content is not $detected"; cat "$work/drop.json"; exit 1; }
 fi
+# The clip bin: two clips opened into it, each with its own settings; switching back to the
+# first brings its settings back; Export all writes both with their own settings; switching is
+# an undoable step, and a removed take comes back with Ctrl+Z. Without a model the takes and
+# the switch are checked, and Export all must refuse with a message.
+if [ "$model_loaded" = 1 ]; then
+  take_a=$work/demo_stylized.bvh take_b=$work/stylized.glb
+else
+  take_a=$(cd "$(dirname "$0")/../../data/bvh" && pwd)/six_channels.bvh
+  take_b=$(cd "$(dirname "$0")/../../data/bvh" && pwd)/names_end_sites.bvh
+fi
+name_a=$(basename "$take_a"); name_a=${name_a%.*}
+name_b=$(basename "$take_b"); name_b=${name_b%.*}
+cat >"$work/bin.script" <<SCRIPT
+open $take_a
+alpha 0.5
+open $take_b
+alpha 0.75
+take 1
+play 3
+screenshot $work/bin.png
+export-all $work/all
+quit
+SCRIPT
+rc=0
+xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/bin.script" \
+  --status "$work/bin.json" || rc=$?
+grep -q "\"takes\": \[\s*\"$name_a\",\s*\"$name_b\"\s*\]" <(tr -d '\n' <"$work/bin.json") ||
+  { echo "bin: expected the takes $name_a and $name_b"; cat "$work/bin.json"; exit 1; }
+grep -q '"current_take": 0' "$work/bin.json" || { echo "bin: take 1 is not current"; exit 1; }
+grep -q '"alpha": 0.5,' "$work/bin.json" ||
+  { echo "bin: the first take did not keep its alpha"; cat "$work/bin.json"; exit 1; }
+if [ "$model_loaded" = 1 ]; then
+  test "$rc" = 0 || { echo "bin script: exit code $rc"; cat "$work/bin.json"; exit 1; }
+  test -f "$work/all/$name_a.bvh" && test -f "$work/all/$name_b.glb" ||
+    { echo "bin: Export all did not write both takes"; ls -la "$work/all" || true; exit 1; }
+  test "$(ls "$work/all" | wc -l)" = 2 || { echo "bin: extra files in the export"; ls -la "$work/all"; exit 1; }
+  "$checker" --status "$work/bin.json" --motion "$work/all/$name_a.bvh" \
+    --motion "$work/all/$name_b.glb"
+  cat >"$work/bin_undo.script" <<SCRIPT
+open $take_a
+alpha 0.5
+open $take_b
+alpha 0.75
+take 1
+undo
+remove-take
+undo
+quit
+SCRIPT
+  xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/bin_undo.script" \
+    --status "$work/bin_undo.json"
+  # Undo of the switch: the second take is current again with its alpha; after removing it,
+  # undo reopens it into the bin with its settings.
+  grep -q "\"takes\": \[\s*\"$name_a\",\s*\"$name_b\"\s*\]" <(tr -d '\n' <"$work/bin_undo.json") ||
+    { echo "bin undo: expected both takes back"; cat "$work/bin_undo.json"; exit 1; }
+  grep -q '"current_take": 1' "$work/bin_undo.json" &&
+    grep -q '"alpha": 0.75,' "$work/bin_undo.json" &&
+    grep -q "\"input_name\": \"$name_b\"" "$work/bin_undo.json" ||
+    { echo "bin undo: the removed take did not come back with its alpha"; cat "$work/bin_undo.json"; exit 1; }
+else
+  test "$rc" = 1 || { echo "bin script without a model: exit code $rc, expected 1"; exit 1; }
+  grep -q '"last_error": "Export all: no model is loaded' "$work/bin.json" ||
+    { echo "bin: Export all without a model must say so"; cat "$work/bin.json"; exit 1; }
+fi
+
 # Nothing cut off: at 1280x800, 1920x1080 and a narrow window, with a two-style mix (the
 # longest viewport label), the longest content name and the Export and Log windows open, every
 # label checked against the width it is given fits (the status lists any that did not).

@@ -1,0 +1,78 @@
+// BatchExport: the editor's "Export all", every take of the clip bin stylized with its own
+// settings and written into one folder, on a thread of its own (so the editor's worker stays
+// free for the current take) through the same batch runner as `styleerd stylize DIR`. The
+// main thread polls progress() and messages() once a frame; cancel() stops before the next
+// take and drops the take in progress, so no file is left half written (the writers write a
+// temporary name and rename it).
+//
+// No window and no GL: unit tests drive it directly.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/model/stylizer_model.h"
+#include "core/motion/clip.h"
+#include "core/pipeline/batch_plan.h"
+#include "core/pipeline/stylize_pipeline.h"
+
+namespace styleerd::studio {
+
+// One take to export: its clip, how it is labelled and stylized, and its name in the folder.
+struct ExportTake {
+  Clip clip;
+  std::string path;       // the file it came from ("" for the demo walk): labels by name
+  std::string name;       // the output's stem
+  std::string extension;  // the input's (".bvh" for the demo)
+  LabelRequest labels;
+  PipelineSettings settings;
+};
+
+class BatchExport {
+ public:
+  struct Progress {
+    size_t total = 0, done = 0;  // takes finished (written, failed or dropped by a cancel)
+    size_t written = 0, failed = 0;
+    bool running = false;
+    bool cancelled = false;
+  };
+
+  BatchExport() = default;
+  ~BatchExport();  // cancels and joins
+  BatchExport(const BatchExport&) = delete;
+  BatchExport& operator=(const BatchExport&) = delete;
+
+  // Plans the outputs (folder/<name><extension>, `extension` "" keeping each take's) and
+  // starts. Fails without starting on a refusal (batch_plan.h: two takes with one name, an
+  // output that is an input, a folder that is a file) or while an export runs.
+  Status start(std::shared_ptr<const StylizerModel> model, LabelDetector detector,
+               std::vector<ExportTake> takes, const std::string& folder,
+               const std::string& extension, int threads);
+  void cancel() { cancel_ = true; }
+  Progress progress() const;
+  // The lines since the last call: "Exported IN -> OUT", "Export all: NAME failed: why", and
+  // at the end the summary.
+  std::vector<std::string> messages();
+  // Waits for the thread (after the last take or a cancel).
+  void join();
+
+ private:
+  Status export_one(size_t index, StylizePipeline& pipeline);
+
+  std::shared_ptr<const StylizerModel> model_;
+  LabelDetector detector_;
+  std::vector<ExportTake> takes_;
+  std::vector<BatchItem> items_;
+  std::atomic<bool> cancel_{false};
+  std::atomic<bool> running_{false};
+  std::atomic<size_t> done_{0}, written_{0}, failed_{0};
+  mutable std::mutex mutex_;
+  std::vector<std::string> messages_;
+  std::thread thread_;
+};
+
+}  // namespace styleerd::studio

@@ -1,0 +1,208 @@
+// Export all without a window: every take written with its own settings (the same bytes as
+// `styleerd stylize` with those settings), refusals before any work, a take that cannot be
+// stylized reported while the others are written, and a cancel leaving no partial file.
+// Cases that stylize need the default model (or $STYLEERD_MODEL) and skip without it.
+#include "app/studio/batch_export.h"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app/studio/stylize_settings.h"
+#include "core/io/motion_file.h"
+#include "tests/app/cli/run_cli.h"
+#include "tests/app/cli/test_model.h"
+#include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/test_paths.h"
+
+using namespace styleerd;
+using namespace styleerd::studio;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// Waits for the export's thread; fails the test after a minute.
+std::vector<std::string> wait_for(BatchExport& e) {
+  std::vector<std::string> lines;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (e.progress().running) {
+    REQUIRE(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  e.join();
+  for (std::string& l : e.messages()) lines.push_back(std::move(l));
+  return lines;
+}
+
+int index_of(const std::vector<std::string>& names, const std::string& name) {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  FAIL("no '" << name << "' in the vocabulary");
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("BatchExport: refusals before any work") {
+  SKIP_WITHOUT_MODEL();
+  Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(test::model_for_tests());
+  REQUIRE(model);
+  const fs::path dir = test::temp_dir("studio-export-all-refusals");
+  BatchExport e;
+  CHECK_THAT(e.start(nullptr, {}, {}, dir.string(), "", 1).error(), Catch::Contains("no model"));
+  CHECK_THAT(e.start(*model, {}, {}, dir.string(), "", 1).error(), Catch::Contains("no take"));
+  ExportTake a;
+  a.clip = test::swinging_clip(test::cmu_like_skeleton(), 30);
+  a.name = "walk";
+  a.extension = ".bvh";
+  ExportTake b = a;
+  std::vector<ExportTake> same = {a, b};
+  Status s = e.start(*model, {}, same, (dir / "out").string(), "", 1);
+  REQUIRE_FALSE(s);
+  CHECK_THAT(s.error(), Catch::Contains("would both write"));
+  std::ofstream(dir / "file.bvh") << "x";
+  s = e.start(*model, {}, {a}, (dir / "file.bvh").string(), "", 1);
+  REQUIRE_FALSE(s);
+  CHECK_THAT(s.error(), Catch::Contains("not a folder"));
+  CHECK_FALSE(fs::exists(dir / "out"));
+  CHECK_FALSE(e.progress().running);
+}
+
+TEST_CASE("BatchExport: each take with its own settings, as styleerd stylize writes it") {
+  SKIP_WITHOUT_MODEL();
+  Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(test::model_for_tests());
+  REQUIRE(model);
+  Stylizer names(*model);
+  const fs::path dir = test::temp_dir("studio-export-all");
+  // Two takes from files, each with other settings, and one that cannot be stylized (a clip
+  // with no humanoid in it).
+  Clip walk = test::swinging_clip(test::cmu_like_skeleton(), 40);
+  walk.name = "walk_a";
+  const fs::path walk_path = dir / "walk_a.bvh";
+  REQUIRE(write_motion(walk, walk_path.string()).ok());
+  Clip mover = test::swinging_clip(test::gltf_like_skeleton(), 36, 24.0);
+  mover.name = "mover";
+  const fs::path mover_path = dir / "mover.glb";
+  REQUIRE(write_motion(mover, mover_path.string()).ok());
+
+  StyleSettings base;
+  base.styles = names.styles();
+  base.contents = names.contents();
+  StyleSettings sa = base, sb = base;
+  sa.style_a = index_of(base.styles, "elderly");
+  sa.alpha = 0.6f;
+  sa.input_style = index_of(base.styles, "normal");
+  sa.content = index_of(base.contents, "walk");
+  sb.style_a = index_of(base.styles, "youthful");
+  sb.style_b = index_of(base.styles, "elderly");
+  sb.mix = 0.3f;
+  sb.foot_lock = false;
+  std::vector<ExportTake> takes(3);
+  takes[0] = {*read_motion(walk_path.string()),
+              walk_path.string(),
+              "walk_a",
+              ".bvh",
+              label_request(sa, true, true, walk_path.string()),
+              pipeline_settings(sa)};
+  takes[1] = {*read_motion(mover_path.string()),
+              mover_path.string(),
+              "mover",
+              ".glb",
+              label_request(sb, false, false, mover_path.string()),
+              pipeline_settings(sb)};
+  Clip stick;
+  stick.name = "stick";
+  stick.skeleton.add_joint("root", -1, glm::vec3(0.0f));
+  stick.fps = 30.0;
+  stick.resize(10);
+  takes[2] = {stick,
+              "",
+              "stick",
+              ".bvh",
+              label_request(base, false, false, "stick"),
+              pipeline_settings(sa)};
+
+  BatchExport e;
+  const fs::path out = dir / "out";
+  REQUIRE(e.start(*model, {}, takes, out.string(), "", 2).ok());
+  const std::vector<std::string> lines = wait_for(e);
+  const BatchExport::Progress p = e.progress();
+  CHECK(p.total == 3);
+  CHECK(p.done == 3);
+  CHECK(p.written == 2);
+  CHECK(p.failed == 1);
+  std::string all;
+  for (const std::string& l : lines) all += l + "\n";
+  INFO(all);
+  CHECK_THAT(all, Catch::Contains("Export all: stick failed: ") &&
+                      Catch::Contains("Export all: 2 written, 1 failed"));
+  CHECK(test::file_names(out) == std::vector<std::string>{"mover.glb", "walk_a.bvh"});
+
+  // The same settings through the CLI give the same bytes.
+  const fs::path cli_a = dir / "cli_a.bvh", cli_b = dir / "cli_b.glb";
+  auto run = test::run_styleerd({"stylize", walk_path.string(), "-o", cli_a.string(), "--style",
+                                 "elderly", "--alpha", "0.6", "--input-style", "normal",
+                                 "--content", "walk", "--model", test::model_for_tests()});
+  REQUIRE(run.exit_code == 0);
+  run = test::run_styleerd({"stylize", mover_path.string(), "-o", cli_b.string(), "--style",
+                            "youthful", "--mix", "elderly:0.3", "--no-foot-lock", "--model",
+                            test::model_for_tests()});
+  REQUIRE(run.exit_code == 0);
+  CHECK(file_bytes(out / "walk_a.bvh") == file_bytes(cli_a));
+  CHECK(file_bytes(out / "mover.glb") == file_bytes(cli_b));
+}
+
+TEST_CASE("BatchExport: cancel stops before the next take and leaves no partial file") {
+  SKIP_WITHOUT_MODEL();
+  Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(test::model_for_tests());
+  REQUIRE(model);
+  const fs::path dir = test::temp_dir("studio-export-all-cancel");
+  std::vector<ExportTake> takes;
+  StyleSettings s;
+  s.style_a = 1;
+  for (int i = 0; i < 12; ++i) {
+    ExportTake t;
+    t.clip = test::swinging_clip(test::cmu_like_skeleton(), 300);
+    t.name = "take_" + std::to_string(i);
+    t.extension = ".bvh";
+    t.labels = label_request(s, false, false, t.name);
+    t.settings = pipeline_settings(s);
+    takes.push_back(std::move(t));
+  }
+  BatchExport e;
+  const fs::path out = dir / "out";
+  REQUIRE(e.start(*model, {}, takes, out.string(), "", 1).ok());
+  // Once the first take is written, cancel.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (e.progress().done < 1 && e.progress().running) {
+    REQUIRE(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  e.cancel();
+  const std::vector<std::string> lines = wait_for(e);
+  const BatchExport::Progress p = e.progress();
+  CHECK(p.cancelled);
+  CHECK(p.written >= 1);
+  CHECK(p.written < takes.size());
+  CHECK(p.failed == 0);
+  // Only whole files, one per take written: no temporary or half file.
+  const std::vector<std::string> files = test::file_names(out);
+  CHECK(files.size() == p.written);
+  for (const std::string& f : files) {
+    CHECK(f.starts_with("take_"));
+    CHECK(f.ends_with(".bvh"));
+    CHECK(read_motion((out / f).string()).ok());
+  }
+  CHECK_THAT(lines.back(), Catch::Contains("cancelled: ") && Catch::Contains(" not written"));
+}
