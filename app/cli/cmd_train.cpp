@@ -49,6 +49,10 @@ constexpr const char* kHelp =
     "  --w-content-pose W      the same from a second content classifier without\n"
     "                          InstanceNorm, trained beside the first: it also sees held\n"
     "                          poses and how wide a motion is (a raise vs a wave; default 0)\n"
+    "  --w-style W             weight of a style classifier's cross-entropy on the transfer:\n"
+    "                          it must read as the target style (the classifier, without\n"
+    "                          InstanceNorm, is trained on the real windows' styles first;\n"
+    "                          default 0, the paper's objective)\n"
     "  --no-adv                ablation: no adversarial loss\n"
     "  --no-per                ablation: no perceptual loss\n"
     "  --no-attention          ablation: plain multi-head discriminator\n"
@@ -61,12 +65,18 @@ constexpr const char* kHelp =
 
 int run_train(const std::vector<std::string>& argv, const CliContext& /*context*/) {
   Args args(
-      argv, {"data",        "out",           "epochs",     "time-limit-min",
-             "batch",       "seed",          "resume",     "classifier-epochs",
-             "stride",      "neutral",       "threads",    "checkpoint-min",
-             "max-batches", "lr-g",          "lr-d",       "ema",
-             "w-adv",       "w-per",         "w-mismatch", "w-mismatch-content",
-             "w-content",   "w-content-pose"},
+      argv, {"data",        "out",
+             "epochs",      "time-limit-min",
+             "batch",       "seed",
+             "resume",      "classifier-epochs",
+             "stride",      "neutral",
+             "threads",     "checkpoint-min",
+             "max-batches", "lr-g",
+             "lr-d",        "ema",
+             "w-adv",       "w-per",
+             "w-mismatch",  "w-mismatch-content",
+             "w-content",   "w-content-pose",
+             "w-style"},
       {"no-adv", "no-per", "no-attention", "no-init-states", "rec-only", "no-routing", "quiet"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -108,6 +118,7 @@ int run_train(const std::vector<std::string>& argv, const CliContext& /*context*
       args.number_or("w-mismatch-content", options.w_mismatch_content, &error);
   options.w_content = args.number_or("w-content", options.w_content, &error);
   options.w_content_pose = args.number_or("w-content-pose", options.w_content_pose, &error);
+  options.w_style = args.number_or("w-style", options.w_style, &error);
   options.adversarial = !args.has("no-adv");
   options.perceptual = !args.has("no-per");
   options.attention = !args.has("no-attention");
@@ -133,6 +144,7 @@ int run_train(const std::vector<std::string>& argv, const CliContext& /*context*
     if (!(options.w_content_pose >= 0 && options.w_content_pose <= 100)) {
       error = "--w-content-pose must be in [0, 100]";
     }
+    if (!(options.w_style >= 0 && options.w_style <= 100)) error = "--w-style must be in [0, 100]";
     if (options.time_limit_minutes < 0) error = "--time-limit-min must be >= 0";
     if (options.dataset.stride_frames < 1) error = "--stride must be at least 1";
     if (options.num_threads < 1) error = "--threads must be at least 1";

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "core/io/atomic_file.h"
@@ -260,17 +261,18 @@ class Progress {
 const char* kCsvHeader =
     "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
     "score_fake,cls_loss,cls_accuracy,score_mismatch,score_mismatch_content,content_ce,"
-    "content_acc,content_pose_ce,content_pose_acc\n";
+    "content_acc,content_pose_ce,content_pose_acc,style_ce,style_acc\n";
 
 std::string csv_row(const EpochLog& e) {
   char buf[512];
   std::snprintf(
       buf, sizeof(buf),
       "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f,%.5f,%.6f,"
-      "%.4f,%.6f,%.4f\n",
+      "%.4f,%.6f,%.4f,%.6f,%.4f\n",
       e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
       e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss, e.cls_accuracy, e.score_mismatch,
-      e.score_mismatch_content, e.content_ce, e.content_acc, e.content_pose_ce, e.content_pose_acc);
+      e.score_mismatch_content, e.content_ce, e.content_acc, e.content_pose_ce, e.content_pose_acc,
+      e.style_ce, e.style_acc);
   return buf;
 }
 
@@ -312,8 +314,12 @@ Status append_csv(const std::string& path, const EpochLog& e) {
 
 struct CheckpointState {
   int classifier_epochs_done = 0;
-  int pose_classifier_epochs_done = 0;  // 0 in checkpoints written before it existed
+  int pose_classifier_epochs_done = 0;   // 0 in checkpoints written before it existed
+  int style_classifier_epochs_done = 0;  // 0 in checkpoints written before D_S existed
   int generator_epochs_done = 0;
+  // Batches of the next generator epoch already trained (a stop inside an epoch); 0 at an
+  // epoch boundary.
+  int generator_batches_done = 0;
 };
 
 Result<CheckpointState> read_state(const std::string& dir) {
@@ -325,7 +331,14 @@ Result<CheckpointState> read_state(const std::string& dir) {
   while (in >> key >> value) {
     if (key == "classifier_epochs") s.classifier_epochs_done = value;
     if (key == "pose_classifier_epochs") s.pose_classifier_epochs_done = value;
+    if (key == "style_classifier_epochs") s.style_classifier_epochs_done = value;
     if (key == "generator_epochs") s.generator_epochs_done = value;
+    if (key == "generator_batches") s.generator_batches_done = value;
+  }
+  if (s.classifier_epochs_done < 0 || s.pose_classifier_epochs_done < 0 ||
+      s.style_classifier_epochs_done < 0 || s.generator_epochs_done < 0 ||
+      s.generator_batches_done < 0) {
+    return Error{dir + "/state.txt: negative epoch or batch counts"};
   }
   return s;
 }
@@ -341,6 +354,31 @@ ModelFile model_metadata(const Dataset& data, const TrainOptions& options) {
   file.normalizer = data.normalizer;
   file.network.learned_initial_states = options.learned_initial_states;
   return file;
+}
+
+// Seeds for each place in a run, so that where a run stops and resumes does not change what
+// it draws. Stage 0 is the generator, 1-3 the classifiers, 9 the fixed evaluation windows;
+// batch kPermutationDraw is the epoch's shuffle.
+constexpr uint64_t kGeneratorStage = 0, kEvaluationStage = 9;
+constexpr uint64_t kPermutationDraw = ~uint64_t{0};
+
+uint64_t mix64(uint64_t z) {  // splitmix64's finalizer
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+uint64_t stream_seed(uint64_t seed, uint64_t stage, uint64_t epoch, uint64_t batch) {
+  return mix64(mix64(mix64(mix64(seed) ^ stage) ^ epoch) ^ batch);
+}
+
+// The checkpoint's own copy of the model file, which carries the normalization the run was
+// started with (absent in checkpoints written before it existed).
+constexpr const char* kCheckpointModel = "model.styleerd";
+
+bool same_normalizer(const Normalizer& a, const Normalizer& b) {
+  return a.mean == b.mean && a.std == b.std;
 }
 
 }  // namespace
@@ -360,20 +398,51 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       !(options.w_content_pose >= 0.0 && options.w_content_pose <= 100.0)) {
     return Error{"train: the content-classification weight must be in [0, 100]"};
   }
+  if (!(options.w_style >= 0.0 && options.w_style <= 100.0)) {
+    return Error{"train: the style-classification weight must be in [0, 100]"};
+  }
+  if (options.stop_after_generator_batches < 0) {
+    return Error{"train: stop_after_generator_batches must not be negative"};
+  }
   if (options.epochs < 0 || options.classifier_epochs < 0) {
     return Error{"train: epochs must not be negative"};
   }
   set_torch_threads(options.num_threads);
   torch::manual_seed(options.seed);
 
+  // A resumed run keeps the normalization it started with, even on other data.
+  CheckpointState state;
+  std::optional<ModelFile> resumed_model;
+  if (!options.resume_dir.empty()) {
+    Result<CheckpointState> s = read_state(options.resume_dir);
+    if (!s) return Error{s.error()};
+    state = *s;
+    const fs::path model_path = fs::path(options.resume_dir) / kCheckpointModel;
+    if (fs::exists(model_path)) {
+      Result<ModelFile> m = read_model_file(model_path.string());
+      if (!m) return Error{m.error()};
+      resumed_model = std::move(m).value();
+    }
+  }
   Dataset loaded;
   if (preloaded == nullptr) {
-    Result<Dataset> data = load_dataset(options.data_dir, options.dataset);
+    DatasetOptions dataset_options = options.dataset;
+    if (resumed_model) dataset_options.fixed_normalizer = resumed_model->normalizer;
+    Result<Dataset> data = load_dataset(options.data_dir, dataset_options);
     if (!data) return Error{data.error()};
     loaded = std::move(data).value();
     preloaded = &loaded;
   }
   const Dataset& data = *preloaded;
+  if (resumed_model) {
+    const std::string where = (fs::path(options.resume_dir) / kCheckpointModel).string();
+    if (resumed_model->styles != data.styles || resumed_model->contents != data.contents) {
+      return Error{where + ": the checkpoint's styles and contents are not the data's"};
+    }
+    if (!same_normalizer(resumed_model->normalizer, data.normalizer)) {
+      return Error{where + ": the data was normalized otherwise than the checkpoint's run"};
+    }
+  }
   if (options.progress) {
     std::fprintf(
         stderr,
@@ -393,6 +462,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   const bool use_per = options.perceptual && !options.reconstruction_only;
   const bool use_content = options.w_content > 0.0 && !options.reconstruction_only;
   const bool use_content_pose = options.w_content_pose > 0.0 && !options.reconstruction_only;
+  const bool use_style = options.w_style > 0.0 && !options.reconstruction_only;
 
   TrainSummary summary;
   ModelFile metadata = model_metadata(data, options);
@@ -404,9 +474,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   const bool use_ema = options.ema_decay > 0.0;
   FTAttDiscriminator discriminator{nullptr};
   ContentClassifier classifier{nullptr};
-  ContentClassifier pose_classifier{nullptr};  // without InstanceNorm (w_content_pose)
-  std::unique_ptr<torch::optim::Adam> opt_g, opt_d, opt_c, opt_p;
-  CheckpointState state;
+  ContentClassifier pose_classifier{nullptr};   // without InstanceNorm (w_content_pose)
+  ContentClassifier style_classifier{nullptr};  // D_S (w_style)
+  std::unique_ptr<torch::optim::Adam> opt_g, opt_d, opt_c, opt_p, opt_s;
 
   Status built = guard_torch("train", [&] {
     generator = StyleErd(metadata);
@@ -444,12 +514,24 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     });
   };
 
+  auto make_style_classifier = [&] {
+    return guard_torch("train", [&] {
+      ContentClassifierOptions s_opts;
+      s_opts.input_dim = 10 * t.J;
+      s_opts.num_contents = t.nS;  // one output per style
+      s_opts.instance_norm = false;
+      style_classifier = ContentClassifier(s_opts);
+      opt_s = std::make_unique<torch::optim::Adam>(
+          style_classifier->parameters(), torch::optim::AdamOptions(options.lr_classifier));
+    });
+  };
+
   if (!options.resume_dir.empty()) {
-    Result<CheckpointState> s = read_state(options.resume_dir);
-    if (!s) return Error{s.error()};
-    state = *s;
     if (state.pose_classifier_epochs_done > 0) {
       if (Status made = make_pose_classifier(); !made) return Error{made.error()};
+    }
+    if (state.style_classifier_epochs_done > 0) {
+      if (Status made = make_style_classifier(); !made) return Error{made.error()};
     }
     const fs::path dir = options.resume_dir;
     Status resumed = guard_torch(options.resume_dir, [&] {
@@ -462,6 +544,10 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       if (state.pose_classifier_epochs_done > 0) {
         torch::load(pose_classifier, (dir / "pose_classifier.pt").string());
         torch::load(*opt_p, (dir / "opt_pose_classifier.pt").string());
+      }
+      if (state.style_classifier_epochs_done > 0) {
+        torch::load(style_classifier, (dir / "style_classifier.pt").string());
+        torch::load(*opt_s, (dir / "opt_style_classifier.pt").string());
       }
     });
     if (!resumed) return Error{resumed.error()};
@@ -482,17 +568,19 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     set_lr(*opt_d, options.lr_discriminator);
     set_lr(*opt_c, options.lr_classifier);
     if (opt_p) set_lr(*opt_p, options.lr_classifier);
-    // A resumed run draws fresh but reproducible batches.
-    torch::manual_seed(options.seed + 1000003ull * (state.generator_epochs_done + 1));
+    if (opt_s) set_lr(*opt_s, options.lr_classifier);
     if (options.progress) {
-      std::fprintf(stderr, "resumed %s: classifier %d epochs, generator %d epochs\n",
+      std::fprintf(stderr, "resumed %s: classifier %d epochs, generator %d epochs and %d batches\n",
                    options.resume_dir.c_str(), state.classifier_epochs_done,
-                   state.generator_epochs_done);
+                   state.generator_epochs_done, state.generator_batches_done);
     }
   }
 
   if (use_content_pose && !pose_classifier) {
     if (Status made = make_pose_classifier(); !made) return Error{made.error()};
+  }
+  if (use_style && !style_classifier) {
+    if (Status made = make_style_classifier(); !made) return Error{made.error()};
   }
   // The average starts from the current weights (a fresh run, or a checkpoint without one).
   if (use_ema && !generator_ema) {
@@ -530,6 +618,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     fs::remove_all(tmp, ec);
     fs::create_directories(tmp, ec);
     if (ec) return Error{tmp.string() + ": " + ec.message()};
+    Status kept = save_model(metadata, use_ema ? generator_ema : generator,
+                             (tmp / kCheckpointModel).string());
+    if (!kept) return kept;
     Status written = guard_torch(ckpt_dir, [&] {
       torch::save(generator, (tmp / "generator.pt").string());
       if (use_ema) torch::save(generator_ema, (tmp / "generator_ema.pt").string());
@@ -542,11 +633,19 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         torch::save(pose_classifier, (tmp / "pose_classifier.pt").string());
         torch::save(*opt_p, (tmp / "opt_pose_classifier.pt").string());
       }
+      if (state.style_classifier_epochs_done > 0) {
+        torch::save(style_classifier, (tmp / "style_classifier.pt").string());
+        torch::save(*opt_s, (tmp / "opt_style_classifier.pt").string());
+      }
       std::ofstream st(tmp / "state.txt");
       st << "classifier_epochs " << state.classifier_epochs_done << "\n"
-         << "generator_epochs " << state.generator_epochs_done << "\n";
+         << "generator_epochs " << state.generator_epochs_done << "\n"
+         << "generator_batches " << state.generator_batches_done << "\n";
       if (state.pose_classifier_epochs_done > 0) {
         st << "pose_classifier_epochs " << state.pose_classifier_epochs_done << "\n";
+      }
+      if (state.style_classifier_epochs_done > 0) {
+        st << "style_classifier_epochs " << state.style_classifier_epochs_done << "\n";
       }
       if (!st) throw std::runtime_error("cannot write state.txt");
     });
@@ -567,6 +666,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   auto out_of_time = [&](double margin_s) { return seconds_since(run_start) + margin_s > limit_s; };
 
   // Fixed windows for the before/after reconstruction measure.
+  torch::manual_seed(stream_seed(options.seed, kEvaluationStage, 0, 0));
   const torch::Tensor eval_windows =
       torch::randperm(num_windows, torch::kInt64).slice(0, 0, std::min<int64_t>(512, num_windows));
   Progress progress(options.progress);
@@ -575,9 +675,11 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     summary.initial_rec = evaluate_rec(generator, t, eval_windows, 256);
     // ---- Stage 1: the content classifiers.
     auto train_classifier = [&](ContentClassifier& net, torch::optim::Adam& opt, int& epochs_done,
-                                const std::string& stage, double& accuracy) {
+                                const std::string& stage, uint64_t stage_id, bool by_style,
+                                double& accuracy) {
       while (epochs_done < options.classifier_epochs && !out_of_time(0)) {
         const Clock::time_point epoch_start = Clock::now();
+        torch::manual_seed(stream_seed(options.seed, stage_id, epochs_done + 1, kPermutationDraw));
         const torch::Tensor order = torch::randperm(num_windows, torch::kInt64);
         EpochLog e;
         e.stage = stage;
@@ -587,13 +689,14 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
           const torch::Tensor x = b.x_norm.slice(-1, 0, 10 * t.J);
           const ContentClassifierOutput out = net(x);
-          const torch::Tensor loss = torch::cross_entropy_loss(out.logits, b.content);
+          const torch::Tensor& label = by_style ? b.style : b.content;
+          const torch::Tensor loss = torch::cross_entropy_loss(out.logits, label);
           opt.zero_grad();
           loss.backward();
           opt.step();
           e.cls_loss += loss.item<double>() / batches_per_epoch;
-          correct += out.logits.argmax(1).eq(b.content).sum().item<int64_t>();
-          seen += b.content.size(0);
+          correct += out.logits.argmax(1).eq(label).sum().item<int64_t>();
+          seen += label.size(0);
           progress.update(stage + " epoch " + std::to_string(e.epoch) + "/" +
                           std::to_string(options.classifier_epochs) + " batch " +
                           std::to_string(k + 1) + "/" + std::to_string(batches_per_epoch) +
@@ -614,19 +717,25 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       }
     };
     if (use_per || use_content) {
-      train_classifier(classifier, *opt_c, state.classifier_epochs_done, "classifier",
+      train_classifier(classifier, *opt_c, state.classifier_epochs_done, "classifier", 1, false,
                        summary.classifier_accuracy);
     }
     if (use_content_pose) {
       train_classifier(pose_classifier, *opt_p, state.pose_classifier_epochs_done,
-                       "pose-classifier", summary.pose_classifier_accuracy);
+                       "pose-classifier", 2, false, summary.pose_classifier_accuracy);
     }
-    // Both are frozen from here on.
+    if (use_style) {
+      train_classifier(style_classifier, *opt_s, state.style_classifier_epochs_done,
+                       "style-classifier", 3, true, summary.style_classifier_accuracy);
+    }
+    // All are frozen from here on.
     classifier->eval();
     set_requires_grad(*classifier, false);
-    if (pose_classifier) {
-      pose_classifier->eval();
-      set_requires_grad(*pose_classifier, false);
+    for (ContentClassifier* frozen : {&pose_classifier, &style_classifier}) {
+      if (*frozen) {
+        (*frozen)->eval();
+        set_requires_grad(**frozen, false);
+      }
     }
 
     // ---- Stage 2: generator and discriminator.
@@ -634,17 +743,29 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     double generator_seconds = 0.0;
     int64_t generator_windows = 0;
     double last_epoch_s = 0.0;
-    while (state.generator_epochs_done < options.epochs && !out_of_time(last_epoch_s + 30.0)) {
+    int64_t batches_this_run = 0;
+    auto stop_by_count = [&] {
+      return options.stop_after_generator_batches > 0 &&
+             batches_this_run >= options.stop_after_generator_batches;
+    };
+    while (state.generator_epochs_done < options.epochs && !out_of_time(last_epoch_s + 30.0) &&
+           !stop_by_count()) {
       const Clock::time_point epoch_start = Clock::now();
+      const uint64_t epoch_id = static_cast<uint64_t>(state.generator_epochs_done) + 1;
+      torch::manual_seed(stream_seed(options.seed, kGeneratorStage, epoch_id, kPermutationDraw));
       const torch::Tensor order = torch::randperm(num_windows, torch::kInt64);
       EpochLog e;
       e.stage = "generator";
       e.epoch = state.generator_epochs_done + 1;
       int64_t done = 0;
-      for (int64_t k = 0; k < batches_per_epoch; ++k) {
-        if (out_of_time(30.0)) break;  // leave time to save
+      const int64_t first_batch =
+          std::min<int64_t>(state.generator_batches_done, batches_per_epoch);
+      int64_t k = first_batch;
+      for (; k < batches_per_epoch; ++k) {
+        if (out_of_time(30.0) || stop_by_count()) break;  // leave time to save
+        torch::manual_seed(stream_seed(options.seed, kGeneratorStage, epoch_id, k));
         const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
-        const bool transfer = use_adv || use_per || use_content || use_content_pose;
+        const bool transfer = use_adv || use_per || use_content || use_content_pose || use_style;
         const GeneratorPass pass = run_generator(generator, t, b, options.routed, transfer);
         const RecLoss rec = reconstruction_loss(t, b, pass);
         torch::Tensor loss_g = rec.total;
@@ -659,10 +780,14 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           loss_g = loss_g + options.w_adv * adv;
           adv_value = adv.item<double>();
         }
+        // The transfer as the classifiers see it.
+        const torch::Tensor judged_input =
+            (use_per || use_content || use_content_pose || use_style)
+                ? classifier_input(t, pass.transfer, pass.transfer_positions_norm)
+                : torch::Tensor();
         double content_ce_value = 0, content_acc_value = 0;
         if (use_per || use_content) {
-          const ContentClassifierOutput judged =
-              classifier(classifier_input(t, pass.transfer, pass.transfer_positions_norm));
+          const ContentClassifierOutput judged = classifier(judged_input);
           if (use_per) {
             std::vector<torch::Tensor> reference;
             {
@@ -682,13 +807,20 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         }
         double pose_ce_value = 0, pose_acc_value = 0;
         if (use_content_pose) {
-          const torch::Tensor logits =
-              pose_classifier(classifier_input(t, pass.transfer, pass.transfer_positions_norm))
-                  .logits;
+          const torch::Tensor logits = pose_classifier(judged_input).logits;
           const torch::Tensor ce = torch::cross_entropy_loss(logits, b.content);
           loss_g = loss_g + options.w_content_pose * ce;
           pose_ce_value = ce.item<double>();
           pose_acc_value = logits.argmax(1).eq(b.content).to(torch::kFloat64).mean().item<double>();
+        }
+        double style_ce_value = 0, style_acc_value = 0;
+        if (use_style) {
+          const torch::Tensor logits = style_classifier(judged_input).logits;
+          const torch::Tensor ce = torch::cross_entropy_loss(logits, pass.target);
+          loss_g = loss_g + options.w_style * ce;
+          style_ce_value = ce.item<double>();
+          style_acc_value =
+              logits.argmax(1).eq(pass.target).to(torch::kFloat64).mean().item<double>();
         }
         opt_g->zero_grad();
         loss_g.backward();
@@ -731,7 +863,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           fake_value = fake_scores.mean().item<double>();
         }
         done += b.style.size(0);
-        const double n = static_cast<double>(k + 1);
+        ++batches_this_run;
+        const double n = static_cast<double>(k - first_batch + 1);
         auto running = [n](double& mean, double value) { mean += (value - mean) / n; };
         running(e.rec, rec.total.item<double>());
         running(e.quat, rec.quat.item<double>());
@@ -749,6 +882,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         running(e.content_acc, content_acc_value);
         running(e.content_pose_ce, pose_ce_value);
         running(e.content_pose_acc, pose_acc_value);
+        running(e.style_ce, style_ce_value);
+        running(e.style_acc, style_acc_value);
 
         const double elapsed = seconds_since(epoch_start);
         const double rate = done / std::max(elapsed, 1e-9);
@@ -769,11 +904,14 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       last_epoch_s = e.seconds;
       generator_seconds += e.seconds;
       generator_windows += done;
-      if (done < batches_per_epoch * batch_size) {
-        // Stopped inside the epoch by the time limit: log it, but it is not a whole epoch.
+      if (k < batches_per_epoch) {
+        // Stopped inside the epoch: log it; the checkpoint records where, and a resumed run
+        // trains the rest of this epoch.
         e.stage = "generator-partial";
+        state.generator_batches_done = static_cast<int>(k);
       } else {
         ++state.generator_epochs_done;
+        state.generator_batches_done = 0;
       }
       summary.log.push_back(e);
       Status logged = append_csv(csv_path, e);
@@ -799,6 +937,10 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       if (use_content_pose && n > 0 && n < static_cast<int>(sizeof(line))) {
         n += std::snprintf(line + n, sizeof(line) - n, " pose-content CE %.3f (acc %.3f)",
                            e.content_pose_ce, e.content_pose_acc);
+      }
+      if (use_style && n > 0 && n < static_cast<int>(sizeof(line))) {
+        n += std::snprintf(line + n, sizeof(line) - n, " style CE %.3f (acc %.3f)", e.style_ce,
+                           e.style_acc);
       }
       progress.update(line, true);
       if (seconds_since(last_checkpoint) > options.checkpoint_minutes * 60.0) {

@@ -6,7 +6,8 @@
 //   L_gen = L_rec + w_adv L_adv + w_per L_per [+ w_content L_content + w_content_pose
 //           L_content_pose, off by default: the cross-entropy of the transfer against the
 //           input's content label, from the frozen D_C and from a frozen content classifier
-//           without InstanceNorm]
+//           without InstanceNorm; + w_style L_style, off by default: the cross-entropy of the
+//           transfer against its target style from a frozen style classifier D_S]
 //   L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
 //   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch
 //           + w_mismatch_content L_mismatch_content, off by default: real windows scored
@@ -18,6 +19,11 @@
 // Each sample runs through the neutral branch once and through at most one style branch
 // (that of its input style, for the reconstruction, or of its target, for the transfer):
 // the batch is grouped by branch ("routing"), instead of running every branch on every sample.
+//
+// Randomness: every generator batch (and every classifier epoch) reseeds LibTorch's generator
+// from (seed, stage, epoch, batch), and a checkpoint records how far the current epoch got, so
+// a run stopped anywhere and resumed ends with the same weights as one that never stopped (for
+// the same number of threads).
 //
 // Outputs: the model file (written at each checkpoint and at the end), a CSV with one row per
 // epoch and stage holding every loss, and a checkpoint folder with models and optimizers.
@@ -53,6 +59,10 @@ struct TrainOptions {
   double checkpoint_minutes = 5.0;
   int num_threads = 2;
   int max_batches_per_epoch = 0;  // 0: the whole epoch (tests and benchmarks use fewer)
+  // Stop (and save) after this many generator batches in this run, as the time limit would,
+  // mid-epoch if it falls there (0: no such stop). Tests use it to interrupt a run at an exact
+  // place: a run resumed from there ends where an uninterrupted run ends.
+  int stop_after_generator_batches = 0;
 
   // Loss weights and learning rates (paper section 3.2, supplementary A).
   double w_adv = 1.0, w_per = 0.1, w_gp = 128.0;
@@ -82,6 +92,13 @@ struct TrainOptions {
   // poses and the width of a motion, which D_C's normalization removes, so it tells a held
   // raise from a wave, and the lean of a turn, as D_C cannot.
   double w_content_pose = 0.0;
+  // Weight of a style-classification term in the generator's loss (0: off, the paper's
+  // objective): a style classifier D_S (D_C's network without InstanceNorm, which would remove
+  // the style, and one output per style) is trained in stage 1 on the real windows' styles for
+  // classifier_epochs epochs and frozen; the generator is then asked that D_S read each
+  // transfer as its target style (neutral inputs as the drawn style, styled inputs as neutral).
+  // D_S is the trainer's own network, never the judges of `styleerd eval`.
+  double w_style = 0.0;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv
@@ -97,7 +114,7 @@ struct TrainOptions {
 };
 
 struct EpochLog {
-  std::string stage;  // "classifier", "pose-classifier" or "generator"
+  std::string stage;  // "classifier", "pose-classifier", "style-classifier" or "generator"
   int epoch = 0;      // 1-based within its stage
   double seconds = 0.0;
   double windows_per_second = 0.0;
@@ -112,6 +129,9 @@ struct EpochLog {
   double content_ce = 0, content_acc = 0;
   // The same from the pose-aware classifier (0 when w_content_pose is 0).
   double content_pose_ce = 0, content_pose_acc = 0;
+  // D_S's cross-entropy of the transfer against its target style, and the share it reads as
+  // that style (0 when w_style is 0).
+  double style_ce = 0, style_acc = 0;
   // Classifier stage.
   double cls_loss = 0, cls_accuracy = 0;
 };
@@ -122,9 +142,10 @@ struct TrainSummary {
   double windows_per_second = 0.0;  // generator stage, this run
   // L_rec (eval mode) on the same fixed windows before and after this run.
   double initial_rec = 0.0, final_rec = 0.0;
-  double classifier_accuracy = 0.0;       // on the training windows, last classifier epoch
-  double pose_classifier_accuracy = 0.0;  // the same for the pose-aware one, when trained
-  std::vector<EpochLog> log;              // this run's epochs
+  double classifier_accuracy = 0.0;        // on the training windows, last classifier epoch
+  double pose_classifier_accuracy = 0.0;   // the same for the pose-aware one, when trained
+  double style_classifier_accuracy = 0.0;  // D_S's, when trained
+  std::vector<EpochLog> log;               // this run's epochs
 };
 
 // Trains on options.data_dir (or on `data` when given, already loaded with the same options).

@@ -189,9 +189,10 @@ TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   REQUIRE(lines.size() == 3);
   CHECK_THAT(lines[0], Catch::EndsWith(",score_mismatch,score_mismatch_content,content_ce,"
-                                       "content_acc,content_pose_ce,content_pose_acc"));
-  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0,0,0");
-  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 21);
+                                       "content_acc,content_pose_ce,content_pose_acc,style_ce,"
+                                       "style_acc"));
+  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0,0,0,0,0");
+  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 23);
 
   // A log with other columns is not this trainer's: an error that names it, the file kept.
   {
@@ -246,7 +247,8 @@ TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart")
   const fs::path data_dir = test::temp_dir("trainer-mismatch-data");
   const Dataset data = leaning_dataset(data_dir);
   const fs::path dir = test::temp_dir("trainer-mismatch");
-  TrainOptions options = quick_options(dir / "plain.model", 15);
+  // 30 epochs: with 15, one of four seeds left the scores within 0.1 of each other.
+  TrainOptions options = quick_options(dir / "plain.model", 30);
   options.lr_discriminator = 2e-3;
   Result<TrainSummary> plain = train_model(options, &data);
   REQUIRE(plain.ok());
@@ -302,7 +304,8 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   CHECK(none->log.back().content_ce == 0.0);
 
   options.out_path = (dir / "content.model").string();
-  options.epochs = 8;
+  // 24 epochs of 4 batches: with 8 the outcome depended on the seed (3 of 6 seeds failed).
+  options.epochs = 24;
   options.w_content = 20.0;
   Result<TrainSummary> content = train_model(options, &data);
   REQUIRE(content.ok());
@@ -314,8 +317,8 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   CHECK(with_term.content_acc <= 1.0);
 
   // The same run with the perceptual loss on (at weight 0) and the term off logs D_C's
-  // judgement too. Without the term the transfers are read at chance (about 50% here), with it
-  // D_C reads most as their input's content (90% over the last epochs of this seeded run).
+  // judgement too. With the term D_C reads clearly more of the transfers as their input's
+  // content than without it (the same seed, so the same batches and targets).
   options.perceptual = true;
   options.w_per = 0.0;
   options.w_content = 0.0;
@@ -373,7 +376,7 @@ TEST_CASE("Trainer: the pose-aware content term trains its classifier, checkpoin
   std::ifstream csv(dir / "pose.model.csv");
   std::string header;
   std::getline(csv, header);
-  CHECK_THAT(header, Catch::EndsWith(",content_pose_ce,content_pose_acc"));
+  CHECK_THAT(header, Catch::Contains(",content_pose_ce,content_pose_acc,"));
 
   // Resuming keeps the trained classifier: no classifier stage again.
   options.resume_dir = (dir / "pose.model.ckpt").string();
@@ -467,6 +470,166 @@ TEST_CASE("Trainer: a short run on shared clips lowers the reconstruction loss")
   INFO("L_rec " << summary->initial_rec << " -> " << summary->final_rec);
   // Measured: 1.58 -> 1.29 after these 48 steps.
   CHECK(summary->final_rec < 0.9 * summary->initial_rec);
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST_CASE("Trainer: the style term trains D_S on the real styles, checkpoints and resumes") {
+  const fs::path data_dir = test::temp_dir("trainer-style-data");
+  const Dataset data = leaning_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-style");
+  TrainOptions options = quick_options(dir / "m.model", 2);
+  options.classifier_epochs = 3;
+  options.w_style = 2.0;
+  Result<TrainSummary> summary = train_model(options, &data);
+  REQUIRE(summary.ok());
+  // 3 D_C epochs, 3 D_S epochs, 2 generator epochs.
+  REQUIRE(summary->log.size() == 8);
+  CHECK(summary->log[3].stage == "style-classifier");
+  CHECK(summary->log[5].epoch == 3);
+  CHECK(summary->style_classifier_accuracy > 0.0);
+  const EpochLog& last = summary->log.back();
+  CHECK(last.stage == "generator");
+  CHECK(last.style_ce > 0.0);
+  CHECK(last.style_acc >= 0.0);
+  CHECK(last.style_acc <= 1.0);
+  const fs::path ckpt = dir / "m.model.ckpt";
+  CHECK(fs::exists(ckpt / "style_classifier.pt"));
+  CHECK(fs::exists(ckpt / "opt_style_classifier.pt"));
+  CHECK_THAT(read_text(ckpt / "state.txt"), Catch::Contains("style_classifier_epochs 3"));
+
+  // Resumed, D_S is not trained again; without the term its CE is not logged.
+  options.resume_dir = ckpt.string();
+  options.epochs = 3;
+  Result<TrainSummary> resumed = train_model(options, &data);
+  REQUIRE(resumed.ok());
+  REQUIRE(resumed->log.size() == 1);
+  CHECK(resumed->log[0].style_ce > 0.0);
+  options.w_style = 0.0;
+  options.epochs = 4;
+  Result<TrainSummary> without = train_model(options, &data);
+  REQUIRE(without.ok());
+  REQUIRE(without->log.size() == 1);
+  CHECK(without->log[0].style_ce == 0.0);
+  CHECK_THAT(read_text(dir / "m.model.csv"), Catch::Contains("style_ce,style_acc"));
+
+  for (double bad : {-1.0, 101.0, std::nan("")}) {
+    options.w_style = bad;
+    Result<TrainSummary> refused = train_model(options, &data);
+    REQUIRE_FALSE(refused.ok());
+    CHECK_THAT(refused.error(), Catch::Contains("style-classification weight"));
+  }
+}
+
+TEST_CASE("Trainer: a run stopped inside an epoch and resumed ends as one that never stopped") {
+  const fs::path data_dir = test::temp_dir("trainer-resume-data");
+  const Dataset data = leaning_dataset(data_dir);  // 24 windows: 4 batches of 6 an epoch
+  auto options_for = [](const fs::path& dir) {
+    TrainOptions options = quick_options(dir / "m.model", 3);
+    options.num_threads = 1;
+    options.ema_decay = 0.9;
+    options.w_mismatch = 1.0;
+    options.w_content = 1.0;
+    options.w_style = 1.0;
+    return options;
+  };
+  const fs::path whole_dir = test::temp_dir("trainer-resume-whole");
+  REQUIRE(train_model(options_for(whole_dir), &data).ok());
+
+  const fs::path split_dir = test::temp_dir("trainer-resume-split");
+  TrainOptions first = options_for(split_dir);
+  first.stop_after_generator_batches = 6;  // epoch 2, after its second batch
+  Result<TrainSummary> stopped = train_model(first, &data);
+  REQUIRE(stopped.ok());
+  CHECK(stopped->generator_epochs == 1);
+  REQUIRE_FALSE(stopped->log.empty());
+  CHECK(stopped->log.back().stage == "generator-partial");
+  const std::string state = read_text(split_dir / "m.model.ckpt" / "state.txt");
+  CHECK_THAT(state,
+             Catch::Contains("generator_epochs 1") && Catch::Contains("generator_batches 2"));
+
+  TrainOptions second = options_for(split_dir);
+  second.resume_dir = (split_dir / "m.model.ckpt").string();
+  Result<TrainSummary> finished = train_model(second, &data);
+  REQUIRE(finished.ok());
+  CHECK(finished->generator_epochs == 3);
+
+  Result<ModelFile> whole = read_model_file((whole_dir / "m.model").string());
+  Result<ModelFile> split = read_model_file((split_dir / "m.model").string());
+  REQUIRE(whole.ok());
+  REQUIRE(split.ok());
+  CHECK(whole->weights.size() == split->weights.size());
+  CHECK(whole->weights == split->weights);
+
+  // A run stopped at another place (an epoch boundary) ends the same way too.
+  const fs::path edge_dir = test::temp_dir("trainer-resume-edge");
+  TrainOptions edge = options_for(edge_dir);
+  edge.stop_after_generator_batches = 4;
+  REQUIRE(train_model(edge, &data).ok());
+  CHECK_THAT(read_text(edge_dir / "m.model.ckpt" / "state.txt"),
+             Catch::Contains("generator_epochs 1") && Catch::Contains("generator_batches 0"));
+  TrainOptions edge_rest = options_for(edge_dir);
+  edge_rest.resume_dir = (edge_dir / "m.model.ckpt").string();
+  REQUIRE(train_model(edge_rest, &data).ok());
+  Result<ModelFile> edged = read_model_file((edge_dir / "m.model").string());
+  REQUIRE(edged.ok());
+  CHECK(whole->weights == edged->weights);
+
+  // Another seed gives other weights: the comparison above can fail.
+  const fs::path other_dir = test::temp_dir("trainer-resume-other");
+  TrainOptions other = options_for(other_dir);
+  other.seed = 2;
+  REQUIRE(train_model(other, &data).ok());
+  Result<ModelFile> reseeded = read_model_file((other_dir / "m.model").string());
+  REQUIRE(reseeded.ok());
+  CHECK(whole->weights != reseeded->weights);
+
+  TrainOptions negative = options_for(other_dir);
+  negative.stop_after_generator_batches = -1;
+  CHECK_FALSE(train_model(negative, &data).ok());
+}
+
+TEST_CASE("Trainer: a resumed run keeps the normalization of the run it continues") {
+  const fs::path first_dir = test::temp_dir("trainer-norm-first");
+  const Dataset first_data = fixture_dataset(first_dir);
+  const fs::path dir = test::temp_dir("trainer-norm");
+  TrainOptions options = quick_options(dir / "m.model", 1);
+  REQUIRE(train_model(options, &first_data).ok());
+  REQUIRE(fs::exists(dir / "m.model.ckpt" / "model.styleerd"));
+
+  // Other data (same styles and contents, other poses): read from its folder, it is
+  // normalized with the checkpoint's statistics, not its own.
+  const fs::path second_dir = test::temp_dir("trainer-norm-second");
+  const Dataset second_data = leaning_dataset(second_dir);
+  REQUIRE_FALSE(second_data.normalizer.mean == first_data.normalizer.mean);
+  options.resume_dir = (dir / "m.model.ckpt").string();
+  options.data_dir = second_dir.string();
+  options.epochs = 2;
+  REQUIRE(train_model(options).ok());
+  Result<ModelFile> model = read_model_file(options.out_path);
+  REQUIRE(model.ok());
+  CHECK(model->normalizer.mean == first_data.normalizer.mean);
+  CHECK(model->normalizer.std == first_data.normalizer.std);
+
+  // Handed over already normalized otherwise, the data is refused, naming the checkpoint.
+  options.epochs = 3;
+  Result<TrainSummary> refused = train_model(options, &second_data);
+  REQUIRE_FALSE(refused.ok());
+  CHECK_THAT(refused.error(), Catch::Contains("model.styleerd") && Catch::Contains("normalized"));
+
+  // A checkpoint whose state holds a negative count is refused.
+  {
+    std::ofstream state(dir / "m.model.ckpt" / "state.txt");
+    state << "classifier_epochs 1\ngenerator_epochs -3\n";
+  }
+  Result<TrainSummary> bad_state = train_model(options, &first_data);
+  REQUIRE_FALSE(bad_state.ok());
+  CHECK_THAT(bad_state.error(), Catch::Contains("state.txt") && Catch::Contains("negative"));
 }
 
 }  // namespace
