@@ -19,6 +19,6 @@ target_link_libraries(styleerd_cli PUBLIC styleerd_core styleerd_model styleerd_
 add_executable(styleerd main.cpp)
 target_link_libraries(styleerd PRIVATE styleerd_cli styleerd_warnings)
 
-add_executable(styleerd-train main.cpp cmd_eval.cpp cmd_train.cpp)
+add_executable(styleerd-train main.cpp cmd_eval.cpp cmd_train.cpp train_config.cpp)
 target_link_libraries(styleerd-train PRIVATE styleerd_cli styleerd_train styleerd_warnings)
 target_compile_definitions(styleerd-train PRIVATE STYLEERD_TRAIN_BINARY)

@@ -383,6 +383,12 @@ bool same_normalizer(const Normalizer& a, const Normalizer& b) {
 
 }  // namespace
 
+Result<int> checkpoint_generator_epochs(const std::string& checkpoint_dir) {
+  Result<CheckpointState> state = read_state(checkpoint_dir);
+  if (!state) return Error{state.error()};
+  return state->generator_epochs_done;
+}
+
 Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* preloaded) {
   const Clock::time_point run_start = Clock::now();
   if (options.out_path.empty()) return Error{"train: no output model path"};
@@ -951,6 +957,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
     }
     summary.windows_per_second = generator_windows / std::max(generator_seconds, 1e-9);
     summary.generator_epochs = state.generator_epochs_done;
+    summary.generator_batches = batches_this_run;
     summary.final_rec = evaluate_rec(use_ema ? generator_ema : generator, t, eval_windows, 256);
   });
   if (!trained) return Error{trained.error()};

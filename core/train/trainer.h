@@ -140,6 +140,7 @@ struct TrainSummary {
   int generator_epochs = 0;         // completed, including those before a resume
   double wall_seconds = 0.0;        // this run
   double windows_per_second = 0.0;  // generator stage, this run
+  int64_t generator_batches = 0;    // generator batches trained in this run
   // L_rec (eval mode) on the same fixed windows before and after this run.
   double initial_rec = 0.0, final_rec = 0.0;
   double classifier_accuracy = 0.0;        // on the training windows, last classifier epoch
@@ -147,6 +148,9 @@ struct TrainSummary {
   double style_classifier_accuracy = 0.0;  // D_S's, when trained
   std::vector<EpochLog> log;               // this run's epochs
 };
+
+// The generator epochs a checkpoint folder has completed, or an error naming it.
+Result<int> checkpoint_generator_epochs(const std::string& checkpoint_dir);
 
 // Trains on options.data_dir (or on `data` when given, already loaded with the same options).
 Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* data = nullptr);
