@@ -119,9 +119,6 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   if (frames == 0) return Status::Ok();
   const int ramp = std::max(0, static_cast<int>(std::lround(options.blend_seconds * clip.fps)));
 
-  const std::vector<glm::vec3> world = world_positions_all_frames(clip);
-  const std::vector<glm::vec3> ref_world =
-      ref ? world_positions_all_frames(*ref) : std::vector<glm::vec3>{};
   std::vector<glm::quat> rot(n);
   std::vector<glm::vec3> pos(n);
   const LegJoints legs[2] = {left, right};
@@ -129,53 +126,64 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   // The reference's floor per side: the lowest ankle and toe heights over the clip.
   const bool keep_floor = ref && options.keep_above_reference_floor;
   float floor_ankle[2] = {-1e30f, -1e30f}, floor_toe[2] = {-1e30f, -1e30f};
-  // The reference's foot orientation per frame: a followed foot takes it, so its heel and toe
-  // both land where the reference's are, whichever of them is planted.
+  // The contact points' paths (forward kinematics a frame at a time: memory per frame for
+  // four points, not for every joint) and, with a reference, the reference's points and
+  // foot orientation per frame: a followed foot takes it, so its heel and toe both land
+  // where the reference's are, whichever of them is planted.
+  std::vector<glm::vec3> ankle_path[2], toe_path[2], ref_ankle[2], ref_toe[2];
   std::vector<glm::quat> ref_foot[2];
-  if (ref) {
-    ref_foot[0].resize(frames);
-    ref_foot[1].resize(frames);
-    for (int f = 0; f < frames; ++f) {
-      forward_kinematics(*ref, f, pos, rot);
-      ref_foot[0][f] = rot[left.ankle];
-      ref_foot[1][f] = rot[right.ankle];
+  glm::vec3 to_right(0.0f);
+  for (int side = 0; side < 2; ++side) {
+    ankle_path[side].resize(frames);
+    toe_path[side].resize(frames);
+    if (ref) {
+      ref_ankle[side].resize(frames);
+      ref_toe[side].resize(frames);
+      ref_foot[side].resize(frames);
+      floor_ankle[side] = floor_toe[side] = 1e30f;
     }
   }
+  for (int f = 0; f < frames; ++f) {
+    forward_kinematics(clip, f, pos, rot);
+    // Until a bent knee shows its axis: the pelvis' left-to-right direction at the first
+    // frame, about which a knee bends the shin backwards.
+    if (f == 0) to_right = pos[right.hip] - pos[left.hip];
+    for (int side = 0; side < 2; ++side) {
+      ankle_path[side][f] = pos[legs[side].ankle];
+      toe_path[side][f] = pos[legs[side].toe];
+    }
+    if (!ref) continue;
+    forward_kinematics(*ref, f, pos, rot);
+    for (int side = 0; side < 2; ++side) {
+      ref_ankle[side][f] = pos[legs[side].ankle];
+      ref_toe[side][f] = pos[legs[side].toe];
+      ref_foot[side][f] = rot[legs[side].ankle];
+      floor_ankle[side] = std::min(floor_ankle[side], ref_ankle[side][f].y);
+      floor_toe[side] = std::min(floor_toe[side], ref_toe[side][f].y);
+    }
+  }
+  if (!keep_floor) {
+    for (int side = 0; side < 2; ++side) floor_ankle[side] = floor_toe[side] = -1e30f;
+  }
   for (int side = 0; side < 2; ++side) {
-    std::vector<glm::vec3> ankle_path(frames), toe_path(frames), ref_ankle, ref_toe;
-    for (int f = 0; f < frames; ++f) {
-      ankle_path[f] = world[static_cast<size_t>(f) * n + legs[side].ankle];
-      toe_path[f] = world[static_cast<size_t>(f) * n + legs[side].toe];
-    }
-    if (ref) {
-      ref_ankle.resize(frames);
-      ref_toe.resize(frames);
-      floor_ankle[side] = floor_toe[side] = 1e30f;
-      for (int f = 0; f < frames; ++f) {
-        ref_ankle[f] = ref_world[static_cast<size_t>(f) * n + legs[side].ankle];
-        ref_toe[f] = ref_world[static_cast<size_t>(f) * n + legs[side].toe];
-        floor_ankle[side] = std::min(floor_ankle[side], ref_ankle[f].y);
-        floor_toe[side] = std::min(floor_toe[side], ref_toe[f].y);
-      }
-      if (!keep_floor) floor_ankle[side] = floor_toe[side] = -1e30f;
-    }
-    heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path, ref_ankle);
+    heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path[side], ref_ankle[side]);
     // A toe run that starts while the heel is held takes its target where the held foot
     // puts the toe, so the two locks agree (a followed reference agrees with itself).
     if (!ref) {
       for (int f = 0; f < frames; ++f) {
-        toe_path[f] += heel[side].weight[f] * (heel[side].target[f] - ankle_path[f]);
+        toe_path[side][f] += heel[side].weight[f] * (heel[side].target[f] - ankle_path[side][f]);
       }
     }
     // Following a reference, a planted toe puts the ankle where the reference's is.
-    toe[side] =
-        plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path, ref ? ref_ankle : ref_toe);
+    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path[side],
+                          ref ? ref_ankle[side] : ref_toe[side]);
+    // Freed as soon as planned (a long clip's paths are four points a frame each).
+    std::vector<glm::vec3>().swap(ankle_path[side]);
+    std::vector<glm::vec3>().swap(toe_path[side]);
+    std::vector<glm::vec3>().swap(ref_ankle[side]);
+    std::vector<glm::vec3>().swap(ref_toe[side]);
   }
 
-  // Until a bent knee shows its axis: the pelvis' left-to-right direction, about which a
-  // knee bends the shin backwards.
-  const glm::vec3 to_right =
-      world[static_cast<size_t>(right.hip)] - world[static_cast<size_t>(left.hip)];
   const glm::vec3 default_axis =
       glm::length(to_right) > 1e-6f ? glm::normalize(to_right) : glm::vec3(-1, 0, 0);
   glm::vec3 bend_axis[2] = {default_axis, default_axis};
@@ -236,18 +244,26 @@ float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJ
   const int frames = clip.num_frames();
   const int n = clip.num_joints();
   if (frames < 2 || contacts.size() != static_cast<size_t>(frames) * kNumContacts) return 0.0f;
-  const std::vector<glm::vec3> world = world_positions_all_frames(clip);
+  // Forward kinematics a frame at a time, keeping the previous frame's contact points.
+  std::vector<glm::vec3> pos(n);
+  std::vector<glm::quat> rot(n);
   const int points[kNumContacts] = {left.ankle, left.toe, right.ankle, right.toe};
+  glm::vec3 previous[kNumContacts];
+  forward_kinematics(clip, 0, pos, rot);
+  for (int c = 0; c < kNumContacts; ++c) previous[c] = pos[points[c]];
   double total = 0.0;
   int count = 0;
   for (int f = 1; f < frames; ++f) {
+    forward_kinematics(clip, f, pos, rot);
     for (int c = 0; c < kNumContacts; ++c) {
+      const glm::vec3 now = pos[points[c]];
+      const glm::vec3 before = previous[c];
+      previous[c] = now;
       if (contacts[static_cast<size_t>(f) * kNumContacts + c] <= 0.5f ||
           contacts[static_cast<size_t>(f - 1) * kNumContacts + c] <= 0.5f) {
         continue;
       }
-      glm::vec3 d = world[static_cast<size_t>(f) * n + points[c]] -
-                    world[static_cast<size_t>(f - 1) * n + points[c]];
+      glm::vec3 d = now - before;
       d.y = 0;
       total += glm::length(d) * clip.fps;
       ++count;
