@@ -252,9 +252,15 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     std::fprintf(stderr, "styleerd stylize: %s\n", none.c_str());
     return 1;
   }
+  // One stylization: no branch cache (the same result in less memory, stylizer.h), and the
+  // input handed over instead of copied.
+  StylizeOptions options = stylizer.options();
+  options.cache_branches = false;
+  stylizer.set_options(options);
+  std::shared_ptr<const Clip> shared_input = std::make_shared<const Clip>(std::move(*input));
   StylizePipeline pipeline(stylizer, detector_beside(flags.model_path));
   if (args.has("canonical-rest")) pipeline.set_canonical_pose(canonical_pose(flags.model_path));
-  if (Status s = pipeline.prepare(*input, labels, map ? &*map : nullptr); !s) {
+  if (Status s = pipeline.prepare(shared_input, labels, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;
   }
@@ -270,8 +276,10 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     }
   }
   const bool online = args.has("online");
-  Result<Clip> result =
-      pipeline.run({.curve = curve, .online = online, .foot_lock = !args.has("no-foot-lock")});
+  Result<Clip> result = pipeline.run({.curve = curve,
+                                      .online = online,
+                                      .foot_lock = !args.has("no-foot-lock"),
+                                      .keep_model_result = false});
   if (!result) {
     std::fprintf(stderr, "styleerd stylize: %s\n", result.error().c_str());
     return 1;
@@ -281,7 +289,7 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
   const InputLabels chosen_labels = chosen;
   const FeetReport feet = pipeline.feet_report();
   pipeline.release();
-  *input = Clip{};
+  shared_input.reset();
   if (Status s = write_motion(*result, *out_path); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;

@@ -125,6 +125,16 @@ struct Stylizer::Impl {
   std::vector<float> frame_weights;            // T * num_styles, scratch
   std::vector<float> stylized;                 // T * frame_dim, scratch
   std::vector<float> stylized_z_prime;         // T * latent, scratch
+  // Without cached branches (StylizeOptions::cache_branches off): the branches' states after
+  // frame uncached_next - 1 (neutral first), so that pieces in order continue them.
+  bool branches_cached = true;
+  int uncached_next = -1;  // -1: not started
+  std::vector<BranchState> uncached_states;
+
+  // Fills zp (count * latent) with z' = r_0(z)_t + sum_s w_s(t) r_s(z)_t for frames
+  // [first, first + count) by running the encoder and the branches, as prepare() does for the
+  // cache and in the same order of operations, so the floats are the cached path's.
+  void run_uncached_branches(int first, size_t count, std::vector<float>& zp);
 
   explicit Impl(std::shared_ptr<const StylizerModel> m)
       : model(std::move(m)), file(model->file()), fast(model->weights()), generator(&fast) {
@@ -294,8 +304,14 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
 // ---------------------------------------------------------------------------- whole clip
 
 Status Stylizer::prepare(const Clip& input, int input_style, int content, const JointMap* map) {
+  return prepare(std::make_shared<const Clip>(input), input_style, content, map);
+}
+
+Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_style, int content,
+                         const JointMap* map) {
   Impl& m = *impl_;
   m.prepared = false;
+  const Clip& input = *shared_input;
   const std::string where = input.source.path.empty() ? input.name : input.source.path;
   if (Status s = m.check_labels(input_style, content); !s) return s;
   if (input.num_frames() < 2) return Error{where + ": needs at least 2 frames"};
@@ -304,7 +320,7 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   // The clip's first frame decides where its rest pose says nothing of the body (bandai2).
   Result<HumanoidMatch> matched = match_humanoid(input.skeleton, m.file.skeleton, map, &input);
   if (!matched) return Error{where + ": " + matched.error()};
-  m.input = std::make_shared<const Clip>(input);
+  m.input = std::move(shared_input);
   m.resampled = std::abs(input.fps - m.file.fps) > 1e-6;
   m.resampled_input = m.resampled ? resample(input, m.file.fps) : Clip{};
   Result<Retargeter> rt =
@@ -320,6 +336,17 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   m.frames = std::make_shared<std::vector<float>>(std::move(m.features.frames));
   m.features.frames.clear();
 
+  m.input_style = input_style;
+  m.content = content;
+  m.stylized.clear();  // sized by stylize() and stylize_online(), which need it
+  m.branches_cached = m.options.cache_branches;
+  m.uncached_next = -1;
+  if (!m.branches_cached) {
+    std::vector<float>().swap(m.neutral_out);
+    std::vector<float>().swap(m.branches_out);
+    m.prepared = true;
+    return Status::Ok();
+  }
   const int T = m.features.num_frames, F = m.frame_dim, L = m.latent;
   const std::vector<float>& raw = *m.frames;
   m.neutral_out.assign(static_cast<size_t>(T) * L, 0.0f);
@@ -345,11 +372,41 @@ Status Stylizer::prepare(const Clip& input, int input_style, int content, const 
   }
   // The encoder's labels belong to the stream, if one runs.
   if (m.stream_ready) g.set_labels(m.stream_style, m.stream_content);
-  m.input_style = input_style;
-  m.content = content;
-  m.stylized.clear();  // sized by stylize() and stylize_online(), which need it
   m.prepared = true;
   return Status::Ok();
+}
+
+void Stylizer::Impl::run_uncached_branches(int first, size_t count, std::vector<float>& zp) {
+  const int F = frame_dim, L = latent;
+  const int S = static_cast<int>(file.styles.size());
+  GeneratorBackend& g = *generator;
+  g.set_labels(input_style, content);
+  if (uncached_next < 0 || first < uncached_next) {
+    uncached_states.resize(static_cast<size_t>(1 + num_branches));
+    g.init_state(-1, content, uncached_states[0]);
+    for (int b = 0; b < num_branches; ++b) g.init_state(b, 0, uncached_states[1 + b]);
+    uncached_next = 0;
+  }
+  zp.resize(count * L);
+  const int end = first + static_cast<int>(count);
+  for (int f = uncached_next; f < end; ++f) {
+    std::copy_n(&(*frames)[static_cast<size_t>(f) * F], F, x_norm.begin());
+    file.normalizer.normalize(x_norm);
+    g.encode(x_norm.data(), z.data());
+    // Frames before the piece only advance the states (z_prime is the stream's scratch).
+    const bool in_piece = f >= first;
+    float* out = in_piece ? &zp[static_cast<size_t>(f - first) * L] : z_prime.data();
+    g.branch_step(-1, z.data(), uncached_states[0], out);
+    for (int b = 0; b < num_branches; ++b) {
+      g.branch_step(b, z.data(), uncached_states[1 + b], branch_out.data());
+      if (!in_piece) continue;
+      const float w = frame_weights[static_cast<size_t>(f - first) * S + model->style_of_branch(b)];
+      if (w == 0.0f) continue;
+      for (int k = 0; k < L; ++k) out[k] += w * branch_out[k];
+    }
+  }
+  uncached_next = end;
+  if (stream_ready) g.set_labels(stream_style, stream_content);
 }
 
 bool Stylizer::prepared() const { return impl_->prepared; }
@@ -380,6 +437,8 @@ void Stylizer::release_prepared() {
   m.retargeter.reset();
   m.features = ClipFeatures{};
   m.frames.reset();
+  m.uncached_next = -1;
+  std::vector<BranchState>().swap(m.uncached_states);
   for (std::vector<float>* v :
        {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.stylized, &m.stylized_z_prime}) {
     std::vector<float>().swap(*v);
@@ -407,15 +466,19 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
   }
   // z'_t = r_0(z)_t + sum_s w_s(t) r_s(z)_t over the cached branch outputs.
   std::vector<float>& zp = stylized_z_prime;
-  const size_t at = static_cast<size_t>(first) * L;
-  zp.assign(neutral_out.begin() + at, neutral_out.begin() + at + count * L);
-  for (int b = 0; b < num_branches; ++b) {
-    const int s = model->style_of_branch(b);
-    const float* o = &branches_out[static_cast<size_t>(b) * T * L + at];
-    for (size_t i = 0; i < count; ++i) {
-      const float w = frame_weights[i * S + s];
-      if (w == 0.0f) continue;
-      for (int k = 0; k < L; ++k) zp[i * L + k] += w * o[i * L + k];
+  if (!branches_cached) {
+    run_uncached_branches(first, count, zp);
+  } else {
+    const size_t at = static_cast<size_t>(first) * L;
+    zp.assign(neutral_out.begin() + at, neutral_out.begin() + at + count * L);
+    for (int b = 0; b < num_branches; ++b) {
+      const int s = model->style_of_branch(b);
+      const float* o = &branches_out[static_cast<size_t>(b) * T * L + at];
+      for (size_t i = 0; i < count; ++i) {
+        const float w = frame_weights[i * S + s];
+        if (w == 0.0f) continue;
+        for (int k = 0; k < L; ++k) zp[i * L + k] += w * o[i * L + k];
+      }
     }
   }
   for (size_t i = 0; i < count; ++i) {

@@ -98,6 +98,14 @@ struct StylizeOptions {
   // initial state at that frame instead of having run from the stream's start, so the
   // result differs from the whole-clip one after a style switch. Off by default.
   bool online_active_branches_only = false;
+  // Whole clip: prepare() runs the encoder and every branch over the clip once and keeps
+  // their outputs (about 0.9 KB a frame), so that a new style, alpha or curve re-runs only
+  // the weighted sum and the decoder (the editor's slider). Off (one stylization of a long
+  // clip: the CLI), prepare() keeps no branch outputs and stylize_features() runs the
+  // branches itself, piece after piece in frame order (a piece that does not follow the
+  // last one restarts them from the first frame); the result is the same to the bit. Read
+  // by prepare().
+  bool cache_branches = true;
 };
 
 // The model a command or the editor loads when given none: $STYLEERD_MODEL when set, else
@@ -153,6 +161,10 @@ class Stylizer {
   // and every branch once. Fails when the skeleton cannot be mapped (the Error lists the
   // missing joints), on fewer than 2 frames, or bad indices.
   Status prepare(const Clip& input, int input_style, int content, const JointMap* map = nullptr);
+  // The same without copying the input: the stylizer keeps `input` (not null) as its
+  // shared_prepared_input().
+  Status prepare(std::shared_ptr<const Clip> input, int input_style, int content,
+                 const JointMap* map = nullptr);
   bool prepared() const;
   int prepared_num_frames() const;  // frames at fps()
   // The input as given (read-only, shared: the pipeline keeps it without a copy).

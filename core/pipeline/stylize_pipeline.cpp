@@ -178,13 +178,19 @@ const InputLabels& StylizePipeline::labels() const {
 
 Status StylizePipeline::prepare(const Clip& input, const LabelRequest& request,
                                 const JointMap* map) {
+  return prepare(std::make_shared<const Clip>(input), request, map);
+}
+
+Status StylizePipeline::prepare(std::shared_ptr<const Clip> input, const LabelRequest& request,
+                                const JointMap* map) {
   prepared_.reset();
   model_result_ = Clip{};
   return choose_labels(input, request, map);
 }
 
-Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& request,
-                                      const JointMap* map) {
+Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_input,
+                                      const LabelRequest& request, const JointMap* map) {
+  const Clip& input = *shared_input;
   const int num_styles = static_cast<int>(stylizer_.styles().size());
   const int num_contents = static_cast<int>(stylizer_.contents().size());
   if (request.style >= num_styles || request.style < -1) {
@@ -223,8 +229,8 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
   bool own_joints = true;
   for (const std::string& name : model.names)
     own_joints = own_joints && input.skeleton.find(name) >= 0;
-  Clip on_model;
-  const Clip* prepared_clip = &input;
+  // What the stylizer prepares: the input itself, or the input on the posed model.
+  std::shared_ptr<const Clip> prepared_clip = shared_input;
   const JointMap* prepared_map = map;
   if (!own_joints && static_cast<int>(canonical_pose_.size()) == model.num_joints()) {
     const std::string where = input.source.path.empty() ? input.name : input.source.path;
@@ -236,15 +242,15 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
     if (!r) return Error{where + ": " + r.error()};
     Result<Clip> moved = r->to_model(input);
     if (!moved) return Error{where + ": " + moved.error()};
-    on_model = std::move(moved).value();
+    Clip on_model = std::move(moved).value();
     on_model.skeleton = model;
     on_model.name = input.name;
     on_model.source = ClipSource{};
     canonical_ = std::move(r).value();
-    prepared_clip = &on_model;
+    prepared_clip = std::make_shared<const Clip>(std::move(on_model));
     prepared_map = nullptr;
   }
-  if (Status s = stylizer_.prepare(*prepared_clip, labels.style, labels.content, prepared_map); !s)
+  if (Status s = stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map); !s)
     return s;
   const bool style_open = labels.style_source == LabelSource::kDefault;
   const bool content_open = labels.content_source == LabelSource::kDefault;
@@ -274,8 +280,7 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
         labels.content_source = LabelSource::kDetected;
       }
       if (labels.style != before_style || labels.content != before_content) {
-        if (Status s =
-                stylizer_.prepare(*prepared_clip, labels.style, labels.content, prepared_map);
+        if (Status s = stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map);
             !s)
           return s;
       }
@@ -283,9 +288,8 @@ Status StylizePipeline::choose_labels(const Clip& input, const LabelRequest& req
   }
 
   auto p = std::make_shared<PreparedInput>();
-  // The stylizer's copy of the input when it was given the input itself (no second copy).
-  p->input = prepared_clip == &input ? stylizer_.shared_prepared_input()
-                                     : std::make_shared<const Clip>(input);
+  // The one copy of the input, shared with the stylizer when it was given the input itself.
+  p->input = shared_input;
   p->model_clip = stylizer_.shared_prepared_model_clip();
   p->features = stylizer_.shared_prepared_features();
   p->layout = stylizer_.layout();
@@ -366,8 +370,10 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
   }
   // Every input frame, at the input's rate (the model runs at its own).
   Clip at_input_rate = resample(model, p.input->fps, p.input->num_frames());
+  if (!settings.keep_model_result) model = Clip{};
   if (canonical_) at_input_rate.skeleton.rest_rotations = canonical_pose_;
   Result<Clip> back = retargeter().to_source(at_input_rate, *p.input);
+  at_input_rate = Clip{};  // before the foot lock and the report
   if (!back) return Error{back.error()};
   Clip out = std::move(back).value();
   out.name = p.input->name;

@@ -94,6 +94,10 @@ struct PipelineSettings {
   StyleCurve curve;       // styles and mix from curve.target, alpha from curve.keys
   bool online = false;    // frame by frame through reset/step instead of the cached branches
   bool foot_lock = true;  // hold the input's planted feet (foot_lock.h)
+  // Keep the model-skeleton clip as model_result() (the editor shows it). Off, it is freed
+  // as soon as it has been resampled, before the clip on the input's skeleton is built (the
+  // CLI, for which a long clip's memory counts).
+  bool keep_model_result = true;
 };
 
 // The data's mean pose from a model file's normalization statistics: per joint the mean of
@@ -186,6 +190,9 @@ class StylizePipeline {
   // Chooses the labels (see the header comment) and prepares the clip. `map` overrides the
   // joint matching. Errors name the input.
   Status prepare(const Clip& input, const LabelRequest& labels, const JointMap* map = nullptr);
+  // The same without copying the input (not null): the pipeline and its stylizer keep it.
+  Status prepare(std::shared_ptr<const Clip> input, const LabelRequest& labels,
+                 const JointMap* map = nullptr);
   bool prepared() const { return prepared_ != nullptr; }
   std::shared_ptr<const PreparedInput> prepared_input() const { return prepared_; }
   const InputLabels& labels() const;
@@ -198,7 +205,8 @@ class StylizePipeline {
   // Frees the prepared input and the stylizer's caches (a long clip's memory) once no more
   // runs are needed; labels(), feet_report() and model_result() are cleared too.
   void release();
-  // The last run's model-skeleton clip at the model's rate (after foot lock).
+  // The last run's model-skeleton clip at the model's rate (after foot lock; empty when the
+  // run did not keep it, PipelineSettings::keep_model_result).
   const Clip& model_result() const { return model_result_; }
   // The last run's feet against the input's (measure_feet over the whole clip).
   const FeetReport& feet_report() const { return feet_; }
@@ -209,7 +217,8 @@ class StylizePipeline {
   const std::vector<float>& source_contacts() const { return source_contacts_; }
 
  private:
-  Status choose_labels(const Clip& input, const LabelRequest& request, const JointMap* map);
+  Status choose_labels(const std::shared_ptr<const Clip>& input, const LabelRequest& request,
+                       const JointMap* map);
 
   Stylizer& stylizer_;
   LabelDetector detector_;

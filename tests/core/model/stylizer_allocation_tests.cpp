@@ -7,19 +7,24 @@
 #include <new>
 
 #include "core/model/stylizer.h"
+#include "core/model/stylizer_model.h"
 #include "tests/core/model/network_fixture.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
+std::atomic<std::size_t> g_bytes{0};  // bytes asked for, in all
 }  // namespace
 
-void* operator new(std::size_t size) {
+// Not inlined: GCC would otherwise see malloc and free meet through the inlined operators and
+// warn (-Wmismatched-new-delete) about the pair it sees, which is matched.
+[[gnu::noinline]] void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  g_bytes.fetch_add(size, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace styleerd;
 
@@ -49,4 +54,29 @@ TEST_CASE("Stylizer::step allocates nothing, with every branch or the active one
     CHECK(all_ok);
     CHECK(allocations == 0);
   }
+}
+
+TEST_CASE("Without the branch cache, prepare allocates no per-branch buffer of the clip") {
+  Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(test::tiny_model_path());
+  REQUIRE(loaded.ok());
+  Stylizer& s = **loaded;
+  const Clip input = test::walking_fixture(400);
+  REQUIRE(s.prepare(input, 1, 0).ok());
+  // What the cache holds: every branch's output, branches x frames x latent floats.
+  const size_t cache_bytes = static_cast<size_t>(s.model().num_branches()) *
+                             s.prepared_num_frames() * s.model().file().network.latent_dim *
+                             sizeof(float);
+  size_t bytes[2] = {};
+  for (bool cache : {true, false}) {
+    StylizeOptions options = s.options();
+    options.cache_branches = cache;
+    s.set_options(options);
+    s.release_prepared();
+    const size_t before = g_bytes.load();
+    REQUIRE(s.prepare(input, 1, 0).ok());
+    bytes[cache ? 1 : 0] = g_bytes.load() - before;
+  }
+  INFO("prepare allocated " << bytes[1] << " bytes with the cache, " << bytes[0]
+                            << " without; the cache is " << cache_bytes);
+  CHECK(bytes[0] + cache_bytes <= bytes[1]);
 }

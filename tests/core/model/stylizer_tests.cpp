@@ -239,6 +239,67 @@ TEST_CASE("Decoding a prepared clip in pieces equals decoding it whole, and rele
   CHECK(s->step(std::span(*kept).subspan(0, F), curve.at(0.0), out).ok());
 }
 
+TEST_CASE("Without the branch cache a clip stylizes to the same bits, in pieces in any order") {
+  std::unique_ptr<Stylizer> cached = load_tiny();
+  std::unique_ptr<Stylizer> uncached = load_tiny();
+  StylizeOptions options = uncached->options();
+  options.cache_branches = false;
+  uncached->set_options(options);
+  const auto input = std::make_shared<const Clip>(test::walking_fixture(50));
+  REQUIRE(cached->prepare(*input, 1, 0).ok());
+  REQUIRE(uncached->prepare(input, 1, 0).ok());
+  CHECK(uncached->shared_prepared_input().get() == input.get());  // kept, not copied
+  CHECK(cached->shared_prepared_input().get() != input.get());
+  const int F = uncached->layout().frame_dim(), T = uncached->prepared_num_frames();
+  StyleCurve curve;
+  curve.target = {0, 2, 0.3f};
+  curve.keys = {{0.0, 0.0f}, {0.5, 0.0f}, {1.2, 1.0f}};  // zero weights first, then a ramp
+  std::vector<float> expected(static_cast<size_t>(T) * F), whole(expected.size());
+  REQUIRE(cached->stylize_features(curve, expected).ok());
+  // A stream with other labels is running on the uncached stylizer: the branches it runs for
+  // the clip use the prepared labels and leave the stream's to it.
+  REQUIRE(uncached->reset(0, 1).ok());
+  REQUIRE(uncached->stylize_features(curve, whole).ok());
+  CHECK(whole == expected);
+  auto piece = [&](int first, int count) {
+    std::vector<float> out(static_cast<size_t>(count) * F);
+    REQUIRE(uncached->stylize_features(curve, out, first).ok());
+    return std::vector<float>(expected.begin() + static_cast<ptrdiff_t>(first) * F,
+                              expected.begin() + static_cast<ptrdiff_t>(first + count) * F) == out;
+  };
+  for (int first = 0; first < T; first += 7) CHECK(piece(first, std::min(7, T - first)));
+  // Out of order: a later piece skips ahead, an earlier one restarts from the first frame.
+  CHECK(piece(30, 5));
+  CHECK(piece(10, 3));
+  CHECK(piece(0, T));
+  // The stream's labels were left alone: its next frame is that of a stream that never
+  // shared the stylizer.
+  std::unique_ptr<Stylizer> alone = load_tiny();
+  REQUIRE(alone->reset(0, 1).ok());
+  const std::span<const float> frame0 = uncached->prepared_features().subspan(0, F);
+  std::vector<float> step_shared(static_cast<size_t>(F)), step_alone(step_shared.size());
+  REQUIRE(uncached->step(frame0, curve.at(0.0), step_shared).ok());
+  REQUIRE(alone->step(frame0, curve.at(0.0), step_alone).ok());
+  CHECK(step_shared == step_alone);
+  // The whole-clip result on the source skeleton is the cached one's too.
+  Result<Clip> a = cached->stylize(curve), b = uncached->stylize(curve);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  CHECK(a->local_rotations == b->local_rotations);
+  CHECK(a->root_translations == b->root_translations);
+  // The checks of the cached path hold: pieces outside the clip, and after a release.
+  std::vector<float> two(2 * static_cast<size_t>(F));
+  CHECK_THAT(uncached->stylize_features(curve, two, T - 1).error(), Catch::Contains("frames"));
+  uncached->release_prepared();
+  CHECK_THAT(uncached->stylize_features(curve, whole).error(), Catch::Contains("prepare"));
+  // The option is read by prepare: prepared again with the cache on, the result is the same.
+  options.cache_branches = true;
+  uncached->set_options(options);
+  REQUIRE(uncached->prepare(input, 1, 0).ok());
+  REQUIRE(uncached->stylize_features(curve, whole).ok());
+  CHECK(whole == expected);
+}
+
 TEST_CASE("The model lookup: $STYLEERD_MODEL first, else the built-in default") {
   const char* saved = std::getenv("STYLEERD_MODEL");
   const std::string kept = saved ? saved : "";

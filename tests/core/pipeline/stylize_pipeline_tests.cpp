@@ -252,6 +252,49 @@ TEST_CASE(
         static_cast<size_t>(prepared->num_model_frames()) * stylizer->layout().frame_dim());
 }
 
+TEST_CASE(
+    "StylizePipeline: the CLI's memory settings (shared input, no branch cache, no model result) "
+    "give the same clip") {
+  SKIP_WITHOUT_MODEL();
+  const auto input = std::make_shared<const Clip>(walker(130, 60.0));
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  PipelineSettings settings = settings_for(*stylizer, "elderly", 0.9f);
+  settings.curve.keys = {{0.0, 0.2f}, {1.5, 1.0f}};
+  for (const bool canonical : {false, true}) {
+    INFO("canonical rest pose: " << canonical);
+    StylizePipeline pipeline(*stylizer);
+    if (canonical) pipeline.set_canonical_pose(canonical_pose(model_for_tests()));
+    REQUIRE(pipeline.prepare(*input, {}).ok());  // a copy, with the cached branches
+    CHECK(pipeline.prepared_input()->input.get() != input.get());
+    Result<Clip> expected = pipeline.run(settings);
+    REQUIRE(expected.ok());
+    CHECK(pipeline.model_result().num_frames() > 0);
+
+    std::unique_ptr<Stylizer> lean = load_model();
+    StylizeOptions options = lean->options();
+    options.cache_branches = false;
+    lean->set_options(options);
+    StylizePipeline cli(*lean);
+    if (canonical) cli.set_canonical_pose(canonical_pose(model_for_tests()));
+    REQUIRE(cli.prepare(input, {}).ok());
+    // The input is kept, not copied, by the pipeline and (on its own joints) the stylizer.
+    CHECK(cli.prepared_input()->input.get() == input.get());
+    CHECK((lean->shared_prepared_input().get() == input.get()) == !canonical);
+    PipelineSettings lean_settings = settings;
+    lean_settings.keep_model_result = false;
+    Result<Clip> out = cli.run(lean_settings);
+    REQUIRE(out.ok());
+    CHECK(cli.model_result().num_frames() == 0);
+    CHECK(out->local_rotations == expected->local_rotations);
+    CHECK(out->root_translations == expected->root_translations);
+    CHECK(out->local_translations == expected->local_translations);
+    // The feet report is measured on the output either way.
+    CHECK(cli.feet_report().slide_output_cm_s == pipeline.feet_report().slide_output_cm_s);
+    CHECK(cli.feet_report().mean_joint_distance_cm ==
+          pipeline.feet_report().mean_joint_distance_cm);
+  }
+}
+
 TEST_CASE("StylizePipeline: online equals whole clip, undriven joints keep the input animation") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
