@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <ostream>
 
 #include "core/io/atomic_file.h"
 #include "core/io/bvh_lexer.h"
@@ -65,14 +66,12 @@ class Writer {
  public:
   explicit Writer(const Clip& clip) : clip_(clip), n_(clip.num_joints()) {}
 
-  Result<std::string> write() {
+  // Checks the clip and chooses the file's layout; the problem, or "" when it can be written.
+  std::string check() {
     const std::string label = "clip '" + printable_text(clip_.name) + "'";
-    if (std::string problem = clip_.validate(); !problem.empty()) {
-      return Error{label + ": " + problem};
-    }
+    if (std::string problem = clip_.validate(); !problem.empty()) return label + ": " + problem;
     metres_per_unit_ = clip_.source.metres_per_unit;
     if (!(metres_per_unit_ > 0.0f) || !std::isfinite(metres_per_unit_)) metres_per_unit_ = 1.0f;
-    compute_translations();
     // What BvhReader reads back (bvh_lexer.h): a value beyond it is refused before writing.
     const auto writable = [](const glm::vec3& v) {
       return std::abs(v.x) <= kMaxBvhNumber && std::abs(v.y) <= kMaxBvhNumber &&
@@ -82,84 +81,92 @@ class Writer {
     for (int j = 0; j < n_; ++j) {
       if (!writable(s.rest_offsets[j] / metres_per_unit_) ||
           (s.end_sites[j] && !writable(*s.end_sites[j] / metres_per_unit_))) {
-        return Error{label + ": the offset of joint '" + printable_text(s.names[j]) +
-                     "' is not finite or beyond +-1e8 file units, which BVH cannot hold"};
+        return label + ": the offset of joint '" + printable_text(s.names[j]) +
+               "' is not finite or beyond +-1e8 file units, which BVH cannot hold";
       }
     }
-    for (const glm::vec3& t : translations_) {
-      if (!writable(t)) {
-        return Error{label + ": a joint translation is not finite or beyond +-1e8 file units," +
-                     " which BVH cannot hold"};
+    scaled_ = false;
+    for (const glm::vec3& v : s.rest_scales) scaled_ |= glm::any(glm::notEqual(v, glm::vec3(1)));
+    for (const glm::vec3& v : clip_.local_scales) {
+      scaled_ |= glm::any(glm::notEqual(v, glm::vec3(1)));
+    }
+    // One pass over the frames: every translation writable, and which joints move and turn.
+    std::vector<char> moves(n_, 0), turns(n_, 0);
+    for (int f = 0; f < clip_.num_frames(); ++f) {
+      frame_translations(f);
+      for (int j = 0; j < n_; ++j) {
+        if (!writable(translations_[j])) {
+          return label + ": a joint translation is not finite or beyond +-1e8 file units," +
+                 " which BVH cannot hold";
+        }
+        // A translation that departs from the rest offset by more than this (file units)
+        // needs position channels.
+        constexpr float kStill = 1e-5f;
+        const glm::vec3 rest = s.rest_offsets[j] / metres_per_unit_;
+        moves[j] |=
+            glm::any(glm::greaterThan(glm::abs(translations_[j] - rest), glm::vec3(kStill)));
+        const glm::quat q = clip_.rotations(f)[j];
+        turns[j] |= glm::length(glm::vec3(q.x, q.y, q.z)) > 1e-6f;
       }
     }
-    choose_layout();
+    choose_layout(moves, turns);
     order_joints();
-    out_.reserve(static_cast<size_t>(clip_.num_frames()) * n_ * 6 * 12 + 4096);
+    return "";
+  }
+
+  // The text, after check(): into `sink` in pieces when there is one (the returned string is
+  // then empty), else whole into the returned string.
+  std::string write(std::ostream* sink) {
+    sink_ = sink;
+    out_.clear();
+    out_.reserve(sink ? kPieceBytes + 4096
+                      : static_cast<size_t>(clip_.num_frames()) * n_ * 6 * 12 + 4096);
     write_hierarchy();
     write_motion();
+    flush();
     return std::move(out_);
   }
 
  private:
-  // Effective translations in file units, with any scale baked in: FK stretches a child's
-  // offset by its ancestors' accumulated scale, which BVH cannot store, so the stretched
-  // offset is written as a position channel instead.
-  void compute_translations() {
+  // Frame f's effective translations in file units into translations_ (one per joint), with
+  // any scale baked in: FK stretches a child's offset by its ancestors' accumulated scale,
+  // which BVH cannot store, so the stretched offset is written as a position channel instead.
+  // A frame at a time, so that a long clip's translations are never all held.
+  void frame_translations(int f) {
     const Skeleton& s = clip_.skeleton;
-    const size_t frames = static_cast<size_t>(clip_.num_frames());
-    bool scaled = false;
-    for (const glm::vec3& v : s.rest_scales) scaled |= glm::any(glm::notEqual(v, glm::vec3(1)));
-    for (const glm::vec3& v : clip_.local_scales) {
-      scaled |= glm::any(glm::notEqual(v, glm::vec3(1)));
-    }
-    translations_.resize(frames * n_);
-    std::vector<glm::vec3> accumulated(n_);
-    for (size_t f = 0; f < frames; ++f) {
-      for (int j = 0; j < n_; ++j) {
-        glm::vec3 t = clip_.translation(static_cast<int>(f), j);
-        const int parent = s.parents[j];
-        if (scaled) {
-          const glm::vec3 scale = clip_.scale(static_cast<int>(f), j);
-          accumulated[j] = parent == kNoParent ? scale : accumulated[parent] * scale;
-          if (parent != kNoParent) t *= accumulated[parent];
-        }
-        translations_[f * n_ + j] = t / metres_per_unit_;
+    translations_.resize(n_);
+    accumulated_.resize(n_);
+    for (int j = 0; j < n_; ++j) {
+      glm::vec3 t = clip_.translation(f, j);
+      const int parent = s.parents[j];
+      if (scaled_) {
+        const glm::vec3 scale = clip_.scale(f, j);
+        accumulated_[j] = parent == kNoParent ? scale : accumulated_[parent] * scale;
+        if (parent != kNoParent) t *= accumulated_[parent];
       }
+      translations_[j] = t / metres_per_unit_;
     }
   }
 
-  void choose_layout() {
-    const Skeleton& s = clip_.skeleton;
+  void choose_layout(const std::vector<char>& moves, const std::vector<char>& turns) {
     const ClipSource& source = clip_.source;
     const bool from_bvh = source.format == SourceFormat::kBvh &&
                           static_cast<int>(source.bvh_rotation_orders.size()) == n_ &&
                           static_cast<int>(source.bvh_channel_counts.size()) == n_;
-    // A translation that departs from the rest offset by more than this (file units) needs
-    // position channels.
-    constexpr float kStill = 1e-5f;
     layout_.resize(n_);
     for (int j = 0; j < n_; ++j) {
       JointLayout& layout = layout_[j];
-      const glm::vec3 rest = s.rest_offsets[j] / metres_per_unit_;
-      bool moves = false;
-      bool turns = false;
-      for (int f = 0; f < clip_.num_frames() && !(moves && turns); ++f) {
-        moves |= glm::any(glm::greaterThan(
-            glm::abs(translations_[static_cast<size_t>(f) * n_ + j] - rest), glm::vec3(kStill)));
-        const glm::quat q = clip_.rotations(f)[j];
-        turns |= glm::length(glm::vec3(q.x, q.y, q.z)) > 1e-6f;
-      }
       if (from_bvh) {
         const std::string& order = source.bvh_rotation_orders[j];
         const int position_channels = source.bvh_channel_counts[j] - static_cast<int>(order.size());
-        layout.positions = position_channels > 0 || moves;
+        layout.positions = position_channels > 0 || moves[j];
         if (is_full_euler_order(order)) {
           layout.rotation_order = order;
-        } else if (!order.empty() || turns) {
+        } else if (!order.empty() || turns[j]) {
           layout.rotation_order = kDefaultOrder;
         }
       } else {
-        layout.positions = j == 0 || moves;
+        layout.positions = j == 0 || moves[j];
         layout.rotation_order = kDefaultOrder;
       }
     }
@@ -167,6 +174,7 @@ class Writer {
 
   // BVH lists joints depth first; our skeleton need only be parents-before-children.
   void order_joints() {
+    file_order_.clear();
     std::vector<std::vector<int>> children(n_);
     for (int j = 1; j < n_; ++j) children[clip_.skeleton.parents[j]].push_back(j);
     std::vector<int> stack = {0};
@@ -287,11 +295,12 @@ class Writer {
     write_frame_time();
     std::vector<glm::dvec3> previous(n_);
     for (int f = 0; f < clip_.num_frames(); ++f) {
+      frame_translations(f);
       bool first_value = true;
       for (int j : file_order_) {
         const JointLayout& layout = layout_[j];
         if (layout.positions) {
-          const glm::vec3& t = translations_[static_cast<size_t>(f) * n_ + j];
+          const glm::vec3& t = translations_[j];
           for (int a = 0; a < 3; ++a) {
             if (!first_value) out_ += ' ';
             first_value = false;
@@ -310,31 +319,54 @@ class Writer {
         }
       }
       out_ += '\n';
+      if (out_.size() >= kPieceBytes) flush();
     }
   }
+
+  // Hands the text so far to the sink, if there is one.
+  void flush() {
+    if (sink_ == nullptr || out_.empty()) return;
+    sink_->write(out_.data(), static_cast<std::streamsize>(out_.size()));
+    out_.clear();
+  }
+
+  // A piece of text handed to the sink at a time.
+  static constexpr size_t kPieceBytes = 1 << 16;
 
   const Clip& clip_;
   const int n_;
   float metres_per_unit_ = 1.0f;
-  std::vector<glm::vec3> translations_;
+  bool scaled_ = false;
+  std::vector<glm::vec3> translations_, accumulated_;  // one frame's, per joint
   std::vector<JointLayout> layout_;
   std::vector<int> file_order_;
   std::vector<std::vector<int>> children_;
   std::string out_;
+  std::ostream* sink_ = nullptr;
 };
 
 }  // namespace
 
-Result<std::string> BvhWriter::write_string(const Clip& clip) { return Writer(clip).write(); }
+Result<std::string> BvhWriter::write_string(const Clip& clip) {
+  Writer writer(clip);
+  if (std::string problem = writer.check(); !problem.empty()) return Error{problem};
+  return writer.write(nullptr);
+}
 
 Status BvhWriter::write_file(const Clip& clip, const std::string& path) {
-  Result<std::string> text = write_string(clip);
-  // The problem is the clip's, so the message names the file it came from.
-  if (!text && !clip.source.path.empty()) {
-    return Error{clip.source.path + ": " + text.error() + " (" + path + " not written)"};
+  Writer writer(clip);
+  if (std::string problem = writer.check(); !problem.empty()) {
+    // The problem is the clip's, so the message names the file it came from.
+    if (!clip.source.path.empty()) {
+      return Error{clip.source.path + ": " + problem + " (" + path + " not written)"};
+    }
+    return Error{path + ": " + problem};
   }
-  if (!text) return Error{path + ": " + text.error()};
-  return write_file_atomically(path, *text);
+  // Streamed into the temporary file a piece at a time: the whole text is never held.
+  return write_file_atomically(path, [&writer](std::ostream& out) {
+    writer.write(&out);
+    return Status::Ok();
+  });
 }
 
 }  // namespace styleerd

@@ -34,7 +34,9 @@ class BvhWriter {
   // Clip::validate() or hold non-finite translations.
   static Result<std::string> write_string(const Clip& clip);
   // Writes atomically (core/io/atomic_file.h): on any error an existing file is untouched.
-  // Errors start with the path.
+  // Errors start with the path (or, for a problem of the clip, its source file). The clip is
+  // checked first, then its text streamed into the temporary file 64 KiB at a time, so a long
+  // clip's text is never held whole; the bytes are write_string's.
   static Status write_file(const Clip& clip, const std::string& path);
 };
 

@@ -9,6 +9,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/bvh_reader.h"
 #include "core/io/euler_angles.h"
+#include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/io/joint_distance.h"
 #include "tests/core/io/round_trip.h"
@@ -144,6 +145,51 @@ TEST_CASE("BVH writer: a failed write leaves an existing file untouched", "[bvh]
   CHECK_THAT(missing_folder.error(), Catch::Contains("does not exist"));
   REQUIRE(BvhWriter::write_file(spinning_clip(), path).ok());
   CHECK(slurp(path).rfind("HIERARCHY\n", 0) == 0);
+}
+
+TEST_CASE("BVH writer: the streamed file holds the bytes the whole-text writer made", "[bvh]") {
+  const std::filesystem::path dir = temp_dir("bvh-writer-streamed");
+  // tests/data/bvh/written/ holds what `styleerd convert FIXTURE OUT.bvh` wrote before the
+  // writer streamed its text (the writer of 965a37a): the same bytes must come out now.
+  const std::pair<const char*, const char*> files[] = {
+      {"bvh/six_channels.bvh", "six_channels_bvh.bvh"},
+      {"bvh/pose_yxz.bvh", "pose_yxz_bvh.bvh"},
+      {"bvh/names_end_sites.bvh", "names_end_sites_bvh.bvh"},
+      {"gltf/skinned.gltf", "skinned_gltf.bvh"},
+      {"gltf/node_tree.gltf", "node_tree_gltf.bvh"}};
+  for (const auto& [input, expected] : files) {
+    INFO(input);
+    Result<Clip> clip = read_motion(test_data(input));
+    REQUIRE(clip.ok());
+    const std::string path = (dir / expected).string();
+    REQUIRE(BvhWriter::write_file(*clip, path).ok());
+    const std::string bytes = slurp(path);
+    CHECK(bytes == slurp(test_data(std::string("bvh/written/") + expected)));
+    CHECK(bytes == *BvhWriter::write_string(*clip));
+  }
+  // A clip whose text is many pieces long (about 1 MB), with scales baked in, a joint that
+  // turns past 180 degrees and one that moves: file and string agree to the byte.
+  Clip clip = spinning_clip();
+  const int frames = 20000;
+  Clip long_clip = clip;
+  long_clip.resize(frames);
+  long_clip.local_scales.assign(static_cast<size_t>(frames) * 2, glm::vec3(1));
+  long_clip.local_translations.assign(static_cast<size_t>(frames) * 2, glm::vec3(0.5f, 0, 0));
+  for (int f = 0; f < frames; ++f) {
+    const int k = f % clip.num_frames();
+    long_clip.root_translations[f] = clip.root_translations[k];
+    long_clip.rotations(f)[0] = clip.rotations(k)[0];
+    long_clip.rotations(f)[1] = clip.rotations(k)[1];
+    long_clip.local_translations[static_cast<size_t>(f) * 2] = clip.root_translations[k];
+    long_clip.local_translations[static_cast<size_t>(f) * 2 + 1].y = 1e-3f * (f % 97);
+    long_clip.local_scales[static_cast<size_t>(f) * 2] = glm::vec3(1.0f + 1e-3f * (f % 13));
+  }
+  const std::string path = (dir / "long.bvh").string();
+  REQUIRE(BvhWriter::write_file(long_clip, path).ok());
+  const std::string text = *BvhWriter::write_string(long_clip);
+  CHECK(text.size() > 1000000);
+  CHECK(slurp(path) == text);
+  CHECK(max_joint_distance_units(long_clip, round_trip(long_clip)) < kRoundTripUnits);
 }
 
 // ---- Values -------------------------------------------------------------------------------
