@@ -1,11 +1,13 @@
 // styleerd-studio: creates the window and runs the loop in the order of Dear ImGui's
 // example_glfw_opengl3: poll, new frame, panels, render, swap. Everything else is the
 // Editor's (editor.h) and the panels' (panels/panels.h).
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 #define GLFW_INCLUDE_NONE
@@ -22,12 +24,15 @@ namespace {
 
 void print_usage() {
   std::printf(
-      "usage: styleerd-studio [--script FILE] [--model FILE] [--status FILE] [FILE...]\n"
+      "usage: styleerd-studio [--script FILE] [--model FILE] [--status FILE] [--max-fps N]\n"
+      "                       [FILE...]\n"
       "  FILE            motion files to open (.bvh, .gltf, .glb); none: the demo walk\n"
       "  --script FILE   drive the editor with a script (see app/studio/script.h), then quit\n"
       "  --model FILE    the model to load instead of $STYLEERD_MODEL or\n"
       "                  assets/models/styleerd_default.model\n"
-      "  --status FILE   write a JSON status (layout, model, counts) when quitting\n");
+      "  --status FILE   write a JSON status (layout, model, counts) when quitting\n"
+      "  --max-fps N     render at most N frames a second (1 to 1000; for long scripted\n"
+      "                  runs, which otherwise render as fast as they can)\n");
 }
 
 void on_drop(GLFWwindow* window, int count, const char** paths) {
@@ -48,6 +53,7 @@ void on_glfw_error(int code, const char* description) {
 int main(int argc, char** argv) {
   styleerd::studio::EditorOptions options;
   options.executable_path = argv[0];
+  double max_fps = 0.0;  // 0: no cap
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](const char* flag) -> std::string {
@@ -66,6 +72,15 @@ int main(int argc, char** argv) {
       options.model_path = value("--model");
     } else if (arg == "--status") {
       options.status_path = value("--status");
+    } else if (arg == "--max-fps") {
+      const std::string text = value("--max-fps");
+      char* end = nullptr;
+      max_fps = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !(max_fps >= 1.0 && max_fps <= 1000.0)) {
+        std::fprintf(stderr, "styleerd-studio: --max-fps: '%s' is not a number from 1 to 1000\n",
+                     text.c_str());
+        return 2;
+      }
     } else if (arg.starts_with("--")) {
       std::fprintf(stderr, "styleerd-studio: unknown option %s\n", arg.c_str());
       print_usage();
@@ -131,7 +146,15 @@ int main(int argc, char** argv) {
   }
 
   auto last = std::chrono::steady_clock::now();
+  // With --max-fps each frame starts no earlier than one period after the one before.
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(max_fps > 0.0 ? 1.0 / max_fps : 0.0));
+  auto next_frame = last;
   while (!glfwWindowShouldClose(window) && !editor.should_quit() && !g_stop_requested) {
+    if (max_fps > 0.0) {
+      std::this_thread::sleep_until(next_frame);
+      next_frame = std::max(next_frame + period, std::chrono::steady_clock::now());
+    }
     glfwPollEvents();
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();

@@ -264,6 +264,26 @@ SCRIPT
 else
   echo "note: $cesium is missing (shared data absent); CesiumMan's mesh not checked"
 fi
+# --max-fps caps the render rate (the editor's hour-long memory run uses it, RELIABILITY.md):
+# 20 frames at most 10 a second take at least 1.9 s; a value that is no rate from 1 to 1000 is
+# refused with a message.
+cat >"$work/cap.script" <<SCRIPT
+demo
+measure-fps 20
+quit
+SCRIPT
+xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --max-fps 10 --script "$work/cap.script" \
+  --status "$work/cap.json" >"$work/cap.log"
+capped=$(sed -n 's/.*"measured_fps": \([0-9.e+-]*\).*/\1/p' "$work/cap.json")
+awk -v fps="$capped" 'BEGIN { exit !(fps > 0 && fps <= 10.5) }' ||
+  { echo "--max-fps 10: measured $capped fps"; exit 1; }
+for bad in 0 abc 2000 10x; do
+  rc=0
+  "$studio" --max-fps "$bad" --script "$work/cap.script" 2>"$work/cap_bad.txt" || rc=$?
+  test "$rc" = 2 || { echo "--max-fps $bad: exit code $rc, expected 2"; exit 1; }
+  grep -q -- "--max-fps: '$bad' is not a number from 1 to 1000" "$work/cap_bad.txt" ||
+    { echo "--max-fps $bad: message"; cat "$work/cap_bad.txt"; exit 1; }
+done
 # Settings persisted beside the private config.
 test -s "$work/config/settings.json"
 echo "smoke test passed"
