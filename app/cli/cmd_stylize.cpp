@@ -276,10 +276,8 @@ int run_stylize(const std::vector<std::string>& argv, const CliContext& context)
     }
   }
   const bool online = args.has("online");
-  Result<Clip> result = pipeline.run({.curve = curve,
-                                      .online = online,
-                                      .foot_lock = !args.has("no-foot-lock"),
-                                      .keep_model_result = false});
+  Result<Clip> result = pipeline.run(
+      {.curve = curve, .online = online, .foot_lock = !args.has("no-foot-lock"), .last_run = true});
   if (!result) {
     std::fprintf(stderr, "styleerd stylize: %s\n", result.error().c_str());
     return 1;

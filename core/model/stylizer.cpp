@@ -445,6 +445,21 @@ void Stylizer::release_prepared() {
   }
 }
 
+void Stylizer::release_prepared_frames() {
+  Impl& m = *impl_;
+  m.prepared = false;
+  m.resampled_input = Clip{};
+  m.model_clip.reset();
+  m.features = ClipFeatures{};
+  m.frames.reset();
+  m.uncached_next = -1;
+  std::vector<BranchState>().swap(m.uncached_states);
+  for (std::vector<float>* v :
+       {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.stylized, &m.stylized_z_prime}) {
+    std::vector<float>().swap(*v);
+  }
+}
+
 Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<float> out,
                                             int first) {
   if (!prepared) return Error{"stylizer: stylize() before prepare()"};

@@ -199,6 +199,10 @@ class Stylizer {
   // Frees everything prepare() built (caches of a long clip: about 2 KB per frame); the
   // stream's state and the model stay. prepared() is false afterwards.
   void release_prepared();
+  // Frees what only stylizing needs (the frame vectors, the input on the model skeleton and
+  // at the model's rate, the branch outputs) and keeps the input and prepared_retargeter(),
+  // which bring a decoded clip back to the input's skeleton. prepared() is false afterwards.
+  void release_prepared_frames();
 
  private:
   struct Impl;

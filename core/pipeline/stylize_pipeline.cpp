@@ -171,10 +171,7 @@ void StylizePipeline::set_canonical_pose(std::vector<glm::quat> local_rotations)
   canonical_pose_ = std::move(local_rotations);
 }
 
-const InputLabels& StylizePipeline::labels() const {
-  static const InputLabels kNone;
-  return prepared_ ? prepared_->labels : kNone;
-}
+const InputLabels& StylizePipeline::labels() const { return labels_; }
 
 Status StylizePipeline::prepare(const Clip& input, const LabelRequest& request,
                                 const JointMap* map) {
@@ -184,6 +181,7 @@ Status StylizePipeline::prepare(const Clip& input, const LabelRequest& request,
 Status StylizePipeline::prepare(std::shared_ptr<const Clip> input, const LabelRequest& request,
                                 const JointMap* map) {
   prepared_.reset();
+  labels_ = InputLabels{};
   model_result_ = Clip{};
   return choose_labels(input, request, map);
 }
@@ -294,6 +292,7 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
   p->features = stylizer_.shared_prepared_features();
   p->layout = stylizer_.layout();
   p->labels = labels;
+  labels_ = labels;
   const int frames = p->model_clip->num_frames(), joints = p->model_clip->num_joints();
   const int dim = p->layout.frame_dim();
   p->contacts.resize(static_cast<size_t>(frames) * FeatureLayout::kNumContacts);
@@ -330,39 +329,20 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
 }
 
 Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
-  if (!prepared_) return Error{"stylize pipeline: run() before prepare()"};
-  const PreparedInput& p = *prepared_;
-  const int frames = p.num_model_frames();
-  const size_t dim = static_cast<size_t>(p.layout.frame_dim());
+  if (!prepared()) return Error{"stylize pipeline: run() before prepare()"};
   Clip model;
-  model.name = p.input->name;
-  model.skeleton = p.model_clip->skeleton;
-  model.fps = p.model_fps();
-  model.resize(frames);
-  if (settings.online) {
-    StylizeStream stream(stylizer_, prepared_);
-    if (Status s = stream.reset(); !s) return Error{s.error()};
-    for (int k = 0; k < frames; ++k) {
-      const StyleControl control = settings.curve.at(k / p.model_fps());
-      if (Status s = stream.step(k, control, model.rotations(k), model.root_translations[k]); !s)
-        return Error{s.error()};
-    }
-  } else {
-    // Decoded in pieces of kChunkFrames, so the output's frame vectors are never all held.
-    constexpr int kChunkFrames = 2048;
-    out_features_.resize(static_cast<size_t>(std::min(frames, kChunkFrames)) * dim);
-    for (int first = 0; first < frames; first += kChunkFrames) {
-      const int count = std::min(kChunkFrames, frames - first);
-      const std::span<float> chunk(out_features_.data(), static_cast<size_t>(count) * dim);
-      if (Status s = stylizer_.stylize_features(settings.curve, chunk, first); !s)
-        return Error{s.error()};
-      for (int i = 0; i < count; ++i) {
-        const int k = first + i;
-        pose_frame(p, k, std::span<const float>(chunk).subspan(i * dim, dim), model.rotations(k),
-                   model.root_translations[k]);
-      }
-    }
+  if (Status s = decode(settings, model); !s) return Error{s.error()};
+  if (settings.last_run) {
+    // The rest of the run needs the input, the contacts and the legs, not the frame vectors or
+    // the input on the model skeleton.
+    auto rest = std::make_shared<PreparedInput>(*prepared_);
+    rest->features.reset();
+    rest->model_clip.reset();
+    prepared_ = std::move(rest);
+    std::vector<float>().swap(out_features_);
+    stylizer_.release_prepared_frames();
   }
+  const PreparedInput& p = *prepared_;
   const bool on_source = source_left_.valid() && source_right_.valid();
   if (settings.foot_lock && !on_source) {
     if (Status s = apply_foot_lock(model, p.left_leg, p.right_leg, p.contacts); !s)
@@ -370,7 +350,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
   }
   // Every input frame, at the input's rate (the model runs at its own).
   Clip at_input_rate = resample(model, p.input->fps, p.input->num_frames());
-  if (!settings.keep_model_result) model = Clip{};
+  if (settings.last_run) model = Clip{};
   if (canonical_) at_input_rate.skeleton.rest_rotations = canonical_pose_;
   Result<Clip> back = retargeter().to_source(at_input_rate, *p.input);
   at_input_rate = Clip{};  // before the foot lock and the report
@@ -394,8 +374,43 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
   return out;
 }
 
+Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model) {
+  const PreparedInput& p = *prepared_;
+  const int frames = p.num_model_frames();
+  const size_t dim = static_cast<size_t>(p.layout.frame_dim());
+  model.name = p.input->name;
+  model.skeleton = p.model_clip->skeleton;
+  model.fps = p.model_fps();
+  model.resize(frames);
+  if (settings.online) {
+    StylizeStream stream(stylizer_, prepared_);
+    if (Status s = stream.reset(); !s) return s;
+    for (int k = 0; k < frames; ++k) {
+      const StyleControl control = settings.curve.at(k / p.model_fps());
+      if (Status s = stream.step(k, control, model.rotations(k), model.root_translations[k]); !s)
+        return s;
+    }
+  } else {
+    // Decoded in pieces of kChunkFrames, so the output's frame vectors are never all held.
+    constexpr int kChunkFrames = 2048;
+    out_features_.resize(static_cast<size_t>(std::min(frames, kChunkFrames)) * dim);
+    for (int first = 0; first < frames; first += kChunkFrames) {
+      const int count = std::min(kChunkFrames, frames - first);
+      const std::span<float> chunk(out_features_.data(), static_cast<size_t>(count) * dim);
+      if (Status s = stylizer_.stylize_features(settings.curve, chunk, first); !s) return s;
+      for (int i = 0; i < count; ++i) {
+        const int k = first + i;
+        pose_frame(p, k, std::span<const float>(chunk).subspan(i * dim, dim), model.rotations(k),
+                   model.root_translations[k]);
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 void StylizePipeline::release() {
   prepared_.reset();
+  labels_ = InputLabels{};
   canonical_.reset();
   std::vector<float>().swap(out_features_);
   model_result_ = Clip{};

@@ -94,10 +94,12 @@ struct PipelineSettings {
   StyleCurve curve;       // styles and mix from curve.target, alpha from curve.keys
   bool online = false;    // frame by frame through reset/step instead of the cached branches
   bool foot_lock = true;  // hold the input's planted feet (foot_lock.h)
-  // Keep the model-skeleton clip as model_result() (the editor shows it). Off, it is freed
-  // as soon as it has been resampled, before the clip on the input's skeleton is built (the
-  // CLI, for which a long clip's memory counts).
-  bool keep_model_result = true;
+  // The last run on this preparation (the CLI, for which a long clip's memory counts): what
+  // the rest of the run no longer needs is freed as it goes, the prepared frame vectors, the
+  // input on the model skeleton and the stylizer's caches once decoded, the decoded model clip
+  // once resampled. Afterwards prepared() is false and model_result() empty; labels(),
+  // feet_report() and the result are what a normal run gives.
+  bool last_run = false;
 };
 
 // The data's mean pose from a model file's normalization statistics: per joint the mean of
@@ -193,8 +195,10 @@ class StylizePipeline {
   // The same without copying the input (not null): the pipeline and its stylizer keep it.
   Status prepare(std::shared_ptr<const Clip> input, const LabelRequest& labels,
                  const JointMap* map = nullptr);
-  bool prepared() const { return prepared_ != nullptr; }
-  std::shared_ptr<const PreparedInput> prepared_input() const { return prepared_; }
+  bool prepared() const { return prepared_ != nullptr && prepared_->model_clip != nullptr; }
+  std::shared_ptr<const PreparedInput> prepared_input() const {
+    return prepared() ? prepared_ : nullptr;
+  }
   const InputLabels& labels() const;
   const Retargeter& retargeter() const {
     return canonical_ ? *canonical_ : stylizer_.prepared_retargeter();
@@ -205,8 +209,8 @@ class StylizePipeline {
   // Frees the prepared input and the stylizer's caches (a long clip's memory) once no more
   // runs are needed; labels(), feet_report() and model_result() are cleared too.
   void release();
-  // The last run's model-skeleton clip at the model's rate (after foot lock; empty when the
-  // run did not keep it, PipelineSettings::keep_model_result).
+  // The last run's model-skeleton clip at the model's rate (after foot lock; empty after a
+  // PipelineSettings::last_run).
   const Clip& model_result() const { return model_result_; }
   // The last run's feet against the input's (measure_feet over the whole clip).
   const FeetReport& feet_report() const { return feet_; }
@@ -217,6 +221,8 @@ class StylizePipeline {
   const std::vector<float>& source_contacts() const { return source_contacts_; }
 
  private:
+  // Decodes the prepared clip into `model` (model skeleton, model rate): run()'s first part.
+  Status decode(const PipelineSettings& settings, Clip& model);
   Status choose_labels(const std::shared_ptr<const Clip>& input, const LabelRequest& request,
                        const JointMap* map);
 
@@ -225,6 +231,7 @@ class StylizePipeline {
   std::vector<glm::quat> canonical_pose_;
   std::optional<Retargeter> canonical_;  // input -> canonically posed model, when used
   std::shared_ptr<const PreparedInput> prepared_;
+  InputLabels labels_;  // prepared_'s, kept here so that labels() outlives a last run
   std::vector<float> out_features_;
   Clip model_result_;
   LegJoints source_left_, source_right_;

@@ -253,8 +253,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "StylizePipeline: the CLI's memory settings (shared input, no branch cache, no model result) "
-    "give the same clip") {
+    "StylizePipeline: the CLI's memory settings (shared input, no branch cache, last run) give "
+    "the same clip") {
   SKIP_WITHOUT_MODEL();
   const auto input = std::make_shared<const Clip>(walker(130, 60.0));
   std::unique_ptr<Stylizer> stylizer = load_model();
@@ -281,17 +281,31 @@ TEST_CASE(
     CHECK(cli.prepared_input()->input.get() == input.get());
     CHECK((lean->shared_prepared_input().get() == input.get()) == !canonical);
     PipelineSettings lean_settings = settings;
-    lean_settings.keep_model_result = false;
+    lean_settings.last_run = true;
+    const InputLabels& labels = cli.labels();  // the CLI holds it across the run
     Result<Clip> out = cli.run(lean_settings);
     REQUIRE(out.ok());
     CHECK(cli.model_result().num_frames() == 0);
     CHECK(out->local_rotations == expected->local_rotations);
     CHECK(out->root_translations == expected->root_translations);
     CHECK(out->local_translations == expected->local_translations);
-    // The feet report is measured on the output either way.
+    // The feet report is measured on the output either way, and the labels stay.
     CHECK(cli.feet_report().slide_output_cm_s == pipeline.feet_report().slide_output_cm_s);
     CHECK(cli.feet_report().mean_joint_distance_cm ==
           pipeline.feet_report().mean_joint_distance_cm);
+    CHECK(labels.style == pipeline.labels().style);
+    CHECK(labels.style_source_text() == pipeline.labels().style_source_text());
+    CHECK(labels.content_source_text() == pipeline.labels().content_source_text());
+    // The preparation is gone: another run needs prepare() again, which works.
+    CHECK_FALSE(cli.prepared());
+    CHECK(cli.prepared_input() == nullptr);
+    CHECK_FALSE(lean->prepared());
+    CHECK(lean->prepared_features().empty());
+    CHECK_THAT(cli.run(lean_settings).error(), Catch::Contains("prepare"));
+    REQUIRE(cli.prepare(input, {}).ok());
+    Result<Clip> again = cli.run(lean_settings);
+    REQUIRE(again.ok());
+    CHECK(again->local_rotations == expected->local_rotations);
   }
 }
 
