@@ -428,21 +428,11 @@ std::shared_ptr<const std::vector<float>> Stylizer::shared_prepared_features() c
 }
 
 void Stylizer::release_prepared() {
+  release_prepared_frames();
   Impl& m = *impl_;
-  m.prepared = false;
   m.input.reset();
-  m.resampled_input = Clip{};
-  m.model_clip.reset();
   m.last_model_clip = Clip{};
   m.retargeter.reset();
-  m.features = ClipFeatures{};
-  m.frames.reset();
-  m.uncached_next = -1;
-  std::vector<BranchState>().swap(m.uncached_states);
-  for (std::vector<float>* v :
-       {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.stylized, &m.stylized_z_prime}) {
-    std::vector<float>().swap(*v);
-  }
 }
 
 void Stylizer::release_prepared_frames() {
