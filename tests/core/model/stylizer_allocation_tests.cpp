@@ -15,16 +15,39 @@ std::atomic<long> g_allocations{0};
 std::atomic<std::size_t> g_bytes{0};  // bytes asked for, in all
 }  // namespace
 
-// Not inlined: GCC would otherwise see malloc and free meet through the inlined operators and
-// warn (-Wmismatched-new-delete) about the pair it sees, which is matched.
-[[gnu::noinline]] void* operator new(std::size_t size) {
+// Every form of the global operator new and delete is replaced, so that each allocation is
+// freed by its own family: Catch allocates with the nothrow form, which a sanitizer would
+// otherwise provide and then see freed by our delete (ASan: alloc-dealloc-mismatch). Not
+// inlined: GCC would otherwise see malloc and free meet through the inlined operators and warn
+// (-Wmismatched-new-delete) about the pair it sees, which is matched.
+namespace {
+void* counted_malloc(std::size_t size) noexcept {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   g_bytes.fetch_add(size, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  return std::malloc(size == 0 ? 1 : size);
+}
+}  // namespace
+
+[[gnu::noinline]] void* operator new(std::size_t size) {
+  if (void* p = counted_malloc(size)) return p;
   throw std::bad_alloc();
+}
+[[gnu::noinline]] void* operator new[](std::size_t size) {
+  if (void* p = counted_malloc(size)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  return counted_malloc(size);
+}
+[[gnu::noinline]] void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  return counted_malloc(size);
 }
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace styleerd;
 
