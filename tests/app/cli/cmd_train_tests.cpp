@@ -54,29 +54,6 @@ TEST_CASE("styleerd train --help lists the options") {
   }
 }
 
-TEST_CASE("styleerd train writes a model, a loss log and a checkpoint") {
-  namespace fs = std::filesystem;
-  const fs::path data = temp_dir("cli-train-data");
-  const char* takes[][2] = {{"walk", "normal"}, {"walk", "proud"}, {"run", "normal"}};
-  int id = 1;
-  for (const auto& take : takes) {
-    styleerd::Clip clip = styleerd::test::walking_fixture(40, 0.2f * id);
-    const std::string name =
-        std::string("dataset-2_") + take[0] + "_" + take[1] + "_00" + std::to_string(id++) + ".bvh";
-    REQUIRE(styleerd::write_motion(clip, (data / name).string()).ok());
-  }
-  const fs::path out = temp_dir("cli-train-out") / "m.model";
-  const auto run =
-      run_styleerd({"train", "--data", data.string(), "--out", out.string(), "--epochs", "1",
-                    "--classifier-epochs", "1", "--batch", "4", "--quiet"});
-  INFO(run.output);
-  CHECK(run.exit_code == 0);
-  CHECK_THAT(run.output, Catch::Contains("1 generator epochs"));
-  CHECK(fs::exists(out));
-  CHECK(fs::exists(out.string() + ".csv"));
-  CHECK(fs::exists(fs::path(out.string() + ".ckpt") / "state.txt"));
-}
-
 namespace fs = std::filesystem;
 
 // Three fixture takes in a folder, for quick runs.
@@ -91,6 +68,20 @@ fs::path fixture_takes(const std::string& name) {
     REQUIRE(styleerd::write_motion(clip, (data / file).string()).ok());
   }
   return data;
+}
+
+TEST_CASE("styleerd train writes a model, a loss log and a checkpoint") {
+  const fs::path data = fixture_takes("cli-train-data");
+  const fs::path out = temp_dir("cli-train-out") / "m.model";
+  const auto run =
+      run_styleerd({"train", "--data", data.string(), "--out", out.string(), "--epochs", "1",
+                    "--classifier-epochs", "1", "--batch", "4", "--quiet"});
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("1 generator epochs"));
+  CHECK(fs::exists(out));
+  CHECK(fs::exists(out.string() + ".csv"));
+  CHECK(fs::exists(fs::path(out.string() + ".ckpt") / "state.txt"));
 }
 
 void write_text(const fs::path& path, const std::string& text) {
