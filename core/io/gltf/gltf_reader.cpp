@@ -13,6 +13,8 @@
 #include "core/io/gltf/gltf_document.h"
 #include "core/io/input_limits.h"
 #include "core/io/keyframe_track.h"
+#include "core/motion/forward_kinematics.h"
+#include "core/motion/printable_text.h"
 
 namespace styleerd {
 
@@ -231,6 +233,27 @@ Result<KeyframeTrack> load_track(const Model& model, int animation, int channel,
   return track;
 }
 
+// Finite local values can still leave the float range in the world: a translation near
+// FLT_MAX under a rotated parent, or scales multiplied down a chain, make a world position of
+// inf or, as inf - inf, NaN (a fuzz_gltf finding). Such a clip cannot be drawn, measured or
+// written and read back, so it is refused. One frame at a time: no frames x joints buffer.
+std::string world_position_problem(const Clip& clip) {
+  const int n = clip.num_joints();
+  std::vector<glm::vec3> positions(n);
+  std::vector<glm::quat> rotations(n);
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    forward_kinematics(clip, f, positions, rotations);
+    for (int j = 0; j < n; ++j) {
+      const glm::vec3& p = positions[j];
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) continue;
+      return "world position of joint '" + printable_text(clip.skeleton.names[j]) + "' at frame " +
+             std::to_string(f) +
+             " is not finite (its translations or scales, with its parents', are too large)";
+    }
+  }
+  return {};
+}
+
 std::string animation_name(const Model& model, int index) {
   const std::string& name = model.animations[index].name;
   return name.empty() ? "animation_" + std::to_string(index) : name;
@@ -414,6 +437,9 @@ Result<Clip> GltfReader::read_file(const std::string& path, const ReadOptions& o
   clip.source.gltf_animation = animation;
   clip.source.gltf_document = std::shared_ptr<const void>(*document, document->get());
   if (std::string problem = clip.validate(); !problem.empty()) return file_error(path, problem);
+  if (std::string problem = world_position_problem(clip); !problem.empty()) {
+    return file_error(path, problem);
+  }
   return clip;
 }
 

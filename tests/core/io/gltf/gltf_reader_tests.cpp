@@ -289,6 +289,50 @@ TEST_CASE("glTF reader: a spline that overflows between finite keys is an error"
   CHECK(read_error(path) == path + ": translation of joint 'spine' at frame 1 is not finite");
 }
 
+TEST_CASE("glTF reader: finite values whose world positions leave the float range are an error",
+          "[gltf][untrusted]") {
+  const fs::path dir = temp_dir("gltf-world-overflow");
+  // A root turned 45 degrees about x and a child 'spine' offset by `offset`; a grandchild
+  // 'head' offset by `head` under a 'spine' scaled by `scale`.
+  const auto file = [&](const std::string& name, const std::string& offset,
+                        const std::string& scale, const std::string& head) {
+    const std::string path = (dir / name).string();
+    REQUIRE(write_file_atomically(path, R"({"asset": {"version": "2.0"}, "nodes": [
+      {"name": "root", "rotation": [0.38268343, 0, 0, 0.92387953], "children": [1]},
+      {"name": "spine", "translation": )" + offset +
+                                            R"(, "scale": )" + scale + R"(, "children": [2]},
+      {"name": "head", "translation": )" + head +
+                                            "}]}")
+                .ok());
+    return path;
+  };
+  // Each number is a float, but turned by 45 degrees (0, 3e38, 3e38) is (0, 0, 4.2e38).
+  const std::string turned = file("turned.gltf", "[0, 3e38, 3e38]", "[1, 1, 1]", "[0, 1, 0]");
+  CHECK(read_error(turned) ==
+        turned +
+            ": world position of joint 'spine' at frame 0 is not finite (its translations "
+            "or scales, with its parents', are too large)");
+  // A scale of 1e20 on a child 1e20 away: 1e40 m.
+  const std::string scaled = file("scaled.gltf", "[0, 1, 0]", "[1e20, 1e20, 1e20]", "[0, 1e20, 0]");
+  CHECK(read_error(scaled).find(scaled + ": world position of joint 'head' at frame 0 is not "
+                                         "finite") == 0);
+  // Large but within the float range: read, and the positions are what they should be.
+  const std::string large = file("large.gltf", "[0, 1e30, 1e30]", "[1, 1, 1]", "[0, 1, 0]");
+  const Clip clip = read_ok(large);
+  const glm::vec3 spine = world_position(clip, 0, "spine");
+  CHECK(std::abs(spine.z / 1.41421356e30f - 1.0f) < 1e-5f);
+  CHECK(std::abs(spine.y) < 1e25f);
+
+  // The fuzz_gltf input that found it (kept as a seed): a CUBICSPLINE translation of 'spine'
+  // with keys near FLT_MAX under the rotated 'Armature'. Its round trip gave NaN positions.
+  const std::string seed =
+      (source_dir() / "tests/fuzz/seeds/gltf/finding_world_overflow.glb").string();
+  CHECK(read_error(seed) ==
+        seed +
+            ": world position of joint 'spine' at frame 0 is not finite (its translations or "
+            "scales, with its parents', are too large)");
+}
+
 TEST_CASE("glTF reader: deep nesting, huge node counts and FIFOs are refused, never a crash",
           "[gltf][untrusted]") {
   const fs::path dir = temp_dir("gltf-limits");
