@@ -312,6 +312,13 @@ int run_train(const std::vector<std::string>& argv, const CliContext& /*context*
       break;
     }
   }
+  if (!started) {
+    std::printf(
+        "%s: nothing to train: the checkpoint has %d generator epochs, the last stage "
+        "ends at %d\n",
+        user_resume.c_str(), done_epochs, runs.back().epochs);
+  }
   return 0;
 }
+
 }  // namespace styleerd::cli

@@ -130,6 +130,14 @@ TEST_CASE("styleerd train --config: a staged recipe, interrupted and resumed, en
   CHECK_THAT(rest.output, Catch::Contains("3 generator epochs"));
   CHECK(weights_of(dir / "whole.model") == weights_of(split));
 
+  // Resumed past its last stage, the recipe trains nothing and says so.
+  const auto finished = run_styleerd(
+      {"train", "--config", config.string(), "--out", split, "--resume", split + ".ckpt"});
+  CHECK(finished.exit_code == 0);
+  CHECK_THAT(finished.output,
+             Catch::Contains("nothing to train") && Catch::Contains("3 generator epochs"));
+  CHECK(weights_of(dir / "whole.model") == weights_of(split));
+
   // A flag on the command line wins over the file's: another seed, other weights.
   const auto reseeded = run_styleerd({"train", "--config", config.string(), "--out",
                                       (dir / "seed.model").string(), "--seed", "4"});
