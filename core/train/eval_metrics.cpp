@@ -85,4 +85,50 @@ Result<FootSlide> foot_slide(const Clip& model_clip, float contact_height_m) {
   return out;
 }
 
+Smoothness smoothness(const Clip& clip, const SpikeRule& rule) {
+  Smoothness out;
+  const int n = clip.num_joints();
+  const int frames = clip.num_frames();
+  out.frames = frames;
+  if (frames < 3 || n <= 0) return out;
+  const std::vector<glm::vec3> world = world_positions_all_frames(clip);
+  const double fps = clip.fps;
+  auto at = [&](int f, int j) { return world[size_t(f) * n + j]; };
+  // speed[f]: the step into frame f (f >= 1), m/s.
+  std::vector<double> speed(size_t(frames), 0.0);
+  std::vector<char> spiking(size_t(frames), 0);
+  for (int j = 0; j < n; ++j) {
+    for (int f = 1; f < frames; ++f) speed[size_t(f)] = glm::length(at(f, j) - at(f - 1, j)) * fps;
+    for (int f = 1; f + 1 < frames; ++f) {
+      const glm::vec3 a = at(f + 1, j) - 2.0f * at(f, j) + at(f - 1, j);
+      const double accel = glm::length(a) * fps * fps;
+      if (accel > out.peak_accel_m_s2) {
+        out.peak_accel_m_s2 = accel;
+        out.peak_joint = j;
+        out.peak_frame = f;
+      }
+    }
+    // Neighbours outside the clip do not exist: a spike needs both of its neighbours.
+    for (int f = 2; f + 1 < frames; ++f) {
+      const double s = speed[size_t(f)];
+      if (s < rule.min_speed_m_s) continue;
+      const double before = speed[size_t(f - 1)];
+      if (s > rule.ratio * before && s > rule.ratio * speed[size_t(f + 1)]) {
+        spiking[size_t(f)] = 1;
+        continue;
+      }
+      if (f + 2 < frames) {
+        const double back = speed[size_t(f + 1)];
+        const double after = speed[size_t(f + 2)];
+        const double slow = std::max(before, after);
+        if (back >= rule.min_speed_m_s && s > rule.ratio * slow && back > rule.ratio * slow) {
+          spiking[size_t(f)] = 1;
+        }
+      }
+    }
+  }
+  for (char c : spiking) out.spike_frames += c;
+  return out;
+}
+
 }  // namespace styleerd

@@ -38,4 +38,24 @@ struct FootSlide {
 };
 Result<FootSlide> foot_slide(const Clip& model_clip, float contact_height_m = 0.025f);
 
+// Smoothness of a clip's world joint positions (issue 14 item 3), at the clip's own rate.
+// - Peak acceleration: the largest |p[t+1] - 2 p[t] + p[t-1]| fps^2 over joints and frames.
+// - Spikes: with s[t] = |p[t] - p[t-1]| fps the speed of the step into frame t, a joint
+//   spikes at frame t when it jumps there (s[t] more than `ratio` times both s[t-1] and
+//   s[t+1]) or when frame t alone is displaced and comes back (s[t] and s[t+1] both more than
+//   `ratio` times both s[t-1] and s[t+2]); the fast steps must exceed `min_speed_m_s`, so the
+//   jitter of a joint at rest is not a spike. A frame with any spiking joint counts once.
+struct Smoothness {
+  double peak_accel_m_s2 = 0.0;
+  int peak_joint = -1;  // where the peak is (-1 for clips under 3 frames)
+  int peak_frame = -1;
+  int spike_frames = 0;  // frames with at least one spiking joint
+  int frames = 0;        // frames of the clip
+};
+struct SpikeRule {
+  double ratio = 3.0;
+  double min_speed_m_s = 0.5;
+};
+Smoothness smoothness(const Clip& clip, const SpikeRule& rule = {});
+
 }  // namespace styleerd

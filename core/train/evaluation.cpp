@@ -32,6 +32,22 @@ struct SlideSum {
   double mean() const { return steps > 0 ? cm_s_steps / steps : 0.0; }
 };
 
+struct SpikeSum {
+  int64_t spikes = 0, frames = 0;
+  void add(const Smoothness& s) {
+    spikes += s.spike_frames;
+    frames += s.frames;
+  }
+  double share() const { return frames > 0 ? static_cast<double>(spikes) / frames : 0.0; }
+};
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(mid), values.end());
+  return values[mid];
+}
+
 // What the judges say about one clip's windows.
 struct Judged {
   std::vector<int> styles, contents;
@@ -288,9 +304,26 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     }
     return inputs;
   };
+  // Smoothness of the real clips: the peak acceleration per (style, content) and spikes.
+  std::map<std::pair<std::string, std::string>, double> real_peak;
+  std::map<std::string, double> real_peak_of_style;
+  std::vector<Smoothness> real_smoothness(test.size());
+  {
+    SpikeSum real_spikes;
+    for (size_t i = 0; i < test.size(); ++i) {
+      real_smoothness[i] = smoothness(test[i].model_clip);
+      real_spikes.add(real_smoothness[i]);
+      double& peak = real_peak[{test[i].style, test[i].content}];
+      peak = std::max(peak, real_smoothness[i].peak_accel_m_s2);
+      double& style_peak = real_peak_of_style[test[i].style];
+      style_peak = std::max(style_peak, real_smoothness[i].peak_accel_m_s2);
+    }
+    report.real_spike_share = real_spikes.share();
+  }
   for (const std::string& s : styles) {
     StyleResult r;
     r.style = s;
+    r.real_peak_accel_max = real_peak_of_style[s];
     r.real_clips = real_clips[s];
     if (r.real_clips < 2) {
       return Error{"evaluation: style '" + s + "' has fewer than 2 real test clips"};
@@ -300,14 +333,17 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     if (inputs.empty()) return Error{"evaluation: no input clips to transfer to '" + s + "'"};
     FeatureRows identity;
     SlideSum slide;
+    SpikeSum spikes;
     for (size_t i : inputs) {
       identity.dim = clean_rows[i].dim;
       identity.append(clean_rows[i]);
+      spikes.add(real_smoothness[i]);
       auto fs = foot_slide(test[i].model_clip, options.contact_height_m);
       if (!fs) return Error{test[i].path + ": " + fs.error()};
       slide.add(*fs);
     }
     r.foot_slide_input_cm_s = slide.mean();
+    r.spike_share_input = spikes.share();
     auto id = fmd(identity, real_rows[s], "identity FMD for '" + s + "'");
     if (!id) return Error{id.error()};
     r.fmd_identity = *id;
@@ -331,6 +367,9 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     std::map<std::pair<std::string, std::string>, Counts> cell_style, cell_content,
         cell_motion_style, cell_motion_content;
     std::map<std::string, SlideSum> slide_out;
+    std::map<std::string, SpikeSum> spikes_out;
+    std::map<std::string, std::vector<double>> peaks_out;
+    std::map<std::string, std::pair<int, int>> above_real_peak;  // (above, with a real peak)
     // Per input content, at the first alpha: windows judged each content.
     std::map<std::string, std::vector<int64_t>> content_judged;
     // Per target style, at the first alpha: windows judged each style.
@@ -395,6 +434,14 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
             auto fs = foot_slide(*out, options.contact_height_m);
             if (!fs) return Error{input.path + " -> " + target + ": " + fs.error()};
             slide_out[target].add(*fs);
+            const Smoothness smooth = smoothness(*out);
+            spikes_out[target].add(smooth);
+            peaks_out[target].push_back(smooth.peak_accel_m_s2);
+            if (auto peak = real_peak.find({target, input.content}); peak != real_peak.end()) {
+              std::pair<int, int>& counts = above_real_peak[target];
+              counts.first += smooth.peak_accel_m_s2 > peak->second ? 1 : 0;
+              ++counts.second;
+            }
             // The same noise per input as on its real clip, so paired outputs share it.
             const Clip perturbed = blur_clip(
                 add_rotation_noise(*out, harshest.noise_degrees, static_cast<uint32_t>(i + 1)),
@@ -454,6 +501,10 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         if (total > 0) r.most_confused_style_share = static_cast<double>(worst) / total;
       }
       r.foot_slide_output_cm_s = slide_out[r.style].mean();
+      r.spike_share_output = spikes_out[r.style].share();
+      r.median_peak_accel_output = median(peaks_out[r.style]);
+      r.outputs_above_real_peak = above_real_peak[r.style].first;
+      r.outputs_with_real_peak = above_real_peak[r.style].second;
     }
     for (const auto& [content, counts] : content_judged) {
       ContentResult cr;
@@ -684,6 +735,26 @@ std::string format_markdown(const EvalReport& report) {
       first = false;
     }
     md << (first ? "none" : "") << ".\n";
+  }
+  if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
+    md << "\n### Smoothness (alpha " << fixed(report.styles.front().alphas.front().alpha, 1)
+       << ")\n\n"
+       << "Spike frames: frames where a joint's speed jumps to more than 3 times both "
+          "neighbouring steps' (above 0.5 m/s), or a single frame is displaced and comes back; "
+          "real clips of the evaluated set: "
+       << fixed(100.0 * report.real_spike_share, 3)
+       << "% of frames (goal for outputs: at most 0.1%). Above real peak: outputs whose largest "
+          "joint acceleration exceeds that of every real clip (of the evaluated set) of the target "
+          "style and the "
+          "input's content.\n\n"
+       << "| target | spike frames (input / output) | above real peak | median peak accel "
+          "output, m/s^2 | largest real peak of the style, m/s^2 |\n|---|---:|---:|---:|---:|\n";
+    for (const StyleResult& r : report.styles) {
+      md << "| " << r.style << " | " << fixed(100.0 * r.spike_share_input, 3) << "% / "
+         << fixed(100.0 * r.spike_share_output, 3) << "% | " << r.outputs_above_real_peak << " of "
+         << r.outputs_with_real_peak << " | " << fixed(r.median_peak_accel_output, 1) << " | "
+         << fixed(r.real_peak_accel_max, 1) << " |\n";
+    }
   }
   if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
     md << "\n### Transfers judged under noise and blur (alpha "

@@ -81,6 +81,14 @@ struct StyleResult {
   double motion_perturbed_style_accuracy = 0.0, motion_perturbed_content_accuracy = 0.0;
   double foot_slide_input_cm_s = 0.0;   // over the inputs
   double foot_slide_output_cm_s = 0.0;  // over the outputs at alphas[0]
+  // Smoothness (issue 14 item 3) at alphas[0]: shares of frames with a single-frame spike
+  // (eval_metrics.h), over the inputs and the outputs, and the outputs whose peak joint
+  // acceleration is above that of every real test clip of the target style and the input's
+  // content (counted over the outputs for which such real clips exist).
+  double spike_share_input = 0.0, spike_share_output = 0.0;
+  int outputs_above_real_peak = 0, outputs_with_real_peak = 0;
+  double median_peak_accel_output = 0.0;  // m/s^2
+  double real_peak_accel_max = 0.0;       // the largest over the real clips of the style
 };
 
 // Content kept, per input content: how the content judge reads real clips of it and the
@@ -141,6 +149,7 @@ struct EvalReport {
   std::vector<StyleResult> styles;
   std::vector<ContentResult> contents;  // empty without a generator
   std::vector<CellResult> cells;        // target x content; empty without a generator
+  double real_spike_share = 0.0;        // frames of every real test clip with a spike
   double seconds = 0.0;
 };
 

@@ -103,3 +103,58 @@ TEST_CASE("Foot slide of planted and sliding feet", "[eval_metrics]") {
   REQUIRE(gliding);
   CHECK(gliding->slide_cm_s == Approx(20.0).epsilon(1e-3));
 }
+
+TEST_CASE("Smoothness of a clip too short to have an acceleration", "[eval_metrics]") {
+  const Smoothness s = smoothness(standing_clip(1.0f, 2));
+  CHECK(s.frames == 2);
+  CHECK(s.spike_frames == 0);
+  CHECK(s.peak_joint == -1);
+  CHECK(s.peak_accel_m_s2 == 0.0);
+}
+
+TEST_CASE("Smoothness: steady and uniformly accelerating motion has no spike", "[eval_metrics]") {
+  const Smoothness steady = smoothness(standing_clip(1.5f));
+  CHECK(steady.frames == 30);
+  CHECK(steady.spike_frames == 0);
+  CHECK(steady.peak_accel_m_s2 == Approx(0.0).margin(1e-2));
+
+  // x = a t^2 / 2 with a = 4 m/s^2: every joint accelerates at 4 m/s^2 and none spikes.
+  Clip accelerating = standing_clip(0.0f);
+  for (int f = 0; f < accelerating.num_frames(); ++f) {
+    const float t = f / 30.0f;
+    accelerating.root_translations[f].x = 0.5f * 4.0f * t * t;
+  }
+  const Smoothness s = smoothness(accelerating);
+  CHECK(s.spike_frames == 0);
+  CHECK(s.peak_accel_m_s2 == Approx(4.0).epsilon(0.02));
+}
+
+TEST_CASE("Smoothness finds a one-frame displacement and a jump", "[eval_metrics]") {
+  // The body walking at 1 m/s; frame 12 alone displaced 20 cm up: one spike frame there, and
+  // the peak acceleration is at that frame (0.4 m per frame^2 difference: 2 * 0.2 * 900).
+  Clip glitch = standing_clip(1.0f);
+  glitch.root_translations[12].y += 0.2f;
+  const Smoothness g = smoothness(glitch);
+  CHECK(g.spike_frames == 1);
+  CHECK(g.peak_frame == 12);
+  CHECK(g.peak_accel_m_s2 == Approx(2 * 0.2 * 900).epsilon(0.05));
+
+  // From frame 20 on, the body is 30 cm further along: a jump, one spike frame.
+  Clip jump = standing_clip(1.0f);
+  for (int f = 20; f < jump.num_frames(); ++f) jump.root_translations[f].x += 0.3f;
+  CHECK(smoothness(jump).spike_frames == 1);
+
+  // The same jump with a looser ratio than the motion's: no spike. 0.3 m + 1/30 m in one step
+  // is 10 m/s, against 1 m/s either side.
+  CHECK(smoothness(jump, {.ratio = 20.0, .min_speed_m_s = 0.5}).spike_frames == 0);
+}
+
+TEST_CASE("Smoothness ignores the jitter of a joint at rest", "[eval_metrics]") {
+  // Standing still, with 5 mm offsets on single frames: far more than 3 times the neighbours'
+  // zero speed, but 15 cm/s is below the 0.5 m/s floor.
+  Clip jitter = standing_clip(0.0f);
+  for (int f = 3; f < jitter.num_frames(); f += 6) jitter.root_translations[f].z += 0.005f;
+  CHECK(smoothness(jitter).spike_frames == 0);
+  // With the floor lowered the same frames count.
+  CHECK(smoothness(jitter, {.ratio = 3.0, .min_speed_m_s = 0.01}).spike_frames == 5);
+}

@@ -72,6 +72,14 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
     CHECK(r.alphas[0].fmd == Approx(r.fmd_identity).margin(1e-6));
     CHECK(r.alphas[1].fmd == Approx(r.fmd_identity).margin(1e-6));
     CHECK(r.foot_slide_output_cm_s == Approx(r.foot_slide_input_cm_s).margin(1e-9));
+    // Smoothness: the identity's spikes are the inputs'. Every (style, content) has a real
+    // clip here, so every output is compared with a real peak.
+    CHECK(r.spike_share_output == r.spike_share_input);
+    CHECK(r.outputs_with_real_peak == r.inputs);
+    CHECK(r.outputs_above_real_peak >= 0);
+    CHECK(r.outputs_above_real_peak <= r.outputs_with_real_peak);
+    CHECK(r.median_peak_accel_output > 0.0);
+    CHECK(r.real_peak_accel_max > 0.0);
     CHECK(r.fmd_real_vs_real >= 0.0);
     CHECK(r.inputs == (r.style == "normal" ? styled : neutral));
     // Windows not judged the target have a most frequent wrong style, never the target.
@@ -106,6 +114,9 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
     CHECK(c.family_accuracy >= c.transferred_accuracy);
     CHECK(c.family_accuracy <= 1.0);
   }
+  // Real mocap has (almost) no single-frame spikes by the rule's definition (goal for the
+  // model's outputs: at most 0.1% of frames).
+  CHECK(report->real_spike_share < 0.001);
   REQUIRE(report->judges.size() == 6);
   CHECK(report->judges[0].condition == "clean");
   CHECK(report->judges[0].windows > 0);
@@ -116,6 +127,7 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
   CHECK(md.find("| elderly |") != std::string::npos);
   CHECK(md.find("### Content kept, per input content") != std::string::npos);
   CHECK(md.find("### Transfers judged under noise and blur") != std::string::npos);
+  CHECK(md.find("### Smoothness (alpha 1.0)") != std::string::npos);
   CHECK(md.find("Most frequent wrong style judgement per target") != std::string::npos);
   CHECK(md.find("| wave-left-hand |") != std::string::npos);
 
