@@ -7,7 +7,9 @@
 //           L_content_pose, off by default: the cross-entropy of the transfer against the
 //           input's content label, from the frozen D_C and from a frozen content classifier
 //           without InstanceNorm; + w_style L_style, off by default: the cross-entropy of the
-//           transfer against its target style from a frozen style classifier D_S]
+//           transfer against its target style from a frozen style classifier D_S;
+//           + w_accel L_accel, off by default: the transfer's joint accelerations beyond
+//           those of real motion, losses.h acceleration_excess_loss]
 //   L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
 //   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch
 //           + w_mismatch_content L_mismatch_content, off by default: real windows scored
@@ -99,6 +101,12 @@ struct TrainOptions {
   // transfer as its target style (neutral inputs as the drawn style, styled inputs as neutral).
   // D_S is the trainer's own network, never the judges of `styleerd eval`.
   double w_style = 0.0;
+  // Weight of the acceleration-excess term (0: off): the transfer's root-relative joint
+  // accelerations beyond each joint's accel_quantile of the real training windows' are
+  // penalized (acceleration_excess_loss), against the single-frame spikes and jerks of the
+  // output (issue 14 item 3) without damping ordinary motion.
+  double w_accel = 0.0;
+  double accel_quantile = 0.999;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv
@@ -132,6 +140,8 @@ struct EpochLog {
   // D_S's cross-entropy of the transfer against its target style, and the share it reads as
   // that style (0 when w_style is 0).
   double style_ce = 0, style_acc = 0;
+  // The acceleration-excess term on the transfer (logged whenever the transfer runs).
+  double accel = 0;
   // Classifier stage.
   double cls_loss = 0, cls_accuracy = 0;
 };

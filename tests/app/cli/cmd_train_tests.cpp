@@ -30,8 +30,8 @@ TEST_CASE("styleerd train: usage errors exit 2 and name the problem") {
   CHECK(bad_lr.exit_code == 2);
   CHECK_THAT(bad_lr.output, Catch::Contains("learning rates"));
 
-  for (const char* flag :
-       {"--w-adv", "--w-per", "--w-mismatch", "--w-mismatch-content", "--w-content", "--w-style"}) {
+  for (const char* flag : {"--w-adv", "--w-per", "--w-mismatch", "--w-mismatch-content",
+                           "--w-content", "--w-style", "--w-accel"}) {
     const auto bad_weight = run_styleerd({"train", "--data", "a", "--out", "b", flag, "-1"});
     CHECK(bad_weight.exit_code == 2);
     CHECK_THAT(bad_weight.output, Catch::Contains(std::string(flag) + " must be in [0, 100]"));
@@ -45,11 +45,26 @@ TEST_CASE("styleerd train: usage errors exit 2 and name the problem") {
 TEST_CASE("styleerd train --help lists the options") {
   const auto help = run_styleerd({"train", "--help"});
   CHECK(help.exit_code == 0);
-  for (const char* flag :
-       {"--epochs", "--time-limit-min", "--batch", "--seed", "--resume", "--no-adv", "--no-per",
-        "--no-attention", "--no-init-states", "--rec-only", "--classifier-epochs", "--w-mismatch",
-        "--w-mismatch-content", "--w-content", "--w-content-pose", "--ema", "--w-style", "--config",
-        "--stop-after-batches"}) {
+  for (const char* flag : {"--epochs",
+                           "--time-limit-min",
+                           "--batch",
+                           "--seed",
+                           "--resume",
+                           "--no-adv",
+                           "--no-per",
+                           "--no-attention",
+                           "--no-init-states",
+                           "--rec-only",
+                           "--classifier-epochs",
+                           "--w-mismatch",
+                           "--w-mismatch-content",
+                           "--w-content",
+                           "--w-content-pose",
+                           "--ema",
+                           "--w-style",
+                           "--config",
+                           "--stop-after-batches",
+                           "--w-accel"}) {
     CHECK_THAT(help.output, Catch::Contains(flag));
   }
 }

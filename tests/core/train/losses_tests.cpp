@@ -96,3 +96,56 @@ TEST_CASE("Perceptual loss", "[losses]") {
   auto b = std::vector<torch::Tensor>{a[0] + 1.0, a[1] - 2.0};
   CHECK(perceptual_loss(a, b).item<double>() == Approx(2.5).epsilon(1e-6));
 }
+
+TEST_CASE("Acceleration excess loss is zero within the limits and grows beyond", "[losses]") {
+  // Two joints moving at constant speed (no acceleration) for 8 frames.
+  torch::Tensor p = torch::zeros({1, 8, 2, 3});
+  for (int t = 0; t < 8; ++t) p.index_put_({0, t, 0, 0}, 0.1f * t);
+  const torch::Tensor limits = torch::tensor({0.05f, 0.05f});
+  CHECK(acceleration_excess_loss(p, limits).item<double>() == Approx(0.0).margin(1e-12));
+
+  // Frame 4 of joint 1 displaced 0.1 m: |a| = 0.2 at frame 4, 0.1 at frames 3 and 5.
+  // Excess ratios 3 and 1, 1: (9 + 1 + 1) over 1 * 6 * 2 entries.
+  torch::Tensor spiked = p.clone();
+  spiked.index_put_({0, 4, 1, 1}, 0.1f);
+  CHECK(acceleration_excess_loss(spiked, limits).item<double>() ==
+        Approx(11.0 / 12.0).epsilon(1e-4));
+  // A looser limit on that joint alone removes the penalty.
+  CHECK(acceleration_excess_loss(spiked, torch::tensor({0.05f, 0.25f})).item<double>() ==
+        Approx(0.0).margin(1e-12));
+
+  // The gradient pulls the displaced frame back.
+  torch::Tensor x = spiked.clone().requires_grad_(true);
+  acceleration_excess_loss(x, limits).backward();
+  CHECK(x.grad().index({0, 4, 1, 1}).item<double>() > 0.0);
+  CHECK(x.grad().index({0, 4, 0, 1}).item<double>() == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("Acceleration excess loss and limits reject bad input", "[losses]") {
+  const torch::Tensor limits = torch::tensor({0.05f});
+  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 2, 1, 3}), limits));  // too short
+  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 8, 1, 2}), limits));  // not xyz
+  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 8, 2, 3}), limits));  // limits of 1
+  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 8, 1, 3}), torch::zeros({1})));
+  CHECK_THROWS(acceleration_limits(torch::zeros({1, 8, 1, 3}), 1.5));
+  CHECK_THROWS(acceleration_limits(torch::zeros({1, 2, 1, 3}), 0.5));
+}
+
+TEST_CASE("Acceleration limits are a per-joint quantile with a floor", "[losses]") {
+  // Joint 0: accelerations 0.01 k for frames k = 1..100 (one window of 102 frames) built from
+  // its second differences; joint 1 never moves.
+  const int T = 102;
+  torch::Tensor p = torch::zeros({1, T, 2, 3});
+  double position = 0.0, velocity = 0.0;
+  for (int t = 1; t < T; ++t) {
+    velocity += t >= 2 ? 0.01 * (t - 1) : 0.0;
+    position += velocity;
+    p.index_put_({0, t, 0, 2}, static_cast<float>(position));
+  }
+  const torch::Tensor max = acceleration_limits(p, 1.0);
+  CHECK(max[0].item<double>() == Approx(1.0).epsilon(1e-3));
+  CHECK(max[1].item<double>() == Approx(1e-4));  // the floor
+  const torch::Tensor median = acceleration_limits(p, 0.5, 1e-6);
+  CHECK(median[0].item<double>() == Approx(0.5).epsilon(0.03));
+  CHECK(median[1].item<double>() == Approx(1e-6));
+}

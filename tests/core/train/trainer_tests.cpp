@@ -190,9 +190,9 @@ TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current
   REQUIRE(lines.size() == 3);
   CHECK_THAT(lines[0], Catch::EndsWith(",score_mismatch,score_mismatch_content,content_ce,"
                                        "content_acc,content_pose_ce,content_pose_acc,style_ce,"
-                                       "style_acc"));
-  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0,0,0,0,0");
-  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 23);
+                                       "style_acc,accel"));
+  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0,0,0,0,0,0");
+  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 24);
 
   // A log with other columns is not this trainer's: an error that names it, the file kept.
   {
@@ -344,6 +344,45 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   CHECK_THAT(bad.error(), Catch::Contains("content-classification"));
   options.w_content = 101.0;
   CHECK_FALSE(train_model(options, &data).ok());
+}
+
+TEST_CASE("Trainer: the acceleration term lowers the transfer's acceleration beyond limits") {
+  const fs::path data_dir = test::temp_dir("trainer-accel-data");
+  const Dataset data = fixture_dataset(data_dir);
+  const fs::path dir = test::temp_dir("trainer-accel");
+  TrainOptions options = quick_options(dir / "plain.model", 12);
+  options.lr_generator = 3e-3;
+  options.adversarial = false;  // isolate the term: no critic,
+  options.perceptual = true;    // but the transfer runs (and is logged) for the perceptual
+  options.w_per = 0.0;          // loss, at weight 0
+  options.seed = 3;
+  // The limits at the median of the fixture walks' accelerations, so that a transfer that
+  // moves like them goes beyond the limits in about half of its frames.
+  options.accel_quantile = 0.6;
+  Result<TrainSummary> plain = train_model(options, &data);
+  REQUIRE(plain.ok());
+  options.out_path = (dir / "accel.model").string();
+  options.w_accel = 50.0;
+  Result<TrainSummary> smooth = train_model(options, &data);
+  REQUIRE(smooth.ok());
+  auto last_three = [](const std::vector<EpochLog>& log) {
+    double sum = 0.0;
+    for (size_t k = log.size() - 3; k < log.size(); ++k) sum += log[k].accel;
+    return sum / 3.0;
+  };
+  CHECK(last_three(plain->log) > 0.0);
+  CHECK(last_three(smooth->log) < 0.5 * last_three(plain->log));
+  CHECK(count_lines(dir / "accel.model.csv") == 1 + 1 + 12);  // header, D_C, generator
+
+  options.w_accel = -1.0;
+  Result<TrainSummary> bad = train_model(options, &data);
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error(), Catch::Contains("acceleration weight"));
+  options.w_accel = 1.0;
+  options.accel_quantile = 0.2;
+  Result<TrainSummary> bad_quantile = train_model(options, &data);
+  REQUIRE_FALSE(bad_quantile.ok());
+  CHECK_THAT(bad_quantile.error(), Catch::Contains("acceleration quantile"));
 }
 
 TEST_CASE("Trainer: the pose-aware content term trains its classifier, checkpoints and resumes") {
