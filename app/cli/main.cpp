@@ -74,6 +74,14 @@ int run_offline_tools(int argc, char** argv, const std::string& why) {
                  why.c_str(), kOfflineTools, error ? "this program" : self.c_str());
     return 1;
   }
+  // The runtime copied or renamed to the tools' name would run itself forever.
+  if (std::filesystem::equivalent(self, tools, error)) {
+    std::fprintf(stderr,
+                 "styleerd: %s needs the LibTorch tools (%s), but %s is the runtime styleerd "
+                 "under that name; install the real %s from the build beside it\n",
+                 why.c_str(), kOfflineTools, self.c_str(), kOfflineTools);
+    return 1;
+  }
   std::vector<char*> args(argv, argv + argc);
   const std::string tools_path = tools.string();
   args[0] = const_cast<char*>(tools_path.c_str());

@@ -1,5 +1,6 @@
 // The `styleerd` command table: every subcommand listed in app/cli/main.cpp answers --help.
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -56,4 +57,26 @@ TEST_CASE("styleerd: --help on every subcommand in main.cpp prints its usage", "
   const auto short_flag = run_styleerd({commands.front(), "-h"});
   CHECK(short_flag.exit_code == 0);
   CHECK_THAT(short_flag.output, Catch::StartsWith("usage: styleerd " + commands.front()));
+}
+
+TEST_CASE("styleerd: the runtime under the LibTorch tools' name refuses instead of running itself",
+          "[cli]") {
+  // A user who copies `styleerd` as styleerd-train: an offline command must end with a
+  // message, not exec the same binary forever.
+  const std::filesystem::path dir = styleerd::test::temp_dir("cli-renamed-runtime");
+  const std::filesystem::path copy = dir / "styleerd-train";
+  std::filesystem::copy_file(STYLEERD_CLI_PATH, copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::permissions(copy, std::filesystem::perms::owner_all);
+  const std::string command = "timeout 20 " + styleerd::test::shell_quote(copy.string()) +
+                              " train --data /nonexistent --out /nonexistent/m.model 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string output;
+  char buffer[4096];
+  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, n);
+  const int status = pclose(pipe);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);  // not 124, the timeout's
+  CHECK_THAT(output, Catch::Contains("is the runtime styleerd under that name"));
 }
