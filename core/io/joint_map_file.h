@@ -1,6 +1,7 @@
 // The joint map file: JSON {"joints": {"<model joint>": "<source joint>", ...}}, shared by the
 // CLI (--map, --save-map, `styleerd map`) and the editor's Mapping panel. An empty source
-// name leaves that model joint undriven when the map overrides a matching.
+// name gives that model joint no source joint when the map overrides a matching: an optional
+// one (spine, neck, shoulders, toes) is then synthesized from the rig, any other is undriven.
 #pragma once
 
 #include <string>

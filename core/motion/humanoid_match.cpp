@@ -704,8 +704,9 @@ Result<HumanoidMatch> match_humanoid(const Skeleton& source, const Skeleton& mod
       for (int k = 0; k < kNumHumanoidRoles; ++k) {
         if (model_roles->joint[k] == m) role = k;
       }
-      const bool given_empty = overrides && overrides->model_to_source.count(model.names[m]);
-      if (role >= 0 && humanoid_role_optional(role) && !given_empty) {
+      // An optional role without a source joint is synthesized by the retargeter, whether the
+      // rig has none or a map gave it none.
+      if (role >= 0 && humanoid_role_optional(role)) {
         line.method = MatchMethod::kSynthesized;
         switch (role) {
           case kRoleSpine:

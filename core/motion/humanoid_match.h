@@ -104,8 +104,9 @@ struct HumanoidMatch {
 };
 
 // Matches source joints to the model's. Entries of `overrides` win (an empty source name
-// leaves the model joint undriven); they must name joints that exist in both skeletons. With
-// overrides covering every required role, a skeleton the finder refuses is still mapped.
+// gives the model joint no source joint: an optional role is synthesized, any other model
+// joint undriven); they must name joints that exist in both skeletons. With overrides
+// covering every required role, a skeleton the finder refuses is still mapped.
 // `pose`: a clip on the source skeleton, for find_humanoid_roles.
 Result<HumanoidMatch> match_humanoid(const Skeleton& source, const Skeleton& model,
                                      const JointMap* overrides = nullptr,

@@ -285,7 +285,9 @@ TEST_CASE("match_humanoid says how each model joint was chosen") {
   CHECK(given->map.model_to_source.count("Spine") == 0);
   for (const JointMatch& j : given->joints) {
     if (j.model_joint == "Chest") CHECK(j.method == MatchMethod::kGiven);
-    if (j.model_joint == "Spine") CHECK(j.method == MatchMethod::kUndriven);
+    // Given no joint, an optional role is synthesized (what the retargeter does with it).
+    if (j.model_joint == "Spine") CHECK(j.method == MatchMethod::kSynthesized);
+    if (j.model_joint == "Spine") CHECK(j.detail == "between Hips and Chest");
   }
 }
 

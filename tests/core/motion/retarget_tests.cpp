@@ -186,7 +186,7 @@ TEST_CASE("JointMap overrides win") {
   const Skeleton model = model_like_skeleton();
   JointMap overrides;
   overrides.model_to_source["Chest"] = "mixamorig:Spine1";
-  overrides.model_to_source["Shoulder_L"] = "";  // undriven
+  overrides.model_to_source["Shoulder_L"] = "";  // no source joint: synthesized
   Result<JointMap> map = match_joints(mixamo_like_skeleton(), model, &overrides);
   REQUIRE(map.ok());
   CHECK(map->model_to_source.at("Chest") == "mixamorig:Spine1");
