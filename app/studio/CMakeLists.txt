@@ -13,6 +13,7 @@ add_library(styleerd_studio_core STATIC
   undo_history.cpp
   clip_bin.cpp
   batch_export.cpp
+  joint_mapping.cpp
 )
 target_include_directories(styleerd_studio_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_studio_core
@@ -27,6 +28,7 @@ add_executable(styleerd-studio
   editor_script.cpp
   editor_undo.cpp
   editor_bin.cpp
+  editor_mapping.cpp
   panels/panels.cpp
   panels/menu_bar.cpp
   panels/keyboard_shortcuts.cpp
@@ -38,6 +40,7 @@ add_executable(styleerd-studio
   panels/export_panel.cpp
   panels/messages_panel.cpp
   panels/clip_bin_panel.cpp
+  panels/mapping_panel.cpp
 )
 target_link_libraries(styleerd-studio PRIVATE
   styleerd_studio_core styleerd_render imgui_backends styleerd_warnings

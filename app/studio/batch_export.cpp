@@ -110,7 +110,8 @@ Status BatchExport::start(std::shared_ptr<const StylizerModel> model, LabelDetec
 
 Status BatchExport::export_one(size_t index, StylizePipeline& pipeline) {
   const ExportTake& take = takes_[index];
-  if (Status s = pipeline.prepare(take.clip, take.labels); !s) return s;
+  const JointMap* map = take.joint_map.model_to_source.empty() ? nullptr : &take.joint_map;
+  if (Status s = pipeline.prepare(take.clip, take.labels, map); !s) return s;
   Result<Clip> out = pipeline.run(take.settings);
   pipeline.release();
   if (!out) return Error{out.error()};

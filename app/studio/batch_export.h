@@ -30,6 +30,7 @@ struct ExportTake {
   std::string extension;  // the input's (".bvh" for the demo)
   LabelRequest labels;
   PipelineSettings settings;
+  JointMap joint_map;  // the take's overrides of the joint matching (empty: automatic)
 };
 
 class BatchExport {

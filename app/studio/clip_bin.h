@@ -1,8 +1,8 @@
 // ClipBin: the takes open in the editor (issue 15 item 4). Each take keeps its own clip, its
 // labels and its style settings (target styles, alpha or alpha curve, mix, foot lock, the
-// detector's reading) and the frame it was left at; selecting a take makes it the current
-// clip. The current take's clip and settings are live in EditorState (input, stylized, style)
-// while it is current: its slot here holds them only while another take is current
+// detector's reading, its joint map) and the frame it was left at; selecting a take makes it the
+// current clip. The current take's clip and settings are live in EditorState (input, stylized,
+// style) while it is current: its slot here holds them only while another take is current
 // (Editor::switch_take moves them in and out).
 //
 // No window and no GL: unit tests drive it directly.
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/studio/character.h"
+#include "core/motion/joint_map.h"
 #include "core/pipeline/batch_plan.h"
 #include "core/pipeline/stylize_pipeline.h"
 
@@ -33,6 +34,7 @@ struct TakeSettings {
   bool use_curve = false;
   std::vector<AlphaKey> curve_keys;
   bool foot_lock = true;
+  JointMap joint_map;  // the user's joint assignments (joint_mapping.h); empty: automatic
   // The pipeline's label choice for the take and whether the user picked its labels.
   InputLabels chosen;
   bool style_given = false, content_given = false;

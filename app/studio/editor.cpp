@@ -83,6 +83,7 @@ Status Editor::init(const EditorOptions& options) {
       state_.error(loaded.error() + " (using defaults)");
     }
   }
+  if (!dir.empty()) rig_maps_ = RigMapStore(dir + "/joint_maps");
   state_.follow_root = state_.settings.follow_root;
   state_.overlay = state_.settings.overlay;
 
@@ -142,6 +143,7 @@ void Editor::begin_frame(double dt_seconds) {
   const int applied = jobs_.drain();
   pending_jobs_ = std::max(0, pending_jobs_ - applied);
   take_in_background_changes();
+  update_mapping_view();
 
   if (script_play_frames_ > 0) {
     // Scripts step one clip frame per rendered frame, so results do not depend on speed.
@@ -193,6 +195,17 @@ void Editor::process_requests() {
   if (r.open_demo) open_demo();
   for (const std::string& path : r.open_files) open_file(path);
   if (r.use_detected_labels && apply_detected_labels()) r.reprepare = true;
+  // A new joint map re-prepares the take (prepare stylizes too); a refused one changes nothing.
+  if (r.assign_joint && assign_joint(r.assign_joint->first, r.assign_joint->second))
+    r.reprepare = true;
+  if (r.load_joint_map && load_joint_map_file(*r.load_joint_map)) r.reprepare = true;
+  if (r.reset_joint_map) {
+    const bool had_map = !state_.style.joint_map.model_to_source.empty();
+    reset_joint_map();
+    r.reprepare = r.reprepare || had_map;
+  }
+  if (r.forget_rig_map) forget_rig_map();
+  if (r.save_joint_map) save_joint_map_file(*r.save_joint_map);
   if (r.reprepare) request_prepare();
   if (r.restylize) request_stylize();
   if (r.online_changed) reset_online();
@@ -219,6 +232,7 @@ void Editor::process_requests() {
   if (r.redo) redo();
   if (r.quit) quit_ = true;
   record_edits();
+  update_mapping_view();
 }
 
 void Editor::restore_session() {
@@ -336,6 +350,7 @@ void Editor::set_input(Character input, const std::string& name) {
   state_.style.detected_uncertain_reason.clear();
   ++input_generation_;
   guess_input_labels();
+  apply_remembered_map();
   frame_camera();
   request_prepare();
   rescan_references();

@@ -18,6 +18,7 @@
 #include "app/studio/batch_export.h"
 #include "app/studio/editor_state.h"
 #include "app/studio/job_queue.h"
+#include "app/studio/joint_mapping.h"
 #include "app/studio/script.h"
 #include "app/studio/undo_history.h"
 #include "core/model/stylizer.h"
@@ -108,6 +109,18 @@ class Editor {
   void continue_frame_export();
   void write_screenshot(const std::string& path, int width, int height);
   void frame_camera();
+  // The joint mapping (editor_mapping.cpp). The changes return false, with the reason in the
+  // Mapping panel and the log, when the new map is refused; the take's map is kept then.
+  void update_mapping_view();  // state_.mapping, when the clip, the model or the map changed
+  bool assign_joint(const std::string& model_joint, const std::string& source_joint);
+  bool load_joint_map_file(const std::string& path);
+  void save_joint_map_file(const std::string& path);
+  void reset_joint_map();
+  void forget_rig_map();
+  bool change_joint_map(JointMap next, const std::string& what);
+  bool refuse_mapping(const std::string& message);
+  void remember_map();          // the take's map for its rig (an empty one: forgotten)
+  void apply_remembered_map();  // a new clip: the map remembered for its rig, if any
   // Undo and redo (editor_undo.cpp).
   EditSnapshot edit_snapshot() const;
   void restore_settings(const EditSnapshot& snapshot);
@@ -154,6 +167,11 @@ class Editor {
 
   float framed_distance_m_ = 0.0f;  // the camera distance the last framing chose
   float session_zoom_ = 1.0f;       // the saved zoom, applied at the first framing
+
+  RigMapStore rig_maps_;         // the maps remembered per rig, in the settings folder
+  int mapping_generation_ = -1;  // what state_.mapping was made from
+  bool mapping_model_ = false;
+  JointMap mapping_map_;
 
   UndoHistory history_;
   std::optional<EditSnapshot> pending_restore_;  // settings to restore once its clip is open

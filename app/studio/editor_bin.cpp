@@ -98,6 +98,7 @@ void Editor::export_all(const std::string& folder, const std::string& extension)
     e.extension = t.path.empty() ? ".bvh" : file_extension(t.path);
     e.labels = label_request(s, style_given, content_given, t.path.empty() ? t.name : t.path);
     e.settings = pipeline_settings(s);
+    e.joint_map = s.joint_map;
     takes.push_back(std::move(e));
   }
   // One core stays with the editor (its worker re-stylizes while the export runs).

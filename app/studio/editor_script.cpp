@@ -22,10 +22,12 @@ int find_name(const std::vector<std::string>& names, const std::string& name) {
 }  // namespace
 
 bool Editor::busy() const {
-  return pending_jobs_ > 0 || !state_.requests.open_files.empty() || state_.loading ||
-         state_.model.preparing || state_.model.stylizing || frame_export_.active ||
-         screenshot_pending_ || !export_all_reported_ || script_play_frames_ > 0 ||
-         measure_frames_ > 0 || profile_frames_ > 0;
+  // Requests raised outside the panels (an undo's restylize) wait for the next frame.
+  return pending_jobs_ > 0 || !state_.requests.open_files.empty() || state_.requests.reprepare ||
+         state_.requests.restylize || state_.loading || state_.model.preparing ||
+         state_.model.stylizing || frame_export_.active || screenshot_pending_ ||
+         !export_all_reported_ || script_play_frames_ > 0 || measure_frames_ > 0 ||
+         profile_frames_ > 0;
 }
 
 bool Editor::script_waiting() const { return busy() || frames_rendered_ < 3; }
@@ -196,8 +198,10 @@ void Editor::step_script() {
       state_.show_export = true;
     } else if (arg == "log") {
       state_.show_log = true;
+    } else if (arg == "mapping") {
+      state_.mapping.show = true;
     } else {
-      fail("unknown window '" + arg + "' (browser, export or log)");
+      fail("unknown window '" + arg + "' (browser, export, log or mapping)");
     }
   } else if (c.verb == "export-range") {
     state_.export_settings.first_frame = std::max(0, static_cast<int>(c.number(0)));
@@ -213,6 +217,16 @@ void Editor::step_script() {
   } else if (c.verb == "window") {
     state_.requests.window_width = static_cast<int>(c.number(0));
     state_.requests.window_height = static_cast<int>(c.number(1));
+  } else if (c.verb == "map-joint") {
+    state_.requests.assign_joint = std::make_pair(c.args[0], c.args[1]);
+  } else if (c.verb == "map-load") {
+    state_.requests.load_joint_map = arg;
+  } else if (c.verb == "map-save") {
+    state_.requests.save_joint_map = arg;
+  } else if (c.verb == "map-reset") {
+    state_.requests.reset_joint_map = true;
+  } else if (c.verb == "map-forget") {
+    state_.requests.forget_rig_map = true;
   } else if (c.verb == "undo") {
     state_.requests.undo = true;
   } else if (c.verb == "redo") {
@@ -272,6 +286,18 @@ void Editor::write_status_file() const {
   j["measured_parts_ms"] = {{"skinning", measured_parts_ms_[0]}, {"floor", measured_parts_ms_[1]},
                             {"shadows", measured_parts_ms_[2]},  {"meshes", measured_parts_ms_[3]},
                             {"bones", measured_parts_ms_[4]},    {"imgui", measured_parts_ms_[5]}};
+  // The Mapping panel's view: each model joint, its source joint and how it was chosen.
+  nlohmann::json mapping = nlohmann::json::array();
+  for (const JointMatch& row : state_.mapping.rows) {
+    mapping.push_back({{"model", row.model_joint},
+                       {"source", row.source_joint},
+                       {"method", match_method_name(row.method)}});
+  }
+  j["mapping"] = mapping;
+  j["joint_map"] = state_.style.joint_map.model_to_source;
+  j["mapping_error"] = state_.mapping.error;
+  j["mapping_refused"] = state_.mapping.refused;
+  j["map_remembered"] = state_.mapping.remembered;
   j["script_failures"] = script_failures_;
   j["last_stylize_ms"] = state_.model.last_stylize_ms;
   j["online_mean_ms"] = state_.model.online_mean_ms;

@@ -6,6 +6,7 @@
 #include <deque>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/studio/character.h"
@@ -13,6 +14,8 @@
 #include "app/studio/playback.h"
 #include "app/studio/settings.h"
 #include "core/model/stylizer.h"
+#include "core/motion/humanoid_match.h"
+#include "core/motion/joint_map.h"
 #include "render/orbit_camera.h"
 
 namespace styleerd::studio {
@@ -45,8 +48,15 @@ struct Requests {
   int select_take = -1;        // the clip bin's take to make current
   int remove_take = -1;        // the take to take out of the bin
   std::optional<std::string> export_all_dir;  // every take with its settings, into a folder
-  std::string export_all_extension;           // ".bvh", ".gltf", ".glb"; "": each input's
-  int window_width = 0, window_height = 0;    // > 0: resize the window (scripts' `window`)
+  // The Mapping panel: drive a model joint by a source joint (kSynthesize: none), and the map
+  // buttons.
+  std::optional<std::pair<std::string, std::string>> assign_joint;  // model joint, source joint
+  bool reset_joint_map = false;               // back to the automatic matching
+  bool forget_rig_map = false;                // the map remembered for this rig is dropped
+  std::optional<std::string> save_joint_map;  // the mapping as a joint map file
+  std::optional<std::string> load_joint_map;
+  std::string export_all_extension;         // ".bvh", ".gltf", ".glb"; "": each input's
+  int window_width = 0, window_height = 0;  // > 0: resize the window (scripts' `window`)
   bool quit = false;
 };
 
@@ -90,6 +100,9 @@ struct StyleSettings {
   std::vector<AlphaKey> curve_keys;  // seconds, alpha
   bool online = false;
   bool foot_lock = true;
+  // The user's joint assignments for the current take (joint_mapping.h): overrides of the
+  // automatic matching, empty for none; "" as a source: synthesized.
+  JointMap joint_map;
 };
 
 struct ModelStatus {
@@ -124,6 +137,22 @@ struct ViewportLayout {
   // Window areas in ImGui coordinates (pixels, origin top-left).
   float menu_height = 0.0f;
   float x = 0, y = 0, width = 0, height = 0;  // the three viewports together
+};
+
+// The Mapping panel's view of the current take (filled by the Editor when the clip, the model
+// or the take's map changes).
+struct MappingView {
+  bool show = false;             // the Mapping window is open
+  bool available = false;        // a clip and a model: rows and source_joints are filled
+  std::string error;             // why the take's map cannot be used (the matcher's message)
+  std::string refused;           // the last reassignment or load that was refused, and why
+  std::vector<JointMatch> rows;  // every model joint, in model order
+  std::vector<bool> optional;    // per row: may be synthesized
+  std::vector<std::string> source_joints;  // the source skeleton's, in order
+  int source_joint_count = 0, model_joint_count = 0;
+  bool remembered = false;  // a map is stored for this rig
+  std::string rig_key;
+  char path[512] = "";  // the Save / Load path field
 };
 
 // How characters are drawn: the file's skinned mesh (where it has one), the mesh with the bones
@@ -161,6 +190,7 @@ struct EditorState {
   FileBrowser browser;
   ExportProgress progress;
   ExportSettings export_settings;
+  MappingView mapping;
   std::deque<Message> messages;  // newest last, at most kMaxMessages
   static constexpr size_t kMaxMessages = 200;
   std::string popup_error;  // shown in a modal until dismissed

@@ -161,52 +161,55 @@ void Editor::request_prepare() {
   Clip input = state_.input.clip;
   const LabelRequest labels = label_request(s, style_given_, content_given_, label_file_name());
   const PipelineSettings settings = pipeline_settings(s);
-  jobs_.submit([this, input = std::move(input), labels, settings, generation] {
-    if (generation != prepare_generation_.load()) {
-      jobs_.post([] {});
-      return;
-    }
-    const auto start = Clock::now();
-    Status status = worker_pipeline_->prepare(input, labels);
-    const double prepare_ms = ms_since(start);
-    std::shared_ptr<const PreparedInput> prepared;
-    Character result;
-    double stylize_ms = 0.0;
-    std::string error = status ? "" : status.error();
-    if (status) {
-      prepared = worker_pipeline_->prepared_input();
-      const auto t = Clock::now();
-      Result<Clip> out = worker_pipeline_->run(settings);
-      stylize_ms = ms_since(t);
-      if (out) {
-        result = make_character(std::move(out).value(), "");
-      } else {
-        error = out.error();
-      }
-    }
-    jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared,
-                result = std::move(result)]() mutable {
-      if (generation != prepare_generation_.load()) return;
-      state_.model.preparing = false;
-      state_.model.stylizing = false;
-      if (!error.empty()) {
-        state_.model.error = error;
-        state_.error("Stylization failed: " + error);
-        return;
-      }
-      state_.model.prepared = true;
-      state_.model.last_prepare_ms = prepare_ms;
-      state_.model.last_stylize_ms = stylize_ms;
-      prepared_ = prepared;
-      show_labels(prepared_->labels);
-      state_.stylized = std::move(result);
-      reset_online();
-      if (restylize_after_prepare_) {
-        restylize_after_prepare_ = false;
-        request_stylize();
-      }
-    });
-  });
+  JointMap map = s.joint_map;  // the take's overrides of the joint matching
+  jobs_.submit(
+      [this, input = std::move(input), labels, settings, map = std::move(map), generation] {
+        if (generation != prepare_generation_.load()) {
+          jobs_.post([] {});
+          return;
+        }
+        const auto start = Clock::now();
+        Status status =
+            worker_pipeline_->prepare(input, labels, map.model_to_source.empty() ? nullptr : &map);
+        const double prepare_ms = ms_since(start);
+        std::shared_ptr<const PreparedInput> prepared;
+        Character result;
+        double stylize_ms = 0.0;
+        std::string error = status ? "" : status.error();
+        if (status) {
+          prepared = worker_pipeline_->prepared_input();
+          const auto t = Clock::now();
+          Result<Clip> out = worker_pipeline_->run(settings);
+          stylize_ms = ms_since(t);
+          if (out) {
+            result = make_character(std::move(out).value(), "");
+          } else {
+            error = out.error();
+          }
+        }
+        jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared,
+                    result = std::move(result)]() mutable {
+          if (generation != prepare_generation_.load()) return;
+          state_.model.preparing = false;
+          state_.model.stylizing = false;
+          if (!error.empty()) {
+            state_.model.error = error;
+            state_.error("Stylization failed: " + error);
+            return;
+          }
+          state_.model.prepared = true;
+          state_.model.last_prepare_ms = prepare_ms;
+          state_.model.last_stylize_ms = stylize_ms;
+          prepared_ = prepared;
+          show_labels(prepared_->labels);
+          state_.stylized = std::move(result);
+          reset_online();
+          if (restylize_after_prepare_) {
+            restylize_after_prepare_ = false;
+            request_stylize();
+          }
+        });
+      });
 }
 
 void Editor::show_labels(const InputLabels& labels) {

@@ -19,13 +19,15 @@ EditSnapshot Editor::edit_snapshot() const {
   e.use_curve = s.use_curve;
   e.curve_keys = s.curve_keys;
   e.foot_lock = s.foot_lock;
+  e.joint_map = s.joint_map.model_to_source;
   return e;
 }
 
 void Editor::restore_settings(const EditSnapshot& e) {
   StyleSettings& s = state_.style;
+  const bool map = s.joint_map.model_to_source != e.joint_map;
   const bool labels =
-      s.input_style != e.input_style || s.content != e.content || s.foot_lock != e.foot_lock;
+      s.input_style != e.input_style || s.content != e.content || s.foot_lock != e.foot_lock || map;
   const bool references = s.content != e.content || s.style_a != e.style_a;
   s.input_style = e.input_style;
   s.content = e.content;
@@ -36,6 +38,11 @@ void Editor::restore_settings(const EditSnapshot& e) {
   s.use_curve = e.use_curve;
   s.curve_keys = e.curve_keys;
   s.foot_lock = e.foot_lock;
+  s.joint_map.model_to_source = e.joint_map;
+  if (map) {
+    state_.mapping.refused.clear();
+    remember_map();  // the rig remembers the map the take has again
+  }
   if (labels) {
     state_.requests.reprepare = true;  // prepare stylizes too
   } else {

@@ -11,7 +11,7 @@ namespace styleerd::studio {
 
 namespace {
 
-enum class Args { kNone, kPath, kWord, kNumber, kTwoNumbers, kOnOff, kPathAndWord };
+enum class Args { kNone, kPath, kWord, kNumber, kTwoNumbers, kOnOff, kPathAndWord, kWordAndPath };
 
 const std::map<std::string, Args>& verbs() {
   static const std::map<std::string, Args> kVerbs = {
@@ -48,6 +48,11 @@ const std::map<std::string, Args>& verbs() {
       {"measure-fps", Args::kNumber},
       {"window", Args::kTwoNumbers},
       {"show", Args::kWord},
+      {"map-joint", Args::kWordAndPath},
+      {"map-load", Args::kPath},
+      {"map-save", Args::kPath},
+      {"map-reset", Args::kNone},
+      {"map-forget", Args::kNone},
       {"undo", Args::kNone},
       {"redo", Args::kNone},
       {"quit", Args::kNone},
@@ -126,6 +131,15 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
         }
         c.args = tokens;
         break;
+      case Args::kWordAndPath: {
+        // MODEL_JOINT SOURCE_JOINT: the source joint's name may contain spaces (glTF nodes).
+        if (tokens.size() < 2) {
+          return Error{where + "'" + c.verb + "' needs a model joint and a source joint (or " +
+                       "'synthesize')"};
+        }
+        c.args = {tokens[0], trim(rest.substr(tokens[0].size()))};
+        break;
+      }
       case Args::kPathAndWord: {
         // FOLDER FORMAT [COUNT]: the folder may contain spaces, so read from the end.
         std::string head = rest, count;

@@ -26,7 +26,12 @@
 //   export-view all|input|stylized|reference   the viewports it shows
 //   measure-fps N           render N frames as fast as possible and print the rate
 //   window W H              resize the window (pixels; the screenshots' size follows)
-//   show browser|export|log open a window (for screenshots of the panels)
+//   show browser|export|log|mapping   open a window (for screenshots of the panels)
+//   map-joint MODEL SOURCE  drive model joint MODEL by source joint SOURCE (the rest of the
+//                           line), or 'synthesize' it; a refused assignment keeps the mapping
+//                           and counts as a failure
+//   map-load PATH           map-save PATH   a joint map file as the take's map / the mapping
+//   map-reset               the automatic mapping (and forget the rig's)   map-forget
 //   undo / redo             as Ctrl+Z / Ctrl+Shift+Z
 //   quit
 //

@@ -49,6 +49,7 @@ TakeSettings take_settings(const StyleSettings& s) {
   t.use_curve = s.use_curve;
   t.curve_keys = s.curve_keys;
   t.foot_lock = s.foot_lock;
+  t.joint_map = s.joint_map;
   return t;
 }
 
@@ -70,6 +71,7 @@ void apply_take_settings(const TakeSettings& t, StyleSettings& s) {
   s.use_curve = t.use_curve;
   s.curve_keys = t.curve_keys;
   s.foot_lock = t.foot_lock;
+  s.joint_map = t.joint_map;
 }
 
 }  // namespace styleerd::studio

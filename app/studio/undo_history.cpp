@@ -26,13 +26,29 @@ bool same_keys(const std::vector<AlphaKey>& a, const std::vector<AlphaKey>& b) {
   return true;
 }
 
+// "map Hand_L to LeftWrist" or "synthesize Spine" when one joint changed, "automatic joint map"
+// when the overrides went, else "joint map".
+std::string describe_map_change(const EditSnapshot& before, const EditSnapshot& after) {
+  if (after.joint_map.empty()) return "automatic joint map";
+  std::vector<std::string> changed;
+  for (const auto& [model, source] : after.joint_map) {
+    const auto it = before.joint_map.find(model);
+    if (it == before.joint_map.end() || it->second != source) changed.push_back(model);
+  }
+  for (const auto& [model, source] : before.joint_map)
+    if (!after.joint_map.count(model)) changed.push_back(model);
+  if (changed.size() != 1 || !after.joint_map.count(changed[0])) return "joint map";
+  const std::string& source = after.joint_map.at(changed[0]);
+  return source.empty() ? "synthesize " + changed[0] : "map " + changed[0] + " to " + source;
+}
+
 }  // namespace
 
 bool EditSnapshot::operator==(const EditSnapshot& o) const {
   return same_clip(o) && input_style == o.input_style && content == o.content &&
          style_a == o.style_a && style_b == o.style_b && alpha == o.alpha && mix == o.mix &&
          use_curve == o.use_curve && same_keys(curve_keys, o.curve_keys) &&
-         foot_lock == o.foot_lock;
+         foot_lock == o.foot_lock && joint_map == o.joint_map;
 }
 
 std::string describe_change(const EditSnapshot& before, const EditSnapshot& after,
@@ -61,6 +77,7 @@ std::string describe_change(const EditSnapshot& before, const EditSnapshot& afte
     changes.push_back(after.use_curve ? "alpha curve on" : "alpha curve off");
   if (before.foot_lock != after.foot_lock)
     changes.push_back(after.foot_lock ? "foot lock on" : "foot lock off");
+  if (before.joint_map != after.joint_map) changes.push_back(describe_map_change(before, after));
   if (changes.empty()) return "edit";
   // Adding the first key also turns the curve on: one edit, named by the key.
   if (changes.size() == 2 && changes[1].starts_with("alpha curve")) return changes[0];

@@ -1,14 +1,15 @@
 // Undo and redo for the editor's edits (Ctrl+Z, Ctrl+Shift+Z / Ctrl+Y, the Edit menu), by
 // snapshots: an EditSnapshot holds everything a user edits (the open clip, its labels, the
-// target styles, alpha, mix, the alpha keys, foot lock). The Editor shows the history the
-// current snapshot once a frame; whatever changed since the last one becomes one step, named
-// after what changed. While a control is held (a slider or key being dragged) nothing is
+// target styles, alpha, mix, the alpha keys, foot lock, the joint map). The Editor shows the
+// history the current snapshot once a frame; whatever changed since the last one becomes one step,
+// named after what changed. While a control is held (a slider or key being dragged) nothing is
 // recorded, so a whole drag is one step. Changes the editor makes by itself (labels read
 // from a file name or by the detector) are taken in with rebase(), not recorded.
 //
 // No window and no GL: unit tests drive it directly.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@ struct EditSnapshot {
   bool use_curve = false;
   std::vector<AlphaKey> curve_keys;
   bool foot_lock = true;
+  std::map<std::string, std::string> joint_map;  // StyleSettings::joint_map's overrides
 
   bool same_clip(const EditSnapshot& other) const {
     return clip_path == other.clip_path && clip_name == other.clip_name;
@@ -34,7 +36,8 @@ struct EditSnapshot {
 };
 
 // What changed from `before` to `after`, for the Edit menu: "alpha 0.80", "style A elderly",
-// "open walk.bvh", "alpha keys", "2 settings". `styles` and `contents` name the indices.
+// "open walk.bvh", "alpha keys", "map Hand_L to LeftWrist", "joint map", "2 settings". `styles` and
+// `contents` name the indices.
 std::string describe_change(const EditSnapshot& before, const EditSnapshot& after,
                             const std::vector<std::string>& styles,
                             const std::vector<std::string>& contents);

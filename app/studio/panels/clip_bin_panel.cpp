@@ -38,6 +38,14 @@ void draw_clip_bin_panel(EditorState& state) {
   if (ImGui::Button(remove_label)) state.requests.remove_take = current;
   ImGui::EndDisabled();
   tooltip("Take the current clip out of the bin (its file is untouched; Ctrl+Z reopens it)");
+  const char* mapping_label = "Mapping...";
+  same_line_if_fits(ImGui::CalcTextSize(mapping_label).x + 2 * ImGui::GetStyle().FramePadding.x);
+  ImGui::BeginDisabled(current < 0);
+  if (ImGui::Button(mapping_label)) state.mapping.show = true;
+  ImGui::EndDisabled();
+  tooltip(
+      "How the current clip's joints drive the model's, and how each was chosen; reassign a "
+      "joint there (View > Mapping)");
   const char* export_label = "Export all...";
   same_line_if_fits(ImGui::CalcTextSize(export_label).x + 2 * ImGui::GetStyle().FramePadding.x);
   ImGui::BeginDisabled(bin.empty() || !state.model.loaded || state.progress.active);

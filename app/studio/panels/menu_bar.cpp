@@ -40,8 +40,8 @@ void draw_menu_bar(EditorState& state) {
     if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, !state.undo_label.empty()))
       state.requests.undo = true;
     tooltip(
-        "Take back the last edit: labels, styles, alpha, mix, alpha keys, foot lock or the "
-        "opened clip");
+        "Take back the last edit: labels, styles, alpha, mix, alpha keys, foot lock, the joint "
+        "map or the opened clip");
     if (ImGui::MenuItem(redo.c_str(), "Ctrl+Shift+Z", false, !state.redo_label.empty()))
       state.requests.redo = true;
     tooltip("Do the undone edit again (also Ctrl+Y)");
@@ -78,6 +78,10 @@ void draw_menu_bar(EditorState& state) {
     ImGui::Separator();
     ImGui::MenuItem("Export window", "Ctrl+E", &state.show_export);
     tooltip("Show the export options");
+    ImGui::MenuItem("Mapping", nullptr, &state.mapping.show);
+    tooltip(
+        "Which joint of the clip drives each model joint, and how it was chosen; reassign "
+        "joints, save or load a joint map");
     ImGui::MenuItem("Log", nullptr, &state.show_log);
     tooltip("Every message of this session, errors in red");
     ImGui::EndMenu();

@@ -1,5 +1,6 @@
 # app_studio_tests: the editor's logic without a window (playback, alpha keys, demo walk,
-# settings, scripts, characters, jobs, undo history, the clip bin and Export all).
+# settings, scripts, characters, jobs, undo history, the clip bin, Export all and the joint
+# mapping).
 styleerd_add_test(app_studio_tests
   SOURCES
     playback_tests.cpp
@@ -13,6 +14,7 @@ styleerd_add_test(app_studio_tests
     undo_history_tests.cpp
     clip_bin_tests.cpp
     batch_export_tests.cpp
+    joint_mapping_tests.cpp
   LIBS styleerd_studio_core)
 # The export-equality test runs the real `styleerd stylize` beside the editor's export path.
 target_compile_definitions(app_studio_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")

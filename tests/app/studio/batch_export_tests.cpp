@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "app/studio/stylize_settings.h"
+#include "core/io/joint_map_file.h"
 #include "core/io/motion_file.h"
 #include "tests/app/cli/run_cli.h"
 #include "tests/app/cli/test_model.h"
@@ -114,24 +115,23 @@ TEST_CASE("BatchExport: each take with its own settings, as styleerd stylize wri
               "walk_a",
               ".bvh",
               label_request(sa, true, true, walk_path.string()),
-              pipeline_settings(sa)};
+              pipeline_settings(sa),
+              {}};
   takes[1] = {*read_motion(mover_path.string()),
               mover_path.string(),
               "mover",
               ".glb",
               label_request(sb, false, false, mover_path.string()),
-              pipeline_settings(sb)};
+              pipeline_settings(sb),
+              {}};
   Clip stick;
   stick.name = "stick";
   stick.skeleton.add_joint("root", -1, glm::vec3(0.0f));
   stick.fps = 30.0;
   stick.resize(10);
-  takes[2] = {stick,
-              "",
-              "stick",
-              ".bvh",
-              label_request(base, false, false, "stick"),
-              pipeline_settings(sa)};
+  takes[2] = {
+      stick, "", "stick", ".bvh", label_request(base, false, false, "stick"), pipeline_settings(sa),
+      {}};
 
   BatchExport e;
   const fs::path out = dir / "out";
@@ -205,4 +205,48 @@ TEST_CASE("BatchExport: cancel stops before the next take and leaves no partial 
     CHECK(read_motion((out / f).string()).ok());
   }
   CHECK_THAT(lines.back(), Catch::Contains("cancelled: ") && Catch::Contains(" not written"));
+}
+
+TEST_CASE("BatchExport: a take's joint map is used, as styleerd stylize --map writes it") {
+  SKIP_WITHOUT_MODEL();
+  Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(test::model_for_tests());
+  REQUIRE(model);
+  const fs::path dir = test::temp_dir("studio-export-all-map");
+  Clip walk = test::swinging_clip(test::mixamo_like_skeleton(), 40);
+  walk.name = "mapped";
+  const fs::path walk_path = dir / "mapped.bvh";
+  REQUIRE(write_motion(walk, walk_path.string()).ok());
+  Result<Clip> read = read_motion(walk_path.string());
+  REQUIRE(read.ok());
+  StyleSettings s;
+  s.style_a = 1;
+  ExportTake automatic;
+  automatic.clip = *read;
+  automatic.path = walk_path.string();
+  automatic.name = "mapped";
+  automatic.extension = ".bvh";
+  automatic.labels = label_request(s, false, false, walk_path.string());
+  automatic.settings = pipeline_settings(s);
+  ExportTake mapped = automatic;
+  mapped.joint_map.model_to_source["Chest"] = "mixamorig:Spine1";
+  mapped.joint_map.model_to_source["Neck"] = "";
+
+  BatchExport e;
+  REQUIRE(e.start(*model, {}, {mapped}, (dir / "map").string(), "", 1).ok());
+  wait_for(e);
+  CHECK(e.progress().written == 1);
+  REQUIRE(e.start(*model, {}, {automatic}, (dir / "auto").string(), "", 1).ok());
+  wait_for(e);
+  CHECK(e.progress().written == 1);
+  // The map changes the result, and it is the CLI's with the same map file.
+  CHECK(file_bytes(dir / "map" / "mapped.bvh") != file_bytes(dir / "auto" / "mapped.bvh"));
+  const fs::path map_file = dir / "m.json";
+  REQUIRE(write_joint_map(mapped.joint_map, map_file.string()).ok());
+  const fs::path cli = dir / "cli.bvh";
+  const std::string style = Stylizer(*model).styles()[1];
+  auto run =
+      test::run_styleerd({"stylize", walk_path.string(), "-o", cli.string(), "--style", style,
+                          "--map", map_file.string(), "--model", test::model_for_tests()});
+  REQUIRE(run.exit_code == 0);
+  CHECK(file_bytes(dir / "map" / "mapped.bvh") == file_bytes(cli));
 }

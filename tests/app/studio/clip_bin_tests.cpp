@@ -103,6 +103,7 @@ TEST_CASE("Take settings: everything a take keeps goes in and out, vocabularies 
   s.curve_keys = {{0.0, 0.1f}, {1.0, 0.9f}};
   s.foot_lock = false;
   s.online = true;
+  s.joint_map.model_to_source = {{"Chest", "Spine1"}, {"Spine", ""}};
   const TakeSettings t = take_settings(s);
 
   StyleSettings other;
@@ -131,6 +132,7 @@ TEST_CASE("Take settings: everything a take keeps goes in and out, vocabularies 
   REQUIRE(other.curve_keys.size() == 2);
   CHECK(other.curve_keys[1].alpha == 0.9f);
   CHECK_FALSE(other.foot_lock);
+  CHECK(other.joint_map.model_to_source == s.joint_map.model_to_source);
   // The same pipeline settings as the take had.
   s.online = false;
   const PipelineSettings a = pipeline_settings(s), b = pipeline_settings(other);

@@ -76,3 +76,34 @@ TEST_CASE("Scripts: undo and redo and display and window and export options pars
   CHECK(c[4].number(1) == -1);
   CHECK(c[5].args[0] == "stylized");
 }
+
+TEST_CASE("Scripts: the mapping verbs parse, a source joint may contain spaces", "[script]") {
+  Result<std::vector<ScriptCommand>> r = parse_script(
+      "map-joint Hand_L mixamorig:LeftHand\n"
+      "map-joint Spine synthesize\n"
+      "map-joint Chest Armature Spine 1  \n"
+      "map-save /tmp/a map.json\nmap-load /tmp/a map.json\nmap-reset\nmap-forget\n"
+      "show mapping\n",
+      "m.script");
+  REQUIRE(r.ok());
+  REQUIRE(r->size() == 8);
+  CHECK((*r)[0].verb == "map-joint");
+  CHECK((*r)[0].args == std::vector<std::string>{"Hand_L", "mixamorig:LeftHand"});
+  CHECK((*r)[1].args == std::vector<std::string>{"Spine", "synthesize"});
+  CHECK((*r)[2].args == std::vector<std::string>{"Chest", "Armature Spine 1"});
+  CHECK((*r)[3].args == std::vector<std::string>{"/tmp/a map.json"});
+  CHECK((*r)[4].verb == "map-load");
+  CHECK((*r)[5].args.empty());
+  CHECK((*r)[6].verb == "map-forget");
+  CHECK((*r)[7].args == std::vector<std::string>{"mapping"});
+
+  auto error_of = [](const std::string& text) {
+    Result<std::vector<ScriptCommand>> bad = parse_script(text, "m.script");
+    return bad.ok() ? std::string() : bad.error();
+  };
+  CHECK_THAT(error_of("map-joint Hand_L\n"),
+             Catch::StartsWith("m.script:1:") && Catch::Contains("a model joint and a source"));
+  CHECK_THAT(error_of("map-joint\n"), Catch::Contains("a model joint and a source"));
+  CHECK_THAT(error_of("map-save\n"), Catch::Contains("needs a path"));
+  CHECK_THAT(error_of("map-reset now\n"), Catch::Contains("takes no argument"));
+}

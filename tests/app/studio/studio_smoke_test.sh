@@ -167,6 +167,71 @@ else
     { echo "bin: Export all without a model must say so"; cat "$work/bin.json"; exit 1; }
 fi
 
+# The Mapping panel: reassigning a joint re-stylizes the take (the export changes), a refused
+# reassignment (a source joint taken from a required model joint) keeps the mapping and says
+# why, undo brings the automatic mapping back (the export is the first one's bytes again), and
+# Save map writes the mapping. A map the user made is remembered for the rig: the next start
+# on the same rig maps itself, until Forget. Its own config folder, so no other part of the
+# test meets the remembered map.
+if [ "$model_loaded" = 1 ]; then
+  rig=$work/demo_stylized.bvh
+  cat >"$work/map.script" <<SCRIPT
+open $rig
+style elderly
+show mapping
+export $work/map_auto.bvh
+map-joint Spine synthesize
+export $work/map_spine.bvh
+map-save $work/rig.map.json
+screenshot $work/mapping.png
+undo
+export $work/map_undone.bvh
+map-joint Neck synthesize
+export $work/map_neck.bvh
+map-joint Hand_L LowerArm_L
+export $work/map_refused.bvh
+quit
+SCRIPT
+  rc=0
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_map xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/map.script" --status "$work/map.json" || rc=$?
+  test "$rc" = 1 || { echo "map script: exit code $rc, expected 1 (one refused)"; cat "$work/map.json"; exit 1; }
+  grep -q '"script_failures": 1' "$work/map.json" || { echo "map: expected one failure"; exit 1; }
+  grep -q '"mapping_refused": "map Hand_L to LowerArm_L: .*LowerArm_L' "$work/map.json" ||
+    { echo "map: the refusal does not give the matcher's reason"; cat "$work/map.json"; exit 1; }
+  cmp -s "$work/map_auto.bvh" "$work/map_spine.bvh" &&
+    { echo "map: synthesizing the spine did not change the output"; exit 1; }
+  cmp -s "$work/map_neck.bvh" "$work/map_refused.bvh" ||
+    { echo "map: a refused reassignment changed the output"; exit 1; }
+  cmp -s "$work/map_auto.bvh" "$work/map_undone.bvh" ||
+    { echo "map: undo did not bring the automatic mapping's output back"; exit 1; }
+  grep -q '"Hand_L": "Hand_L"' "$work/rig.map.json" && ! grep -q '"Spine"' "$work/rig.map.json" ||
+    { echo "map: Save map wrote the wrong mapping"; cat "$work/rig.map.json"; exit 1; }
+  grep -q '"joint_map": {\s*"Neck": ""\s*}' <(tr -d '\n' <"$work/map.json") ||
+    { echo "map: the refusal did not keep the take's map"; cat "$work/map.json"; exit 1; }
+  # The next start on the same rig maps itself with the remembered map; Forget drops it.
+  cat >"$work/map_again.script" <<SCRIPT
+open $rig
+quit
+SCRIPT
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_map xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/map_again.script" --status "$work/map_again.json"
+  grep -q '"joint_map": {\s*"Neck": ""\s*}' <(tr -d '\n' <"$work/map_again.json") &&
+    grep -q '"map_remembered": true' "$work/map_again.json" &&
+    grep -q '"model": "Neck",\s*"source": ""' <(tr -d '\n' <"$work/map_again.json" | sed 's/"method": "[a-z]*",\s*//g') ||
+    { echo "map: the rig's map was not remembered"; cat "$work/map_again.json"; exit 1; }
+  "$checker" --status "$work/map_again.json" --motion "$work/map_spine.bvh"
+  printf 'open %s\nmap-forget\nquit\n' "$rig" >"$work/map_forget.script"
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_map xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/map_forget.script" --status "$work/map_forget.json"
+  grep -q '"map_remembered": false' "$work/map_forget.json" ||
+    { echo "map: Forget did not forget"; cat "$work/map_forget.json"; exit 1; }
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_map xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/map_again.script" --status "$work/map_after.json"
+  grep -q '"joint_map": {}' "$work/map_after.json" ||
+    { echo "map: a forgotten map was used"; cat "$work/map_after.json"; exit 1; }
+fi
+
 # Nothing cut off: at 1280x800, 1920x1080 and a narrow window, with a two-style mix (the
 # longest viewport label), the longest content name and the Export and Log windows open, every
 # label checked against the width it is given fits (the status lists any that did not).

@@ -145,3 +145,36 @@ TEST_CASE("UndoHistory keeps at most kMaxSteps steps", "[undo]") {
   REQUIRE(last);
   CHECK(last->alpha == Approx(19.0f / 1000.0f));
 }
+
+TEST_CASE("UndoHistory: a joint map change is one named step, undone and redone", "[undo]") {
+  UndoHistory h;
+  h.reset(walk());
+  EditSnapshot mapped = walk();
+  mapped.joint_map["Chest"] = "Spine1";
+  CHECK_FALSE(mapped == walk());
+  REQUIRE(h.observe(mapped, false, kStyles, kContents));
+  CHECK(h.undo_label() == "map Chest to Spine1");
+  EditSnapshot synthesized = mapped;
+  synthesized.joint_map["Spine"] = "";
+  REQUIRE(h.observe(synthesized, false, kStyles, kContents));
+  CHECK(h.undo_label() == "synthesize Spine");
+  EditSnapshot loaded = synthesized;
+  loaded.joint_map = {{"Chest", "Spine2"}, {"Neck", "Neck1"}};
+  REQUIRE(h.observe(loaded, false, kStyles, kContents));
+  CHECK(h.undo_label() == "joint map");  // several joints at once (a loaded file)
+  REQUIRE(h.observe(walk(), false, kStyles, kContents));
+  CHECK(h.undo_label() == "automatic joint map");
+
+  std::optional<EditSnapshot> back = h.undo(walk());
+  REQUIRE(back.has_value());
+  CHECK(back->joint_map == loaded.joint_map);
+  back = h.undo(*back);
+  back = h.undo(*back);
+  back = h.undo(*back);
+  REQUIRE(back.has_value());
+  CHECK(back->joint_map.empty());
+  std::optional<EditSnapshot> again = h.redo(*back);
+  REQUIRE(again.has_value());
+  CHECK(again->joint_map == mapped.joint_map);
+  CHECK(h.undo_label() == "map Chest to Spine1");
+}

@@ -1,0 +1,153 @@
+// Mapping: how the current take's skeleton drives the model's joints. One row per model
+// joint with the source joint chosen and how (name, structure, map, synthesized), a list of
+// the source joints to reassign it (and "synthesize" where the model joint may be made from
+// the rig's geometry), map files, and the map remembered for the rig.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include <imgui.h>
+
+#include "app/studio/joint_mapping.h"
+#include "app/studio/panels/panels.h"
+
+namespace styleerd::studio {
+
+namespace {
+
+const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f);
+
+// What the row's combo shows: the source joint, or what a joint without one is.
+std::string row_preview(const JointMatch& row) {
+  if (row.method == MatchMethod::kSynthesized) return "(synthesized)";
+  if (row.method == MatchMethod::kUndriven) return "(none)";
+  return row.source_joint;
+}
+
+const char* method_help(MatchMethod method) {
+  switch (method) {
+    case MatchMethod::kName:
+      return "Chosen by its name (LeftHand, thigh_l, ...)";
+    case MatchMethod::kStructure:
+      return "Chosen by the hierarchy and the rest pose";
+    case MatchMethod::kGiven:
+      return "Given by the map (reassigned here or loaded from a file)";
+    case MatchMethod::kSynthesized:
+      return "The rig has no joint for it: made from the rig's geometry, never written back";
+    case MatchMethod::kUndriven:
+      return "No source joint drives it";
+  }
+  return "";
+}
+
+}  // namespace
+
+void draw_mapping_panel(EditorState& state) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowSize(ImVec2(440, std::min(620.0f, display.y - 60.0f)),
+                           ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(12.0f, state.layout.menu_height + 12.0f), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin("Mapping", &state.mapping.show)) {
+    ImGui::End();
+    return;
+  }
+  keep_inside_display();
+  MappingView& v = state.mapping;
+  ImGui::PushTextWrapPos(0.0f);
+  char header[256];
+  std::snprintf(header, sizeof header, "%s: %d joints onto the model's %d",
+                state.input_name.c_str(), v.source_joint_count, v.model_joint_count);
+  ImGui::TextUnformatted(header);
+  const bool custom = !state.style.joint_map.model_to_source.empty();
+  ImGui::TextDisabled("%s", custom ? "This take has its own joint map"
+                                   : "Automatic mapping (names, hierarchy and rest pose)");
+  if (v.remembered) {
+    ImGui::TextUnformatted("Map remembered for this rig");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Forget")) state.requests.forget_rig_map = true;
+    tooltip(
+        "Stop mapping new clips of this rig with this map (the take keeps its own; the file "
+        "in the settings folder is removed)");
+  }
+  if (!v.refused.empty()) ImGui::TextColored(kRed, "%s", v.refused.c_str());
+  if (!v.error.empty()) ImGui::TextColored(kRed, "%s", v.error.c_str());
+  ImGui::PopTextWrapPos();
+
+  // The buttons and the path field at the bottom, the table above them.
+  const float footer = ImGui::GetFrameHeightWithSpacing() * 2.2f;
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
+                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
+  if (v.available && ImGui::BeginTable("joints", 3, flags, ImVec2(0, -footer))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("Model joint", ImGuiTableColumnFlags_WidthStretch, 0.9f);
+    ImGui::TableSetupColumn("Source joint", ImGuiTableColumnFlags_WidthStretch, 1.6f);
+    ImGui::TableSetupColumn("How", ImGuiTableColumnFlags_WidthStretch, 0.8f);
+    ImGui::TableHeadersRow();
+    for (size_t i = 0; i < v.rows.size(); ++i) {
+      const JointMatch& row = v.rows[i];
+      const bool optional = i < v.optional.size() && v.optional[i];
+      ImGui::PushID(static_cast<int>(i));
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(row.model_joint.c_str());
+      ImGui::TableNextColumn();
+      ImGui::SetNextItemWidth(-1);
+      const std::string preview = row_preview(row);
+      if (ImGui::BeginCombo("##source", preview.c_str(), ImGuiComboFlags_HeightLarge)) {
+        if (optional && ImGui::Selectable("(synthesize)", row.method == MatchMethod::kSynthesized))
+          state.requests.assign_joint = std::make_pair(row.model_joint, std::string(kSynthesize));
+        for (const std::string& name : v.source_joints) {
+          const bool chosen = name == row.source_joint;
+          if (ImGui::Selectable(name.c_str(), chosen) && !chosen)
+            state.requests.assign_joint = std::make_pair(row.model_joint, name);
+          if (chosen) ImGui::SetItemDefaultFocus();
+        }
+        ImGui::EndCombo();
+      }
+      const std::string help =
+          row.method == MatchMethod::kSynthesized && !row.detail.empty()
+              ? "Synthesized " + row.detail + ". Choose a source joint to drive " +
+                    row.model_joint + " instead"
+              : "The joint of the clip that drives " + row.model_joint +
+                    "; choose another to reassign it (the take is stylized again, Ctrl+Z takes "
+                    "it back)" +
+                    (optional ? "; (synthesize) makes it from the rig's geometry" : "");
+      tooltip(help.c_str());
+      ImGui::TableNextColumn();
+      // "map" for a joint the take's map gives (reassigned here or loaded from a file).
+      ImGui::TextUnformatted(row.method == MatchMethod::kGiven ? "map"
+                                                               : match_method_name(row.method));
+      tooltip(method_help(row.method));
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
+  } else if (!v.available) {
+    ImGui::Dummy(ImVec2(0, std::max(0.0f, ImGui::GetContentRegionAvail().y - footer)));
+  }
+
+  ImGui::SetNextItemWidth(-1);
+  ImGui::InputText("##map_path", v.path, sizeof v.path);
+  tooltip("The joint map file that Save map writes and Load map reads (JSON, as styleerd map)");
+  ImGui::BeginDisabled(!v.available || v.path[0] == '\0');
+  if (ImGui::Button("Save map...")) state.requests.save_joint_map = std::string(v.path);
+  ImGui::EndDisabled();
+  tooltip(
+      "Write this mapping to the file above as a joint map (for styleerd stylize --map and "
+      "other takes); the file is replaced whole or not at all");
+  same_line_if_fits(ImGui::CalcTextSize("Load map...").x + 2 * ImGui::GetStyle().FramePadding.x);
+  ImGui::BeginDisabled(state.input.empty() || v.path[0] == '\0');
+  if (ImGui::Button("Load map...")) state.requests.load_joint_map = std::string(v.path);
+  ImGui::EndDisabled();
+  tooltip(
+      "Use the joint map in the file above for this take (and remember it for this rig); a map "
+      "that does not fit the clip is refused with the reason");
+  const char* reset_label = "Reset to automatic";
+  same_line_if_fits(ImGui::CalcTextSize(reset_label).x + 2 * ImGui::GetStyle().FramePadding.x);
+  ImGui::BeginDisabled(!custom && !v.remembered);
+  if (ImGui::Button(reset_label)) state.requests.reset_joint_map = true;
+  ImGui::EndDisabled();
+  tooltip("Drop this take's joint map and the rig's remembered one: map by names and structure");
+  ImGui::End();
+}
+
+}  // namespace styleerd::studio
