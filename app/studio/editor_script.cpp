@@ -268,6 +268,10 @@ void Editor::write_status_file() const {
   }
   j["errors"] = errors;
   j["last_error"] = last_error;
+  std::string last_warning;
+  for (const Message& m : state_.messages)
+    if (m.level == Message::Level::kWarning) last_warning = m.text;
+  j["last_warning"] = last_warning;
   j["stylized_frames"] = state_.stylized.num_frames();
   j["body_display"] = body_display_name(state_.body_display);
   j["input_mesh_triangles"] = state_.input.mesh ? state_.input.mesh->num_triangles() : 0;

@@ -230,6 +230,21 @@ SCRIPT
     --script "$work/map_again.script" --status "$work/map_after.json"
   grep -q '"joint_map": {}' "$work/map_after.json" ||
     { echo "map: a forgotten map was used"; cat "$work/map_after.json"; exit 1; }
+  # A remembered file that cannot be read: said in the log (not an error), automatic mapping.
+  printf 'open %s\nmap-joint Neck synthesize\nquit\n' "$rig" >"$work/map_remember.script"
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_map xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/map_remember.script" --status "$work/map_remember.json"
+  test "$(ls "$work/config_map/joint_maps" | wc -l)" = 1 ||
+    { echo "map: expected one remembered map"; ls -la "$work/config_map/joint_maps"; exit 1; }
+  for f in "$work"/config_map/joint_maps/*.json; do printf '{"joints": {"Neck": 3' >"$f"; done
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_map xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/map_again.script" --status "$work/map_corrupt.json"
+  grep -q '"joint_map": {}' "$work/map_corrupt.json" &&
+    grep -q '"errors": 0' "$work/map_corrupt.json" &&
+    grep -q '"mapping_error": ""' "$work/map_corrupt.json" &&
+    grep -q '"last_warning": "remembered joint map: .*joint_maps/.*json: .*using the automatic mapping"' \
+      "$work/map_corrupt.json" ||
+    { echo "map: a corrupt remembered map"; cat "$work/map_corrupt.json"; exit 1; }
 fi
 
 # Nothing cut off: at 1280x800, 1920x1080 and a narrow window, with a two-style mix (the
