@@ -11,6 +11,7 @@ add_library(styleerd_train STATIC
   labels.cpp
   losses.cpp
   trainer.cpp
+  trainer_parts.cpp
 )
 target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_train PUBLIC styleerd_model_torch styleerd_judge PRIVATE styleerd_warnings)

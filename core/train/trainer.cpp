@@ -19,103 +19,14 @@
 #include "core/train/content_classifier.h"
 #include "core/train/discriminator.h"
 #include "core/train/losses.h"
+#include "core/train/trainer_parts.h"
 
 namespace styleerd {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-std::string format_duration(double seconds) {
-  const int s = static_cast<int>(std::max(0.0, seconds));
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%02d:%02d:%02d", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
-}
-
-// The training data as tensors, plus the slices of the frame vector the losses use.
-struct Tensors {
-  torch::Tensor raw;             // [N, F]
-  torch::Tensor norm;            // [N, F]
-  torch::Tensor window_start;    // [W] int64, row of the first frame
-  torch::Tensor window_style;    // [W] int64
-  torch::Tensor window_content;  // [W] int64
-  torch::Tensor mean, std;       // [F]
-  int J = 0, F = 0, T = 0, nS = 0, nC = 0, neutral = 0;
-};
-
-Tensors make_tensors(const Dataset& data) {
-  Tensors t;
-  t.J = data.layout.num_joints;
-  t.F = data.layout.frame_dim();
-  t.T = data.window_frames;
-  t.nS = static_cast<int>(data.styles.size());
-  t.nC = static_cast<int>(data.contents.size());
-  t.neutral = data.neutral_index;
-  const int64_t n = data.num_frames();
-  t.raw =
-      torch::from_blob(const_cast<float*>(data.frames.data()), {n, t.F}, torch::kFloat32).clone();
-  t.mean = torch::from_blob(const_cast<float*>(data.normalizer.mean.data()), {t.F}).clone();
-  t.std = torch::from_blob(const_cast<float*>(data.normalizer.std.data()), {t.F}).clone();
-  t.norm = (t.raw - t.mean) / t.std;
-  const int64_t w = static_cast<int64_t>(data.windows.size());
-  t.window_start = torch::empty({w}, torch::kInt64);
-  t.window_style = torch::empty({w}, torch::kInt64);
-  t.window_content = torch::empty({w}, torch::kInt64);
-  auto start = t.window_start.accessor<int64_t, 1>();
-  auto style = t.window_style.accessor<int64_t, 1>();
-  auto content = t.window_content.accessor<int64_t, 1>();
-  for (int64_t i = 0; i < w; ++i) {
-    const DatasetWindow& win = data.windows[i];
-    start[i] = win.first_frame;
-    style[i] = data.clips[win.clip].style;
-    content[i] = data.clips[win.clip].content;
-  }
-  return t;
-}
-
-// One batch of windows.
-struct Batch {
-  torch::Tensor x_raw, x_norm;   // [B, T, F]
-  torch::Tensor style, content;  // [B] int64
-  torch::Tensor style_onehot, content_onehot;
-};
-
-Batch make_batch(const Tensors& t, const torch::Tensor& window_indices) {
-  Batch b;
-  const int64_t batch = window_indices.size(0);
-  const torch::Tensor starts = t.window_start.index_select(0, window_indices);
-  const torch::Tensor rows =
-      (starts.unsqueeze(1) + torch::arange(t.T, torch::kInt64).unsqueeze(0)).reshape({-1});
-  b.x_raw = t.raw.index_select(0, rows).reshape({batch, t.T, t.F});
-  b.x_norm = t.norm.index_select(0, rows).reshape({batch, t.T, t.F});
-  b.style = t.window_style.index_select(0, window_indices);
-  b.content = t.window_content.index_select(0, window_indices);
-  b.style_onehot = torch::one_hot(b.style, t.nS).to(torch::kFloat32);
-  b.content_onehot = torch::one_hot(b.content, t.nC).to(torch::kFloat32);
-  return b;
-}
-
-// Slices of normalized frame vectors [..., F].
-torch::Tensor rotations_part(const Tensors& t, const torch::Tensor& x) {
-  return x.slice(-1, 0, 4 * t.J);
-}
-torch::Tensor positions_part(const Tensors& t, const torch::Tensor& x) {
-  return x.slice(-1, 4 * t.J, 7 * t.J);
-}
-torch::Tensor velocities_part(const Tensors& t, const torch::Tensor& x) {
-  return x.slice(-1, 7 * t.J, 10 * t.J);
-}
-
-// Normalizes generator output with the training statistics of the matching slice.
-torch::Tensor normalize_slice(const Tensors& t, const torch::Tensor& values, int begin, int end) {
-  return (values - t.mean.slice(0, begin, end)) / t.std.slice(0, begin, end);
-}
+using namespace train_parts;
 
 // Per joint, the `quantile` of the real windows' root-relative joint accelerations (metres per
 // frame^2), over up to 4,000 windows spread evenly over the data set (deterministic).
@@ -205,35 +116,6 @@ GeneratorPass run_generator(StyleErd& g, const Tensors& t, const Batch& b, bool 
   return pass;
 }
 
-struct RecLoss {
-  torch::Tensor total, quat, pos, vel;
-};
-
-RecLoss reconstruction_loss(const Tensors& t, const Batch& b, const GeneratorPass& pass) {
-  RecLoss l;
-  const int64_t batch = b.style.size(0);
-  const torch::Tensor target_rot = rotations_part(t, b.x_raw).reshape({batch, t.T, t.J, 4});
-  l.quat = quat_angle_loss(pass.rec.rotations, target_rot);
-  l.pos = (pass.rec_positions_norm - positions_part(t, b.x_norm)).pow(2).mean();
-  l.vel = (pass.rec.velocities_norm - velocities_part(t, b.x_norm)).pow(2).mean();
-  l.total = l.quat + 0.5 * l.pos + l.vel;
-  return l;
-}
-
-// The transferred frames for the content classifier: rotations, positions, velocities, all
-// normalized, [B, T, 10J].
-torch::Tensor classifier_input(const Tensors& t, const GeneratorOutput& out,
-                               const torch::Tensor& positions_norm) {
-  const int64_t batch = out.rotations.size(0);
-  const torch::Tensor rot =
-      normalize_slice(t, out.rotations.reshape({batch, t.T, 4 * t.J}), 0, 4 * t.J);
-  return torch::cat({rot, positions_norm, out.velocities_norm}, -1);
-}
-
-void set_requires_grad(torch::nn::Module& m, bool on) {
-  for (torch::Tensor& p : m.parameters()) p.set_requires_grad(on);
-}
-
 // Mean L_rec over fixed windows, eval mode.
 double evaluate_rec(StyleErd& g, const Tensors& t, const torch::Tensor& windows, int batch_size) {
   torch::NoGradGuard no_grad;
@@ -245,35 +127,13 @@ double evaluate_rec(StyleErd& g, const Tensors& t, const torch::Tensor& windows,
         windows.slice(0, i, std::min<int64_t>(i + batch_size, windows.size(0)));
     const Batch b = make_batch(t, idx);
     const GeneratorPass pass = run_generator(g, t, b, true, false);
-    total += reconstruction_loss(t, b, pass).total.item<double>() * idx.size(0);
+    total += reconstruction_loss(t, b, pass.rec, pass.rec_positions_norm).total.item<double>() *
+             idx.size(0);
     count += idx.size(0);
   }
   g->train();
   return count > 0 ? total / count : 0.0;
 }
-
-// Prints a progress line: rewritten in place on a terminal, every 30 s otherwise.
-class Progress {
- public:
-  explicit Progress(bool enabled) : enabled_(enabled), tty_(isatty(fileno(stderr)) != 0) {}
-  void update(const std::string& line, bool force = false) {
-    if (!enabled_) return;
-    const double since = seconds_since(last_);
-    if (!force && since < (tty_ ? 0.5 : 30.0)) return;
-    last_ = Clock::now();
-    if (tty_) {
-      std::fprintf(stderr, "\r%-130s", line.c_str());
-      if (force) std::fprintf(stderr, "\n");
-    } else {
-      std::fprintf(stderr, "%s\n", line.c_str());
-    }
-    std::fflush(stderr);
-  }
-
- private:
-  bool enabled_, tty_;
-  Clock::time_point last_ = Clock::now() - std::chrono::hours(1);
-};
 
 const char* kCsvHeader =
     "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
@@ -378,17 +238,6 @@ ModelFile model_metadata(const Dataset& data, const TrainOptions& options) {
 // batch kPermutationDraw is the epoch's shuffle.
 constexpr uint64_t kGeneratorStage = 0, kEvaluationStage = 9;
 constexpr uint64_t kPermutationDraw = ~uint64_t{0};
-
-uint64_t mix64(uint64_t z) {  // splitmix64's finalizer
-  z += 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-
-uint64_t stream_seed(uint64_t seed, uint64_t stage, uint64_t epoch, uint64_t batch) {
-  return mix64(mix64(mix64(mix64(seed) ^ stage) ^ epoch) ^ batch);
-}
 
 // The checkpoint's own copy of the model file, which carries the normalization the run was
 // started with (absent in checkpoints written before it existed).
@@ -800,7 +649,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         const bool transfer =
             use_adv || use_per || use_content || use_content_pose || use_style || use_accel;
         const GeneratorPass pass = run_generator(generator, t, b, options.routed, transfer);
-        const RecLoss rec = reconstruction_loss(t, b, pass);
+        const RecLoss rec = reconstruction_loss(t, b, pass.rec, pass.rec_positions_norm);
         torch::Tensor loss_g = rec.total;
         torch::Tensor fake;
         double adv_value = 0, per_value = 0;
