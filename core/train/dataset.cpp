@@ -24,25 +24,25 @@ struct LoadedFile {
   ClipLabels labels;
 };
 
-// Read and put on the model skeleton; features come after the frame rate is known.
-LoadedFile load_one(const std::string& path, const std::map<std::string, ClipLabels>* csv) {
-  LoadedFile out;
+// The labels of one file, from labels.csv when given, else from its name; the error names it.
+Result<ClipLabels> labels_of(const std::string& path,
+                             const std::map<std::string, ClipLabels>* csv) {
   const std::string file_name = fs::path(path).filename().string();
   if (csv != nullptr) {
     const auto it = csv->find(file_name);
-    if (it == csv->end()) {
-      out.error = path + ": not listed in labels.csv";
-      return out;
-    }
-    out.labels = it->second;
-  } else if (std::optional<ClipLabels> labels = labels_from_file_name(path)) {
-    out.labels = *labels;
-  } else {
-    out.error = path +
-                ": no labels (name is neither dataset-2_{content}_{style}_{id} nor "
-                "{style}_{code}_{take}, and the folder has no labels.csv)";
-    return out;
+    if (it == csv->end()) return Error{path + ": not listed in labels.csv"};
+    return it->second;
   }
+  if (std::optional<ClipLabels> labels = labels_from_file_name(path)) return *labels;
+  return Error{path +
+               ": no labels (name is neither dataset-2_{content}_{style}_{id} nor "
+               "{style}_{code}_{take}, and the folder has no labels.csv)"};
+}
+
+// Read and put on the model skeleton; features come after the frame rate is known.
+LoadedFile load_one(const std::string& path, const ClipLabels& labels) {
+  LoadedFile out;
+  out.labels = labels;
   Result<Clip> clip = read_motion(path);
   if (!clip) {
     out.error = clip.error();
@@ -109,13 +109,38 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
     csv = std::move(parsed).value();
   }
 
+  std::vector<ClipLabels> labels;
+  {
+    std::vector<std::string> kept;
+    for (const std::string& path : paths) {
+      Result<ClipLabels> l = labels_of(path, csv ? &*csv : nullptr);
+      if (!l) return Error{l.error()};
+      if (!options.only_style.empty() && l->style != options.only_style) continue;
+      kept.push_back(path);
+      labels.push_back(*l);
+    }
+    if (kept.empty()) {
+      return Error{folder + ": no .bvh files labelled '" + options.only_style + "'"};
+    }
+    if (options.spread_files > 0 && static_cast<int>(kept.size()) > options.spread_files) {
+      std::vector<std::string> spread_paths;
+      std::vector<ClipLabels> spread_labels;
+      for (int k = 0; k < options.spread_files; ++k) {
+        const size_t i = static_cast<size_t>(k) * kept.size() / options.spread_files;
+        spread_paths.push_back(kept[i]);
+        spread_labels.push_back(labels[i]);
+      }
+      kept = std::move(spread_paths);
+      labels = std::move(spread_labels);
+    }
+    paths = std::move(kept);
+  }
+
   // Read in parallel: BVH parsing dominates loading.
   std::vector<LoadedFile> loaded(paths.size());
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i = next++; i < paths.size(); i = next++) {
-      loaded[i] = load_one(paths[i], csv ? &*csv : nullptr);
-    }
+    for (size_t i = next++; i < paths.size(); i = next++) loaded[i] = load_one(paths[i], labels[i]);
   };
   const int num_threads = std::max(1, std::min<int>(options.num_threads, paths.size()));
   std::vector<std::thread> threads;
@@ -144,7 +169,9 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
     return Error{folder + ": the neutral style '" + options.neutral_style +
                  "' does not occur in the data"};
   }
-  if (data.styles.size() < 2) return Error{folder + ": the data has only one style"};
+  if (data.styles.size() < 2 && options.only_style.empty()) {
+    return Error{folder + ": the data has only one style"};
+  }
   data.neutral_index = static_cast<int>(neutral - data.styles.begin());
 
   const int dim = data.layout.frame_dim();

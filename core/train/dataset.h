@@ -34,6 +34,12 @@ struct DatasetOptions {
   int max_files = 0;    // 0: all; otherwise the first max_files in name order
   // Only files whose name contains one of these strings (empty: all), e.g. for tests.
   std::vector<std::string> name_filters;
+  // Only files labelled this style (empty: all). Labels come from the names or labels.csv
+  // before any file is read, so the others are never read; the data may then hold one style.
+  std::string only_style;
+  // At most this many files (0: all), evenly spread over the name order (after the filters
+  // and only_style), so a subset keeps every content of a folder named by content.
+  int spread_files = 0;
   std::optional<Normalizer> fixed_normalizer;
 };
 

@@ -133,6 +133,42 @@ TEST_CASE("Dataset: vocabularies, windows and statistics") {
   CHECK(fixed->normalizer.mean[0] == 42.0f);
 }
 
+TEST_CASE("Dataset: only_style reads one style's takes and spread_files keeps every content") {
+  const fs::path dir = write_takes("dataset-only-style", {{"run", "normal"},
+                                                          {"run", "proud"},
+                                                          {"run", "normal"},
+                                                          {"walk", "normal"},
+                                                          {"walk", "proud"},
+                                                          {"walk", "normal"}});
+  // A file of another style that is not BVH at all: never read, so no error.
+  std::ofstream(dir / "dataset-2_wave_proud_099.bvh") << "not a BVH file";
+  DatasetOptions options;
+  options.only_style = "normal";
+  Result<Dataset> neutral = load_dataset(dir.string(), options);
+  REQUIRE(neutral.ok());
+  CHECK(neutral->styles == std::vector<std::string>{"normal"});
+  CHECK(neutral->clips.size() == 4);
+  CHECK(neutral->contents == std::vector<std::string>{"run", "walk"});
+
+  options.spread_files = 2;  // the first and the third of the four, in name order
+  Result<Dataset> spread = load_dataset(dir.string(), options);
+  REQUIRE(spread.ok());
+  REQUIRE(spread->clips.size() == 2);
+  CHECK(spread->contents == std::vector<std::string>{"run", "walk"});
+  CHECK_THAT(spread->clips[0].path, Catch::Contains("dataset-2_run_normal_001"));
+  CHECK_THAT(spread->clips[1].path, Catch::Contains("dataset-2_walk_normal_004"));
+
+  options.only_style = "sneaky";
+  Result<Dataset> none = load_dataset(dir.string(), options);
+  REQUIRE_FALSE(none.ok());
+  CHECK_THAT(none.error(), Catch::Contains(dir.string()) && Catch::Contains("'sneaky'"));
+
+  // Without only_style, the unreadable take is read and named.
+  Result<Dataset> all = load_dataset(dir.string());
+  REQUIRE_FALSE(all.ok());
+  CHECK_THAT(all.error(), Catch::Contains("dataset-2_wave_proud_099.bvh"));
+}
+
 TEST_CASE("Dataset: the shared bandai2 train split loads") {
   SKIP_WITHOUT_SHARED_DATA("bandai2/train");
   DatasetOptions options;
