@@ -11,6 +11,7 @@ add_library(styleerd_train STATIC
   labels.cpp
   losses.cpp
   trainer.cpp
+  teacher.cpp
   trainer_parts.cpp
 )
 target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})
