@@ -3,9 +3,9 @@
 //
 // Two binaries are built from them (docs/ARCHITECTURE.md): `styleerd`, the runtime, without
 // LibTorch (info, convert, map, stylize, bench), and `styleerd-train`, the offline tools with
-// LibTorch (every command, plus train, eval and the --torch backend). `styleerd train`,
-// `styleerd eval` and a `--torch` flag are handed to styleerd-train beside it, so users
-// type one command name.
+// LibTorch (every command, plus train, teach, eval and the --torch backend). `styleerd train`,
+// `styleerd teach`, `styleerd eval` and a `--torch` flag are handed to styleerd-train beside
+// it, so users type one command name.
 #pragma once
 
 #include <memory>
@@ -31,5 +31,6 @@ int run_map(const std::vector<std::string>& args, const CliContext& context);
 int run_bench(const std::vector<std::string>& args, const CliContext& context);
 int run_eval(const std::vector<std::string>& args, const CliContext& context);
 int run_train(const std::vector<std::string>& args, const CliContext& context);
+int run_teach(const std::vector<std::string>& args, const CliContext& context);
 
 }  // namespace styleerd::cli

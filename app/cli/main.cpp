@@ -43,6 +43,8 @@ constexpr Command kCommands[] = {
      "evaluate a Style-ERD model (FMD, style/content accuracy)"},
     {"train", OFFLINE(styleerd::cli::run_train),
      "train a Style-ERD model on a folder of BVH files"},
+    {"teach", OFFLINE(styleerd::cli::run_teach),
+     "add a style to a copy of a model, taught from a few clips"},
 };
 
 constexpr const char* kOfflineTools = "styleerd-train";

@@ -82,6 +82,7 @@ struct TeachOptions {
   int eval_windows = 192;           // fixed neutral windows for the best-so-far measure
   int eval_every = 25;              // steps between measures
   double content_keep = 0.97;       // see "the best so far"
+  bool keep_last = false;           // write the last state instead of the best measured
   int classifier_epochs = 8;        // D_C's, when there is no checkpoint
   double checkpoint_minutes = 1.0;
   uint64_t seed = 1;

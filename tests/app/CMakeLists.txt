@@ -8,6 +8,7 @@ styleerd_add_test(app_cli_tests
     cli/cmd_stylize_batch_tests.cpp
     cli/cmd_map_tests.cpp
     cli/cmd_train_tests.cpp
+    cli/cmd_teach_tests.cpp
   LIBS styleerd_core styleerd_model)
 target_compile_definitions(app_cli_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")
 add_dependencies(app_cli_tests styleerd styleerd-train)
