@@ -1,12 +1,16 @@
-// styleerd info FILE: joints, frames, rate, duration, height and animations of a motion file.
+// styleerd info FILE: joints, frames, rate, duration, height and animations of a motion file;
+// for a Style-ERD model file, its format version, vocabularies, skeleton and sizes.
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <optional>
 
 #include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/motion_options.h"
 #include "core/io/motion_file.h"
+#include "core/model/model_file.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/printable_text.h"
 
@@ -18,7 +22,9 @@ constexpr const char* kHelp =
     "usage: styleerd info FILE [--fps N] [--animation I] [--unit U] [--joints]\n"
     "\n"
     "Shows what a motion file (.bvh, .gltf, .glb) holds: joints, frames, frame rate,\n"
-    "duration, character height and, for glTF, every animation by name.\n"
+    "duration, character height and, for glTF, every animation by name. For a Style-ERD\n"
+    "model file (any name; it starts with STYLEERD): its format version, styles (taught ones\n"
+    "too), contents, skeleton, frame rate, network sizes and how it was made.\n"
     "\n"
     "  --fps N        rate to sample glTF animations at (default 30)\n"
     "  --animation I  which glTF animation to describe (default 0)\n"
@@ -38,6 +44,61 @@ float frame_height_m(const Clip& clip, int frame) {
     hi = std::max(hi, p.y);
   }
   return hi - lo;
+}
+
+bool is_model_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[sizeof(kModelMagic)] = {};
+  in.read(magic, sizeof(magic));
+  return in && std::memcmp(magic, kModelMagic, sizeof(magic)) == 0;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + printable_text(w);
+  return out;
+}
+
+int print_model_info(const std::string& path, bool joints) {
+  Result<ModelFile> model = read_model_file(path);
+  if (!model) {
+    std::fprintf(stderr, "styleerd info: %s\n", model.error().c_str());
+    return 1;
+  }
+  const ModelFile& m = *model;
+  std::printf("file:       %s\n", path.c_str());
+  std::printf("model:      Style-ERD, format version %u\n", m.format_version);
+  std::printf("styles:     %zu: %s (neutral: %s)\n", m.styles.size(), joined(m.styles).c_str(),
+              printable_text(m.neutral_style).c_str());
+  std::printf("contents:   %zu: %s\n", m.contents.size(), joined(m.contents).c_str());
+  std::printf("joints:     %d\n", m.skeleton.num_joints());
+  std::printf("fps:        %g\n", m.fps);
+  std::printf(
+      "network:    latent %d, encoder %d, neutral branch %d layers, style branches %d "
+      "layers\n",
+      m.network.latent_dim, m.network.encoder_hidden, m.network.neutral_layers,
+      m.network.style_layers);
+  std::printf("weights:    %zu bytes\n", m.weights.size());
+  const std::string notes = m.notes.substr(0, m.notes.find('\n'));
+  std::printf("made by:    %s\n", printable_text(notes).c_str());
+  // Later lines of the notes (a taught style's command follows its model's).
+  for (size_t at = m.notes.find('\n'); at != std::string::npos;) {
+    const size_t next = m.notes.find('\n', at + 1);
+    const std::string line =
+        m.notes.substr(at + 1, next == std::string::npos ? next : next - at - 1);
+    if (line.rfind("styleerd teach", 0) == 0)
+      std::printf("            %s\n", printable_text(line).c_str());
+    at = next;
+  }
+  if (joints) {
+    for (int j = 0; j < m.skeleton.num_joints(); ++j) {
+      std::printf("  %3d %-32s parent %s\n", j, printable_text(m.skeleton.names[j]).c_str(),
+                  m.skeleton.parents[j] < 0
+                      ? "-"
+                      : printable_text(m.skeleton.names[m.skeleton.parents[j]]).c_str());
+    }
+  }
+  return 0;
 }
 
 }  // namespace
@@ -65,6 +126,7 @@ int run_info(const std::vector<std::string>& argv, const CliContext& /*context*/
     return 2;
   }
   const std::string& path = args.positional()[0];
+  if (is_model_file(path)) return print_model_info(path, args.has("joints"));
   Result<MotionFileInfo> info = read_motion_info(path);
   if (!info) {
     std::fprintf(stderr, "styleerd info: %s\n", info.error().c_str());

@@ -83,3 +83,33 @@ TEST_CASE("styleerd info: a 1.7 m actor in inches is guessed as inches", "[cli]"
   CHECK(run.exit_code == 0);
   CHECK_THAT(run.output, Catch::Contains("unit:       inch (0.0254 m per file unit)"));
 }
+
+TEST_CASE("styleerd info: a model file's version, styles, contents and skeleton", "[cli]") {
+  const std::string model =
+      (styleerd::test::source_dir() / "assets/models/styleerd_default.model").string();
+  const auto run = run_styleerd({"info", model});
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("format version 2"));
+  CHECK_THAT(run.output, Catch::Contains("styles:     7: active, elderly, exhausted, feminine, "
+                                         "masculine, normal, youthful (neutral: normal)"));
+  CHECK_THAT(run.output, Catch::Contains("contents:   10: raise-up-both-hands"));
+  CHECK_THAT(run.output, Catch::Contains("joints:     21"));
+
+  // A newer format than this build reads, and a truncated file: refused, naming the file.
+  std::ifstream in(model, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(bytes.size() > 100);
+  const std::filesystem::path dir = temp_dir("cli-info-model");
+  std::string newer = bytes;
+  newer[8] = 3;  // the little-endian version after the 8-byte magic
+  std::ofstream(dir / "newer.model", std::ios::binary) << newer;
+  const auto refused = run_styleerd({"info", (dir / "newer.model").string()});
+  CHECK(refused.exit_code == 1);
+  CHECK_THAT(refused.output, Catch::Contains("newer.model") &&
+                                 Catch::Contains("format version 3, this program reads versions"));
+  std::ofstream(dir / "cut.model", std::ios::binary) << bytes.substr(0, 100);
+  const auto cut = run_styleerd({"info", (dir / "cut.model").string()});
+  CHECK(cut.exit_code == 1);
+  CHECK_THAT(cut.output, Catch::Contains("cut.model"));
+}
