@@ -15,6 +15,7 @@
 #include "core/model/stylizer.h"
 #include "core/model/torch_util.h"
 #include "core/train/evaluation.h"
+#include "core/train/taught_eval.h"
 
 namespace styleerd::cli {
 
@@ -56,7 +57,18 @@ constexpr const char* kHelp =
     "  --no-foot-lock        evaluate the stylizer without its foot lock\n"
     "  --threads N           LibTorch threads (default 1: the judges are small, and more\n"
     "                        threads only wait on each other on a busy machine)\n"
-    "  --quiet               no progress output\n";
+    "  --quiet               no progress output\n"
+    "\n"
+    "A taught style (styleerd teach): --taught STYLE --model TAUGHT --taught-takes DIR trains\n"
+    "a style judge (motion features) on DIR's takes of STYLE against its neutral takes,\n"
+    "leaving out the teaching clips' contents, and judges the neutral inputs of DIR (--data)\n"
+    "transferred to STYLE: the share read as STYLE, the content kept (conv judge), FMD.\n"
+    "  --taught STYLE        the taught style\n"
+    "  --taught-takes DIR    real takes of STYLE and neutral takes of the same actors\n"
+    "                        (e.g. bandai1/styles)\n"
+    "  --teaching-contents L contents of the teaching clips, comma-separated (default\n"
+    "                        walk,run): no take of them trains the judge\n"
+    "  --input-contents L    contents of the neutral inputs transferred (default walk,run)\n";
 
 // bandai2/val of the shared data: $STYLEERD_SHARED_DATA, else ../shared/data beside the
 // source tree (the default model's assets/models/ is in it).
@@ -93,10 +105,112 @@ Result<MotionJudges> train_motion_judges(const std::string& train_dir, const std
   return judges;
 }
 
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
 std::string command_line(const std::vector<std::string>& argv) {
   std::string line = "styleerd eval";
   for (const std::string& a : argv) line += " " + a;
   return line;
+}
+
+// Whole-clip mode: prepare each input once, then stylize for every target and alpha. Empty
+// without a stylizer.
+TransferFn transfer_with(Stylizer* stylizer) {
+  if (stylizer == nullptr) return {};
+  return [stylizer, prepared = std::string()](const LabeledClip& input, const std::string& target,
+                                              float alpha) mutable -> Result<Clip> {
+    const int input_style = stylizer->find_style(input.style);
+    const int content = stylizer->find_content(input.content);
+    const int target_style = stylizer->find_style(target);
+    if (input_style < 0 || content < 0 || target_style < 0) {
+      return Error{"the model does not know style '" + input.style + "', '" + target +
+                   "' or content '" + input.content + "'"};
+    }
+    if (prepared != input.path) {
+      if (Status s = stylizer->prepare(input.model_clip, input_style, content); !s) {
+        return Error{s.error()};
+      }
+      prepared = input.path;
+    }
+    StyleControl control;
+    control.style_a = target_style;
+    control.alpha = alpha;
+    auto out = stylizer->stylize(control);
+    if (!out) return Error{out.error()};
+    return stylizer->last_model_clip();
+  };
+}
+
+// `styleerd eval --taught STYLE`: taught_eval.h.
+int run_taught_eval(const Args& args, const std::string& style, const Judges& judges,
+                    Stylizer* stylizer, const std::string& data_dir, const LoadOptions& load,
+                    const std::function<void(const std::string&)>& log,
+                    const std::string& command) {
+  if (stylizer == nullptr || !args.has("taught-takes")) {
+    std::fprintf(stderr, "styleerd eval: --taught needs --model and --taught-takes\n");
+    return 2;
+  }
+  if (stylizer->find_style(style) < 0) {
+    std::fprintf(stderr, "styleerd eval: %s has no style '%s'\n", args.value("model")->c_str(),
+                 style.c_str());
+    return 1;
+  }
+  TaughtEvalOptions options;
+  options.style = style;
+  options.neutral_style = args.value_or("neutral", options.neutral_style);
+  if (auto l = args.value("teaching-contents")) options.teaching_contents = split_list(*l);
+  if (auto l = args.value("input-contents")) options.input_contents = split_list(*l);
+  options.log = log;
+  auto takes = load_labeled_clips(*args.value("taught-takes"), load);
+  if (!takes) {
+    std::fprintf(stderr, "styleerd eval: %s\n", takes.error().c_str());
+    return 1;
+  }
+  // The takes on the model skeleton as stylize maps them (the transfers' skeleton), so the
+  // judge does not tell the actors' proportions apart instead of the style.
+  for (LabeledClip& take : *takes) {
+    if (Status s = stylizer->prepare(take.model_clip, stylizer->neutral_style(), 0); !s) {
+      std::fprintf(stderr, "styleerd eval: %s: %s\n", take.path.c_str(), s.error().c_str());
+      return 1;
+    }
+    take.model_clip = stylizer->prepared_model_clip();
+    Result<ClipFeatures> features = extract_features(take.model_clip);
+    if (!features) {
+      std::fprintf(stderr, "styleerd eval: %s: %s\n", take.path.c_str(), features.error().c_str());
+      return 1;
+    }
+    take.features = std::move(features).value();
+  }
+  auto inputs = load_labeled_clips(data_dir, load);
+  if (!inputs) {
+    std::fprintf(stderr, "styleerd eval: %s\n", inputs.error().c_str());
+    return 1;
+  }
+  auto report = evaluate_taught_style(*takes, *inputs, judges, transfer_with(stylizer), options);
+  if (!report) {
+    std::fprintf(stderr, "styleerd eval: %s\n", report.error().c_str());
+    return 1;
+  }
+  std::ostringstream md;
+  md << "Produced by `" << command << "` (model " << *args.value("model") << ", inputs " << data_dir
+     << ").\n\n"
+     << format_taught_markdown(*report);
+  std::fputs(md.str().c_str(), stdout);
+  if (auto out = args.value("out")) {
+    if (Status s = write_file_atomically(*out, md.str()); !s) {
+      std::fprintf(stderr, "styleerd eval: %s\n", s.error().c_str());
+      return 1;
+    }
+    log("wrote " + *out);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -104,7 +218,8 @@ std::string command_line(const std::vector<std::string>& argv) {
 int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/) {
   Args args(argv,
             {"data", "model", "out", "judges", "train-data", "judge-epochs", "judge-minutes",
-             "max-per-group", "neutral", "threads", "motion-judges", "val-data", "seed"},
+             "max-per-group", "neutral", "threads", "motion-judges", "val-data", "seed", "taught",
+             "taught-takes", "teaching-contents", "input-contents"},
             {"train-judges", "no-foot-lock", "quiet", "train-motion-judges"});
   if (args.has("help")) {
     std::fputs(kHelp, stdout);
@@ -192,6 +307,11 @@ int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/
     log("judges: " + judges->training_summary() + "; saved to " + judges_path);
   }
 
+  if (auto taught = args.value("taught")) {
+    return run_taught_eval(args, *taught, *judges, stylizer.get(), data_dir, load_options, log,
+                           command_line(argv));
+  }
+
   std::optional<MotionJudges> motion;
   if (!args.has("train-motion-judges") && std::filesystem::exists(motion_path)) {
     Result<MotionJudges> loaded = MotionJudges::load(motion_path);
@@ -218,33 +338,7 @@ int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/
   }
   log("evaluating on " + std::to_string(test->size()) + " clips from " + data_dir);
 
-  TransferFn transfer;
-  if (stylizer) {
-    // Whole-clip mode: prepare each input once, then stylize for every target and alpha.
-    transfer = [&stylizer, prepared = std::string()](const LabeledClip& input,
-                                                     const std::string& target,
-                                                     float alpha) mutable -> Result<Clip> {
-      const int input_style = stylizer->find_style(input.style);
-      const int content = stylizer->find_content(input.content);
-      const int target_style = stylizer->find_style(target);
-      if (input_style < 0 || content < 0 || target_style < 0) {
-        return Error{"the model does not know style '" + input.style + "', '" + target +
-                     "' or content '" + input.content + "'"};
-      }
-      if (prepared != input.path) {
-        if (Status s = stylizer->prepare(input.model_clip, input_style, content); !s) {
-          return Error{s.error()};
-        }
-        prepared = input.path;
-      }
-      StyleControl control;
-      control.style_a = target_style;
-      control.alpha = alpha;
-      auto out = stylizer->stylize(control);
-      if (!out) return Error{out.error()};
-      return stylizer->last_model_clip();
-    };
-  }
+  const TransferFn transfer = transfer_with(stylizer.get());
   EvalOptions eval_options;
   eval_options.neutral_style = args.value_or("neutral", eval_options.neutral_style);
   eval_options.log = log;

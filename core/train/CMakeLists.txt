@@ -8,6 +8,7 @@ add_library(styleerd_train STATIC
   eval_metrics.cpp
   evaluation.cpp
   judges.cpp
+  taught_eval.cpp
   labels.cpp
   losses.cpp
   trainer.cpp

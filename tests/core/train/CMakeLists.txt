@@ -9,6 +9,7 @@ styleerd_add_test(core_train_tests
     judges_tests.cpp
     labels_tests.cpp
     losses_tests.cpp
+    taught_eval_tests.cpp
     teacher_tests.cpp
     trainer_tests.cpp
   LIBS styleerd_train)
