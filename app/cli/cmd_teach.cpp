@@ -27,7 +27,7 @@ constexpr const char* kHelp =
     "are trained, adversarially against the model's critic with a new style input, keeping\n"
     "the transfers' content; every other weight stays as it was, so the old styles' transfers\n"
     "are unchanged. Neutral takes for the transfers come from DIR. The best state so far\n"
-    "(closest to the clips' motion statistics with the content kept) is written to NEW.model\n"
+    "(the latest that keeps the transfers' content) is written to NEW.model\n"
     "at the end, or when Ctrl+C stops it; NEW.model.ckpt.model holds it meanwhile. A failed\n"
     "run leaves NEW.model as it was.\n"
     "\n"
@@ -49,7 +49,9 @@ constexpr const char* kHelp =
     "                          and 2e-4)\n"
     "  --w-adv W, --w-rec W, --w-per W, --w-content W, --w-mismatch W\n"
     "                          loss weights (default 1, 1, 1, 4, 4)\n"
-    "  --keep-last             write the last state instead of the best measured\n"
+    "  --keep-last             write the last state, even one that loses the content\n"
+    "  --keep-closest          write the state closest to the clips' statistics (among those\n"
+    "                          that keep the content) instead of the latest such state\n"
     "  --no-checkpoint         do not use MODEL's checkpoint (train a content classifier and\n"
     "                          a fresh critic)\n"
     "  --quiet                 no progress output\n";
@@ -80,7 +82,7 @@ std::string parse_teach_flags(const std::vector<std::string>& argv, TeachOptions
             {"name", "output", "model", "neutral", "neutral-style", "steps", "time-limit-min",
              "batch", "neutral-takes", "seed", "threads", "lr-g", "lr-d", "w-adv", "w-rec", "w-per",
              "w-content", "w-mismatch"},
-            {"no-checkpoint", "keep-last", "quiet"});
+            {"no-checkpoint", "keep-last", "keep-closest", "quiet"});
   *help = args.has("help");
   if (*help) return "";
   if (!args.ok()) return args.error();
@@ -108,6 +110,7 @@ std::string parse_teach_flags(const std::vector<std::string>& argv, TeachOptions
   o.w_mismatch = args.number_or("w-mismatch", o.w_mismatch, &error);
   o.use_checkpoint = !args.has("no-checkpoint");
   o.keep_last = args.has("keep-last");
+  o.keep_lowest_distance = args.has("keep-closest");
   o.progress = !args.has("quiet");
   if (!error.empty()) return error;
   if (o.name.empty()) return "--name is required";

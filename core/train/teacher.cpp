@@ -641,8 +641,12 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
       const double acc = content_accuracy(classifier_input(tn, out, normalized_positions(tn, out)));
       const bool admissible = acc >= o.content_keep * summary.input_content_accuracy;
       if (step == 0) summary.initial_distance = d;
-      const bool better = o.keep_last || (admissible ? (!best_admissible || d < best_distance)
-                                                     : (!best_admissible && acc > best_accuracy));
+      // The latest admissible state (keep_lowest_distance: the admissible one closest to the
+      // clips); until one is admissible, the highest accuracy.
+      const bool better =
+          o.keep_last ||
+          (admissible ? (!best_admissible || !o.keep_lowest_distance || d < best_distance)
+                      : (!best_admissible && acc > best_accuracy));
       if (better) {
         best_admissible = admissible;
         best_distance = d;

@@ -34,9 +34,12 @@
 //     (dataset-1/2_{content}_{style}_{id}, Xia names), else the content D_C reads most in its
 //     windows (highest mean probability): "nearest known content".
 //   - the best so far: every eval_every steps, the transfers of the evaluation windows get a
-//     style distance to the clips and a D_C content accuracy; the best is the lowest distance
-//     among evaluations whose content accuracy is at least content_keep times that of the
-//     untouched inputs (the highest accuracy when none is). Checkpoints write it to
+//     style distance to the clips and a D_C content accuracy; the best is the latest state
+//     whose content accuracy is at least content_keep times that of the untouched inputs
+//     (the highest accuracy while none is). On bandai2 val/ the distance is a poor guide:
+//     taught from bandai1's angry walks and run, the state of lowest distance (step 50 of 400)
+//     had an FMD against real angry takes of 0.33, the last state 0.19 (docs/RESULTS.md), so
+//     the lowest distance is only an option (keep_lowest_distance). Checkpoints write it to
 //     out_path + ".ckpt.model" every checkpoint_minutes; the end (or a cancel) writes it to
 //     out_path; a failure never writes out_path.
 // Clips on any skeleton are mapped as `styleerd stylize` maps them (Stylizer::prepare:
@@ -74,16 +77,17 @@ struct TeachOptions {
   std::string neutral_style = "normal";  // their style label in that folder
   std::string out_path;                  // the new model file
 
-  int steps = 400;                  // generator steps
-  double time_limit_minutes = 0.0;  // 0: none; otherwise stop (keeping the best) before it
-  int batch_size = 32;              // neutral windows per step (as many clip windows)
-  int clip_stride_frames = 4;       // between the clips' windows (they are few)
-  int max_neutral_files = 120;      // neutral takes read (evenly spread over the folder)
-  int eval_windows = 192;           // fixed neutral windows for the best-so-far measure
-  int eval_every = 25;              // steps between measures
-  double content_keep = 0.97;       // see "the best so far"
-  bool keep_last = false;           // write the last state instead of the best measured
-  int classifier_epochs = 8;        // D_C's, when there is no checkpoint
+  int steps = 400;                    // generator steps
+  double time_limit_minutes = 0.0;    // 0: none; otherwise stop (keeping the best) before it
+  int batch_size = 32;                // neutral windows per step (as many clip windows)
+  int clip_stride_frames = 4;         // between the clips' windows (they are few)
+  int max_neutral_files = 120;        // neutral takes read (evenly spread over the folder)
+  int eval_windows = 192;             // fixed neutral windows for the best-so-far measure
+  int eval_every = 25;                // steps between measures
+  double content_keep = 0.97;         // see "the best so far"
+  bool keep_last = false;             // the last state, admissible or not
+  bool keep_lowest_distance = false;  // the admissible state closest to the clips
+  int classifier_epochs = 8;          // D_C's, when there is no checkpoint
   double checkpoint_minutes = 1.0;
   uint64_t seed = 1;
   int num_threads = 2;

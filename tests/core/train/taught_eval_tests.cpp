@@ -14,7 +14,7 @@ std::unique_ptr<Judges> committed_judges() {
 }
 
 TEST_CASE(
-    "Taught eval: the style judge leaves the teaching contents out; an identity transfer "
+    "Taught eval: the style judge leaves the teaching contents out, an identity transfer "
     "scores as its inputs",
     "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai1/styles");
