@@ -181,9 +181,10 @@ Clip leaning_walk(int frames, float turn, float lean) {
   return clip;
 }
 
-TinySetup tiny_setup() {
+// Folders named after `tag`, so tests run at the same time do not share them.
+TinySetup tiny_setup(const std::string& tag) {
   TinySetup setup;
-  setup.neutral_dir = test::temp_dir("teacher-neutral");
+  setup.neutral_dir = test::temp_dir(tag + "-neutral");
   int id = 1;
   for (const std::string style : {"normal", "proud"}) {
     for (const std::string content : {"walk", "run"}) {
@@ -192,7 +193,7 @@ TinySetup tiny_setup() {
       REQUIRE(write_motion(clip, (setup.neutral_dir / (name + ".bvh")).string()).ok());
     }
   }
-  const fs::path dir = test::temp_dir("teacher-model");
+  const fs::path dir = test::temp_dir(tag + "-model");
   setup.model = dir / "tiny.model";
   TrainOptions train;
   train.data_dir = setup.neutral_dir.string();
@@ -202,7 +203,7 @@ TinySetup tiny_setup() {
   train.batch_size = 6;
   train.progress = false;
   REQUIRE(train_model(train).ok());
-  const fs::path clips = test::temp_dir("teacher-clips");
+  const fs::path clips = test::temp_dir(tag + "-clips");
   // A content the model knows (by name) and one it does not (no labels in the name).
   setup.clips = {(clips / "dataset-1_walk_sneaky_001.bvh").string(),
                  (clips / "my_sneaky_take.bvh").string()};
@@ -239,7 +240,7 @@ std::vector<float> weight(const ModelFile& file, const std::string& name) {
 }
 
 TEST_CASE("teach_style: trains only the new style and keeps every old one") {
-  const TinySetup setup = tiny_setup();
+  const TinySetup setup = tiny_setup("teacher-train");
   const fs::path out = test::temp_dir("teacher-out") / "taught.model";
   for (const bool from_checkpoint : {true, false}) {
     INFO("from the checkpoint: " << from_checkpoint);
@@ -301,7 +302,7 @@ TEST_CASE("teach_style: trains only the new style and keeps every old one") {
 }
 
 TEST_CASE("teach_style: a cancel keeps the best so far") {
-  const TinySetup setup = tiny_setup();
+  const TinySetup setup = tiny_setup("teacher-cancel-setup");
   const fs::path out = test::temp_dir("teacher-cancel") / "taught.model";
   TeachOptions o = tiny_options(setup, out);
   o.steps = 50;
@@ -321,7 +322,7 @@ TEST_CASE("teach_style: a cancel keeps the best so far") {
 }
 
 TEST_CASE("teach_style: bad inputs name the file and the problem and never write the output") {
-  const TinySetup setup = tiny_setup();
+  const TinySetup setup = tiny_setup("teacher-bad-setup");
   const fs::path dir = test::temp_dir("teacher-bad");
   const fs::path out = dir / "taught.model";
   REQUIRE(write_file_atomically(out.string(), "keep me").ok());
