@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 
@@ -46,7 +47,10 @@ float frame_height_m(const Clip& clip, int frame) {
   return hi - lo;
 }
 
+// Only a regular file is opened (a FIFO would block; read_motion_info refuses the rest).
 bool is_model_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   char magic[sizeof(kModelMagic)] = {};
   in.read(magic, sizeof(magic));
