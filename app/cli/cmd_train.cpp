@@ -68,6 +68,8 @@ constexpr const char* kHelp =
     "  --w-accel W             weight of a penalty on the transfer's joint accelerations\n"
     "                          beyond each joint's 99.9th percentile in the real windows:\n"
     "                          against single-frame spikes (default 0, the paper's objective)\n"
+    "  --w-jerk W              the same for the jerk beyond each joint's 95th percentile:\n"
+    "                          against jitter (default 0, the paper's objective)\n"
     "  --no-adv                ablation: no adversarial loss\n"
     "  --no-per                ablation: no perceptual loss\n"
     "  --no-attention          ablation: plain multi-head discriminator\n"
@@ -108,6 +110,7 @@ std::string options_from_args(const Args& args, TrainOptions* options) {
   options->w_content_pose = args.number_or("w-content-pose", options->w_content_pose, &error);
   options->w_style = args.number_or("w-style", options->w_style, &error);
   options->w_accel = args.number_or("w-accel", options->w_accel, &error);
+  options->w_jerk = args.number_or("w-jerk", options->w_jerk, &error);
   options->adversarial = !args.has("no-adv");
   options->perceptual = !args.has("no-per");
   options->attention = !args.has("no-attention");
@@ -139,6 +142,7 @@ std::string options_from_args(const Args& args, TrainOptions* options) {
       error = "--w-style must be in [0, 100]";
     if (!(options->w_accel >= 0 && options->w_accel <= 100))
       error = "--w-accel must be in [0, 100]";
+    if (!(options->w_jerk >= 0 && options->w_jerk <= 100)) error = "--w-jerk must be in [0, 100]";
     if (options->time_limit_minutes < 0) error = "--time-limit-min must be >= 0";
     if (options->dataset.stride_frames < 1) error = "--stride must be at least 1";
     if (options->num_threads < 1) error = "--threads must be at least 1";
@@ -178,7 +182,8 @@ const std::set<std::string> kValueFlags = {"data",
                                            "w-style",
                                            "config",
                                            "stop-after-batches",
-                                           "w-accel"};
+                                           "w-accel",
+                                           "w-jerk"};
 const std::set<std::string> kBoolFlags = {
     "no-adv", "no-per", "no-attention", "no-init-states", "rec-only", "no-routing", "quiet"};
 

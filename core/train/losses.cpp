@@ -66,33 +66,38 @@ torch::Tensor perceptual_loss(const std::vector<torch::Tensor>& features_a,
 
 namespace {
 
-torch::Tensor acceleration_magnitudes(const torch::Tensor& positions, const char* who) {
+torch::Tensor difference_magnitudes(const torch::Tensor& positions, int order, const char* who) {
+  TORCH_CHECK(order == 2 || order == 3, who, ": the difference order must be 2 or 3, got ", order);
   TORCH_CHECK(positions.dim() == 4 && positions.size(3) == 3, who,
               ": positions must be [B, T, J, 3], got ", positions.sizes());
-  TORCH_CHECK(positions.size(1) >= 3, who, ": needs at least 3 frames, got ", positions.size(1));
-  const int64_t T = positions.size(1);
-  const torch::Tensor a =
-      positions.slice(1, 2, T) - 2 * positions.slice(1, 1, T - 1) + positions.slice(1, 0, T - 2);
-  return a.pow(2).sum(-1).add(1e-12).sqrt();  // [B, T-2, J]; finite gradient at 0
+  TORCH_CHECK(positions.size(1) > order, who, ": needs at least ", order + 1, " frames, got ",
+              positions.size(1));
+  torch::Tensor d = positions;
+  for (int k = 0; k < order; ++k) {
+    const int64_t T = d.size(1);
+    d = d.slice(1, 1, T) - d.slice(1, 0, T - 1);
+  }
+  return d.pow(2).sum(-1).add(1e-12).sqrt();  // [B, T - order, J]; finite gradient at 0
 }
 
 }  // namespace
 
-torch::Tensor acceleration_excess_loss(const torch::Tensor& positions,
-                                       const torch::Tensor& limits) {
-  const torch::Tensor magnitude = acceleration_magnitudes(positions, "acceleration_excess_loss");
+torch::Tensor difference_excess_loss(const torch::Tensor& positions, const torch::Tensor& limits,
+                                     int order) {
+  const torch::Tensor magnitude = difference_magnitudes(positions, order, "difference_excess_loss");
   TORCH_CHECK(limits.dim() == 1 && limits.size(0) == positions.size(2),
-              "acceleration_excess_loss: limits must be [J] = [", positions.size(2), "], got ",
+              "difference_excess_loss: limits must be [J] = [", positions.size(2), "], got ",
               limits.sizes());
-  TORCH_CHECK(limits.min().item<double>() > 0, "acceleration_excess_loss: limits must be > 0");
+  TORCH_CHECK(limits.min().item<double>() > 0, "difference_excess_loss: limits must be > 0");
   return torch::relu(magnitude / limits - 1.0).pow(2).mean();
 }
 
-torch::Tensor acceleration_limits(const torch::Tensor& positions, double quantile, double floor) {
-  TORCH_CHECK(quantile >= 0 && quantile <= 1, "acceleration_limits: quantile ", quantile,
+torch::Tensor difference_limits(const torch::Tensor& positions, int order, double quantile,
+                                double floor) {
+  TORCH_CHECK(quantile >= 0 && quantile <= 1, "difference_limits: quantile ", quantile,
               " not in [0, 1]");
   torch::NoGradGuard no_grad;
-  const torch::Tensor magnitude = acceleration_magnitudes(positions, "acceleration_limits");
+  const torch::Tensor magnitude = difference_magnitudes(positions, order, "difference_limits");
   const torch::Tensor per_joint = magnitude.reshape({-1, positions.size(2)});  // [rows, J]
   const int64_t rows = per_joint.size(0);
   // The k-th smallest (k = round(quantile (rows - 1))), by sorting each joint's column: unlike

@@ -45,17 +45,20 @@ torch::Tensor r1_penalty(const torch::Tensor& real_scores, const torch::Tensor& 
 torch::Tensor perceptual_loss(const std::vector<torch::Tensor>& features_a,
                               const std::vector<torch::Tensor>& features_b);
 
-// Acceleration beyond real motion (issue 14 item 3): with a[t] = p[t+1] - 2 p[t] + p[t-1] the
-// per-frame acceleration of each joint (metres per frame^2) and limit[j] that of real motion
-// (a high quantile, acceleration_limits), the mean over batch, frames and joints of
-// relu(|a| / limit - 1)^2. Zero for motion that never goes beyond the limits, so it removes
-// spikes without damping ordinary motion. positions [B, T, J, 3] with T >= 3, limits [J] > 0.
-torch::Tensor acceleration_excess_loss(const torch::Tensor& positions, const torch::Tensor& limits);
+// Motion beyond real motion (issue 14 item 3), for a finite difference of `order` 2
+// (acceleration, a[t] = p[t+1] - 2 p[t] + p[t-1]) or 3 (jerk, p[t+2] - 3 p[t+1] + 3 p[t] -
+// p[t-1]) of each joint's positions, in metres per frame^order: with limit[j] that of real
+// motion (a quantile, difference_limits), the mean over batch, frames and joints of
+// relu(|d| / limit - 1)^2. Zero for motion that never goes beyond the limits, so it removes
+// spikes and jitter without damping ordinary motion. positions [B, T, J, 3] with
+// T > order, limits [J] > 0.
+torch::Tensor difference_excess_loss(const torch::Tensor& positions, const torch::Tensor& limits,
+                                     int order);
 
-// Per joint, the `quantile` of |a| over the frames of real windows: positions [N, T, J, 3]
-// (T >= 3) -> [J], clamped below by `floor` so a joint that never moves does not get a zero
-// limit.
-torch::Tensor acceleration_limits(const torch::Tensor& positions, double quantile,
-                                  double floor = 1e-4);
+// Per joint, the `quantile` of |d| (the difference of that order) over the frames of real
+// windows: positions [N, T, J, 3] (T > order) -> [J], clamped below by `floor` so a joint that
+// never moves does not get a zero limit.
+torch::Tensor difference_limits(const torch::Tensor& positions, int order, double quantile,
+                                double floor = 1e-5);
 
 }  // namespace styleerd

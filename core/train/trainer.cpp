@@ -28,12 +28,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace train_parts;
 
-// Per joint, the `quantile` of the real windows' root-relative joint accelerations (metres per
-// frame^2), over up to 4,000 windows spread evenly over the data set (deterministic).
-torch::Tensor real_acceleration_limits(const Tensors& t, double quantile) {
+// Per joint, the `quantile` of the real windows' root-relative joint accelerations (order 2,
+// metres per frame^2) or jerks (order 3), over up to 4,000 windows spread evenly over the data
+// set (deterministic).
+torch::Tensor real_difference_limits(const Tensors& t, int order, double quantile) {
   torch::NoGradGuard no_grad;
   const int64_t windows = t.window_start.size(0);
-  if (windows == 0 || t.T < 3) return torch::ones({t.J});
+  if (windows == 0 || t.T <= order) return torch::ones({t.J});
   const int64_t used = std::min<int64_t>(windows, 4000);
   const torch::Tensor pick =
       torch::linspace(0, static_cast<double>(windows - 1), used).round().to(torch::kInt64);
@@ -42,7 +43,7 @@ torch::Tensor real_acceleration_limits(const Tensors& t, double quantile) {
       (starts.view({used, 1}) + torch::arange(t.T, torch::kInt64).view({1, t.T})).reshape({-1});
   const torch::Tensor positions =
       positions_part(t, t.raw.index_select(0, rows)).reshape({used, t.T, t.J, 3});
-  return acceleration_limits(positions, quantile);
+  return difference_limits(positions, order, quantile);
 }
 
 struct GeneratorPass {
@@ -138,18 +139,18 @@ double evaluate_rec(StyleErd& g, const Tensors& t, const torch::Tensor& windows,
 const char* kCsvHeader =
     "stage,epoch,seconds,windows_per_second,rec,quat,pos,vel,adv,per,cri,gp,score_real,"
     "score_fake,cls_loss,cls_accuracy,score_mismatch,score_mismatch_content,content_ce,"
-    "content_acc,content_pose_ce,content_pose_acc,style_ce,style_acc,accel\n";
+    "content_acc,content_pose_ce,content_pose_acc,style_ce,style_acc,accel,jerk\n";
 
 std::string csv_row(const EpochLog& e) {
   char buf[512];
   std::snprintf(
       buf, sizeof(buf),
       "%s,%d,%.2f,%.1f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.6f,%.4f,%.5f,%.5f,%.6f,"
-      "%.4f,%.6f,%.4f,%.6f,%.4f,%.6f\n",
+      "%.4f,%.6f,%.4f,%.6f,%.4f,%.6f,%.6f\n",
       e.stage.c_str(), e.epoch, e.seconds, e.windows_per_second, e.rec, e.quat, e.pos, e.vel, e.adv,
       e.per, e.cri, e.gp, e.score_real, e.score_fake, e.cls_loss, e.cls_accuracy, e.score_mismatch,
       e.score_mismatch_content, e.content_ce, e.content_acc, e.content_pose_ce, e.content_pose_acc,
-      e.style_ce, e.style_acc, e.accel);
+      e.style_ce, e.style_acc, e.accel, e.jerk);
   return buf;
 }
 
@@ -279,6 +280,12 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   if (!(options.accel_quantile > 0.5 && options.accel_quantile <= 1.0)) {
     return Error{"train: the acceleration quantile must be in (0.5, 1]"};
   }
+  if (!(options.w_jerk >= 0.0 && options.w_jerk <= 100.0)) {
+    return Error{"train: the jerk weight must be in [0, 100]"};
+  }
+  if (!(options.jerk_quantile > 0.5 && options.jerk_quantile <= 1.0)) {
+    return Error{"train: the jerk quantile must be in (0.5, 1]"};
+  }
   if (options.stop_after_generator_batches < 0) {
     return Error{"train: stop_after_generator_batches must not be negative"};
   }
@@ -342,13 +349,15 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
   const bool use_content_pose = options.w_content_pose > 0.0 && !options.reconstruction_only;
   const bool use_style = options.w_style > 0.0 && !options.reconstruction_only;
   const bool use_accel = options.w_accel > 0.0 && !options.reconstruction_only;
+  const bool use_jerk = options.w_jerk > 0.0 && !options.reconstruction_only;
 
   TrainSummary summary;
   ModelFile metadata = model_metadata(data, options);
   metadata.notes = options.command_line;
   const Tensors t = make_tensors(data);
-  // Each joint's acceleration limit for L_accel (logged even when the term is off).
-  const torch::Tensor accel_limits = real_acceleration_limits(t, options.accel_quantile);
+  // Each joint's acceleration and jerk limits for L_accel and L_jerk (logged even when off).
+  const torch::Tensor accel_limits = real_difference_limits(t, 2, options.accel_quantile);
+  const torch::Tensor jerk_limits = real_difference_limits(t, 3, options.jerk_quantile);
 
   StyleErd generator{nullptr};
   StyleErd generator_ema{nullptr};  // the weights' moving average, when options.ema_decay > 0
@@ -646,8 +655,8 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         if (out_of_time(30.0) || stop_by_count()) break;  // leave time to save
         torch::manual_seed(stream_seed(options.seed, kGeneratorStage, epoch_id, k));
         const Batch b = make_batch(t, order.slice(0, k * batch_size, (k + 1) * batch_size));
-        const bool transfer =
-            use_adv || use_per || use_content || use_content_pose || use_style || use_accel;
+        const bool transfer = use_adv || use_per || use_content || use_content_pose || use_style ||
+                              use_accel || use_jerk;
         const GeneratorPass pass = run_generator(generator, t, b, options.routed, transfer);
         const RecLoss rec = reconstruction_loss(t, b, pass.rec, pass.rec_positions_norm);
         torch::Tensor loss_g = rec.total;
@@ -704,12 +713,16 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
           style_acc_value =
               logits.argmax(1).eq(pass.target).to(torch::kFloat64).mean().item<double>();
         }
-        double accel_value = 0;
+        double accel_value = 0, jerk_value = 0;
         if (transfer) {
           const torch::Tensor accel =
-              acceleration_excess_loss(pass.transfer.positions_m, accel_limits);
+              difference_excess_loss(pass.transfer.positions_m, accel_limits, 2);
           if (use_accel) loss_g = loss_g + options.w_accel * accel;
           accel_value = accel.item<double>();
+          const torch::Tensor jerk =
+              difference_excess_loss(pass.transfer.positions_m, jerk_limits, 3);
+          if (use_jerk) loss_g = loss_g + options.w_jerk * jerk;
+          jerk_value = jerk.item<double>();
         }
         opt_g->zero_grad();
         loss_g.backward();
@@ -774,6 +787,7 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
         running(e.style_ce, style_ce_value);
         running(e.style_acc, style_acc_value);
         running(e.accel, accel_value);
+        running(e.jerk, jerk_value);
 
         const double elapsed = seconds_since(epoch_start);
         const double rate = done / std::max(elapsed, 1e-9);
@@ -834,6 +848,9 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
       }
       if (use_accel && n > 0 && n < static_cast<int>(sizeof(line))) {
         n += std::snprintf(line + n, sizeof(line) - n, " accel %.5f", e.accel);
+      }
+      if (use_jerk && n > 0 && n < static_cast<int>(sizeof(line))) {
+        n += std::snprintf(line + n, sizeof(line) - n, " jerk %.5f", e.jerk);
       }
       progress.update(line, true);
       if (seconds_since(last_checkpoint) > options.checkpoint_minutes * 60.0) {

@@ -8,8 +8,9 @@
 //           input's content label, from the frozen D_C and from a frozen content classifier
 //           without InstanceNorm; + w_style L_style, off by default: the cross-entropy of the
 //           transfer against its target style from a frozen style classifier D_S;
-//           + w_accel L_accel, off by default: the transfer's joint accelerations beyond
-//           those of real motion, losses.h acceleration_excess_loss]
+//           + w_accel L_accel + w_jerk L_jerk, off by default: the transfer's joint
+//           accelerations and jerks beyond those of real motion, losses.h
+//           difference_excess_loss]
 //   L_rec = L_quat + 0.5 |p - p''|^2 + |v - v''|^2
 //   L_dis = L_cri + w_gp L_gp (R1 on real samples) [+ w_mismatch L_mismatch
 //           + w_mismatch_content L_mismatch_content, off by default: real windows scored
@@ -103,10 +104,15 @@ struct TrainOptions {
   double w_style = 0.0;
   // Weight of the acceleration-excess term (0: off): the transfer's root-relative joint
   // accelerations beyond each joint's accel_quantile of the real training windows' are
-  // penalized (acceleration_excess_loss), against the single-frame spikes and jerks of the
+  // penalized (difference_excess_loss, order 2), against the single-frame spikes of the
   // output (issue 14 item 3) without damping ordinary motion.
   double w_accel = 0.0;
   double accel_quantile = 0.999;
+  // The same for the jerk (order 3) beyond each joint's jerk_quantile of the real windows':
+  // against the high-frequency jitter of the output (the hands of the epoch-425 model jerk
+  // seven times as much as real hands at the median).
+  double w_jerk = 0.0;
+  double jerk_quantile = 0.95;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv
@@ -142,6 +148,7 @@ struct EpochLog {
   double style_ce = 0, style_acc = 0;
   // The acceleration-excess term on the transfer (logged whenever the transfer runs).
   double accel = 0;
+  double jerk = 0;  // the jerk-excess term, likewise
   // Classifier stage.
   double cls_loss = 0, cls_accuracy = 0;
 };

@@ -31,7 +31,7 @@ TEST_CASE("styleerd train: usage errors exit 2 and name the problem") {
   CHECK_THAT(bad_lr.output, Catch::Contains("learning rates"));
 
   for (const char* flag : {"--w-adv", "--w-per", "--w-mismatch", "--w-mismatch-content",
-                           "--w-content", "--w-style", "--w-accel"}) {
+                           "--w-content", "--w-style", "--w-accel", "--w-jerk"}) {
     const auto bad_weight = run_styleerd({"train", "--data", "a", "--out", "b", flag, "-1"});
     CHECK(bad_weight.exit_code == 2);
     CHECK_THAT(bad_weight.output, Catch::Contains(std::string(flag) + " must be in [0, 100]"));
@@ -64,7 +64,8 @@ TEST_CASE("styleerd train --help lists the options") {
                            "--w-style",
                            "--config",
                            "--stop-after-batches",
-                           "--w-accel"}) {
+                           "--w-accel",
+                           "--w-jerk"}) {
     CHECK_THAT(help.output, Catch::Contains(flag));
   }
 }

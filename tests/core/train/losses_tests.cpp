@@ -102,33 +102,53 @@ TEST_CASE("Acceleration excess loss is zero within the limits and grows beyond",
   torch::Tensor p = torch::zeros({1, 8, 2, 3});
   for (int t = 0; t < 8; ++t) p.index_put_({0, t, 0, 0}, 0.1f * t);
   const torch::Tensor limits = torch::tensor({0.05f, 0.05f});
-  CHECK(acceleration_excess_loss(p, limits).item<double>() == Approx(0.0).margin(1e-12));
+  CHECK(difference_excess_loss(p, limits, 2).item<double>() == Approx(0.0).margin(1e-12));
 
   // Frame 4 of joint 1 displaced 0.1 m: |a| = 0.2 at frame 4, 0.1 at frames 3 and 5.
   // Excess ratios 3 and 1, 1: (9 + 1 + 1) over 1 * 6 * 2 entries.
   torch::Tensor spiked = p.clone();
   spiked.index_put_({0, 4, 1, 1}, 0.1f);
-  CHECK(acceleration_excess_loss(spiked, limits).item<double>() ==
+  CHECK(difference_excess_loss(spiked, limits, 2).item<double>() ==
         Approx(11.0 / 12.0).epsilon(1e-4));
   // A looser limit on that joint alone removes the penalty.
-  CHECK(acceleration_excess_loss(spiked, torch::tensor({0.05f, 0.25f})).item<double>() ==
+  CHECK(difference_excess_loss(spiked, torch::tensor({0.05f, 0.25f}), 2).item<double>() ==
         Approx(0.0).margin(1e-12));
 
   // The gradient pulls the displaced frame back.
   torch::Tensor x = spiked.clone().requires_grad_(true);
-  acceleration_excess_loss(x, limits).backward();
+  difference_excess_loss(x, limits, 2).backward();
   CHECK(x.grad().index({0, 4, 1, 1}).item<double>() > 0.0);
   CHECK(x.grad().index({0, 4, 0, 1}).item<double>() == Approx(0.0).margin(1e-12));
 }
 
-TEST_CASE("Acceleration excess loss and limits reject bad input", "[losses]") {
+TEST_CASE("Difference excess loss and limits reject bad input", "[losses]") {
   const torch::Tensor limits = torch::tensor({0.05f});
-  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 2, 1, 3}), limits));  // too short
-  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 8, 1, 2}), limits));  // not xyz
-  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 8, 2, 3}), limits));  // limits of 1
-  CHECK_THROWS(acceleration_excess_loss(torch::zeros({1, 8, 1, 3}), torch::zeros({1})));
-  CHECK_THROWS(acceleration_limits(torch::zeros({1, 8, 1, 3}), 1.5));
-  CHECK_THROWS(acceleration_limits(torch::zeros({1, 2, 1, 3}), 0.5));
+  CHECK_THROWS(difference_excess_loss(torch::zeros({1, 2, 1, 3}), limits, 2));  // too short
+  CHECK_THROWS(difference_excess_loss(torch::zeros({1, 8, 1, 2}), limits, 2));  // not xyz
+  CHECK_THROWS(difference_excess_loss(torch::zeros({1, 8, 2, 3}), limits, 2));  // limits of 1
+  CHECK_THROWS(difference_excess_loss(torch::zeros({1, 8, 1, 3}), torch::zeros({1}), 2));
+  CHECK_THROWS(difference_limits(torch::zeros({1, 8, 1, 3}), 2, 1.5));
+  CHECK_THROWS(difference_limits(torch::zeros({1, 2, 1, 3}), 2, 0.5));
+  CHECK_THROWS(difference_limits(torch::zeros({1, 3, 1, 3}), 3, 0.5));  // jerk needs 4 frames
+  CHECK_THROWS(difference_excess_loss(torch::zeros({1, 8, 1, 3}), limits, 1));  // no order 1
+  CHECK_THROWS(difference_excess_loss(torch::zeros({1, 8, 1, 3}), limits, 4));
+}
+
+TEST_CASE("Jerk excess loss: the third difference against its limits", "[losses]") {
+  // Constant acceleration has no jerk.
+  torch::Tensor p = torch::zeros({1, 8, 2, 3});
+  for (int t = 0; t < 8; ++t) p.index_put_({0, t, 0, 0}, 0.02f * t * t);
+  const torch::Tensor limits = torch::tensor({0.05f, 0.05f});
+  CHECK(difference_excess_loss(p, limits, 3).item<double>() == Approx(0.0).margin(1e-10));
+  // Frame 4 of joint 1 displaced 0.1 m: third differences 0.1, 0.3, 0.3, 0.1 (ratios 2, 6, 6,
+  // 2 to the limit), so (1 + 25 + 25 + 1) over 5 frames * 2 joints.
+  torch::Tensor spiked = p.clone();
+  spiked.index_put_({0, 4, 1, 1}, 0.1f);
+  CHECK(difference_excess_loss(spiked, limits, 3).item<double>() == Approx(5.2).epsilon(1e-4));
+  // The limits of that motion: joint 1's largest jerk is 0.3.
+  const torch::Tensor max = difference_limits(spiked, 3, 1.0);
+  CHECK(max[1].item<double>() == Approx(0.3).epsilon(1e-4));
+  CHECK(max[0].item<double>() == Approx(1e-5));  // no jerk: the floor
 }
 
 TEST_CASE("Acceleration limits are a per-joint quantile with a floor", "[losses]") {
@@ -142,10 +162,10 @@ TEST_CASE("Acceleration limits are a per-joint quantile with a floor", "[losses]
     position += velocity;
     p.index_put_({0, t, 0, 2}, static_cast<float>(position));
   }
-  const torch::Tensor max = acceleration_limits(p, 1.0);
+  const torch::Tensor max = difference_limits(p, 2, 1.0);
   CHECK(max[0].item<double>() == Approx(1.0).epsilon(1e-3));
-  CHECK(max[1].item<double>() == Approx(1e-4));  // the floor
-  const torch::Tensor median = acceleration_limits(p, 0.5, 1e-6);
+  CHECK(max[1].item<double>() == Approx(1e-5));  // the floor
+  const torch::Tensor median = difference_limits(p, 2, 0.5, 1e-6);
   CHECK(median[0].item<double>() == Approx(0.5).epsilon(0.03));
   CHECK(median[1].item<double>() == Approx(1e-6));
 }

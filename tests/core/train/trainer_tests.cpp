@@ -190,9 +190,9 @@ TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current
   REQUIRE(lines.size() == 3);
   CHECK_THAT(lines[0], Catch::EndsWith(",score_mismatch,score_mismatch_content,content_ce,"
                                        "content_acc,content_pose_ce,content_pose_acc,style_ce,"
-                                       "style_acc,accel"));
-  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0,0,0,0,0,0");
-  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 24);
+                                       "style_acc,accel,jerk"));
+  CHECK(lines[1] == "generator,1,1.00,10.0,1,1,1,1,1,1,1,1,1,-1,0,0,0,0,0,0,0,0,0,0,0,0");
+  for (const std::string& line : lines) CHECK(std::count(line.begin(), line.end(), ',') == 25);
 
   // A log with other columns is not this trainer's: an error that names it, the file kept.
   {
@@ -346,7 +346,7 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   CHECK_FALSE(train_model(options, &data).ok());
 }
 
-TEST_CASE("Trainer: the acceleration term lowers the transfer's acceleration beyond limits") {
+TEST_CASE("Trainer: the acceleration and jerk terms lower the transfer's excess beyond limits") {
   const fs::path data_dir = test::temp_dir("trainer-accel-data");
   const Dataset data = fixture_dataset(data_dir);
   const fs::path dir = test::temp_dir("trainer-accel");
@@ -373,6 +373,33 @@ TEST_CASE("Trainer: the acceleration term lowers the transfer's acceleration bey
   CHECK(last_three(plain->log) > 0.0);
   CHECK(last_three(smooth->log) < 0.5 * last_three(plain->log));
   CHECK(count_lines(dir / "accel.model.csv") == 1 + 1 + 12);  // header, D_C, generator
+
+  // The jerk term likewise, at the median-like limit of the fixture walks' jerks.
+  options.out_path = (dir / "jerk.model").string();
+  options.w_accel = 0.0;
+  options.w_jerk = 50.0;
+  options.jerk_quantile = 0.6;
+  Result<TrainSummary> steady = train_model(options, &data);
+  REQUIRE(steady.ok());
+  auto last_three_jerk = [](const std::vector<EpochLog>& log) {
+    double sum = 0.0;
+    for (size_t k = log.size() - 3; k < log.size(); ++k) sum += log[k].jerk;
+    return sum / 3.0;
+  };
+  CHECK(last_three_jerk(plain->log) > 0.0);
+  CHECK(last_three_jerk(steady->log) < 0.5 * last_three_jerk(plain->log));
+
+  options.w_jerk = -1.0;
+  Result<TrainSummary> bad_jerk = train_model(options, &data);
+  REQUIRE_FALSE(bad_jerk.ok());
+  CHECK_THAT(bad_jerk.error(), Catch::Contains("jerk weight"));
+  options.w_jerk = 1.0;
+  options.jerk_quantile = 1.5;
+  Result<TrainSummary> bad_jerk_quantile = train_model(options, &data);
+  REQUIRE_FALSE(bad_jerk_quantile.ok());
+  CHECK_THAT(bad_jerk_quantile.error(), Catch::Contains("jerk quantile"));
+  options.w_jerk = 0.0;
+  options.jerk_quantile = 0.95;
 
   options.w_accel = -1.0;
   Result<TrainSummary> bad = train_model(options, &data);
