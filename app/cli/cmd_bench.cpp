@@ -17,6 +17,7 @@
 #include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
 #include "core/motion/resample.h"
+#include "core/pipeline/stylize_pipeline.h"
 
 namespace styleerd::cli {
 
@@ -62,9 +63,11 @@ Stat stat_of(std::vector<double> v) {
   return {v[v.size() / 2], v.front()};
 }
 
-// Joints of the model skeleton swinging about their rest pose, the root walking forward:
-// timing does not depend on what the motion looks like.
-Clip synthetic_clip(const Skeleton& skeleton, int frames, double fps) {
+// Joints of the model skeleton swinging about `pose` (the data's mean pose: the model's own
+// rest pose may not stand, bandai2's lies on its side and is refused as a biped), the root
+// walking forward: timing does not depend on what the motion looks like.
+Clip synthetic_clip(const Skeleton& skeleton, int frames, double fps,
+                    const std::vector<glm::quat>& pose) {
   Clip clip;
   clip.name = "synthetic";
   clip.skeleton = skeleton;
@@ -74,9 +77,10 @@ Clip synthetic_clip(const Skeleton& skeleton, int frames, double fps) {
     const float t = static_cast<float>(f / fps);
     std::span<glm::quat> q = clip.rotations(f);
     for (int j = 0; j < skeleton.num_joints(); ++j) {
-      q[j] = glm::normalize(
-          glm::quat(glm::vec3(0.3f * std::sin(6.0f * t + j), 0.2f * std::cos(4.0f * t + 0.5f * j),
-                              0.1f * std::sin(3.0f * t + 2.0f * j))));
+      const glm::quat base = j < static_cast<int>(pose.size()) ? pose[j] : glm::quat(1, 0, 0, 0);
+      q[j] = glm::normalize(base * glm::quat(glm::vec3(0.3f * std::sin(6.0f * t + j),
+                                                       0.2f * std::cos(4.0f * t + 0.5f * j),
+                                                       0.1f * std::sin(3.0f * t + 2.0f * j))));
     }
     clip.root_translations[f] = skeleton.rest_offsets[0] + glm::vec3(0, 0, 1.2f * t);
   }
@@ -183,7 +187,7 @@ int run_bench(const std::vector<std::string>& argv, const CliContext& context) {
     base = std::abs(read->fps - s.fps()) > 1e-6 ? resample(*read, s.fps()) : *read;
     base = tiled(base, 300);
   } else {
-    base = synthetic_clip(s.model_skeleton(), 300, s.fps());
+    base = synthetic_clip(s.model_skeleton(), 300, s.fps(), canonical_pose(model_path));
   }
   const int input_style = s.neutral_style();
   const int content = std::max(0, s.find_content("walk"));

@@ -72,6 +72,17 @@ TEST_CASE("styleerd stylize and bench: a missing model file is named") {
   CHECK_THAT(run.output, Catch::Contains("slider"));
 }
 
+TEST_CASE("styleerd bench runs on its synthetic clip with the default model") {
+  // The synthetic clip stands in the data's mean pose: on the model's own rest pose (bandai2
+  // lies on its side) the humanoid check refused it and bench measured nothing.
+  const auto run = run_styleerd({"bench", "--repeats", "1"});
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, !Catch::Contains("not a humanoid biped"));
+  CHECK_THAT(run.output, Catch::Contains("online, per frame (300-frame stream)"));
+  CHECK_THAT(run.output, Catch::Contains("whole clip, ms"));
+  CHECK_THAT(run.output, Catch::Contains("peak memory"));
+}
+
 TEST_CASE("styleerd stylize: bad labels, mix, curve and map files") {
   SKIP_WITHOUT_MODEL();
   const auto dir = temp_dir("cli-stylize-errors");
