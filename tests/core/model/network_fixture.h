@@ -4,7 +4,11 @@
 // initial states drawn too, so they matter).
 #pragma once
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -62,9 +66,18 @@ inline std::string random_weights(const ModelFile& file, uint32_t seed) {
 
 // The small model the stylizer tests share (vocabularies elderly/normal/proud and walk/wave,
 // statistics of the fixture walk), written once per test program.
+// Every test process writes the same bytes (fixed seed) into one folder per checkout. Not
+// temp_dir, which empties the folder: with CTest running two test processes at once, one
+// process emptied it while the other was loading the model (seen under ASan as a failed
+// load). Each process writes its own temporary file and renames it over the model, so a
+// reader always finds a whole file.
 inline std::string tiny_model_path() {
   static const std::string path = [] {
-    const auto dir = temp_dir("stylizer-model");
+    namespace fs = std::filesystem;
+    const size_t checkout = std::hash<std::string>{}(source_dir().string()) % 1000000;
+    const fs::path dir = fs::temp_directory_path() /
+                         ("styleerd-test-" + std::to_string(checkout) + "-stylizer-model");
+    fs::create_directories(dir);
     ModelFile file;
     file.styles = {"elderly", "normal", "proud"};
     file.contents = {"walk", "wave"};
@@ -78,7 +91,9 @@ inline std::string tiny_model_path() {
     file.notes = "random weights for stylizer tests";
     file.weights = random_weights(file, 7);
     const std::string out = (dir / "tiny.model").string();
-    REQUIRE(write_model_file(file, out).ok());
+    const std::string mine = (dir / ("tiny-" + std::to_string(::getpid()) + ".model")).string();
+    REQUIRE(write_model_file(file, mine).ok());
+    fs::rename(mine, out);
     return out;
   }();
   return path;
