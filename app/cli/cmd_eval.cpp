@@ -148,6 +148,20 @@ TransferFn transfer_with(Stylizer* stylizer) {
   };
 }
 
+// Prints the report's Markdown and, with --out, writes it there too (atomically).
+int print_report(const std::string& markdown, const Args& args,
+                 const std::function<void(const std::string&)>& log) {
+  std::fputs(markdown.c_str(), stdout);
+  if (auto out = args.value("out")) {
+    if (Status s = write_file_atomically(*out, markdown); !s) {
+      std::fprintf(stderr, "styleerd eval: %s\n", s.error().c_str());
+      return 1;
+    }
+    log("wrote " + *out);
+  }
+  return 0;
+}
+
 // `styleerd eval --taught STYLE`: taught_eval.h.
 int run_taught_eval(const Args& args, const std::string& style, const Judges& judges,
                     Stylizer* stylizer, const std::string& data_dir, const LoadOptions& load,
@@ -202,15 +216,7 @@ int run_taught_eval(const Args& args, const std::string& style, const Judges& ju
   md << "Produced by `" << command << "` (model " << *args.value("model") << ", inputs " << data_dir
      << ").\n\n"
      << format_taught_markdown(*report);
-  std::fputs(md.str().c_str(), stdout);
-  if (auto out = args.value("out")) {
-    if (Status s = write_file_atomically(*out, md.str()); !s) {
-      std::fprintf(stderr, "styleerd eval: %s\n", s.error().c_str());
-      return 1;
-    }
-    log("wrote " + *out);
-  }
-  return 0;
+  return print_report(md.str(), args, log);
 }
 
 }  // namespace
@@ -357,15 +363,7 @@ int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/
     md << " (no model: judges and floors only)";
   }
   md << ".\n\n" << format_markdown(*report);
-  std::fputs(md.str().c_str(), stdout);
-  if (auto out = args.value("out")) {
-    if (Status s = write_file_atomically(*out, md.str()); !s) {
-      std::fprintf(stderr, "styleerd eval: %s\n", s.error().c_str());
-      return 1;
-    }
-    log("wrote " + *out);
-  }
-  return 0;
+  return print_report(md.str(), args, log);
 }
 
 }  // namespace styleerd::cli

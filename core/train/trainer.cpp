@@ -696,22 +696,25 @@ Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* pre
               judged.logits.argmax(1).eq(b.content).to(torch::kFloat64).mean().item<double>();
           if (use_content) loss_g = loss_g + options.w_content * ce;
         }
+        // A frozen classifier's cross-entropy of the transfer against `labels`, added with
+        // `weight`; its value and the share read right are logged.
+        auto classifier_term = [&](ContentClassifier& judge, const torch::Tensor& labels,
+                                   double weight, double* ce_value, double* acc_value) {
+          const torch::Tensor logits = judge(judged_input).logits;
+          const torch::Tensor ce = torch::cross_entropy_loss(logits, labels);
+          loss_g = loss_g + weight * ce;
+          *ce_value = ce.item<double>();
+          *acc_value = logits.argmax(1).eq(labels).to(torch::kFloat64).mean().item<double>();
+        };
         double pose_ce_value = 0, pose_acc_value = 0;
         if (use_content_pose) {
-          const torch::Tensor logits = pose_classifier(judged_input).logits;
-          const torch::Tensor ce = torch::cross_entropy_loss(logits, b.content);
-          loss_g = loss_g + options.w_content_pose * ce;
-          pose_ce_value = ce.item<double>();
-          pose_acc_value = logits.argmax(1).eq(b.content).to(torch::kFloat64).mean().item<double>();
+          classifier_term(pose_classifier, b.content, options.w_content_pose, &pose_ce_value,
+                          &pose_acc_value);
         }
         double style_ce_value = 0, style_acc_value = 0;
         if (use_style) {
-          const torch::Tensor logits = style_classifier(judged_input).logits;
-          const torch::Tensor ce = torch::cross_entropy_loss(logits, pass.target);
-          loss_g = loss_g + options.w_style * ce;
-          style_ce_value = ce.item<double>();
-          style_acc_value =
-              logits.argmax(1).eq(pass.target).to(torch::kFloat64).mean().item<double>();
+          classifier_term(style_classifier, pass.target, options.w_style, &style_ce_value,
+                          &style_acc_value);
         }
         double accel_value = 0, jerk_value = 0;
         if (transfer) {
