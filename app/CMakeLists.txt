@@ -1,3 +1,4 @@
+add_subdirectory(flags)
 add_subdirectory(cli)
 if(STYLEERD_BUILD_STUDIO)
   add_subdirectory(studio)

@@ -1,10 +1,9 @@
-# The `styleerd` command. Each subcommand lives in its own cmd_<name>.cpp and is listed once
-# in main.cpp's kCommands. Two binaries (commands.h, docs/ARCHITECTURE.md):
+# The `styleerd` command. Each subcommand lives in its own cmd_<name>.cpp, declares its flags
+# with CLI11 (app/flags) and is listed once in main.cpp's kCommands. Two binaries (commands.h, docs/ARCHITECTURE.md):
 # - styleerd: the runtime commands, no LibTorch;
 # - styleerd-train: every command plus train, teach, eval and --torch, with LibTorch; `styleerd`
 #   runs it (from its own folder) for those.
 add_library(styleerd_cli STATIC
-  cli_args.cpp
   cmd_info.cpp
   cmd_convert.cpp
   cmd_stylize.cpp
@@ -14,7 +13,7 @@ add_library(styleerd_cli STATIC
 )
 target_include_directories(styleerd_cli PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_cli PUBLIC styleerd_core styleerd_model styleerd_pipeline
-  PRIVATE styleerd_warnings)
+  styleerd_flags PRIVATE styleerd_warnings)
 
 add_executable(styleerd main.cpp)
 target_link_libraries(styleerd PRIVATE styleerd_cli styleerd_warnings)

@@ -12,8 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "app/cli/motion_options.h"
+#include "app/flags/flags.h"
 #include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
 #include "core/motion/resample.h"
@@ -23,23 +24,34 @@ namespace styleerd::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: styleerd bench [--model M] [--clip F] [--repeats N] [--torch]\n"
-    "\n"
-    "Measures the stylizer on one thread: microseconds per frame online (the fast path, and\n"
-    "LibTorch with --torch), whole-clip time for 60, 90, 120 and 300 frames (prepare = retarget,\n"
-    "features, encoder and every branch; stylize = weighted sum, decoder, clip rebuild,\n"
-    "foot lock, retarget back), the time to re-stylize a cached 300-frame clip after a\n"
-    "slider change, with --torch the largest difference between the two backends, and peak\n"
-    "memory.\n"
-    "Times are wall-clock medians over the repeats (the minimum in brackets), and the\n"
-    "thread's CPU time (what one free core would take on a loaded machine).\n"
-    "\n"
-    "  --model M    model file (default: $STYLEERD_MODEL or the built-in default)\n"
-    "  --clip F     motion file to stylize, tiled to 300 frames (default: a synthetic\n"
-    "               swinging motion on the model skeleton)\n"
-    "  --repeats N  repetitions per measurement (default 9)\n"
-    "  --torch      also time LibTorch (runs the LibTorch tools, styleerd-train)\n";
+struct BenchFlags {
+  std::string model_path = default_model_path(), clip_path;
+  int repeats = 9;
+  bool torch = false;
+};
+
+void declare_flags(CLI::App& app, BenchFlags& flags) {
+  app.footer(
+      "Measures the stylizer on one thread: microseconds per frame online (the fast path, and\n"
+      "LibTorch with --torch), whole-clip time for 60, 90, 120 and 300 frames (prepare =\n"
+      "retarget, features, encoder and every branch; stylize = weighted sum, decoder, clip\n"
+      "rebuild, foot lock, retarget back), the time to re-stylize a cached 300-frame clip after\n"
+      "a slider change, with --torch the largest difference between the two backends, and\n"
+      "peak memory.\n"
+      "Times are wall-clock medians over the repeats (the minimum in brackets), and the\n"
+      "thread's CPU time (what one free core would take on a loaded machine).");
+  add_model_flag(app, flags.model_path);
+  app.add_option("--clip", flags.clip_path,
+                 "motion file to stylize, tiled to 300 frames (default: a synthetic\n"
+                 "swinging motion on the model skeleton)")
+      ->type_name("F");
+  app.add_option("--repeats", flags.repeats, "repetitions per measurement")
+      ->type_name("N")
+      ->check(flags::whole_number_in({1, 1000}))
+      ->capture_default_str();
+  app.add_flag("--torch", flags.torch,
+               "also time LibTorch (runs the LibTorch tools, styleerd-train)");
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -125,27 +137,9 @@ std::string cpu_name() {
   return "unknown CPU";
 }
 
-}  // namespace
-
-int run_bench(const std::vector<std::string>& argv, const CliContext& context) {
-  Args args(argv, {"model", "clip", "repeats"}, {"torch"});
-  if (args.has("help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  if (!args.ok() || !args.positional().empty()) {
-    std::fprintf(stderr, "styleerd bench: %s\n\n%s",
-                 args.ok() ? "takes no positional arguments" : args.error().c_str(), kHelp);
-    return 2;
-  }
-  std::string error;
-  const int repeats = static_cast<int>(args.number_or("repeats", 9, &error));
-  if (error.empty() && (repeats < 1 || repeats > 1000)) error = "--repeats must be 1..1000";
-  if (!error.empty()) {
-    std::fprintf(stderr, "styleerd bench: %s\n", error.c_str());
-    return 2;
-  }
-  const std::string model_path = args.value_or("model", default_model_path());
+int run_bench(const BenchFlags& flags, const CliContext& context) {
+  const int repeats = flags.repeats;
+  const std::string& model_path = flags.model_path;
   Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(model_path);
   if (!loaded) {
     std::fprintf(stderr, "styleerd bench: %s\n", loaded.error().c_str());
@@ -155,7 +149,7 @@ int run_bench(const std::vector<std::string>& argv, const CliContext& context) {
   // The backends to time: LibTorch first when asked (and this binary has it), then the fast
   // path, which stays selected at the end of each loop.
   std::vector<bool> fast_flags = {true};
-  if (args.has("torch")) {
+  if (flags.torch) {
     if (context.torch_generator == nullptr) {
       std::fprintf(stderr, "styleerd bench: --torch needs the LibTorch tools (styleerd-train)\n");
       return 1;
@@ -178,8 +172,8 @@ int run_bench(const std::vector<std::string>& argv, const CliContext& context) {
   auto backend_name = [](bool fast) { return fast ? "fast path" : "LibTorch"; };
 
   Clip base;
-  if (std::optional<std::string> clip_path = args.value("clip")) {
-    Result<Clip> read = read_motion(*clip_path);
+  if (!flags.clip_path.empty()) {
+    Result<Clip> read = read_motion(flags.clip_path);
     if (!read) {
       std::fprintf(stderr, "styleerd bench: %s\n", read.error().c_str());
       return 1;
@@ -201,8 +195,8 @@ int run_bench(const std::vector<std::string>& argv, const CliContext& context) {
   std::printf(
       "styleerd bench, %s\nCPU: %s, 1 thread\nmodel: %s\nclip: %s (%d joints), %d "
       "repeats\n\n",
-      date, cpu_name().c_str(), model_path.c_str(), args.value_or("clip", "synthetic").c_str(),
-      base.num_joints(), repeats);
+      date, cpu_name().c_str(), model_path.c_str(),
+      flags.clip_path.empty() ? "synthetic" : flags.clip_path.c_str(), base.num_joints(), repeats);
 
   // Online: one frame in, one out.
   if (Status st = s.prepare(base, input_style, content); !st) {
@@ -322,6 +316,16 @@ int run_bench(const std::vector<std::string>& argv, const CliContext& context) {
   getrusage(RUSAGE_SELF, &usage);
   std::printf("\npeak memory (max resident set): %.1f MiB\n", usage.ru_maxrss / 1024.0);
   return 0;
+}
+
+}  // namespace
+
+CommandRun bench_command(CLI::App& app) {
+  auto flags = std::make_shared<BenchFlags>();
+  declare_flags(app, *flags);
+  return [flags](const std::vector<std::string>&, const CliContext& context) {
+    return run_bench(*flags, context);
+  };
 }
 
 }  // namespace styleerd::cli

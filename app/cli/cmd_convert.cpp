@@ -1,8 +1,7 @@
 // styleerd convert IN OUT: BVH <-> glTF/GLB, formats chosen by extension.
 #include <cstdio>
-#include <optional>
+#include <memory>
 
-#include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/motion_options.h"
 #include "core/io/input_limits.h"
@@ -13,49 +12,33 @@ namespace styleerd::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: styleerd convert IN OUT [--fps N] [--animation I] [--unit U]\n"
-    "\n"
-    "Converts a motion file between BVH, glTF (.gltf) and binary glTF (.glb); formats\n"
-    "follow the extensions. OUT is written only when the whole conversion succeeds.\n"
-    "\n"
-    "  --fps N        output frame rate (default: the input's; glTF input at the rate a\n"
-    "                 StyleERD export stored in it, otherwise 30)\n"
-    "  --animation I  which glTF animation to convert (default 0)\n"
-    "  --unit U       the BVH input's length unit: cm, m, mm, inch or a number of metres\n"
-    "                 per unit (default: guessed from the character's height). A BVH\n"
-    "                 output is written in the input's unit.\n";
+struct ConvertFlags {
+  std::string in, out;
+  double fps = 0.0;  // 0: the input's
+  ReadOptions read_options;
+};
 
-}  // namespace
+void declare_flags(CLI::App& app, ConvertFlags& flags) {
+  app.footer(
+      "Converts a motion file between BVH, glTF (.gltf) and binary glTF (.glb); formats\n"
+      "follow the extensions. OUT is written only when the whole conversion succeeds. A BVH\n"
+      "output is written in the input's length unit.");
+  app.add_option("IN", flags.in, "the motion file to read")->required();
+  app.add_option("OUT", flags.out, "the file to write")->required();
+  add_fps_flag(app, flags.fps,
+               "output frame rate (default: the input's; glTF input at the rate a\n"
+               "StyleERD export stored in it, otherwise 30)");
+  add_read_flags(app, flags.read_options);
+}
 
-int run_convert(const std::vector<std::string>& argv, const CliContext& /*context*/) {
-  Args args(argv, {"fps", "animation", "unit"}, {});
-  if (args.has("help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  if (!args.ok() || args.positional().size() != 2) {
-    std::fprintf(stderr, "styleerd convert: %s\n\n%s",
-                 args.ok() ? "expected IN and OUT" : args.error().c_str(), kHelp);
-    return 2;
-  }
-  std::string error;
-  const double fps = args.number_or("fps", 0.0, &error);
-  ReadOptions options;
+int run_convert(ConvertFlags& flags) {
+  const double fps = flags.fps;
+  ReadOptions& options = flags.read_options;
   std::vector<std::string> warnings;
   options.warnings = &warnings;
   options.sample_fps = fps;
-  options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
-  if (error.empty() && args.has("fps") && !(fps > 0.0 && fps <= 1000.0)) {
-    error = "--fps must be between 0 and 1000";
-  }
-  apply_unit_option(args, &options, &error);
-  if (!error.empty()) {
-    std::fprintf(stderr, "styleerd convert: %s\n", error.c_str());
-    return 2;
-  }
-  const std::string& in = args.positional()[0];
-  const std::string& out = args.positional()[1];
+  const std::string& in = flags.in;
+  const std::string& out = flags.out;
   Result<Clip> clip = read_motion(in, options);
   if (!clip) {
     std::fprintf(stderr, "styleerd convert: %s\n", clip.error().c_str());
@@ -77,6 +60,15 @@ int run_convert(const std::vector<std::string>& argv, const CliContext& /*contex
   std::printf("%s -> %s (%d joints, %d frames at %g fps)\n", in.c_str(), out.c_str(),
               clip->num_joints(), clip->num_frames(), clip->fps);
   return 0;
+}
+
+}  // namespace
+
+CommandRun convert_command(CLI::App& app) {
+  auto flags = std::make_shared<ConvertFlags>();
+  declare_flags(app, *flags);
+  return
+      [flags](const std::vector<std::string>&, const CliContext&) { return run_convert(*flags); };
 }
 
 }  // namespace styleerd::cli

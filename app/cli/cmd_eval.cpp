@@ -8,8 +8,8 @@
 #include <optional>
 #include <sstream>
 
-#include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
+#include "app/flags/flags.h"
 #include "core/io/atomic_file.h"
 #include "core/judge/motion_judges.h"
 #include "core/model/stylizer.h"
@@ -21,54 +21,131 @@ namespace styleerd::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: styleerd eval [--data DIR] [--model MODEL] [options]\n"
-    "\n"
-    "Evaluates MODEL on the labelled clips in DIR (default bandai2/val: choose by val/, measure\n"
-    "test/ once at the end): the judges' accuracy on real clips (clean, with rotation noise,\n"
-    "blurred), then per target style FMD beside the identity and real-vs-real floors, style\n"
-    "and content accuracy for each alpha, the target style x content cells, responsiveness\n"
-    "(first 10 frames) and foot slide. Without --model: judges and floors only.\n"
-    "Two families of judges: the conv judges (denoising autoencoder, style and content\n"
-    "classifiers; trained once on TRAIN_DIR and saved to JUDGES) and the motion judges\n"
-    "(hand-made motion features, logistic regression; MOTION_JUDGES, also the stylizer's label\n"
-    "detector). Every accuracy is given by both; the headline is the lower of the two.\n"
-    "\n"
-    "  --data DIR            labelled clips (default: $STYLEERD_SHARED_DATA/bandai2/val, else\n"
-    "                        ../shared/data/bandai2/val beside the source tree)\n"
-    "  --model MODEL         Style-ERD model file to evaluate\n"
-    "  --out FILE            also write the tables as Markdown to FILE\n"
-    "  --judges JUDGES       judges file (default: judges.model beside the default model,\n"
-    "                        assets/models/ in the source tree)\n"
-    "  --train-judges        train the judges even when JUDGES exists\n"
-    "  --motion-judges F     motion judges file (default: motion_judges.txt beside the\n"
-    "                        default model)\n"
-    "  --train-motion-judges train the motion judges on TRAIN_DIR, calibrate them on VAL_DIR\n"
-    "                        and save them to F (also done when F does not exist)\n"
-    "  --val-data DIR        held-out clips for the motion judges' calibration (default\n"
-    "                        DIR/../val)\n"
-    "  --seed N              the motion judges' augmentation seed (default 1)\n"
-    "  --train-data DIR      clips to train the judges on (default DIR/../train)\n"
-    "  --judge-epochs N      judge training epochs (default 8)\n"
-    "  --judge-minutes M     stop judge training after the epoch that passes M minutes\n"
-    "                        (default 5)\n"
-    "  --max-per-group N     use at most N clips per (style, content) pair (default all)\n"
-    "  --neutral STYLE       the neutral style (default normal)\n"
-    "  --no-foot-lock        evaluate the stylizer without its foot lock\n"
-    "  --threads N           LibTorch threads (default 1: the judges are small, and more\n"
-    "                        threads only wait on each other on a busy machine)\n"
-    "  --quiet               no progress output\n"
-    "\n"
-    "A taught style (styleerd teach): --taught STYLE --model TAUGHT --taught-takes DIR trains\n"
-    "a style judge (motion features) on DIR's takes of STYLE against its neutral takes,\n"
-    "leaving out the teaching clips' contents, and judges the neutral inputs of DIR (--data)\n"
-    "transferred to STYLE: the share read as STYLE, the content kept (conv judge), FMD.\n"
-    "  --taught STYLE        the taught style\n"
-    "  --taught-takes DIR    real takes of STYLE and neutral takes of the same actors\n"
-    "                        (e.g. bandai1/styles)\n"
-    "  --teaching-contents L contents of the teaching clips, comma-separated (default\n"
-    "                        walk,run): no take of them trains the judge\n"
-    "  --input-contents L    contents of the neutral inputs transferred (default walk,run)\n";
+// The judges' files beside the default model (assets/models/ of the source tree), wherever
+// eval is run from.
+std::string beside_default_model(const char* name) {
+  return (std::filesystem::path(default_model_path()).parent_path() / name).string();
+}
+
+struct EvalFlags {
+  std::string data_dir, model_path, out_path;
+  std::string judges_path = beside_default_model("judges.model");
+  std::string motion_path = beside_default_model("motion_judges.txt");
+  std::string train_dir, val_dir;  // "": beside data_dir
+  bool train_judges = false, train_motion = false, foot_lock = true, quiet = false;
+  MotionJudgeOptions motion_options;
+  JudgeOptions judge_options;
+  double judge_minutes = 5.0;
+  LoadOptions load_options;
+  int threads = 1;
+  EvalOptions eval_options;
+  // --taught STYLE (taught_eval.h); the lists comma-separated.
+  std::string taught_style, taught_takes;
+  std::string teaching_contents = "walk,run", input_contents = "walk,run";
+};
+
+void declare_flags(CLI::App& app, EvalFlags& flags) {
+  app.footer(
+      "Evaluates MODEL on the labelled clips in DIR (default bandai2/val: choose by val/, measure\n"
+      "test/ once at the end): the judges' accuracy on real clips (clean, with rotation noise,\n"
+      "blurred), then per target style FMD beside the identity and real-vs-real floors, style\n"
+      "and content accuracy for each alpha, the target style x content cells, responsiveness\n"
+      "(first 10 frames) and foot slide. Without --model: judges and floors only.\n"
+      "Two families of judges: the conv judges (denoising autoencoder, style and content\n"
+      "classifiers; trained once on TRAIN_DIR and saved to JUDGES) and the motion judges\n"
+      "(hand-made motion features, logistic regression; MOTION_JUDGES, also the stylizer's label\n"
+      "detector). Every accuracy is given by both; the headline is the lower of the two.");
+  app.add_option("--data", flags.data_dir,
+                 "labelled clips (default: $STYLEERD_SHARED_DATA/bandai2/val, else\n"
+                 "../shared/data/bandai2/val beside the source tree)")
+      ->type_name("DIR");
+  app.add_option("--model", flags.model_path, "Style-ERD model file to evaluate")
+      ->type_name("MODEL");
+  app.add_option("--out", flags.out_path, "also write the tables as Markdown to FILE")
+      ->type_name("FILE");
+  app.add_option("--judges", flags.judges_path,
+                 "judges file (default: judges.model beside the default model,\n"
+                 "assets/models/ in the source tree)")
+      ->type_name("JUDGES");
+  app.add_flag("--train-judges", flags.train_judges, "train the judges even when JUDGES exists");
+  app.add_option("--motion-judges", flags.motion_path,
+                 "motion judges file (default: motion_judges.txt beside the\n"
+                 "default model)")
+      ->type_name("F");
+  app.add_flag("--train-motion-judges", flags.train_motion,
+               "train the motion judges on TRAIN_DIR, calibrate them on VAL_DIR\n"
+               "and save them to F (also done when F does not exist)");
+  app.add_option("--val-data", flags.val_dir,
+                 "held-out clips for the motion judges' calibration (default\n"
+                 "DIR/../val)")
+      ->type_name("DIR");
+  app.add_option("--seed", flags.motion_options.seed, "the motion judges' augmentation seed")
+      ->type_name("N")
+      ->check(flags::whole_number_in({0, 4294967295.0}))
+      ->capture_default_str();
+  app.add_option("--train-data", flags.train_dir,
+                 "clips to train the judges on (default DIR/../train)")
+      ->type_name("DIR");
+  app.add_option("--judge-epochs", flags.judge_options.epochs, "judge training epochs")
+      ->type_name("N")
+      ->check(flags::whole_number_in({1, 100000}))
+      ->capture_default_str();
+  app.add_option("--judge-minutes", flags.judge_minutes,
+                 "stop judge training after the epoch that passes M minutes")
+      ->type_name("M")
+      ->check(flags::number_in({0, 1e6, true}))
+      ->capture_default_str();
+  app.add_option("--max-per-group", flags.load_options.max_per_group,
+                 "use at most N clips per (style, content) pair (default all)")
+      ->type_name("N")
+      ->check(flags::whole_number_in({0, 1e9}));
+  app.add_option("--neutral", flags.eval_options.neutral_style, "the neutral style")
+      ->type_name("STYLE")
+      ->capture_default_str();
+  app.add_flag_callback(
+      "--no-foot-lock", [&flags] { flags.foot_lock = false; },
+      "evaluate the stylizer without its foot lock");
+  app.add_option("--threads", flags.threads,
+                 "LibTorch threads (the judges are small, and more threads only\n"
+                 "wait on each other on a busy machine)")
+      ->type_name("N")
+      ->check(flags::whole_number_in({1, 1024}))
+      ->capture_default_str();
+  app.add_flag("--quiet", flags.quiet, "no progress output");
+
+  CLI::Option* taught =
+      app.add_option("--taught", flags.taught_style,
+                     "evaluate this taught style (styleerd teach) instead: a style\n"
+                     "judge (motion features) trained on the --taught-takes of\n"
+                     "STYLE against their neutral takes, leaving out the teaching\n"
+                     "clips' contents, judges DIR's neutral inputs transferred to\n"
+                     "STYLE: the share read as STYLE, the content kept (conv\n"
+                     "judge), FMD")
+          ->type_name("STYLE")
+          ->group("a taught style")
+          ->needs(app.get_option("--model"));
+  CLI::Option* takes = app.add_option("--taught-takes", flags.taught_takes,
+                                      "real takes of STYLE and neutral takes of the same actors\n"
+                                      "(e.g. bandai1/styles)")
+                           ->type_name("DIR")
+                           ->group("a taught style")
+                           ->needs(taught);
+  taught->needs(takes);
+  app.add_option("--teaching-contents", flags.teaching_contents,
+                 "contents of the teaching clips, comma-separated: no take of\n"
+                 "them trains the judge")
+      ->type_name("L")
+      ->group("a taught style")
+      ->needs(taught)
+      ->capture_default_str();
+  app.add_option("--input-contents", flags.input_contents,
+                 "contents of the neutral inputs transferred, comma-separated\n"
+                 "(empty: every content)")
+      ->type_name("L")
+      ->group("a taught style")
+      ->needs(taught)
+      ->capture_default_str();
+}
 
 // bandai2/val of the shared data: $STYLEERD_SHARED_DATA, else ../shared/data beside the
 // source tree (the default model's assets/models/ is in it).
@@ -149,40 +226,37 @@ TransferFn transfer_with(Stylizer* stylizer) {
 }
 
 // Prints the report's Markdown and, with --out, writes it there too (atomically).
-int print_report(const std::string& markdown, const Args& args,
+int print_report(const std::string& markdown, const EvalFlags& flags,
                  const std::function<void(const std::string&)>& log) {
   std::fputs(markdown.c_str(), stdout);
-  if (auto out = args.value("out")) {
-    if (Status s = write_file_atomically(*out, markdown); !s) {
+  if (const std::string& out = flags.out_path; !out.empty()) {
+    if (Status s = write_file_atomically(out, markdown); !s) {
       std::fprintf(stderr, "styleerd eval: %s\n", s.error().c_str());
       return 1;
     }
-    log("wrote " + *out);
+    log("wrote " + out);
   }
   return 0;
 }
 
-// `styleerd eval --taught STYLE`: taught_eval.h.
-int run_taught_eval(const Args& args, const std::string& style, const Judges& judges,
-                    Stylizer* stylizer, const std::string& data_dir, const LoadOptions& load,
-                    const std::function<void(const std::string&)>& log,
+// `styleerd eval --taught STYLE`: taught_eval.h. The flags' declarations make sure --model and
+// --taught-takes are given.
+int run_taught_eval(const EvalFlags& flags, const Judges& judges, Stylizer& stylizer,
+                    const std::string& data_dir, const std::function<void(const std::string&)>& log,
                     const std::string& command) {
-  if (stylizer == nullptr || !args.has("taught-takes")) {
-    std::fprintf(stderr, "styleerd eval: --taught needs --model and --taught-takes\n");
-    return 2;
-  }
-  if (stylizer->find_style(style) < 0) {
-    std::fprintf(stderr, "styleerd eval: %s has no style '%s'\n", args.value("model")->c_str(),
+  const std::string& style = flags.taught_style;
+  if (stylizer.find_style(style) < 0) {
+    std::fprintf(stderr, "styleerd eval: %s has no style '%s'\n", flags.model_path.c_str(),
                  style.c_str());
     return 1;
   }
   TaughtEvalOptions options;
   options.style = style;
-  options.neutral_style = args.value_or("neutral", options.neutral_style);
-  if (auto l = args.value("teaching-contents")) options.teaching_contents = split_list(*l);
-  if (auto l = args.value("input-contents")) options.input_contents = split_list(*l);
+  options.neutral_style = flags.eval_options.neutral_style;
+  options.teaching_contents = split_list(flags.teaching_contents);
+  options.input_contents = split_list(flags.input_contents);
   options.log = log;
-  auto takes = load_labeled_clips(*args.value("taught-takes"), load);
+  auto takes = load_labeled_clips(flags.taught_takes, flags.load_options);
   if (!takes) {
     std::fprintf(stderr, "styleerd eval: %s\n", takes.error().c_str());
     return 1;
@@ -190,11 +264,11 @@ int run_taught_eval(const Args& args, const std::string& style, const Judges& ju
   // The takes on the model skeleton as stylize maps them (the transfers' skeleton), so the
   // judge does not tell the actors' proportions apart instead of the style.
   for (LabeledClip& take : *takes) {
-    if (Status s = stylizer->prepare(take.model_clip, stylizer->neutral_style(), 0); !s) {
+    if (Status s = stylizer.prepare(take.model_clip, stylizer.neutral_style(), 0); !s) {
       std::fprintf(stderr, "styleerd eval: %s: %s\n", take.path.c_str(), s.error().c_str());
       return 1;
     }
-    take.model_clip = stylizer->prepared_model_clip();
+    take.model_clip = stylizer.prepared_model_clip();
     Result<ClipFeatures> features = extract_features(take.model_clip);
     if (!features) {
       std::fprintf(stderr, "styleerd eval: %s: %s\n", take.path.c_str(), features.error().c_str());
@@ -202,89 +276,59 @@ int run_taught_eval(const Args& args, const std::string& style, const Judges& ju
     }
     take.features = std::move(features).value();
   }
-  auto inputs = load_labeled_clips(data_dir, load);
+  auto inputs = load_labeled_clips(data_dir, flags.load_options);
   if (!inputs) {
     std::fprintf(stderr, "styleerd eval: %s\n", inputs.error().c_str());
     return 1;
   }
-  auto report = evaluate_taught_style(*takes, *inputs, judges, transfer_with(stylizer), options);
+  auto report = evaluate_taught_style(*takes, *inputs, judges, transfer_with(&stylizer), options);
   if (!report) {
     std::fprintf(stderr, "styleerd eval: %s\n", report.error().c_str());
     return 1;
   }
   std::ostringstream md;
-  md << "Produced by `" << command << "` (model " << *args.value("model") << ", inputs " << data_dir
+  md << "Produced by `" << command << "` (model " << flags.model_path << ", inputs " << data_dir
      << ").\n\n"
      << format_taught_markdown(*report);
-  return print_report(md.str(), args, log);
+  return print_report(md.str(), flags, log);
 }
 
-}  // namespace
-
-int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/) {
-  Args args(argv,
-            {"data", "model", "out", "judges", "train-data", "judge-epochs", "judge-minutes",
-             "max-per-group", "neutral", "threads", "motion-judges", "val-data", "seed", "taught",
-             "taught-takes", "teaching-contents", "input-contents"},
-            {"train-judges", "no-foot-lock", "quiet", "train-motion-judges"});
-  if (args.has("help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  if (!args.ok() || !args.positional().empty()) {
-    std::fprintf(stderr, "styleerd eval: %s\n\n%s",
-                 !args.ok() ? args.error().c_str() : "unexpected positional argument", kHelp);
-    return 2;
-  }
-  std::string error;
-  const std::string data_dir = args.value_or("data", default_val_dir());
-  // Beside the default model (assets/models/ of the source tree), wherever eval is run from.
-  const std::string judges_path = args.value_or(
-      "judges",
-      (std::filesystem::path(default_model_path()).parent_path() / "judges.model").string());
-  const std::string train_dir = args.value_or(
-      "train-data",
-      (std::filesystem::path(data_dir).lexically_normal().parent_path() / "train").string());
-  const std::string val_dir = args.value_or(
-      "val-data",
-      (std::filesystem::path(data_dir).lexically_normal().parent_path() / "val").string());
-  const std::string motion_path = args.value_or(
-      "motion-judges",
-      (std::filesystem::path(default_model_path()).parent_path() / "motion_judges.txt").string());
-  MotionJudgeOptions motion_options;
-  motion_options.seed = static_cast<uint32_t>(args.number_or("seed", 1, &error));
-  JudgeOptions judge_options;
-  judge_options.epochs =
-      static_cast<int>(args.number_or("judge-epochs", judge_options.epochs, &error));
-  judge_options.max_train_seconds = 60.0 * args.number_or("judge-minutes", 5.0, &error);
-  LoadOptions load_options;
-  load_options.max_per_group = static_cast<int>(args.number_or("max-per-group", 0, &error));
-  const int threads = static_cast<int>(args.number_or("threads", 1, &error));
-  if (!error.empty()) {
-    std::fprintf(stderr, "styleerd eval: %s\n", error.c_str());
-    return 2;
-  }
-  const bool quiet = args.has("quiet");
+int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
+  const std::string data_dir = flags.data_dir.empty() ? default_val_dir() : flags.data_dir;
+  const std::filesystem::path data_parent =
+      std::filesystem::path(data_dir).lexically_normal().parent_path();
+  const std::string& judges_path = flags.judges_path;
+  const std::string train_dir =
+      flags.train_dir.empty() ? (data_parent / "train").string() : flags.train_dir;
+  const std::string val_dir =
+      flags.val_dir.empty() ? (data_parent / "val").string() : flags.val_dir;
+  const std::string& motion_path = flags.motion_path;
+  const MotionJudgeOptions& motion_options = flags.motion_options;
+  JudgeOptions judge_options = flags.judge_options;
+  judge_options.max_train_seconds = 60.0 * flags.judge_minutes;
+  const LoadOptions& load_options = flags.load_options;
+  const int threads = flags.threads;
+  const bool quiet = flags.quiet;
   auto log = [quiet](const std::string& line) {
     if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
   };
   set_torch_threads(threads);
 
   std::unique_ptr<Stylizer> stylizer;
-  if (auto model = args.value("model")) {
-    auto loaded = Stylizer::load(*model);
+  if (!flags.model_path.empty()) {
+    auto loaded = Stylizer::load(flags.model_path);
     if (!loaded) {
       std::fprintf(stderr, "styleerd eval: %s\n", loaded.error().c_str());
       return 1;
     }
     stylizer = std::move(*loaded);
     StylizeOptions options = stylizer->options();
-    options.foot_lock = !args.has("no-foot-lock");
+    options.foot_lock = flags.foot_lock;
     stylizer->set_options(options);
   }
 
   std::unique_ptr<Judges> judges;
-  if (!args.has("train-judges") && std::filesystem::exists(judges_path)) {
+  if (!flags.train_judges && std::filesystem::exists(judges_path)) {
     auto loaded = Judges::load(judges_path);
     if (!loaded) {
       std::fprintf(stderr, "styleerd eval: %s\n", loaded.error().c_str());
@@ -313,13 +357,12 @@ int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/
     log("judges: " + judges->training_summary() + "; saved to " + judges_path);
   }
 
-  if (auto taught = args.value("taught")) {
-    return run_taught_eval(args, *taught, *judges, stylizer.get(), data_dir, load_options, log,
-                           command_line(argv));
+  if (!flags.taught_style.empty()) {
+    return run_taught_eval(flags, *judges, *stylizer, data_dir, log, command_line(argv));
   }
 
   std::optional<MotionJudges> motion;
-  if (!args.has("train-motion-judges") && std::filesystem::exists(motion_path)) {
+  if (!flags.train_motion && std::filesystem::exists(motion_path)) {
     Result<MotionJudges> loaded = MotionJudges::load(motion_path);
     if (!loaded) {
       std::fprintf(stderr, "styleerd eval: %s\n", loaded.error().c_str());
@@ -345,8 +388,7 @@ int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/
   log("evaluating on " + std::to_string(test->size()) + " clips from " + data_dir);
 
   const TransferFn transfer = transfer_with(stylizer.get());
-  EvalOptions eval_options;
-  eval_options.neutral_style = args.value_or("neutral", eval_options.neutral_style);
+  EvalOptions eval_options = flags.eval_options;
   eval_options.log = log;
   eval_options.motion_judges = &*motion;
   auto report = evaluate(*judges, *test, transfer, eval_options);
@@ -356,14 +398,24 @@ int run_eval(const std::vector<std::string>& argv, const CliContext& /*context*/
   }
   std::ostringstream md;
   md << "Produced by `" << command_line(argv) << "`";
-  if (auto model = args.value("model")) {
-    md << " (model " << *model << ", foot lock " << (args.has("no-foot-lock") ? "off" : "on")
+  if (!flags.model_path.empty()) {
+    md << " (model " << flags.model_path << ", foot lock " << (flags.foot_lock ? "on" : "off")
        << ")";
   } else {
     md << " (no model: judges and floors only)";
   }
   md << ".\n\n" << format_markdown(*report);
-  return print_report(md.str(), args, log);
+  return print_report(md.str(), flags, log);
+}
+
+}  // namespace
+
+CommandRun eval_command(CLI::App& app) {
+  auto flags = std::make_shared<EvalFlags>();
+  declare_flags(app, *flags);
+  return [flags](const std::vector<std::string>& args, const CliContext&) {
+    return run_eval(*flags, args);
+  };
 }
 
 }  // namespace styleerd::cli

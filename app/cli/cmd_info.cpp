@@ -5,9 +5,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <optional>
+#include <memory>
 
-#include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/motion_options.h"
 #include "core/io/motion_file.h"
@@ -19,19 +18,24 @@ namespace styleerd::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: styleerd info FILE [--fps N] [--animation I] [--unit U] [--joints]\n"
-    "\n"
-    "Shows what a motion file (.bvh, .gltf, .glb) holds: joints, frames, frame rate,\n"
-    "duration, character height and, for glTF, every animation by name. For a Style-ERD\n"
-    "model file (any name; it starts with STYLEERD): its format version, styles (taught ones\n"
-    "too), contents, skeleton, frame rate, network sizes and how it was made.\n"
-    "\n"
-    "  --fps N        rate to sample glTF animations at (default 30)\n"
-    "  --animation I  which glTF animation to describe (default 0)\n"
-    "  --unit U       the BVH file's length unit: cm, m, mm, inch or a number of metres\n"
-    "                 per unit (default: guessed from the character's height)\n"
-    "  --joints       list every joint with its parent\n";
+struct InfoFlags {
+  std::string path;
+  ReadOptions read_options;
+  bool joints = false;
+};
+
+void declare_flags(CLI::App& app, InfoFlags& flags) {
+  app.footer(
+      "Shows what a motion file (.bvh, .gltf, .glb) holds: joints, frames, frame rate,\n"
+      "duration, character height and, for glTF, every animation by name. For a Style-ERD\n"
+      "model file (any name; it starts with STYLEERD): its format version, styles (taught ones\n"
+      "too), contents, skeleton, frame rate, network sizes and how it was made.");
+  app.add_option("FILE", flags.path, "the motion file or Style-ERD model file")->required();
+  add_fps_flag(app, flags.read_options.sample_fps,
+               "rate to sample glTF animations at (default 30)");
+  add_read_flags(app, flags.read_options);
+  app.add_flag("--joints", flags.joints, "list every joint with its parent");
+}
 
 // The vertical extent of the joints at one frame: the rest pose of some files (bandai2) lies
 // along X, so it says little about the character's size.
@@ -105,32 +109,12 @@ int print_model_info(const std::string& path, bool joints) {
   return 0;
 }
 
-}  // namespace
-
-int run_info(const std::vector<std::string>& argv, const CliContext& /*context*/) {
-  Args args(argv, {"fps", "animation", "unit"}, {"joints"});
-  if (args.has("help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  if (!args.ok() || args.positional().size() != 1) {
-    std::fprintf(stderr, "styleerd info: %s\n\n%s",
-                 args.ok() ? "expected exactly one FILE" : args.error().c_str(), kHelp);
-    return 2;
-  }
-  std::string error;
-  ReadOptions options;
+int run_info(InfoFlags& flags) {
   std::vector<std::string> warnings;
+  ReadOptions& options = flags.read_options;
   options.warnings = &warnings;
-  options.sample_fps = args.number_or("fps", 0.0, &error);
-  options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
-  apply_unit_option(args, &options, &error);
-  if (!error.empty()) {
-    std::fprintf(stderr, "styleerd info: %s\n", error.c_str());
-    return 2;
-  }
-  const std::string& path = args.positional()[0];
-  if (is_model_file(path)) return print_model_info(path, args.has("joints"));
+  const std::string& path = flags.path;
+  if (is_model_file(path)) return print_model_info(path, flags.joints);
   Result<MotionFileInfo> info = read_motion_info(path);
   if (!info) {
     std::fprintf(stderr, "styleerd info: %s\n", info.error().c_str());
@@ -159,7 +143,7 @@ int run_info(const std::vector<std::string>& argv, const CliContext& /*context*/
   for (size_t i = 0; i < info->animation_names.size(); ++i) {
     std::printf("  [%zu] %s\n", i, printable_text(info->animation_names[i]).c_str());
   }
-  if (args.has("joints")) {
+  if (flags.joints) {
     const Skeleton& s = clip->skeleton;
     for (int j = 0; j < s.num_joints(); ++j) {
       // Names come from the file: escaped, so none can drive the terminal.
@@ -168,6 +152,14 @@ int run_info(const std::vector<std::string>& argv, const CliContext& /*context*/
     }
   }
   return 0;
+}
+
+}  // namespace
+
+CommandRun info_command(CLI::App& app) {
+  auto flags = std::make_shared<InfoFlags>();
+  declare_flags(app, *flags);
+  return [flags](const std::vector<std::string>&, const CliContext&) { return run_info(*flags); };
 }
 
 }  // namespace styleerd::cli

@@ -1,9 +1,9 @@
 // styleerd map IN: how a motion file's skeleton maps onto the model skeleton.
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
-#include "app/cli/cli_args.h"
 #include "app/cli/commands.h"
 #include "app/cli/motion_options.h"
 #include "core/io/joint_map_file.h"
@@ -17,59 +17,44 @@ namespace styleerd::cli {
 
 namespace {
 
-constexpr const char* kHelp =
-    "usage: styleerd map IN [--save-map M.json] [--map M.json] [options]\n"
-    "\n"
-    "Shows how the skeleton of a motion file (BVH, glTF, GLB) maps onto the model skeleton:\n"
-    "for each model joint, the input joint that drives it and how it was chosen (by its\n"
-    "name, by the hierarchy and rest pose, from a map file, or synthesized from the rig's\n"
-    "geometry when the rig has no such joint; synthesized joints are never written back).\n"
-    "A skeleton that is not a humanoid biped is refused, with the reason.\n"
-    "\n"
-    "  --save-map M.json  write the mapping as a joint map file (for stylize --map)\n"
-    "  --map M.json       joint map {\"joints\": {\"<model joint>\": \"<input joint>\"}}\n"
-    "                     overriding the automatic matching\n"
-    "  --animation I      which glTF animation to read (default 0)\n"
-    "  --unit U           the BVH input's length unit: cm, m, mm, inch or metres per unit\n"
-    "  --model M          model file (default: $STYLEERD_MODEL or the built-in default)\n";
+struct MapFlags {
+  std::string in, map_path, save_map_path, model_path = default_model_path();
+  ReadOptions read_options;
+};
 
-}  // namespace
+void declare_flags(CLI::App& app, MapFlags& flags) {
+  app.footer(
+      "Shows how the skeleton of a motion file (BVH, glTF, GLB) maps onto the model skeleton:\n"
+      "for each model joint, the input joint that drives it and how it was chosen (by its\n"
+      "name, by the hierarchy and rest pose, from a map file, or synthesized from the rig's\n"
+      "geometry when the rig has no such joint; synthesized joints are never written back).\n"
+      "A skeleton that is not a humanoid biped is refused, with the reason.");
+  app.add_option("IN", flags.in, "the motion file")->required();
+  app.add_option("--save-map", flags.save_map_path,
+                 "write the mapping as a joint map file (for stylize --map)")
+      ->type_name("M.json");
+  add_map_flag(app, flags.map_path);
+  add_read_flags(app, flags.read_options);
+  add_model_flag(app, flags.model_path);
+}
 
-int run_map(const std::vector<std::string>& argv, const CliContext& /*context*/) {
-  Args args(argv, {"save-map", "map", "animation", "unit", "model"}, {});
-  if (args.has("help")) {
-    std::fputs(kHelp, stdout);
-    return 0;
-  }
-  if (!args.ok() || args.positional().size() != 1) {
-    std::fprintf(stderr, "styleerd map: %s\n\n%s",
-                 args.ok() ? "expected one input file" : args.error().c_str(), kHelp);
-    return 2;
-  }
-  std::string error;
-  ReadOptions options;
+int run_map(MapFlags& flags) {
+  ReadOptions& options = flags.read_options;
   std::vector<std::string> warnings;
   options.warnings = &warnings;
-  options.animation_index = static_cast<int>(args.number_or("animation", -1, &error));
-  apply_unit_option(args, &options, &error);
-  if (!error.empty()) {
-    std::fprintf(stderr, "styleerd map: %s\n", error.c_str());
-    return 2;
-  }
   auto fail = [](const std::string& message) {
     std::fprintf(stderr, "styleerd map: %s\n", message.c_str());
     return 1;
   };
   std::optional<JointMap> overrides;
-  if (std::optional<std::string> m = args.value("map")) {
-    Result<JointMap> loaded = read_joint_map(*m);
+  if (!flags.map_path.empty()) {
+    Result<JointMap> loaded = read_joint_map(flags.map_path);
     if (!loaded) return fail(loaded.error());
     overrides = std::move(loaded).value();
   }
-  const std::string model_path = args.value_or("model", default_model_path());
-  Result<ModelFile> model = read_model_file(model_path);
+  Result<ModelFile> model = read_model_file(flags.model_path);
   if (!model) return fail(model.error());
-  const std::string& in = args.positional()[0];
+  const std::string& in = flags.in;
   Result<Clip> clip = read_motion(in, options);
   if (!clip) return fail(clip.error());
   print_read_warnings(warnings, "map");
@@ -95,11 +80,19 @@ int run_map(const std::vector<std::string>& argv, const CliContext& /*context*/)
   if (retargeter->source_up_rotation() != glm::quat(1, 0, 0, 0)) {
     std::printf("the input stands along Z: it is turned to stand along Y on the model\n");
   }
-  if (std::optional<std::string> save = args.value("save-map")) {
-    if (Status s = write_joint_map(match->map, *save); !s) return fail(s.error());
-    std::printf("joint map written to %s\n", save->c_str());
+  if (const std::string& save = flags.save_map_path; !save.empty()) {
+    if (Status s = write_joint_map(match->map, save); !s) return fail(s.error());
+    std::printf("joint map written to %s\n", save.c_str());
   }
   return 0;
+}
+
+}  // namespace
+
+CommandRun map_command(CLI::App& app) {
+  auto flags = std::make_shared<MapFlags>();
+  declare_flags(app, *flags);
+  return [flags](const std::vector<std::string>&, const CliContext&) { return run_map(*flags); };
 }
 
 }  // namespace styleerd::cli

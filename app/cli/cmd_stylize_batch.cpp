@@ -1,7 +1,6 @@
 // styleerd stylize DIR_OR_FILES... -o OUT_DIR --style S: many takes at once, one thread per
 // core, every thread a Stylizer and a StylizePipeline on one shared StylizerModel.
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -60,30 +59,15 @@ Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& 
 
 }  // namespace
 
-int run_stylize_batch(const Args& args, StylizeFlags flags, const CliContext& context) {
-  if (args.has("save-map")) {
+int run_stylize_batch(StylizeFlags flags, const CliContext& context) {
+  if (!flags.save_map_path.empty()) {
     return stylize_usage_error("--save-map writes the map of one input; give one input file");
   }
-  std::string ext;
-  if (std::optional<std::string> e = args.value("ext")) {
-    Result<std::string> parsed = parse_motion_extension(*e);
-    if (!parsed) return stylize_usage_error("--ext: " + parsed.error());
-    ext = *parsed;
-  }
-  int threads = default_batch_threads();
-  if (args.has("jobs")) {
-    std::string error;
-    const double jobs = args.number_or("jobs", 0, &error);
-    if (!error.empty()) return stylize_usage_error(error);
-    if (!(jobs >= 1 && jobs <= 1024 && std::floor(jobs) == jobs)) {
-      return stylize_usage_error("--jobs: '" + *args.value("jobs") +
-                                 "' is not a thread count (a whole number from 1 to 1024)");
-    }
-    threads = static_cast<int>(jobs);
-  }
-  const std::string out_dir = *args.value("output");
-  Result<std::vector<BatchSource>> sources =
-      expand_batch_inputs(args.positional(), args.has("recursive"));
+  // --ext and --jobs were checked when parsing.
+  const std::string ext = flags.ext.empty() ? "" : *parse_motion_extension(flags.ext);
+  const int threads = flags.jobs > 0 ? flags.jobs : default_batch_threads();
+  const std::string& out_dir = flags.output;
+  Result<std::vector<BatchSource>> sources = expand_batch_inputs(flags.inputs, flags.recursive);
   if (!sources) {
     std::fprintf(stderr, "styleerd stylize: %s\n", sources.error().c_str());
     return 1;
@@ -102,7 +86,7 @@ int run_stylize_batch(const Args& args, StylizeFlags flags, const CliContext& co
   {
     // The names the flags give are checked once, before any thread starts.
     Stylizer probe(*model);
-    if (int code = parse_model_flags(args, probe, flags); code != 0) return code;
+    if (int code = parse_model_flags(probe, flags); code != 0) return code;
   }
   std::error_code ec;
   if (!fs::is_directory(out_dir, ec) && !fs::create_directories(out_dir, ec)) {

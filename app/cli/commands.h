@@ -1,5 +1,7 @@
-// The `styleerd` subcommands. Each takes the arguments after its name and returns the exit
-// code (0 success, 1 failure, 2 bad usage). Listed once, in main.cpp's kCommands.
+// The `styleerd` subcommands, listed once in main.cpp's kCommands. Each declares its flags on
+// its own CLI::App (every flag once, with its help, default and range: CLI11 generates the
+// help and refuses bad values, exit code 2) and returns what runs it once they are parsed; the
+// run returns the exit code (0 success, 1 failure, 2 bad usage found after parsing).
 //
 // Two binaries are built from them (docs/ARCHITECTURE.md): `styleerd`, the runtime, without
 // LibTorch (info, convert, map, stylize, bench), and `styleerd-train`, the offline tools with
@@ -8,6 +10,8 @@
 // it, so users type one command name.
 #pragma once
 
+#include <CLI/CLI.hpp>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,13 +28,17 @@ struct CliContext {
   Result<std::unique_ptr<GeneratorBackend>> (*torch_generator)(const StylizerModel&) = nullptr;
 };
 
-int run_info(const std::vector<std::string>& args, const CliContext& context);
-int run_convert(const std::vector<std::string>& args, const CliContext& context);
-int run_stylize(const std::vector<std::string>& args, const CliContext& context);
-int run_map(const std::vector<std::string>& args, const CliContext& context);
-int run_bench(const std::vector<std::string>& args, const CliContext& context);
-int run_eval(const std::vector<std::string>& args, const CliContext& context);
-int run_train(const std::vector<std::string>& args, const CliContext& context);
-int run_teach(const std::vector<std::string>& args, const CliContext& context);
+// What runs a command after its flags are parsed; `args` are the words after the command's
+// name, as typed (recorded in a trained model's notes).
+using CommandRun = std::function<int(const std::vector<std::string>& args, const CliContext&)>;
+
+CommandRun info_command(CLI::App& app);
+CommandRun convert_command(CLI::App& app);
+CommandRun stylize_command(CLI::App& app);
+CommandRun map_command(CLI::App& app);
+CommandRun bench_command(CLI::App& app);
+CommandRun eval_command(CLI::App& app);
+CommandRun train_command(CLI::App& app);
+CommandRun teach_command(CLI::App& app);
 
 }  // namespace styleerd::cli

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/cli/commands.h"
+#include "app/flags/flags.h"
 
 #ifdef STYLEERD_TRAIN_BINARY
 #include "core/model/torch_generator.h"
@@ -27,33 +28,27 @@ using styleerd::cli::CliContext;
 
 struct Command {
   const char* name;
-  // null: an offline command, run by styleerd-train
-  int (*run)(const std::vector<std::string>&, const CliContext&);
+  // Declares the command's flags; null: an offline command, run by styleerd-train.
+  styleerd::cli::CommandRun (*declare)(CLI::App&);
   const char* summary;
 };
 
 // Every subcommand, once.
 constexpr Command kCommands[] = {
-    {"info", styleerd::cli::run_info, "show what a motion file holds"},
-    {"convert", styleerd::cli::run_convert, "convert between BVH, glTF and GLB"},
-    {"stylize", styleerd::cli::run_stylize, "stylize a motion file with a Style-ERD model"},
-    {"map", styleerd::cli::run_map, "show how a file's skeleton maps onto the model's"},
-    {"bench", styleerd::cli::run_bench, "measure the stylizer's speed on this machine"},
-    {"eval", OFFLINE(styleerd::cli::run_eval),
+    {"info", styleerd::cli::info_command, "show what a motion file holds"},
+    {"convert", styleerd::cli::convert_command, "convert between BVH, glTF and GLB"},
+    {"stylize", styleerd::cli::stylize_command, "stylize a motion file with a Style-ERD model"},
+    {"map", styleerd::cli::map_command, "show how a file's skeleton maps onto the model's"},
+    {"bench", styleerd::cli::bench_command, "measure the stylizer's speed on this machine"},
+    {"eval", OFFLINE(styleerd::cli::eval_command),
      "evaluate a Style-ERD model (FMD, style/content accuracy)"},
-    {"train", OFFLINE(styleerd::cli::run_train),
+    {"train", OFFLINE(styleerd::cli::train_command),
      "train a Style-ERD model on a folder of BVH files"},
-    {"teach", OFFLINE(styleerd::cli::run_teach),
+    {"teach", OFFLINE(styleerd::cli::teach_command),
      "add a style to a copy of a model, taught from a few clips"},
 };
 
 constexpr const char* kOfflineTools = "styleerd-train";
-
-void print_usage(std::FILE* out) {
-  std::fprintf(out, "usage: styleerd COMMAND [options]\n\ncommands:\n");
-  for (const Command& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
-  std::fprintf(out, "\n'styleerd COMMAND --help' describes a command.\n");
-}
 
 #ifdef STYLEERD_TRAIN_BINARY
 // The LibTorch generator on one thread, as the stylizer runs.
@@ -96,32 +91,37 @@ int run_offline_tools(int argc, char** argv, const std::string& why) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    print_usage(stderr);
-    return 2;
+  CLI::App app{"Stylizes motion capture with the Style-ERD model, without a window.", "styleerd"};
+  styleerd::flags::use_house_style(app);
+  app.require_subcommand(1);
+  app.footer("'styleerd COMMAND --help' describes a command.");
+  const Command* chosen = nullptr;
+  styleerd::cli::CommandRun run;
+  for (const Command& c : kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.summary)->group("commands");
+    styleerd::flags::use_house_style(*sub);
+    if (argc > 1 && argv[1] == std::string(c.name)) {
+      chosen = &c;
+      if (c.declare != nullptr) run = c.declare(*sub);
+    }
   }
-  const std::string name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") {
-    print_usage(stdout);
-    return 0;
+  if (chosen != nullptr && chosen->declare == nullptr) {
+    return run_offline_tools(argc, argv, "'styleerd " + std::string(chosen->name) + "'");
+  }
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (chosen == nullptr && !args.empty() && !args[0].starts_with("-")) {
+    std::fprintf(stderr, "styleerd: unknown command '%s'\n%s", args[0].c_str(), app.help().c_str());
+    return 2;
   }
   CliContext context;
 #ifdef STYLEERD_TRAIN_BINARY
   context.torch_generator = torch_generator;
-#endif
-  const std::vector<std::string> args(argv + 2, argv + argc);
-  for (const Command& c : kCommands) {
-    if (name != c.name) continue;
-    if (c.run == nullptr) return run_offline_tools(argc, argv, "'styleerd " + name + "'");
-    if (context.torch_generator == nullptr) {
-      for (const std::string& a : args) {
-        if (a == "--") break;
-        if (a == "--torch") return run_offline_tools(argc, argv, "--torch");
-      }
-    }
-    return c.run(args, context);
+#else
+  for (const std::string& a : args) {
+    if (a == "--") break;
+    if (a == "--torch") return run_offline_tools(argc, argv, "--torch");
   }
-  std::fprintf(stderr, "styleerd: unknown command '%s'\n\n", name.c_str());
-  print_usage(stderr);
-  return 2;
+#endif
+  if (const int code = styleerd::flags::parse(app, args); code >= 0) return code;
+  return run(std::vector<std::string>(args.begin() + 1, args.end()), context);
 }

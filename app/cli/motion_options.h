@@ -1,28 +1,52 @@
-// Options shared by the subcommands that read motion files.
+// Flags shared by several subcommands, and what the commands that read motion files share.
 #pragma once
 
 #include <cstdio>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "app/cli/cli_args.h"
+#include "app/flags/flags.h"
 #include "core/io/length_unit.h"
 #include "core/io/motion_file.h"
 
 namespace styleerd::cli {
 
-// Applies `--unit U` (cm, m, mm, inch or metres per unit) to options. On a bad unit sets
-// *error, unless an earlier error is already there.
-inline void apply_unit_option(const Args& args, ReadOptions* options, std::string* error) {
-  std::optional<std::string> unit = args.value("unit");
-  if (!unit || !error->empty()) return;
-  Result<float> metres = parse_length_unit(*unit);
-  if (metres) {
-    options->metres_per_unit = *metres;
-  } else {
-    *error = "--unit: " + metres.error();
-  }
+// --animation I and --unit U, the flags of every command that reads motion files.
+inline void add_read_flags(CLI::App& app, ReadOptions& options) {
+  app.add_option("--animation", options.animation_index, "which glTF animation to read (default 0)")
+      ->type_name("I")
+      ->check(flags::whole_number_in({0, 1e6}));
+  app.add_option_function<std::string>(
+         "--unit",
+         [&options](const std::string& unit) {
+           options.metres_per_unit = *parse_length_unit(unit);
+         },
+         "the BVH file's length unit: cm, m, mm, inch or a number of metres per unit\n"
+         "(default: guessed from the character's height)")
+      ->type_name("U")
+      ->check(flags::checked_by([](const std::string& unit) {
+        Result<float> metres = parse_length_unit(unit);
+        return metres ? std::string() : metres.error();
+      }));
+}
+
+// --fps N: a frame rate; `help` says what it is the rate of.
+inline void add_fps_flag(CLI::App& app, double& fps, const std::string& help) {
+  app.add_option("--fps", fps, help)->type_name("N")->check(flags::number_in({0, 1000, true}));
+}
+
+// --model M: the model file; `path` keeps its default when the flag is absent.
+inline void add_model_flag(CLI::App& app, std::string& path) {
+  app.add_option("--model", path, "model file (default: $STYLEERD_MODEL or the built-in default)")
+      ->type_name("M");
+}
+
+// --map M.json: a joint map overriding the automatic matching ("" when absent).
+inline void add_map_flag(CLI::App& app, std::string& path) {
+  app.add_option("--map", path,
+                 "joint map {\"joints\": {\"<model joint>\": \"<input joint>\"}}\n"
+                 "overriding the automatic matching")
+      ->type_name("M.json");
 }
 
 // Says on stderr what the reader forgave in the file (ReadOptions::warnings).

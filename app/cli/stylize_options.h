@@ -1,5 +1,6 @@
 // The flags of `styleerd stylize`, shared by its one-file form (cmd_stylize.cpp) and its batch
-// form (cmd_stylize_batch.cpp): parsed once, the style names checked against the model.
+// form (cmd_stylize_batch.cpp): declared and parsed once, the style names checked against the
+// model.
 #pragma once
 
 #include <cstdio>
@@ -7,7 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "app/cli/cli_args.h"
+#include <CLI/CLI.hpp>
+
 #include "app/cli/commands.h"
 #include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
@@ -16,34 +18,40 @@
 
 namespace styleerd::cli {
 
-extern const char* const kStylizeHelp;
-
-// What the flags ask for, beside the input and output names.
+// What the flags ask for (declared once, in declare_stylize_flags); the fields after the
+// flags' are filled by parse_model_flags.
 struct StylizeFlags {
-  std::string model_path;
+  std::vector<std::string> inputs;
+  std::string output;
+  std::string model_path = default_model_path();
   std::string style_name;
   double alpha = 1.0;
+  std::string mix;         // "S2:W" ("" when absent), checked against the model later
+  std::string curve_path;  // --alpha-curve
+  std::string map_path, save_map_path;
+  std::string input_style, content;
   ReadOptions read_options;  // --animation, --unit (warnings: set per file)
-  StyleCurve curve;          // after parse_model_flags
-  LabelRequest labels;       // --input-style, --content (file_name: set per file)
-  std::optional<JointMap> map;
   bool online = false, foot_lock = true, canonical_rest = false, torch = false;
+  // Batch form only.
+  std::string ext;  // normalized by parse_motion_extension ("" when absent)
+  int jobs = 0;     // 0: every hardware thread
+  bool recursive = false;
+
+  StyleCurve curve;     // after parse_model_flags
+  LabelRequest labels;  // --input-style, --content (file_name: set per file)
+  std::optional<JointMap> map;
 };
 
-// The flag set of `stylize` (-o is --output).
-Args stylize_args(const std::vector<std::string>& argv);
+// Declares every flag of `stylize` on `app`, bound to `flags`.
+void declare_stylize_flags(CLI::App& app, StylizeFlags& flags);
 
 // Prints "styleerd stylize: MESSAGE" and the help to stderr; returns 2.
 int stylize_usage_error(const std::string& message);
 
-// The flags that need no model (--style present, --alpha, --animation, --unit); "" or the
-// usage error.
-std::string parse_plain_flags(const Args& args, StylizeFlags& flags);
-
 // The flags checked against the model (--style, --mix, --input-style, --content) and the files
 // they name (--alpha-curve, --map). Returns 0, else the exit code after saying why (2 for a
 // bad name, 1 for a file that cannot be read).
-int parse_model_flags(const Args& args, const Stylizer& stylizer, StylizeFlags& flags);
+int parse_model_flags(const Stylizer& stylizer, StylizeFlags& flags);
 
 // The label detector stored beside the model (motion_judges.txt); none when it is absent, a
 // warning when it cannot be read.
@@ -54,10 +62,10 @@ std::string use_torch_if_asked(const StylizeFlags& flags, const CliContext& cont
                                Stylizer& stylizer);
 
 // The batch form: several inputs, folders, or -o an existing folder (cmd_stylize_batch.cpp).
-int run_stylize_batch(const Args& args, StylizeFlags flags, const CliContext& context);
+int run_stylize_batch(StylizeFlags flags, const CliContext& context);
 
 // True when the command line asks for the batch form: more than one input, an input that is a
 // folder, or -o naming an existing folder or ending in '/'.
-bool is_batch_request(const Args& args);
+bool is_batch_request(const StylizeFlags& flags);
 
 }  // namespace styleerd::cli

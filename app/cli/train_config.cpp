@@ -21,18 +21,20 @@ bool is_path_key(const std::string& key) {
 
 // Appends the command-line words for one flag, or says what is wrong with it.
 std::string append_flag(const std::string& key, const json& value, const fs::path& folder,
-                        const std::set<std::string>& value_flags,
-                        const std::set<std::string>& bool_flags, std::vector<std::string>* args) {
+                        const CLI::App& train_flags, std::vector<std::string>* args) {
   std::string shown = "\"";  // appended piece by piece: GCC 12 warns (-Wrestrict) on a + b + c
   shown += printable_text(key);
   shown += '"';
   if (key == "config" || key == "help") return shown + " cannot be set in a config";
-  if (bool_flags.count(key) != 0) {
+  const CLI::Option* flag = train_flags.get_option_no_throw("--" + key);
+  if (flag == nullptr || flag->get_positional()) {
+    return "unknown key " + shown + " (not a flag of train)";
+  }
+  if (flag->get_expected_max() == 0) {
     if (!value.is_boolean()) return shown + " is a switch: true or false";
     if (value.get<bool>()) args->push_back("--" + key);
     return "";
   }
-  if (value_flags.count(key) == 0) return "unknown key " + shown + " (not a flag of train)";
   std::string text;
   if (value.is_number()) {
     text = value.dump();
@@ -51,9 +53,7 @@ std::string append_flag(const std::string& key, const json& value, const fs::pat
 
 }  // namespace
 
-Result<TrainConfig> read_train_config(const std::string& path,
-                                      const std::set<std::string>& value_flags,
-                                      const std::set<std::string>& bool_flags) {
+Result<TrainConfig> read_train_config(const std::string& path, const CLI::App& train_flags) {
   Result<std::string> bytes = read_file_bytes(path);
   if (!bytes) return Error{bytes.error()};
   if (std::string problem = json_nesting_problem(*bytes); !problem.empty()) {
@@ -74,8 +74,7 @@ Result<TrainConfig> read_train_config(const std::string& path,
     if (key == "epochs" && doc.contains("stages")) {
       return Error{path + ": \"epochs\" and \"stages\" together: each stage has its until_epoch"};
     }
-    const std::string problem =
-        append_flag(key, value, folder, value_flags, bool_flags, &config.args);
+    const std::string problem = append_flag(key, value, folder, train_flags, &config.args);
     if (!problem.empty()) return Error{path + ": " + problem};
   }
   if (doc.contains("stages")) {
@@ -104,8 +103,7 @@ Result<TrainConfig> read_train_config(const std::string& path,
             key == "resume") {
           return Error{where + ": \"" + key + "\" belongs to the whole config, not a stage"};
         }
-        const std::string problem =
-            append_flag(key, value, folder, value_flags, bool_flags, &parsed.args);
+        const std::string problem = append_flag(key, value, folder, train_flags, &parsed.args);
         if (!problem.empty()) return Error{where + ": " + problem};
       }
       previous = parsed.until_epoch;

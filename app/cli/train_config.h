@@ -19,7 +19,7 @@
 // the command line override the file's, in every stage.
 #pragma once
 
-#include <set>
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -37,10 +37,9 @@ struct TrainConfig {
   std::vector<TrainStage> stages;  // empty: one run with the top-level flags
 };
 
-// Reads FILE; value_flags and bool_flags are the flags `styleerd train` accepts. Errors name the
-// file and the key.
-Result<TrainConfig> read_train_config(const std::string& path,
-                                      const std::set<std::string>& value_flags,
-                                      const std::set<std::string>& bool_flags);
+// Reads FILE; `train_flags` is the app on which `styleerd train` declares its flags: a key is
+// one of them, a switch when the flag takes no value. Errors name the file and the key. The
+// values are checked when the words are parsed by the same declarations.
+Result<TrainConfig> read_train_config(const std::string& path, const CLI::App& train_flags);
 
 }  // namespace styleerd::cli

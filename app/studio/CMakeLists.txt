@@ -43,7 +43,7 @@ add_executable(styleerd-studio
   panels/mapping_panel.cpp
 )
 target_link_libraries(styleerd-studio PRIVATE
-  styleerd_studio_core styleerd_render imgui_backends styleerd_warnings
+  styleerd_studio_core styleerd_render imgui_backends styleerd_flags styleerd_warnings
   nlohmann_json::nlohmann_json)
 # Only editor.cpp sees the checkout's path (ccache hits across checkouts for the rest).
 set_source_files_properties(editor.cpp PROPERTIES

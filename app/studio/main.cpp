@@ -5,7 +5,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
@@ -16,23 +15,32 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include "app/flags/flags.h"
 #include "app/studio/editor.h"
 #include "app/studio/panels/panels.h"
 #include "render/gl.h"
 
 namespace {
 
-void print_usage() {
-  std::printf(
-      "usage: styleerd-studio [--script FILE] [--model FILE] [--status FILE] [--max-fps N]\n"
-      "                       [FILE...]\n"
-      "  FILE            motion files to open (.bvh, .gltf, .glb); none: the demo walk\n"
-      "  --script FILE   drive the editor with a script (see app/studio/script.h), then quit\n"
-      "  --model FILE    the model to load instead of $STYLEERD_MODEL or\n"
-      "                  assets/models/styleerd_default.model\n"
-      "  --status FILE   write a JSON status (layout, model, counts) when quitting\n"
-      "  --max-fps N     render at most N frames a second (1 to 1000; for long scripted\n"
-      "                  runs, which otherwise render as fast as they can)\n");
+// The editor's flags, once each: CLI11 generates --help and refuses a bad value (exit 2).
+void declare_flags(CLI::App& app, styleerd::studio::EditorOptions& options, double& max_fps) {
+  app.add_option("FILE", options.files,
+                 "motion files to open (.bvh, .gltf, .glb); none: the demo walk");
+  app.add_option("--script", options.script_path,
+                 "drive the editor with a script (see app/studio/script.h), then quit")
+      ->type_name("FILE");
+  app.add_option("--model", options.model_path,
+                 "the model to load instead of $STYLEERD_MODEL or\n"
+                 "assets/models/styleerd_default.model")
+      ->type_name("FILE");
+  app.add_option("--status", options.status_path,
+                 "write a JSON status (layout, model, counts) when quitting")
+      ->type_name("FILE");
+  app.add_option("--max-fps", max_fps,
+                 "render at most N frames a second (for long scripted runs, which\n"
+                 "otherwise render as fast as they can)")
+      ->type_name("N")
+      ->check(styleerd::flags::number_in({1, 1000}));
 }
 
 void on_drop(GLFWwindow* window, int count, const char** paths) {
@@ -54,40 +62,12 @@ int main(int argc, char** argv) {
   styleerd::studio::EditorOptions options;
   options.executable_path = argv[0];
   double max_fps = 0.0;  // 0: no cap
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const char* flag) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "styleerd-studio: %s needs a value\n", flag);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      print_usage();
-      return 0;
-    } else if (arg == "--script") {
-      options.script_path = value("--script");
-    } else if (arg == "--model") {
-      options.model_path = value("--model");
-    } else if (arg == "--status") {
-      options.status_path = value("--status");
-    } else if (arg == "--max-fps") {
-      const std::string text = value("--max-fps");
-      char* end = nullptr;
-      max_fps = std::strtod(text.c_str(), &end);
-      if (end == text.c_str() || *end != '\0' || !(max_fps >= 1.0 && max_fps <= 1000.0)) {
-        std::fprintf(stderr, "styleerd-studio: --max-fps: '%s' is not a number from 1 to 1000\n",
-                     text.c_str());
-        return 2;
-      }
-    } else if (arg.starts_with("--")) {
-      std::fprintf(stderr, "styleerd-studio: unknown option %s\n", arg.c_str());
-      print_usage();
-      return 2;
-    } else {
-      options.files.push_back(arg);
-    }
+  CLI::App app{"The StyleERD Studio animation editor.", "styleerd-studio"};
+  styleerd::flags::use_house_style(app);
+  declare_flags(app, options, max_fps);
+  if (const int code = styleerd::flags::parse(app, std::vector<std::string>(argv + 1, argv + argc));
+      code >= 0) {
+    return code;
   }
 
   std::signal(SIGINT, on_stop_signal);

@@ -121,13 +121,18 @@ Status check_options(const TeachOptions& o) {
     }
   }
   if (o.steps < 1) return Error{"teach: steps must be at least 1"};
-  if (o.batch_size < 2) return Error{"teach: the batch size must be at least 2"};
+  if (o.batch_size < kMinTeachBatchSize) {
+    return Error{"teach: the batch size must be at least " + std::to_string(kMinTeachBatchSize)};
+  }
   if (o.eval_every < 1 || o.eval_windows < 2) {
     return Error{"teach: eval_every must be at least 1 and eval_windows at least 2"};
   }
   if (o.clip_stride_frames < 1) return Error{"teach: the clip stride must be at least 1"};
   for (double w : {o.w_rec, o.w_adv, o.w_per, o.w_content, o.w_gp, o.w_mismatch}) {
-    if (!(w >= 0.0 && w <= 1000.0)) return Error{"teach: loss weights must be in [0, 1000]"};
+    if (!(w >= 0.0 && w <= kMaxTeachLossWeight)) {
+      return Error{"teach: loss weights must be in [0, " +
+                   std::to_string(static_cast<int>(kMaxTeachLossWeight)) + "]"};
+    }
   }
   if (!(o.lr_generator > 0.0 && o.lr_discriminator > 0.0)) {
     return Error{"teach: learning rates must be positive"};

@@ -67,6 +67,10 @@ namespace styleerd {
 // match the metadata.
 Result<ModelFile> add_style(const ModelFile& file, const std::string& name, int copy_from);
 
+// Bounds teach_style holds TeachOptions to (`styleerd teach` declares its flags with them).
+inline constexpr int kMinTeachBatchSize = 2;
+inline constexpr double kMaxTeachLossWeight = 1000.0;
+
 struct TeachOptions {
   std::string model_path;                // the trained model
   std::string checkpoint_dir;            // "" : beside the model (see the header comment)

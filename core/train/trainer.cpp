@@ -259,28 +259,29 @@ Result<int> checkpoint_generator_epochs(const std::string& checkpoint_dir) {
 Result<TrainSummary> train_model(const TrainOptions& options, const Dataset* preloaded) {
   const Clock::time_point run_start = Clock::now();
   if (options.out_path.empty()) return Error{"train: no output model path"};
-  if (options.batch_size < 2) return Error{"train: the batch size must be at least 2"};
+  if (options.batch_size < kMinBatchSize) {
+    return Error{"train: the batch size must be at least " + std::to_string(kMinBatchSize)};
+  }
   if (!(options.ema_decay >= 0.0 && options.ema_decay < 1.0)) {
     return Error{"train: the EMA decay must be in [0, 1)"};
   }
-  if (!(options.w_mismatch >= 0.0 && options.w_mismatch <= 100.0) ||
-      !(options.w_mismatch_content >= 0.0 && options.w_mismatch_content <= 100.0)) {
+  auto weight_ok = [](double w) { return w >= 0.0 && w <= kMaxLossWeight; };
+  if (!weight_ok(options.w_mismatch) || !weight_ok(options.w_mismatch_content)) {
     return Error{"train: the mismatched-pair weights must be in [0, 100]"};
   }
-  if (!(options.w_content >= 0.0 && options.w_content <= 100.0) ||
-      !(options.w_content_pose >= 0.0 && options.w_content_pose <= 100.0)) {
+  if (!weight_ok(options.w_content) || !weight_ok(options.w_content_pose)) {
     return Error{"train: the content-classification weight must be in [0, 100]"};
   }
-  if (!(options.w_style >= 0.0 && options.w_style <= 100.0)) {
+  if (!weight_ok(options.w_style)) {
     return Error{"train: the style-classification weight must be in [0, 100]"};
   }
-  if (!(options.w_accel >= 0.0 && options.w_accel <= 100.0)) {
+  if (!weight_ok(options.w_accel)) {
     return Error{"train: the acceleration weight must be in [0, 100]"};
   }
   if (!(options.accel_quantile > 0.5 && options.accel_quantile <= 1.0)) {
     return Error{"train: the acceleration quantile must be in (0.5, 1]"};
   }
-  if (!(options.w_jerk >= 0.0 && options.w_jerk <= 100.0)) {
+  if (!weight_ok(options.w_jerk)) {
     return Error{"train: the jerk weight must be in [0, 100]"};
   }
   if (!(options.jerk_quantile > 0.5 && options.jerk_quantile <= 1.0)) {

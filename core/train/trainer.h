@@ -44,6 +44,10 @@
 
 namespace styleerd {
 
+// Bounds train_model checks, and `styleerd train` declares on its flags.
+inline constexpr int kMinBatchSize = 2;          // windows per batch
+inline constexpr double kMaxLossWeight = 100.0;  // every optional loss weight is in [0, this]
+
 struct TrainOptions {
   std::string data_dir;  // folder of BVH files
   std::string out_path;  // the model file

@@ -9,6 +9,7 @@ styleerd_add_test(app_cli_tests
     cli/cmd_map_tests.cpp
     cli/cmd_train_tests.cpp
     cli/cmd_teach_tests.cpp
+    cli/cmd_eval_tests.cpp
   LIBS styleerd_core styleerd_model)
 target_compile_definitions(app_cli_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")
 add_dependencies(app_cli_tests styleerd styleerd-train)
@@ -26,3 +27,6 @@ add_test(NAME runtime_binaries_have_no_libtorch
 if(STYLEERD_BUILD_STUDIO)
   add_subdirectory(studio)
 endif()
+
+# app_flags_tests: the CLI11 checks and help layout shared by the CLI and the editor.
+styleerd_add_test(app_flags_tests SOURCES flags/flags_tests.cpp LIBS styleerd_flags)

@@ -45,7 +45,7 @@ TEST_CASE("styleerd stylize batch: flags that belong to one form are refused in 
   run = run_styleerd(
       {"stylize", a, b, "-o", (dir / "out").string(), "--style", "elderly", "--jobs", "0"});
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.output, Catch::Contains("--jobs") && Catch::Contains("'0'"));
+  CHECK_THAT(run.output, Catch::Contains("--jobs: 0 not in [1, 1024]"));
   run = run_styleerd(
       {"stylize", a, b, "-o", (dir / "out").string(), "--style", "elderly", "--ext", "fbx"});
   CHECK(run.exit_code == 2);

@@ -40,19 +40,35 @@ TEST_CASE("styleerd stylize: usage errors exit 2 and say what is wrong") {
 
   run = run_styleerd({"stylize", "in.bvh", "--style", "elderly"});
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.output, Catch::Contains("-o OUT"));
+  CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --output is required"));
 
   run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh"});
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.output, Catch::Contains("--style"));
+  CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --style is required"));
+
+  run = run_styleerd({"stylize", "-o", "out.bvh", "--style", "x"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("styleerd stylize: IN is required"));
 
   run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--bogus"});
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.output, Catch::Contains("bogus"));
+  CHECK_THAT(run.output, Catch::Contains("The following argument was not expected: --bogus"));
 
   run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--alpha", "much"});
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.output, Catch::Contains("alpha"));
+  CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --alpha: 'much' is not a number"));
+
+  run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--mix", "a:2"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("--mix: the weight 2 is not in [0, 1]"));
+
+  run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--mix", "a:x"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("--mix: 'x' is not a number"));
+
+  run = run_styleerd({"stylize", "in.bvh", "-o"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --output needs a value"));
 }
 
 TEST_CASE("styleerd stylize and bench: a missing model file is named") {
@@ -67,6 +83,10 @@ TEST_CASE("styleerd stylize and bench: a missing model file is named") {
 
   run = run_styleerd({"bench", "--repeats", "0"});
   CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("--repeats: 0 not in [1, 1000]"));
+  run = run_styleerd({"bench", "extra"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("not expected: extra"));
   run = run_styleerd({"bench", "--help"});
   CHECK(run.exit_code == 0);
   CHECK_THAT(run.output, Catch::Contains("slider"));

@@ -69,29 +69,53 @@ std::vector<std::string> teach_args(const Tiny& t, const fs::path& out) {
 
 }  // namespace
 
-TEST_CASE("styleerd teach: usage errors exit 2 and name the problem", "[cli]") {
-  const auto no_name = run_styleerd({"teach", "a.bvh", "-o", "x.model"});
-  CHECK(no_name.exit_code == 2);
-  CHECK_THAT(no_name.output, Catch::Contains("--name is required"));
-  const auto no_out = run_styleerd({"teach", "--name", "x", "a.bvh"});
-  CHECK(no_out.exit_code == 2);
-  CHECK_THAT(no_out.output, Catch::Contains("-o (--output) is required"));
-  const auto no_clips = run_styleerd({"teach", "--name", "x", "-o", "x.model"});
-  CHECK(no_clips.exit_code == 2);
-  CHECK_THAT(no_clips.output, Catch::Contains("no clips"));
-  const auto unknown = run_styleerd({"teach", "--name", "x", "a.bvh", "-o", "x.model", "--stepz"});
-  CHECK(unknown.exit_code == 2);
-  CHECK_THAT(unknown.output, Catch::Contains("stepz"));
-  const auto steps =
-      run_styleerd({"teach", "--name", "x", "a.bvh", "-o", "x.model", "--steps", "0"});
-  CHECK(steps.exit_code == 2);
-  CHECK_THAT(steps.output, Catch::Contains("--steps"));
+TEST_CASE("styleerd teach: usage errors exit 2 and name the flag and the value", "[cli]") {
+  auto refused = [](const std::vector<std::string>& args, const std::string& message) {
+    const auto run = run_styleerd(args);
+    INFO(run.output);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.output, Catch::Contains(message));
+    // The usage line and where the flags are described follow every refusal.
+    CHECK_THAT(run.output, Catch::Contains("usage: styleerd teach [options] CLIP...") &&
+                               Catch::Contains("'styleerd teach --help' describes every flag."));
+  };
+  const std::vector<std::string> ok = {"teach", "--name", "x", "a.bvh", "-o", "x.model"};
+  auto with = [&ok](std::vector<std::string> extra) {
+    std::vector<std::string> args = ok;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  refused({"teach", "a.bvh", "-o", "x.model"}, "styleerd teach: --name is required");
+  refused({"teach", "--name", "x", "a.bvh"}, "styleerd teach: --output is required");
+  refused({"teach", "--name", "x", "-o", "x.model"}, "styleerd teach: CLIP is required");
+  refused(with({"--stepz"}), "styleerd teach: The following argument was not expected: --stepz");
+  refused(with({"--steps"}), "styleerd teach: --steps needs a value");
+  refused({"teach", "--name", "x", "a.bvh", "-o"}, "styleerd teach: --output needs a value");
+  refused(with({"--steps", "0"}), "styleerd teach: --steps: 0 not in [1, 1000000]");
+  refused(with({"--steps", "many"}), "--steps: 'many' is not a whole number");
+  refused(with({"--steps", "2.5"}), "--steps: '2.5' is not a whole number");
+  refused(with({"--batch", "1"}), "--batch: 1 not in [2, 1000000]");
+  refused(with({"--neutral-takes", "0"}), "--neutral-takes: 0 not in [1, 1000000]");
+  refused(with({"--threads", "0"}), "--threads: 0 not in [1, 1024]");
+  refused(with({"--time-limit-min", "-1"}), "--time-limit-min: -1 not in [0, 1000000]");
+  refused(with({"--lr-g", "1"}), "--lr-g: 1 not in (0, 1)");
+  refused(with({"--lr-d", "0"}), "--lr-d: 0 not in (0, 1)");
+  refused(with({"--lr-d", "fast"}), "--lr-d: 'fast' is not a number");
+  for (const char* flag : {"--w-adv", "--w-rec", "--w-per", "--w-content", "--w-mismatch"}) {
+    refused(with({flag, "1001"}), std::string(flag) + ": 1001 not in [0, 1000]");
+  }
+  refused(with({"--quiet=maybe"}), "--quiet");
+
   const auto help = run_styleerd({"teach", "--help"});
   CHECK(help.exit_code == 0);
-  for (const char* flag :
-       {"--name", "--model", "--neutral", "-o, --output", "--steps", "--time-limit-min"}) {
+  CHECK_THAT(help.output, Catch::StartsWith("usage: styleerd teach [options] CLIP...\n"));
+  for (const char* flag : {"--name NAME", "--model MODEL", "--neutral DIR", "-o,--output NEW.model",
+                           "--time-limit-min M", "--keep-closest", "--no-checkpoint"}) {
     CHECK_THAT(help.output, Catch::Contains(flag));
   }
+  // Each flag's range and default come from its one declaration.
+  CHECK_THAT(help.output, Catch::Contains("(a whole number in [1, 1000000]; default 400)"));
+  CHECK_THAT(help.output, Catch::Contains("(in [0, 1000]; default 4)"));
 }
 
 TEST_CASE("styleerd teach: bad inputs exit 1 naming the file and leave -o alone", "[cli]") {

@@ -24,17 +24,17 @@ TEST_CASE("styleerd train: usage errors exit 2 and name the problem") {
 
   const auto bad_batch = run_styleerd({"train", "--data", "a", "--out", "b", "--batch", "1"});
   CHECK(bad_batch.exit_code == 2);
-  CHECK_THAT(bad_batch.output, Catch::Contains("--batch"));
+  CHECK_THAT(bad_batch.output, Catch::Contains("--batch: 1 not in [2, 1000000]"));
 
   const auto bad_lr = run_styleerd({"train", "--data", "a", "--out", "b", "--lr-g", "3"});
   CHECK(bad_lr.exit_code == 2);
-  CHECK_THAT(bad_lr.output, Catch::Contains("learning rates"));
+  CHECK_THAT(bad_lr.output, Catch::Contains("--lr-g: 3 not in (0, 1)"));
 
   for (const char* flag : {"--w-adv", "--w-per", "--w-mismatch", "--w-mismatch-content",
                            "--w-content", "--w-style", "--w-accel", "--w-jerk"}) {
     const auto bad_weight = run_styleerd({"train", "--data", "a", "--out", "b", flag, "-1"});
     CHECK(bad_weight.exit_code == 2);
-    CHECK_THAT(bad_weight.output, Catch::Contains(std::string(flag) + " must be in [0, 100]"));
+    CHECK_THAT(bad_weight.output, Catch::Contains(std::string(flag) + ": -1 not in [0, 100]"));
   }
 
   const auto missing = run_styleerd({"train", "--data", "/nonexistent/takes", "--out", "m.model"});
@@ -182,7 +182,9 @@ TEST_CASE("styleerd train --config: bad configs exit 2 and name the file and the
   refused(R"({"epochz": 3})", "unknown key \"epochz\"");
   refused(R"({"epochs": [3]})", "\"epochs\" must be a number or a string");
   refused(R"({"quiet": 1})", "\"quiet\" is a switch");
-  refused(R"({"batch": 1})", "--batch must be at least 2");
+  refused(R"({"batch": 1})", "--batch: 1 not in [2, 1000000]");
+  refused(R"({"epochs": "many"})", "--epochs: 'many' is not a whole number");
+  refused(R"({"help": true})", "\"help\" cannot be set");
   refused(R"({"config": "x.json"})", "\"config\" cannot be set");
   refused(R"([1, 2])", "a JSON object");
   refused(R"({"seed": 1,)", "not a JSON training config");
@@ -192,7 +194,7 @@ TEST_CASE("styleerd train --config: bad configs exit 2 and name the file and the
   refused(R"({"stages": [{"until_epoch": 3}, {"until_epoch": 2}]})",
           "stage 2: until_epoch 2 must be above");
   refused(R"({"stages": [{"until_epoch": 2, "data": "x"}]})", "belongs to the whole config");
-  refused(R"({"stages": [{"until_epoch": 2, "w-style": -1}]})", "--w-style must be in [0, 100]");
+  refused(R"({"stages": [{"until_epoch": 2, "w-style": -1}]})", "--w-style: -1 not in [0, 100]");
   refused(std::string(5000, '[') + std::string(5000, ']'), "nest");
 
   const auto missing =

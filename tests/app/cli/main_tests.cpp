@@ -12,13 +12,14 @@ using styleerd::test::run_styleerd;
 
 namespace {
 
-// Subcommand names as main.cpp's kCommands lists them: {"info", styleerd::cli::run_info, ...}.
+// Subcommand names as main.cpp's kCommands lists them: {"info", styleerd::cli::info_command, ...}.
 std::vector<std::string> commands_in_main_cpp() {
   std::ifstream in(styleerd::test::source_dir() / "app/cli/main.cpp");
   std::ostringstream text;
   text << in.rdbuf();
   const std::string source = text.str();
-  const std::regex entry(R"re(\{\s*"([a-z0-9-]+)"\s*,\s*(?:OFFLINE\()?styleerd::cli::run_)re");
+  const std::regex entry(
+      R"re(\{\s*"([a-z0-9-]+)"\s*,\s*(?:OFFLINE\()?styleerd::cli::[a-z_]+_command)re");
   std::vector<std::string> names;
   for (auto it = std::sregex_iterator(source.begin(), source.end(), entry);
        it != std::sregex_iterator(); ++it) {
@@ -32,13 +33,48 @@ std::vector<std::string> commands_in_main_cpp() {
 TEST_CASE("styleerd: no command and an unknown command are usage errors", "[cli]") {
   const auto none = run_styleerd({});
   CHECK(none.exit_code == 2);
-  CHECK_THAT(none.output, Catch::Contains("usage: styleerd COMMAND"));
+  CHECK_THAT(none.output, Catch::Contains("usage: styleerd [options] COMMAND"));
   const auto unknown = run_styleerd({"frobnicate"});
   CHECK(unknown.exit_code == 2);
-  CHECK_THAT(unknown.output, Catch::Contains("unknown command 'frobnicate'"));
+  CHECK_THAT(unknown.output,
+             Catch::Contains("unknown command 'frobnicate'") && Catch::Contains("  info "));
+  const auto bad_top_flag = run_styleerd({"--frobnicate"});
+  CHECK(bad_top_flag.exit_code == 2);
+  CHECK_THAT(bad_top_flag.output, Catch::Contains("--frobnicate"));
   const auto bad_flag = run_styleerd({"info", "--no-such-flag"});
   CHECK(bad_flag.exit_code == 2);
-  CHECK_THAT(bad_flag.output, Catch::Contains("unknown option --no-such-flag"));
+  CHECK_THAT(bad_flag.output,
+             Catch::Contains("styleerd info: The following argument was not expected: "
+                             "--no-such-flag\nusage: styleerd info [options] FILE\n"));
+}
+
+TEST_CASE("styleerd: a flag's bad value is refused naming the flag and the value", "[cli]") {
+  const std::string file = styleerd::test::test_data("bvh/six_channels.bvh");
+  auto refused = [&](const std::vector<std::string>& args, const std::string& message) {
+    const auto run = run_styleerd(args);
+    INFO(run.output);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.output, Catch::Contains(message));
+    CHECK_THAT(run.output, !Catch::Contains("joints:"));
+  };
+  refused({"info", file, "--fps"}, "styleerd info: --fps needs a value");
+  refused({"info", file, "--fps", "abc"}, "styleerd info: --fps: 'abc' is not a number");
+  refused({"info", file, "--fps", "10x"}, "--fps: '10x' is not a number");
+  refused({"info", file, "--fps", "nan"}, "--fps: 'nan' is not a number");
+  refused({"info", file, "--fps", "0"}, "--fps: 0 not in (0, 1000]");
+  refused({"info", file, "--fps=2000"}, "--fps: 2000 not in (0, 1000]");
+  refused({"info", file, "--animation", "2.5"}, "--animation: '2.5' is not a whole number");
+  refused({"info", file, "--animation", "-1"}, "--animation: -1 not in [0, 1000000]");
+  refused({"info", file, "--joints=maybe"}, "--joints");
+  refused({"bench", "--repeats", "0"}, "styleerd bench: --repeats: 0 not in [1, 1000]");
+  refused({"stylize", "in.bvh", "-o", "o.bvh", "--style", "x", "--alpha", "1.5"},
+          "styleerd stylize: --alpha: 1.5 not in [0, 1]");
+  // A value in range is taken, and the last of a flag given twice wins.
+  const auto twice = run_styleerd({"info", file, "--unit", "furlong", "--unit", "cm"});
+  CHECK(twice.exit_code == 2);  // every value given is checked
+  const auto last = run_styleerd({"info", file, "--unit", "m", "--unit", "cm"});
+  CHECK(last.exit_code == 0);
+  CHECK_THAT(last.output, Catch::Contains("unit:       cm"));
 }
 
 TEST_CASE("styleerd: --help on every subcommand in main.cpp prints its usage", "[cli]") {
@@ -53,7 +89,7 @@ TEST_CASE("styleerd: --help on every subcommand in main.cpp prints its usage", "
     CHECK(run.exit_code == 0);
     CHECK_THAT(run.output, Catch::StartsWith("usage: styleerd " + name));
   }
-  // -h is the same flag (parsed once, in cli_args.cpp): one command shows it.
+  // -h is the same flag: one command shows it.
   const auto short_flag = run_styleerd({commands.front(), "-h"});
   CHECK(short_flag.exit_code == 0);
   CHECK_THAT(short_flag.output, Catch::StartsWith("usage: styleerd " + commands.front()));
@@ -79,4 +115,18 @@ TEST_CASE("styleerd: the runtime under the LibTorch tools' name refuses instead 
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 1);  // not 124, the timeout's
   CHECK_THAT(output, Catch::Contains("is the runtime styleerd under that name"));
+}
+
+TEST_CASE("styleerd: a command's help is generated from its flags' declarations", "[cli]") {
+  const auto run = run_styleerd({"stylize", "--help"});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::StartsWith("usage: styleerd stylize [options] IN...\n"));
+  // Each flag with its value's name, help, range and default, from the one declaration.
+  CHECK_THAT(run.output, Catch::Matches(R"([\s\S]*\n  --alpha A +intensity, 0 = neutral \.\. 1 = )"
+                                        R"(full style \(in \[0, 1\]; default 1\)\n[\s\S]*)"));
+  CHECK_THAT(run.output, Catch::Contains("  -o,--output OUT"));
+  CHECK_THAT(run.output, Catch::Contains("  --mix S2:W "));
+  CHECK_THAT(run.output, Catch::Contains("batch form only:\n"));
+  const auto bench = run_styleerd({"bench", "--help"});
+  CHECK_THAT(bench.output, Catch::Contains("(a whole number in [1, 1000]; default 9)"));
 }

@@ -357,12 +357,26 @@ xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --max-fps 10 --script "$work/ca
 capped=$(sed -n 's/.*"measured_fps": \([0-9.e+-]*\).*/\1/p' "$work/cap.json")
 awk -v fps="$capped" 'BEGIN { exit !(fps > 0 && fps <= 10.5) }' ||
   { echo "--max-fps 10: measured $capped fps"; exit 1; }
-for bad in 0 abc 2000 10x; do
+for bad in "0:0 not in [1, 1000]" "abc:'abc' is not a number" "2000:2000 not in [1, 1000]" \
+           "10x:'10x' is not a number"; do
   rc=0
-  "$studio" --max-fps "$bad" --script "$work/cap.script" 2>"$work/cap_bad.txt" || rc=$?
-  test "$rc" = 2 || { echo "--max-fps $bad: exit code $rc, expected 2"; exit 1; }
-  grep -q -- "--max-fps: '$bad' is not a number from 1 to 1000" "$work/cap_bad.txt" ||
-    { echo "--max-fps $bad: message"; cat "$work/cap_bad.txt"; exit 1; }
+  "$studio" --max-fps "${bad%%:*}" --script "$work/cap.script" 2>"$work/cap_bad.txt" || rc=$?
+  test "$rc" = 2 || { echo "--max-fps ${bad%%:*}: exit code $rc, expected 2"; exit 1; }
+  grep -qF -- "styleerd-studio: --max-fps: ${bad#*:}" "$work/cap_bad.txt" ||
+    { echo "--max-fps ${bad%%:*}: message"; cat "$work/cap_bad.txt"; exit 1; }
+done
+# The flags' help is generated (no window needed); an unknown flag or a flag without its value
+# is refused.
+"$studio" --help >"$work/help.txt"
+grep -q "^usage: styleerd-studio \[options\] \[FILE...\]" "$work/help.txt" &&
+  grep -q -- "^  --max-fps N " "$work/help.txt" && grep -qF "(in [1, 1000])" "$work/help.txt" ||
+  { echo "--help:"; cat "$work/help.txt"; exit 1; }
+for args in "--bogus:The following argument was not expected: --bogus" \
+            "--script:--script needs a value"; do
+  rc=0
+  "$studio" ${args%%:*} 2>"$work/flag_bad.txt" || rc=$?
+  test "$rc" = 2 && grep -qF -- "styleerd-studio: ${args#*:}" "$work/flag_bad.txt" ||
+    { echo "${args%%:*}: exit code $rc"; cat "$work/flag_bad.txt"; exit 1; }
 done
 # Settings persisted beside the private config.
 test -s "$work/config/settings.json"
