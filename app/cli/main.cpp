@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
   if (chosen != nullptr && chosen->declare == nullptr) {
     return run_offline_tools(argc, argv, "'styleerd " + std::string(chosen->name) + "'");
   }
-  const std::vector<std::string> args(argv + 1, argv + argc);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.size() == 1 && args[0] == "help") args[0] = "--help";
   if (chosen == nullptr && !args.empty() && !args[0].starts_with("-")) {
     std::fprintf(stderr, "styleerd: unknown command '%s'\n%s", args[0].c_str(), app.help().c_str());
     return 2;

@@ -46,8 +46,7 @@ std::string append_flag(const std::string& key, const json& value, const fs::pat
   } else {
     return shown + " must be a number or a string";
   }
-  args->push_back("--" + key);
-  args->push_back(text);
+  args->push_back("--" + key + "=" + text);  // one word: a value may start with '-'
   return "";
 }
 

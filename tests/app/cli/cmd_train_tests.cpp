@@ -197,6 +197,13 @@ TEST_CASE("styleerd train --config: bad configs exit 2 and name the file and the
   refused(R"({"stages": [{"until_epoch": 2, "w-style": -1}]})", "--w-style: -1 not in [0, 100]");
   refused(std::string(5000, '[') + std::string(5000, ']'), "nest");
 
+  // A value that starts with '-' is the key's value, not a flag: the run gets as far as the data.
+  write_text(dir / "dash.json", R"({"neutral": "-x"})");
+  const auto dash = run_styleerd({"train", "--config", (dir / "dash.json").string(), "--out",
+                                  (dir / "m.model").string(), "--data", "/nonexistent/takes"});
+  CHECK(dash.exit_code == 1);
+  CHECK_THAT(dash.output, Catch::Contains("/nonexistent/takes: not a folder"));
+
   const auto missing =
       run_styleerd({"train", "--config", (dir / "none.json").string(), "--out", "m.model"});
   CHECK(missing.exit_code == 2);

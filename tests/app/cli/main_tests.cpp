@@ -82,6 +82,10 @@ TEST_CASE("styleerd: --help on every subcommand in main.cpp prints its usage", "
   REQUIRE(commands.size() >= 2);
   const auto help = run_styleerd({"--help"});
   CHECK(help.exit_code == 0);
+  CHECK_THAT(help.output, Catch::StartsWith("usage: styleerd [options] COMMAND\n"));
+  const auto help_word = run_styleerd({"help"});
+  CHECK(help_word.exit_code == 0);
+  CHECK(help_word.output == help.output);
   for (const std::string& name : commands) {
     INFO(name);
     CHECK_THAT(help.output, Catch::Contains("  " + name + " "));
