@@ -68,35 +68,27 @@ void declare_flags(CLI::App& app, TeachOptions& o) {
   app.add_option("--neutral-style", o.neutral_style, "their label")
       ->type_name("STYLE")
       ->capture_default_str();
-  auto whole = [&app](const char* name, auto& value, const char* help, flags::Interval range) {
-    app.add_option(name, value, help)
-        ->type_name("N")
-        ->check(flags::whole_number_in(range))
-        ->capture_default_str();
-  };
-  auto number = [&app](const char* name, double& value, const char* help, flags::Interval range,
-                       const char* type) {
-    app.add_option(name, value, help)
-        ->type_name(type)
-        ->check(flags::number_in(range))
-        ->capture_default_str();
-  };
-  whole("--steps", o.steps, "training steps", {1, 1e6});
-  number("--time-limit-min", o.time_limit_minutes,
-         "stop before M minutes, keeping the best so far\n(0: none)", {0, 1e6}, "M");
-  whole("--batch", o.batch_size, "neutral and clip windows per step", {kMinTeachBatchSize, 1e6});
-  whole("--neutral-takes", o.max_neutral_files, "neutral takes read, spread over DIR", {1, 1e6});
-  whole("--seed", o.seed, "random seed", {0, 4294967295.0});
-  whole("--threads", o.num_threads, "LibTorch threads", {1, 1024});
+  flags::add_whole_number(app, "--steps", o.steps, "training steps", {1, 1e6});
+  flags::add_number(app, "--time-limit-min", o.time_limit_minutes,
+                    "stop before M minutes, keeping the best so far\n(0: none)", {0, 1e6}, "M");
+  flags::add_whole_number(app, "--batch", o.batch_size, "neutral and clip windows per step",
+                          {kMinTeachBatchSize, 1e6});
+  flags::add_whole_number(app, "--neutral-takes", o.max_neutral_files,
+                          "neutral takes read, spread over DIR", {1, 1e6});
+  flags::add_whole_number(app, "--seed", o.seed, "random seed", {0, 4294967295.0});
+  flags::add_whole_number(app, "--threads", o.num_threads, "LibTorch threads", {1, 1024});
   const flags::Interval rate{0, 1, true, true};
-  number("--lr-g", o.lr_generator, "learning rate of the new weights", rate, "R");
-  number("--lr-d", o.lr_discriminator, "learning rate of the critic", rate, "R");
+  flags::add_number(app, "--lr-g", o.lr_generator, "learning rate of the new weights", rate, "R");
+  flags::add_number(app, "--lr-d", o.lr_discriminator, "learning rate of the critic", rate, "R");
   const flags::Interval weight{0, kMaxTeachLossWeight};
-  number("--w-adv", o.w_adv, "weight of the adversarial loss", weight, "W");
-  number("--w-rec", o.w_rec, "weight of the clips' reconstruction loss", weight, "W");
-  number("--w-per", o.w_per, "weight of the perceptual loss", weight, "W");
-  number("--w-content", o.w_content, "weight of the content classifier's term", weight, "W");
-  number("--w-mismatch", o.w_mismatch, "weight of mismatched pairs in the critic", weight, "W");
+  flags::add_number(app, "--w-adv", o.w_adv, "weight of the adversarial loss", weight, "W");
+  flags::add_number(app, "--w-rec", o.w_rec, "weight of the clips' reconstruction loss", weight,
+                    "W");
+  flags::add_number(app, "--w-per", o.w_per, "weight of the perceptual loss", weight, "W");
+  flags::add_number(app, "--w-content", o.w_content, "weight of the content classifier's term",
+                    weight, "W");
+  flags::add_number(app, "--w-mismatch", o.w_mismatch, "weight of mismatched pairs in the critic",
+                    weight, "W");
   app.add_flag("--keep-last", o.keep_last, "write the last state, even one that loses the content");
   app.add_flag("--keep-closest", o.keep_lowest_distance,
                "write the state closest to the clips' statistics (among those\n"

@@ -37,90 +37,79 @@ void declare_flags(CLI::App& app, TrainFlags& flags) {
   app.add_option("--data", o.data_dir, "folder of BVH files, labelled by file name or labels.csv")
       ->type_name("DIR");
   app.add_option("--out", o.out_path, "the model file to write")->type_name("MODEL");
-  auto whole = [&app](const char* name, auto& value, const char* help, flags::Interval range) {
-    app.add_option(name, value, help)
-        ->type_name("N")
-        ->check(flags::whole_number_in(range))
-        ->capture_default_str();
-  };
-  auto number = [&app](const char* name, double& value, const char* help, flags::Interval range,
-                       const char* type = "W") {
-    app.add_option(name, value, help)
-        ->type_name(type)
-        ->check(flags::number_in(range))
-        ->capture_default_str();
-  };
-  whole("--epochs", o.epochs, "generator epochs in total", {0, 1e6});
-  number("--time-limit-min", o.time_limit_minutes,
-         "stop and save before M minutes have passed (0: none)", {0, 1e6}, "M");
-  whole("--batch", o.batch_size, "windows per batch", {kMinBatchSize, 1e6});
-  whole("--seed", o.seed, "random seed", {0, 4294967295.0});
+  flags::add_whole_number(app, "--epochs", o.epochs, "generator epochs in total", {0, 1e6});
+  flags::add_number(app, "--time-limit-min", o.time_limit_minutes,
+                    "stop and save before M minutes have passed (0: none)", {0, 1e6}, "M");
+  flags::add_whole_number(app, "--batch", o.batch_size, "windows per batch", {kMinBatchSize, 1e6});
+  flags::add_whole_number(app, "--seed", o.seed, "random seed", {0, 4294967295.0});
   app.add_option("--resume", o.resume_dir, "continue from a checkpoint folder (MODEL.ckpt)")
       ->type_name("CKPT");
-  whole("--classifier-epochs", o.classifier_epochs,
-        "content classifier epochs before the generator; with --resume,\n"
-        "a larger N trains the checkpoint's classifier on to N epochs\n"
-        "before the generator continues",
-        {0, 1e6});
-  whole("--stride", o.dataset.stride_frames, "frames between window starts (windows are 24)",
-        {1, 1e4});
+  flags::add_whole_number(app, "--classifier-epochs", o.classifier_epochs,
+                          "content classifier epochs before the generator; with --resume,\n"
+                          "a larger N trains the checkpoint's classifier on to N epochs\n"
+                          "before the generator continues",
+                          {0, 1e6});
+  flags::add_whole_number(app, "--stride", o.dataset.stride_frames,
+                          "frames between window starts (windows are 24)", {1, 1e4});
   app.add_option("--neutral", o.dataset.neutral_style, "the neutral style")
       ->type_name("STYLE")
       ->capture_default_str();
-  whole("--threads", o.num_threads, "LibTorch threads", {1, 1024});
-  number("--checkpoint-min", o.checkpoint_minutes, "minutes between checkpoints", {0, 1e6, true},
-         "M");
-  whole("--max-batches", o.max_batches_per_epoch,
-        "at most N batches per epoch (for quick runs; 0: all)", {0, 1e9});
-  whole("--stop-after-batches", o.stop_after_generator_batches,
-        "stop and save after N generator batches, as a time limit\n"
-        "would (mid-epoch too): --resume continues exactly there (0: never)",
-        {0, 2147483647.0});
+  flags::add_whole_number(app, "--threads", o.num_threads, "LibTorch threads", {1, 1024});
+  flags::add_number(app, "--checkpoint-min", o.checkpoint_minutes, "minutes between checkpoints",
+                    {0, 1e6, true}, "M");
+  flags::add_whole_number(app, "--max-batches", o.max_batches_per_epoch,
+                          "at most N batches per epoch (for quick runs; 0: all)", {0, 1e9});
+  flags::add_whole_number(app, "--stop-after-batches", o.stop_after_generator_batches,
+                          "stop and save after N generator batches, as a time limit\n"
+                          "would (mid-epoch too): --resume continues exactly there (0: never)",
+                          {0, 2147483647.0});
   const flags::Interval rate{0, 1, true, true};
-  number("--lr-g", o.lr_generator, "Adam learning rate of the generator (the paper's)", rate, "R");
-  number("--lr-d", o.lr_discriminator, "Adam learning rate of the discriminator (the paper's)",
-         rate, "R");
+  flags::add_number(app, "--lr-g", o.lr_generator,
+                    "Adam learning rate of the generator (the paper's)", rate, "R");
+  flags::add_number(app, "--lr-d", o.lr_discriminator,
+                    "Adam learning rate of the discriminator (the paper's)", rate, "R");
   const flags::Interval weight{0, kMaxLossWeight};
-  number("--w-adv", o.w_adv, "weight of the adversarial loss (the paper's)", weight);
-  number("--w-per", o.w_per, "weight of the perceptual loss (the paper's)", weight);
-  number("--ema", o.ema_decay,
-         "write the moving average of the generator's weights (decay D\n"
-         "per step, e.g. 0.999; 0: the weights themselves)",
-         {0, 1, false, true}, "D");
-  number("--w-mismatch", o.w_mismatch,
-         "weight of mismatched pairs in the critic: real windows scored\n"
-         "under a style they do not have count as fakes, so the critic\n"
-         "must tell styles apart (0: the paper's objective)",
-         weight);
-  number("--w-mismatch-content", o.w_mismatch_content,
-         "the same for contents: the critic checks that the transfer\n"
-         "keeps the input's content",
-         weight);
-  number("--w-content", o.w_content,
-         "weight of the content classifier's cross-entropy on the\n"
-         "transfer: it must still read as the input's content\n"
-         "(0: the paper's objective)",
-         weight);
-  number("--w-content-pose", o.w_content_pose,
-         "the same from a second content classifier without\n"
-         "InstanceNorm, trained beside the first: it also sees held\n"
-         "poses and how wide a motion is (a raise vs a wave)",
-         weight);
-  number("--w-style", o.w_style,
-         "weight of a style classifier's cross-entropy on the transfer:\n"
-         "it must read as the target style (the classifier, without\n"
-         "InstanceNorm, is trained on the real windows' styles first;\n"
-         "0: the paper's objective)",
-         weight);
-  number("--w-accel", o.w_accel,
-         "weight of a penalty on the transfer's joint accelerations\n"
-         "beyond each joint's 99.9th percentile in the real windows:\n"
-         "against single-frame spikes (0: the paper's objective)",
-         weight);
-  number("--w-jerk", o.w_jerk,
-         "the same for the jerk beyond each joint's 95th percentile:\n"
-         "against jitter (0: the paper's objective)",
-         weight);
+  flags::add_number(app, "--w-adv", o.w_adv, "weight of the adversarial loss (the paper's)",
+                    weight);
+  flags::add_number(app, "--w-per", o.w_per, "weight of the perceptual loss (the paper's)", weight);
+  flags::add_number(app, "--ema", o.ema_decay,
+                    "write the moving average of the generator's weights (decay D\n"
+                    "per step, e.g. 0.999; 0: the weights themselves)",
+                    {0, 1, false, true}, "D");
+  flags::add_number(app, "--w-mismatch", o.w_mismatch,
+                    "weight of mismatched pairs in the critic: real windows scored\n"
+                    "under a style they do not have count as fakes, so the critic\n"
+                    "must tell styles apart (0: the paper's objective)",
+                    weight);
+  flags::add_number(app, "--w-mismatch-content", o.w_mismatch_content,
+                    "the same for contents: the critic checks that the transfer\n"
+                    "keeps the input's content",
+                    weight);
+  flags::add_number(app, "--w-content", o.w_content,
+                    "weight of the content classifier's cross-entropy on the\n"
+                    "transfer: it must still read as the input's content\n"
+                    "(0: the paper's objective)",
+                    weight);
+  flags::add_number(app, "--w-content-pose", o.w_content_pose,
+                    "the same from a second content classifier without\n"
+                    "InstanceNorm, trained beside the first: it also sees held\n"
+                    "poses and how wide a motion is (a raise vs a wave)",
+                    weight);
+  flags::add_number(app, "--w-style", o.w_style,
+                    "weight of a style classifier's cross-entropy on the transfer:\n"
+                    "it must read as the target style (the classifier, without\n"
+                    "InstanceNorm, is trained on the real windows' styles first;\n"
+                    "0: the paper's objective)",
+                    weight);
+  flags::add_number(app, "--w-accel", o.w_accel,
+                    "weight of a penalty on the transfer's joint accelerations\n"
+                    "beyond each joint's 99.9th percentile in the real windows:\n"
+                    "against single-frame spikes (0: the paper's objective)",
+                    weight);
+  flags::add_number(app, "--w-jerk", o.w_jerk,
+                    "the same for the jerk beyond each joint's 95th percentile:\n"
+                    "against jitter (0: the paper's objective)",
+                    weight);
   auto off = [&app](const char* name, bool& value, const char* help) {
     app.add_flag_callback(
         name, [&value] { value = false; }, help);

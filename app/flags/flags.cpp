@@ -139,6 +139,14 @@ CLI::Validator checked_by(std::function<std::string(const std::string&)> problem
                         std::move(description));
 }
 
+CLI::Option* add_number(CLI::App& app, const std::string& name, double& value,
+                        const std::string& help, Interval range, const std::string& type) {
+  return app.add_option(name, value, help)
+      ->type_name(type)
+      ->check(number_in(range))
+      ->capture_default_str();
+}
+
 void use_house_style(CLI::App& app) {
   app.formatter(std::make_shared<HouseFormatter>());
   app.get_formatter()->label("Usage", "usage");

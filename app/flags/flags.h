@@ -31,6 +31,20 @@ CLI::Validator whole_number_in(Interval range);
 CLI::Validator checked_by(std::function<std::string(const std::string&)> problem,
                           std::string description = "");
 
+// A whole-number flag in `range` and a number flag in `range`, their values named `type` in
+// the help, which shows the range and the default (the bound value's at declaration).
+template <typename T>
+CLI::Option* add_whole_number(CLI::App& app, const std::string& name, T& value,
+                              const std::string& help, Interval range,
+                              const std::string& type = "N") {
+  return app.add_option(name, value, help)
+      ->type_name(type)
+      ->check(whole_number_in(range))
+      ->capture_default_str();
+}
+CLI::Option* add_number(CLI::App& app, const std::string& name, double& value,
+                        const std::string& help, Interval range, const std::string& type = "W");
+
 // Sets the help layout (the usage line first, then the description, the flags with their
 // ranges and defaults) on `app` and its later subcommands; a flag given twice takes the last
 // value (a training config's flags, then the command line's).

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -133,4 +134,33 @@ TEST_CASE("flags: the help starts with the usage line and shows ranges and defau
   CHECK_THAT(help, Catch::Contains("  --mix S:W               a pair (required)\n"));
   CHECK_THAT(help, Catch::Contains("  -h,--help               print this help and exit\n"));
   CHECK_THAT(help, Catch::EndsWith("\nMore words.\n"));
+}
+
+TEST_CASE("flags: add_whole_number and add_number declare the check, the name and the default") {
+  CLI::App app{"a tool", "tool"};
+  styleerd::flags::use_house_style(app);
+  int steps = 400;
+  uint64_t seed = 1;
+  double weight = 4.0;
+  styleerd::flags::add_whole_number(app, "--steps", steps, "steps", {1, 1e6});
+  styleerd::flags::add_whole_number(app, "--seed", seed, "a seed", {0, 4294967295.0}, "S");
+  styleerd::flags::add_number(app, "--w", weight, "a weight", {0, 1000});
+  const std::string help = app.help();
+  INFO(help);
+  CHECK_THAT(help,
+             Catch::Contains("  --steps N               steps (a whole number in [1, 1000000]; "
+                             "default 400)\n"));
+  CHECK_THAT(help, Catch::Contains("  --seed S                a seed (a whole number in [0, "
+                                   "4294967295]; default 1)\n"));
+  CHECK_THAT(help,
+             Catch::Contains("  --w W                   a weight (in [0, 1000]; default 4)\n"));
+
+  CHECK(styleerd::flags::parse(app, {"--steps", "7", "--seed", "4294967295", "--w", "0.5"}) == -1);
+  CHECK(steps == 7);
+  CHECK(seed == 4294967295u);
+  CHECK(weight == 0.5);
+  CHECK(styleerd::flags::parse(app, {"--steps", "0"}) == 2);
+  CHECK(styleerd::flags::parse(app, {"--seed", "4294967296"}) == 2);
+  CHECK(styleerd::flags::parse(app, {"--w", "1000.5"}) == 2);
+  CHECK(styleerd::flags::parse(app, {"--w", "heavy"}) == 2);
 }
