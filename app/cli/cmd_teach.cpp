@@ -99,6 +99,16 @@ void declare_flags(CLI::App& app, TeachOptions& o) {
       "a fresh critic)");
   app.add_flag_callback(
       "--quiet", [&o] { o.progress = false; }, "no progress output");
+  app.add_flag_callback(
+      "--progress-lines",
+      [&o] {
+        o.on_step = [](int step, int steps) {
+          std::printf("progress %d %d\n", step, steps);
+          std::fflush(stdout);
+        };
+      },
+      "also print 'progress STEP STEPS' on stdout after every step\n"
+      "(for programs that run teach, such as the editor)");
 }
 
 std::atomic<bool> g_cancel{false};

@@ -689,6 +689,7 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
     const int64_t batch = o.batch_size;
     const double limit_s = o.time_limit_minutes > 0 ? o.time_limit_minutes * 60.0 : 1e30;
     Clock::time_point last_checkpoint = Clock::now();
+    const Clock::time_point loop_start = Clock::now();  // the ETA leaves the loading out
     double last_d = d0, last_acc = acc0;
     double rec_mean = 0, adv_mean = 0, cri_mean = 0;
     int step = 0;
@@ -769,7 +770,8 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
       }
       if (o.on_step) o.on_step(step, o.steps);
       const double elapsed = seconds_since(run_start);
-      const double eta = std::min(elapsed / step * (o.steps - step), limit_s - elapsed);
+      const double eta =
+          std::min(seconds_since(loop_start) / step * (o.steps - step), limit_s - elapsed);
       char line[256];
       std::snprintf(line, sizeof(line),
                     "teach %s: step %d/%d %3d%% ETA %s | rec %.4f adv %.3f cri %.3f | distance "

@@ -165,11 +165,16 @@ TEST_CASE("styleerd teach: the taught model stylizes to the new style and shows 
           "[cli]") {
   const Tiny t = tiny("cli-teach");
   const fs::path out = temp_dir("cli-teach-out") / "taught.model";
-  const auto run = run_styleerd(teach_args(t, out));
+  std::vector<std::string> args = teach_args(t, out);
+  args.push_back("--progress-lines");  // what the editor reads, one line a step, with --quiet
+  const auto run = run_styleerd(args);
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.output, Catch::Contains("taught style 'sneaky' from 2 clips") &&
                              Catch::Contains("starting from proud's branch"));
+  CHECK_THAT(run.output, Catch::Contains("progress 1 3\n") && Catch::Contains("progress 2 3\n") &&
+                             Catch::Contains("progress 3 3\n"));
+  CHECK_THAT(run.output, !Catch::Contains("progress 4 3"));
   const auto info = run_styleerd({"info", out.string()});
   CHECK(info.exit_code == 0);
   CHECK_THAT(info.output, Catch::Contains("styles:     3: normal, proud, sneaky"));
