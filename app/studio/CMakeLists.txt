@@ -14,6 +14,7 @@ add_library(styleerd_studio_core STATIC
   clip_bin.cpp
   batch_export.cpp
   joint_mapping.cpp
+  teach_job.cpp
 )
 target_include_directories(styleerd_studio_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_studio_core
@@ -29,6 +30,7 @@ add_executable(styleerd-studio
   editor_undo.cpp
   editor_bin.cpp
   editor_mapping.cpp
+  editor_teach.cpp
   panels/panels.cpp
   panels/menu_bar.cpp
   panels/keyboard_shortcuts.cpp
@@ -41,6 +43,7 @@ add_executable(styleerd-studio
   panels/messages_panel.cpp
   panels/clip_bin_panel.cpp
   panels/mapping_panel.cpp
+  panels/teach_panel.cpp
 )
 target_link_libraries(styleerd-studio PRIVATE
   styleerd_studio_core styleerd_render imgui_backends styleerd_flags styleerd_warnings

@@ -123,10 +123,9 @@ Status Editor::init(const EditorOptions& options) {
   std::string model = options.model_path;
   if (model.empty()) model = model_path_from_environment();
   if (model.empty()) model = state_.settings.model_path;
-  if (model.empty()) {
-    model = find_beside_executable(options.executable_path, "assets/models/styleerd_default.model",
-                                   false);
-  }
+  state_.default_model_path = find_beside_executable(options.executable_path,
+                                                     "assets/models/styleerd_default.model", false);
+  if (model.empty()) model = state_.default_model_path;
   load_model(model);
   restore_session();
 
@@ -169,6 +168,7 @@ void Editor::begin_frame(double dt_seconds) {
   }
   if (frame_export_.active) continue_frame_export();
   poll_export_all();
+  poll_teach();
   step_script();
 
   // Render rate over the last second.
@@ -227,6 +227,22 @@ void Editor::process_requests() {
     frame_export_.end = frame_export_.next;
     frame_export_.total = frame_export_.next - frame_export_.first;
     frame_export_.cancelled = true;
+  }
+  if (r.open_teach) open_teach_dialog();
+  if (r.start_teach) start_teach();
+  if (r.stop_teach && state_.teach.running) {
+    teach_job_.stop_and_keep();
+    state_.teach.stopping = true;
+    state_.info("Teach new style: stopping; the best state so far is kept");
+  }
+  if (r.cancel_teach && state_.teach.running) {
+    teach_job_.cancel();
+    state_.teach.stopping = true;
+  }
+  if (r.load_model && !state_.teach.running) {
+    model_after_load_.remember = true;
+    model_after_load_.fallback = state_.model.path;
+    load_model(*r.load_model);
   }
   if (r.undo) undo();
   if (r.redo) redo();
@@ -361,10 +377,11 @@ void Editor::rescan_references() {
   state_.reference_index = -1;
   const std::string& folder = state_.reference_folder;
   std::error_code ec;
-  if (folder.empty() || !fs::is_directory(folder, ec)) return;
   const StyleSettings& s = state_.style;
   std::vector<std::string> same_content, same_style;
-  for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+  const bool has_folder = !folder.empty() && fs::is_directory(folder, ec);
+  for (const fs::directory_entry& e :
+       has_folder ? fs::directory_iterator(folder, ec) : fs::directory_iterator()) {
     if (!e.is_regular_file(ec) || !is_motion_file(e.path().string())) continue;
     const GuessedLabels labels = guess_labels(e.path().string(), s.styles, s.contents);
     if (s.style_a < 0 || labels.style != s.style_a) continue;
@@ -373,8 +390,18 @@ void Editor::rescan_references() {
   }
   std::sort(same_content.begin(), same_content.end());
   std::sort(same_style.begin(), same_style.end());
-  // Same content first; other clips of the style after them, to pick by hand.
-  state_.reference_files = same_content;
+  // A taught style's own teaching clips first (the settings remember them per taught model);
+  // then the folder's, same content first, other clips of the style after them.
+  if (const auto model = state_.settings.taught_clips.find(state_.model.path);
+      s.style_a >= 0 && model != state_.settings.taught_clips.end()) {
+    if (const auto clips = model->second.find(s.styles[static_cast<size_t>(s.style_a)]);
+        clips != model->second.end()) {
+      for (const std::string& clip : clips->second)
+        if (fs::is_regular_file(clip, ec)) state_.reference_files.push_back(clip);
+    }
+  }
+  state_.reference_files.insert(state_.reference_files.end(), same_content.begin(),
+                                same_content.end());
   state_.reference_files.insert(state_.reference_files.end(), same_style.begin(), same_style.end());
   if (!state_.reference_files.empty()) {
     state_.reference_index = 0;

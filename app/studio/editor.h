@@ -20,6 +20,7 @@
 #include "app/studio/job_queue.h"
 #include "app/studio/joint_mapping.h"
 #include "app/studio/script.h"
+#include "app/studio/teach_job.h"
 #include "app/studio/undo_history.h"
 #include "core/model/stylizer.h"
 #include "core/pipeline/stylize_pipeline.h"
@@ -90,10 +91,14 @@ class Editor {
   void remove_take(int index);
   void export_all(const std::string& folder, const std::string& extension);
   void poll_export_all();
-  // Model and stylization (editor_stylize.cpp).
+  // Model and stylization (editor_stylize.cpp). Loading another model keeps the old one's
+  // vocabulary until the new one is read; then every style index (the live settings and every
+  // take's) follows its style's name into the new vocabulary.
   void load_model(const std::string& path);
   void apply_vocabulary(const std::vector<std::string>& styles,
                         const std::vector<std::string>& contents, int neutral);
+  void remap_styles(const std::vector<std::string>& from, const std::vector<std::string>& to,
+                    int neutral);
   void guess_input_labels();  // a new input: the file name's labels until prepared
   std::string label_file_name() const;
   void show_labels(const InputLabels& labels);  // the pipeline's choice, into the panel
@@ -121,6 +126,13 @@ class Editor {
   bool refuse_mapping(const std::string& message);
   void remember_map();          // the take's map for its rig (an empty one: forgotten)
   void apply_remembered_map();  // a new clip: the map remembered for its rig, if any
+  // Teach new style (editor_teach.cpp). start_teach returns false, with the reason in the
+  // dialog and the log, when it refuses.
+  void open_teach_dialog();
+  bool start_teach();
+  bool refuse_teach(const std::string& message);
+  void poll_teach();
+  std::string teach_output_path() const;  // the dialog's, else beside the model
   // Undo and redo (editor_undo.cpp).
   EditSnapshot edit_snapshot() const;
   void restore_settings(const EditSnapshot& snapshot);
@@ -173,6 +185,15 @@ class Editor {
   bool mapping_model_ = false;
   JointMap mapping_map_;
 
+  // Teach new style: the child process, and what follows the next model load (a taught
+  // model: remember it in the settings, make its new style style A, and fall back to the model
+  // it was taught from if it cannot be read).
+  TeachJob teach_job_;
+  struct ModelAfterLoad {
+    bool remember = false;
+    std::string select_style, fallback;
+  } model_after_load_;
+
   UndoHistory history_;
   std::optional<EditSnapshot> pending_restore_;  // settings to restore once its clip is open
 
@@ -205,6 +226,8 @@ class Editor {
   long long last_mesh_triangles_ = 0;      // skinned-mesh triangles in the last window frame
   std::vector<std::string> clipped_seen_;  // every label found cut off during the run
   int script_failures_ = 0;
+  bool script_wait_teach_ = false;  // `wait`: until teaching ends too
+  int script_wait_teach_step_ = 0;  // `teach-wait-step N`: until step N or the end
   bool screenshot_pending_ = false;
   int measure_frames_ = 0;
   std::chrono::steady_clock::time_point measure_start_;

@@ -66,8 +66,13 @@ void Editor::step_script() {
   }
   if (script_.empty() || quit_) return;
   // One command per frame at most, once earlier work has finished, so every command sees the
-  // results of the one before it on screen.
+  // results of the one before it on screen. Teaching runs beside the script until `wait` or
+  // `teach-wait-step` waits for it.
   if (script_waiting()) return;
+  if (state_.teach.running && (script_wait_teach_ || state_.teach.step < script_wait_teach_step_))
+    return;
+  script_wait_teach_ = false;
+  script_wait_teach_step_ = 0;
   if (script_pc_ >= script_.size()) {
     quit_ = true;
     exit_code_ = script_failures_ > 0 ? 1 : 0;
@@ -159,7 +164,27 @@ void Editor::step_script() {
   } else if (c.verb == "play") {
     script_play_frames_ = static_cast<int>(c.number(0));
   } else if (c.verb == "wait") {
-    // Nothing: the next command waits for idle anyway.
+    // The next command waits for idle anyway; and for a teach to end.
+    script_wait_teach_ = true;
+  } else if (c.verb == "teach") {
+    open_teach_dialog();
+    std::snprintf(state_.teach.name, sizeof state_.teach.name, "%s", arg.c_str());
+    if (!start_teach())
+      std::fprintf(stderr, "styleerd-studio: %s%s\n", where.c_str(), state_.teach.problem.c_str());
+  } else if (c.verb == "teach-steps") {
+    state_.teach.steps = static_cast<int>(c.number(0));
+  } else if (c.verb == "teach-neutral-takes") {
+    state_.teach.neutral_takes = static_cast<int>(c.number(0));
+  } else if (c.verb == "teach-neutral") {
+    std::snprintf(state_.teach.neutral_dir, sizeof state_.teach.neutral_dir, "%s", arg.c_str());
+  } else if (c.verb == "teach-output") {
+    std::snprintf(state_.teach.out_path, sizeof state_.teach.out_path, "%s", arg.c_str());
+  } else if (c.verb == "teach-wait-step") {
+    script_wait_teach_step_ = static_cast<int>(c.number(0));
+  } else if (c.verb == "teach-stop") {
+    state_.requests.stop_teach = true;
+  } else if (c.verb == "teach-cancel") {
+    state_.requests.cancel_teach = true;
   } else if (c.verb == "screenshot") {
     state_.requests.screenshot = arg;
     screenshot_pending_ = true;
@@ -200,8 +225,10 @@ void Editor::step_script() {
       state_.show_log = true;
     } else if (arg == "mapping") {
       state_.mapping.show = true;
+    } else if (arg == "teach") {
+      open_teach_dialog();
     } else {
-      fail("unknown window '" + arg + "' (browser, export, log or mapping)");
+      fail("unknown window '" + arg + "' (browser, export, log, mapping or teach)");
     }
   } else if (c.verb == "export-range") {
     state_.export_settings.first_frame = std::max(0, static_cast<int>(c.number(0)));
@@ -303,6 +330,14 @@ void Editor::write_status_file() const {
   j["mapping_refused"] = state_.mapping.refused;
   j["map_remembered"] = state_.mapping.remembered;
   j["script_failures"] = script_failures_;
+  j["model_path"] = state_.model.path;
+  j["styles"] = state_.style.styles;
+  j["reference_files"] = state_.reference_files;
+  const TeachDialog& teach = state_.teach;
+  j["teach"] = {{"running", teach.running},   {"step", teach.step},
+                {"steps", teach.steps_total}, {"status", teach.status},
+                {"result", teach.result},     {"result_ok", teach.result_ok},
+                {"problem", teach.problem},   {"clips", teach.clips}};
   j["last_stylize_ms"] = state_.model.last_stylize_ms;
   j["online_mean_ms"] = state_.model.online_mean_ms;
   // Viewport rectangles in window pixels, origin top-left, as in a screenshot.

@@ -55,7 +55,14 @@ struct Requests {
   bool forget_rig_map = false;                // the map remembered for this rig is dropped
   std::optional<std::string> save_joint_map;  // the mapping as a joint map file
   std::optional<std::string> load_joint_map;
-  std::string export_all_extension;         // ".bvh", ".gltf", ".glb"; "": each input's
+  std::string export_all_extension;  // ".bvh", ".gltf", ".glb"; "": each input's
+  // Style > Teach new style: open the dialog (with the bin's takes), start teaching with the
+  // dialog's values, stop keeping the best so far, cancel keeping nothing.
+  bool open_teach = false;
+  bool start_teach = false;
+  bool stop_teach = false;
+  bool cancel_teach = false;
+  std::optional<std::string> load_model;    // a model file to use (Style > Use default model)
   int window_width = 0, window_height = 0;  // > 0: resize the window (scripts' `window`)
   bool quit = false;
 };
@@ -155,6 +162,30 @@ struct MappingView {
   char path[512] = "";  // the Save / Load path field
 };
 
+// The Teach new style dialog (panels/teach_panel.cpp; the Editor runs it through TeachJob).
+struct TeachDialog {
+  bool show = false;
+  char name[64] = "";
+  char out_path[512] = "";         // "": beside the model, <model>_<name>.model
+  char neutral_dir[512] = "";      // "": the command's default (the shared bandai2/train)
+  int steps = 400;                 // kDefaultTeachSteps
+  int neutral_takes = 0;           // 0: the command's default
+  std::vector<std::string> clips;  // the candidates: the bin's takes that have a file
+  std::vector<char> use;           // per clip: ticked
+  std::string problem;             // why Teach is refused (shown in red), "" when none
+  // The run (filled by the Editor every frame).
+  bool running = false;
+  bool stopping = false;  // Stop or Cancel pressed, waiting for the child to end
+  int step = 0, steps_total = 0;
+  double seconds = 0.0;
+  double seconds_left = -1.0;  // < 0: not known yet
+  std::string status;          // the command's last line
+  std::string result;          // the last run's end: "Taught ...", "Cancelled ...", "Failed: ..."
+  bool result_ok = false;
+  bool result_error = false;  // failed (a cancel is neither ok nor an error)
+  std::string out_running;    // the file the run will write
+};
+
 // How characters are drawn: the file's skinned mesh (where it has one), the mesh with the bones
 // showing through, or the bones (capsules) alone. Characters without a mesh always show bones.
 enum class BodyDisplay { kMesh, kMeshAndBones, kBones };
@@ -191,7 +222,9 @@ struct EditorState {
   ExportProgress progress;
   ExportSettings export_settings;
   MappingView mapping;
-  std::deque<Message> messages;  // newest last, at most kMaxMessages
+  TeachDialog teach;
+  std::string default_model_path;  // the shipped model beside the editor ("" when not found)
+  std::deque<Message> messages;    // newest last, at most kMaxMessages
   static constexpr size_t kMaxMessages = 200;
   std::string popup_error;  // shown in a modal until dismissed
 

@@ -1,5 +1,6 @@
 // The Editor's model side: loading the model, preparing the whole-clip cache, re-running the
 // decoder when a slider moves, and the online stream.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -57,19 +58,51 @@ void Editor::apply_vocabulary(const std::vector<std::string>& styles,
   if (s.style_b >= static_cast<int>(styles.size())) s.style_b = -1;
 }
 
+void Editor::remap_styles(const std::vector<std::string>& from, const std::vector<std::string>& to,
+                          int neutral) {
+  // A style the new model lacks: none for style B, the neutral style for an input, the first
+  // other style for a target (as apply_vocabulary picks), so every take can still be prepared.
+  int first_target = -1;
+  for (int i = 0; i < static_cast<int>(to.size()) && first_target < 0; ++i)
+    if (i != neutral) first_target = i;
+  auto remap = [&](int& index, int lost) {
+    if (index < 0 || index >= static_cast<int>(from.size())) return;
+    const auto it = std::find(to.begin(), to.end(), from[static_cast<size_t>(index)]);
+    index = it == to.end() ? lost : static_cast<int>(it - to.begin());
+  };
+  StyleSettings& s = state_.style;
+  remap(s.input_style, neutral);
+  remap(s.style_a, first_target);
+  remap(s.style_b, -1);
+  remap(chosen_labels_.style, -1);
+  for (size_t i = 0; i < state_.bin.size(); ++i) {
+    TakeSettings& t = state_.bin.take(i).settings;
+    remap(t.input_style, neutral);
+    remap(t.style_a, first_target);
+    remap(t.style_b, -1);
+    remap(t.chosen.style, -1);
+  }
+}
+
 void Editor::load_model(const std::string& path) {
-  apply_vocabulary(kDatasetStyles, kDatasetContents, 5);
+  // A first model replaces the dataset's vocabulary; another keeps the old model's until it is
+  // read (then the indices follow the names).
+  if (!state_.model.loaded) apply_vocabulary(kDatasetStyles, kDatasetContents, 5);
   state_.model = ModelStatus{};
   if (path.empty() || !std::filesystem::is_regular_file(path)) {
     state_.model.message =
         path.empty() ? "No model loaded: assets/models/styleerd_default.model was not found"
                      : "No model loaded: " + path + " does not exist";
     state_.info(state_.model.message);
+    model_after_load_ = {};
     return;
   }
   state_.model.message = "Loading model " + path + " ...";
   ++pending_jobs_;
-  jobs_.submit([this, path] {
+  const bool taught = state_.settings.taught_clips.count(path) > 0;
+  const std::string default_judges =
+      state_.default_model_path.empty() ? "" : label_detector_path(state_.default_model_path);
+  jobs_.submit([this, path, taught, default_judges] {
     // One model, read once; the worker and the online stream each run on it.
     Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(path);
     std::vector<std::string> styles, contents;
@@ -89,11 +122,18 @@ void Editor::load_model(const std::string& path) {
     // The label detector: the motion judges stored beside the model, when they are there.
     std::string judges_note;
     LabelDetector detector_copy;
-    const std::string judges_path = label_detector_path(path);
+    // A taught model keeps every old style and content name, so where no judges lie beside it
+    // (saved in another folder) the shipped ones beside the default model serve it.
+    std::string judges_path = label_detector_path(path);
+    if (!std::filesystem::is_regular_file(judges_path) && taught && !default_judges.empty() &&
+        std::filesystem::is_regular_file(default_judges))
+      judges_path = default_judges;
     if (error.empty() && std::filesystem::is_regular_file(judges_path)) {
       Result<LabelDetector> detector = load_label_detector(judges_path);
       if (detector) {
         detector_copy = *detector;  // shares the judges (read-only) with Export all
+        if (judges_path != label_detector_path(path))
+          judges_note = "Label detector: the taught model's base judges, " + judges_path;
         worker_pipeline_ =
             std::make_unique<StylizePipeline>(*worker_stylizer_, std::move(detector).value());
       } else {
@@ -104,9 +144,12 @@ void Editor::load_model(const std::string& path) {
     }
     jobs_.post([this, path, error, styles, contents, neutral, skeleton, online_shared, judges_note,
                 detector_copy]() mutable {
+      const ModelAfterLoad after = model_after_load_;
+      model_after_load_ = {};
       if (!error.empty()) {
         state_.model.message = "No model loaded: " + error;
         state_.error(state_.model.message);
+        if (!after.fallback.empty()) load_model(after.fallback);
         return;
       }
       online_stylizer_ = online_shared;
@@ -115,9 +158,31 @@ void Editor::load_model(const std::string& path) {
       state_.model.loaded = true;
       state_.model.path = path;
       state_.model.message = "Model " + std::filesystem::path(path).filename().string();
+      const bool new_styles = styles != state_.style.styles;
+      const bool first_model = history_.baseline().clip_name.empty();
+      if (new_styles) remap_styles(state_.style.styles, styles, neutral);
       apply_vocabulary(styles, contents, neutral);
+      if (first_model && new_styles) {
+        // The session's targets, by name: a taught style is not in the vocabulary shown
+        // before the model was read.
+        auto index = [&](const std::string& name) {
+          const auto it = std::find(styles.begin(), styles.end(), name);
+          return it == styles.end() ? -1 : static_cast<int>(it - styles.begin());
+        };
+        if (const int a = index(state_.settings.style_a); a >= 0) state_.style.style_a = a;
+        if (const int b = index(state_.settings.style_b); b >= 0) state_.style.style_b = b;
+      }
+      if (const auto it = std::find(styles.begin(), styles.end(), after.select_style);
+          !after.select_style.empty() && it != styles.end())
+        state_.style.style_a = static_cast<int>(it - styles.begin());
       guess_input_labels();
       state_.info("Loaded model " + path);
+      if (after.remember) state_.settings.model_path = path;
+      if (new_styles && !first_model) {
+        // Past steps name styles by index in the old vocabulary.
+        history_.reset(edit_snapshot());
+        state_.info("Undo history cleared: the model's styles changed");
+      }
       if (!judges_note.empty()) state_.info(judges_note);
       request_prepare();
       rescan_references();

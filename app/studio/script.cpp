@@ -53,6 +53,14 @@ const std::map<std::string, Args>& verbs() {
       {"map-save", Args::kPath},
       {"map-reset", Args::kNone},
       {"map-forget", Args::kNone},
+      {"teach", Args::kWord},
+      {"teach-steps", Args::kNumber},
+      {"teach-neutral-takes", Args::kNumber},
+      {"teach-neutral", Args::kPath},
+      {"teach-output", Args::kPath},
+      {"teach-wait-step", Args::kNumber},
+      {"teach-stop", Args::kNone},
+      {"teach-cancel", Args::kNone},
       {"undo", Args::kNone},
       {"redo", Args::kNone},
       {"quit", Args::kNone},
@@ -164,8 +172,13 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
         (c.number(0) < 320 || c.number(1) < 240 || c.number(0) > 8192 || c.number(1) > 8192)) {
       return Error{where + "'window' needs a width and height from 320x240 to 8192x8192"};
     }
-    if ((c.verb == "play" || c.verb == "measure-fps" || c.verb == "seek") && c.number(0) < 0) {
+    if ((c.verb == "play" || c.verb == "measure-fps" || c.verb == "seek" ||
+         c.verb == "teach-neutral-takes" || c.verb == "teach-wait-step") &&
+        c.number(0) < 0) {
       return Error{where + "'" + c.verb + "' needs a count >= 0"};
+    }
+    if (c.verb == "teach-steps" && !(c.number(0) >= 1 && c.number(0) <= 1000000)) {
+      return Error{where + "'teach-steps' needs a count from 1 to 1000000"};
     }
     commands.push_back(std::move(c));
   }

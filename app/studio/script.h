@@ -26,12 +26,20 @@
 //   export-view all|input|stylized|reference   the viewports it shows
 //   measure-fps N           render N frames as fast as possible and print the rate
 //   window W H              resize the window (pixels; the screenshots' size follows)
-//   show browser|export|log|mapping   open a window (for screenshots of the panels)
+//   show browser|export|log|mapping|teach   open a window (for screenshots of the panels)
 //   map-joint MODEL SOURCE  drive model joint MODEL by source joint SOURCE (the rest of the
 //                           line), or 'synthesize' it; a refused assignment keeps the mapping
 //                           and counts as a failure
 //   map-load PATH           map-save PATH   a joint map file as the take's map / the mapping
 //   map-reset               the automatic mapping (and forget the rig's)   map-forget
+//   teach NAME              Style > Teach new style with the bin's takes that have files, named
+//                           NAME, and press Teach (runs in the background; a refusal counts as a
+//                           failure); before it, the dialog's fields:
+//   teach-steps N           teach-neutral-takes N (0: the command's default)
+//   teach-neutral PATH      teach-output PATH (default: beside the model)
+//   teach-wait-step N       until the running teach reached step N (or ended)
+//   teach-stop              stop it keeping the best so far   teach-cancel   stop, keep nothing
+//                           (`wait` waits for a teach to end and its model to load)
 //   undo / redo             as Ctrl+Z / Ctrl+Shift+Z
 //   quit
 //

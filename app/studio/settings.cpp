@@ -43,6 +43,7 @@ std::string Settings::to_json() const {
   j["recent_files"] = recent_files;
   j["browser_folder"] = browser_folder;
   j["model_path"] = model_path;
+  j["taught_clips"] = taught_clips;
   j["window_width"] = window_width;
   j["window_height"] = window_height;
   j["side_panel_width"] = side_panel_width;
@@ -73,6 +74,7 @@ Result<Settings> Settings::parse(const std::string& json_text, const std::string
   if (!(status = read_key(j, "browser_folder", s.browser_folder, name)))
     return Error{status.error()};
   if (!(status = read_key(j, "model_path", s.model_path, name))) return Error{status.error()};
+  if (!(status = read_key(j, "taught_clips", s.taught_clips, name))) return Error{status.error()};
   if (!(status = read_key(j, "window_width", s.window_width, name))) return Error{status.error()};
   if (!(status = read_key(j, "window_height", s.window_height, name))) return Error{status.error()};
   if (!(status = read_key(j, "side_panel_width", s.side_panel_width, name)))

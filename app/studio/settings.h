@@ -3,6 +3,7 @@
 // ~/.config/styleerd-studio); imgui.ini (panel layout) lives beside settings.json.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,10 @@ struct Settings {
   std::string reference_folder;           // "" until chosen or found
   std::vector<std::string> recent_files;  // most recent first
   std::string browser_folder;             // where the file browser last was
-  std::string model_path;                 // "" = the default model
+  std::string model_path;                 // "" = the default model (a taught model once taught)
+  // The clips each taught style was taught from, per taught model file (the Reference panel
+  // shows them for that style).
+  std::map<std::string, std::map<std::string, std::vector<std::string>>> taught_clips;
   int window_width = 1280;
   int window_height = 800;
   float side_panel_width = 330.0f;  // pixels

@@ -47,6 +47,20 @@ void draw_menu_bar(EditorState& state) {
     tooltip("Do the undone edit again (also Ctrl+Y)");
     ImGui::EndMenu();
   }
+  if (ImGui::BeginMenu("Style")) {
+    if (ImGui::MenuItem(state.teach.running ? "Teach new style (running)..." : "Teach new style...",
+                        nullptr, false, state.model.loaded || state.teach.running))
+      state.requests.open_teach = true;
+    tooltip(
+        "Add a style to a copy of the model, taught from a few clips of it (the clip bin's "
+        "takes), in the background");
+    const bool is_default = state.model.path == state.default_model_path;
+    if (ImGui::MenuItem("Use the default model", nullptr, false,
+                        !state.default_model_path.empty() && !is_default && !state.teach.running))
+      state.requests.load_model = state.default_model_path;
+    tooltip("Go back to the shipped model (a taught model stays in its file)");
+    ImGui::EndMenu();
+  }
   if (ImGui::BeginMenu("View")) {
     if (ImGui::BeginMenu("Characters")) {
       const BodyDisplay modes[] = {BodyDisplay::kMesh, BodyDisplay::kMeshAndBones,

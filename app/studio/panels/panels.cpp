@@ -68,6 +68,7 @@ void draw_panels(EditorState& state) {
   draw_reference_panel(state);
   if (state.show_export) draw_export_panel(state);
   if (state.mapping.show) draw_mapping_panel(state);
+  if (state.teach.show) draw_teach_panel(state);
   if (state.browser.open) draw_file_browser_panel(state);
   draw_messages_panel(state);
   state.ui_active = ImGui::IsAnyItemActive();

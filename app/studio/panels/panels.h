@@ -20,6 +20,7 @@ void draw_file_browser_panel(EditorState& state);
 void draw_export_panel(EditorState& state);
 void draw_messages_panel(EditorState& state);
 void draw_mapping_panel(EditorState& state);
+void draw_teach_panel(EditorState& state);
 void handle_keyboard_shortcuts(EditorState& state);
 
 // The inspector on the right, top to bottom: Style, the clip bin (Takes), Reference; shares of

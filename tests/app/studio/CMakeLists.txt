@@ -1,6 +1,6 @@
 # app_studio_tests: the editor's logic without a window (playback, alpha keys, demo walk,
 # settings, scripts, characters, jobs, undo history, the clip bin, Export all and the joint
-# mapping).
+# mapping, Teach new style).
 styleerd_add_test(app_studio_tests
   SOURCES
     playback_tests.cpp
@@ -15,6 +15,7 @@ styleerd_add_test(app_studio_tests
     clip_bin_tests.cpp
     batch_export_tests.cpp
     joint_mapping_tests.cpp
+    teach_job_tests.cpp
   LIBS styleerd_studio_core)
 # The export-equality test runs the real `styleerd stylize` beside the editor's export path.
 target_compile_definitions(app_studio_tests PRIVATE STYLEERD_CLI_PATH="$<TARGET_FILE:styleerd>")
@@ -26,7 +27,7 @@ add_dependencies(app_studio_tests styleerd styleerd-train)
 add_executable(studio_smoke_check studio_smoke_check.cpp)
 target_link_libraries(studio_smoke_check PRIVATE styleerd_core stb nlohmann_json::nlohmann_json
   styleerd_warnings)
-add_dependencies(studio_smoke_check styleerd-studio)
+add_dependencies(studio_smoke_check styleerd-studio styleerd-train)
 add_test(NAME app_studio_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/studio_smoke_test.sh
     $<TARGET_FILE:styleerd-studio> $<TARGET_FILE:studio_smoke_check>

@@ -107,3 +107,37 @@ TEST_CASE("Scripts: the mapping verbs parse, a source joint may contain spaces",
   CHECK_THAT(error_of("map-save\n"), Catch::Contains("needs a path"));
   CHECK_THAT(error_of("map-reset now\n"), Catch::Contains("takes no argument"));
 }
+
+TEST_CASE("Scripts: the teach verbs parse and check their counts", "[script]") {
+  Result<std::vector<ScriptCommand>> r = parse_script(
+      "teach-steps 3\n"
+      "teach-neutral-takes 0\n"
+      "teach-neutral /data/my takes\n"
+      "teach-output /tmp/out dir/m.model\n"
+      "teach sneaky\n"
+      "teach-wait-step 1\n"
+      "teach-stop\n"
+      "teach-cancel\n"
+      "show teach\n",
+      "t.script");
+  REQUIRE(r.ok());
+  REQUIRE(r->size() == 9);
+  CHECK((*r)[0].number(0) == 3);
+  CHECK((*r)[2].args == std::vector<std::string>{"/data/my takes"});
+  CHECK((*r)[3].args == std::vector<std::string>{"/tmp/out dir/m.model"});
+  CHECK((*r)[4].args == std::vector<std::string>{"sneaky"});
+  CHECK((*r)[8].args == std::vector<std::string>{"teach"});
+  auto error_of = [](const std::string& text) {
+    Result<std::vector<ScriptCommand>> bad = parse_script(text, "t.script");
+    return bad.ok() ? std::string() : bad.error();
+  };
+  CHECK(error_of("teach\n") == "t.script:1: 'teach' needs one name");
+  CHECK(error_of("teach two words\n") == "t.script:1: 'teach' needs one name");
+  CHECK(error_of("teach-steps 0\n") == "t.script:1: 'teach-steps' needs a count from 1 to 1000000");
+  CHECK(error_of("teach-steps many\n") == "t.script:1: 'many' is not a number");
+  CHECK(error_of("teach-neutral-takes -1\n") ==
+        "t.script:1: 'teach-neutral-takes' needs a count >= 0");
+  CHECK(error_of("teach-wait-step -2\n") == "t.script:1: 'teach-wait-step' needs a count >= 0");
+  CHECK(error_of("teach-output\n") == "t.script:1: 'teach-output' needs a path");
+  CHECK(error_of("teach-cancel now\n") == "t.script:1: 'teach-cancel' takes no argument");
+}

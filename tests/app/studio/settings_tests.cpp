@@ -92,3 +92,18 @@ TEST_CASE("Settings keep the session's look and clamp it to usable values", "[se
   REQUIRE_FALSE(typed.ok());
   CHECK(typed.error().find("alpha") != std::string::npos);
 }
+
+TEST_CASE("Settings keep the taught model and its styles' clips", "[settings]") {
+  Settings s;
+  s.model_path = "/models/base_angry.model";
+  s.taught_clips["/models/base_angry.model"]["angry"] = {"/clips/a 1.bvh", "/clips/a2.glb"};
+  const std::string path = (test::temp_dir("studio-settings-taught") / "settings.json").string();
+  REQUIRE(s.save(path).ok());
+  Result<Settings> back = Settings::load(path);
+  REQUIRE(back.ok());
+  CHECK(back->model_path == "/models/base_angry.model");
+  CHECK(back->taught_clips == s.taught_clips);
+  Result<Settings> wrong = Settings::parse(R"({"taught_clips": {"m": ["a"]}})", "s.json");
+  REQUIRE_FALSE(wrong.ok());
+  CHECK(wrong.error() == "s.json: setting 'taught_clips' has the wrong type");
+}

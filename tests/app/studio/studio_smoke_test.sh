@@ -247,6 +247,106 @@ SCRIPT
     { echo "map: a corrupt remembered map"; cat "$work/map_corrupt.json"; exit 1; }
 fi
 
+# Style > Teach new style (issue 17 item 4), with a model, the shared bandai1 angry clips and
+# bandai2's train/ as the neutral takes (a short run: 2 steps on 4 neutral takes): a duplicate
+# and a bad name are refused; the taught model is saved where asked, loaded, remembered for the
+# next start and its new style is style A with the teaching clips as its references; a teach
+# that fails and one cancelled write nothing and keep the model. Its own config folder.
+teach_shared=${STYLEERD_SHARED_DATA:-$(dirname "$0")/../../../../shared/data}
+teach_clips="$teach_shared/bandai1/styles/dataset-1_walk_angry_001.bvh
+$teach_shared/bandai1/styles/dataset-1_walk_angry_002.bvh
+$teach_shared/bandai1/styles/dataset-1_run_angry_001.bvh"
+teach_ready=1
+for f in $teach_clips; do test -f "$f" || teach_ready=0; done
+test -d "$teach_shared/bandai2/train" || teach_ready=0
+if [ "$model_loaded" != 1 ]; then
+  echo "note: no model; the Teach flow is not checked"
+elif [ "$teach_ready" != 1 ]; then
+  echo "note: shared data absent ($teach_shared: bandai1/styles angry clips, bandai2/train); the Teach flow is not checked"
+else
+  mkdir -p "$work/taught"
+  taught=$work/taught/default_sneaky.model
+  {
+    for f in $teach_clips; do echo "open $f"; done
+    cat <<SCRIPT
+teach-steps 2
+teach-neutral-takes 4
+teach-neutral $teach_shared/bandai2/train
+teach-output $taught
+teach sneaky
+teach-wait-step 1
+play 2
+screenshot $work/teach_progress.png
+wait
+style sneaky
+play 3
+export $work/taught_sneaky.bvh
+quit
+SCRIPT
+  } >"$work/teach.script"
+  rc=0
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_teach xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/teach.script" --status "$work/teach.json" || rc=$?
+  test "$rc" = 0 || { echo "teach: exit code $rc"; cat "$work/teach.json"; exit 1; }
+  grep -q '"result": "Taught .sneaky. from 3 clips in' "$work/teach.json" &&
+    grep -q "\"model_path\": \"$taught\"" "$work/teach.json" &&
+    grep -q '"style_a": "sneaky"' "$work/teach.json" ||
+    { echo "teach: the taught model is not loaded with sneaky as style A"; cat "$work/teach.json"; exit 1; }
+  grep -q '"styles": \[[^]]*"normal",\s*"sneaky",\s*"youthful"' <(tr -d '\n' <"$work/teach.json") ||
+    { echo "teach: sneaky is not in the style list"; cat "$work/teach.json"; exit 1; }
+  grep -q "\"reference_files\": \[\s*\"$teach_shared/bandai1/styles/dataset-1_walk_angry_001.bvh\"" \
+    <(tr -d '\n' <"$work/teach.json") ||
+    { echo "teach: the teaching clips are not the references"; cat "$work/teach.json"; exit 1; }
+  test "$(ls -A "$work/taught")" = "$(basename "$taught")" ||
+    { echo "teach: expected only the taught model"; ls -la "$work/taught"; exit 1; }
+  "$checker" --status "$work/teach.json" --screenshot "$work/teach_progress.png" \
+    --motion "$work/taught_sneaky.bvh"
+  grep -q "\"model_path\": \"$taught\"" "$work/config_teach/settings.json" ||
+    { echo "teach: the taught model is not remembered"; cat "$work/config_teach/settings.json"; exit 1; }
+  # The next start reopens the taught model. Names refused (one the model now has, one with a
+  # '.'); a teach that fails (no such neutral folder) and one cancelled at its first step write
+  # nothing and leave the model loaded.
+  {
+    echo "open $(echo "$teach_clips" | head -1)"
+    cat <<SCRIPT
+style sneaky
+teach Sneaky
+teach bad.name
+teach-steps 400
+teach-neutral-takes 4
+teach-neutral $work/no_such_folder
+teach-output $work/taught/failed.model
+teach failing
+wait
+teach-neutral $teach_shared/bandai2/train
+teach-output $work/taught/cancelled.model
+teach cancelled
+teach-wait-step 1
+teach-cancel
+wait
+quit
+SCRIPT
+  } >"$work/teach_again.script"
+  rc=0
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_teach xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+    --script "$work/teach_again.script" --status "$work/teach_again.json" \
+    2>"$work/teach_again.log" || rc=$?
+  test "$rc" = 1 || { echo "teach again: exit code $rc, expected 1 (three failures)"; cat "$work/teach_again.json"; exit 1; }
+  grep -q '"script_failures": 3' "$work/teach_again.json" &&
+    grep -q '"last_error": "Teaching .failing. failed: .*no_such_folder' "$work/teach_again.json" ||
+    { echo "teach again: the failure does not say why"; cat "$work/teach_again.json"; exit 1; }
+  grep -q "teach_again.script:3: The model already has a style 'sneaky'" "$work/teach_again.log" &&
+    grep -q "teach_again.script:4: The name may hold only letters, digits, '-' and '_' (not '.')" \
+      "$work/teach_again.log" ||
+    { echo "teach again: the refused names"; cat "$work/teach_again.log"; exit 1; }
+  grep -q '"result": "Cancelled after' "$work/teach_again.json" &&
+    grep -q "\"model_path\": \"$taught\"" "$work/teach_again.json" &&
+    grep -q '"style_a": "sneaky"' "$work/teach_again.json" ||
+    { echo "teach again: not the taught model after the cancel"; cat "$work/teach_again.json"; exit 1; }
+  test "$(ls -A "$work/taught")" = "$(basename "$taught")" ||
+    { echo "teach again: a failed or cancelled teach left a file"; ls -la "$work/taught"; exit 1; }
+fi
+
 # Nothing cut off: at 1280x800, 1920x1080 and a narrow window, with a two-style mix (the
 # longest viewport label), the longest content name and the Export and Log windows open, every
 # label checked against the width it is given fits (the status lists any that did not).
