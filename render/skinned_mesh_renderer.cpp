@@ -20,20 +20,23 @@ struct Vertex {
 constexpr GLuint kBaseColorUnit = 0;
 constexpr GLuint kSkinningUnit = 1;
 
-// glTF colours are linear; the texels are sRGB bytes (decoded by the sRGB texture format).
-// The shader lights in linear and writes sRGB.
+// glTF colours are linear; the texels are sRGB bytes. They are kept as plain RGBA8 and the
+// shader decodes them with a square (gamma 2, the inverse of the sqrt it encodes its output
+// with), one mip level sampled bilinearly: on software GL (llvmpipe) an sRGB texture decoded
+// per texel with trilinear filtering made texture sampling half of the meshes' cost (the
+// meshes' part 23.4 -> 16.5 ms a frame under the same load; docs/PERFORMANCE.md).
 unsigned upload_texture(const MeshTexture& texture) {
   unsigned id = 0;
   glGenTextures(1, &id);
   glBindTexture(GL_TEXTURE_2D, id);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, texture.width, texture.height, 0, GL_RGBA,
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, texture.width, texture.height, 0, GL_RGBA,
                GL_UNSIGNED_BYTE, texture.rgba.data());
   glGenerateMipmap(GL_TEXTURE_2D);
   const GLint wrap = texture.repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glBindTexture(GL_TEXTURE_2D, 0);
   return id;

@@ -1,6 +1,7 @@
 #version 330 core
 // The character's own colours: base colour factor times the base-colour texture (sRGB
-// texels, decoded by the texture format), lit like the capsules (hemisphere ambient, one
+// texels in a plain RGBA8 texture, decoded here with a square, the inverse of the output's
+// sqrt; render/skinned_mesh_renderer.cpp says why), lit like the capsules (hemisphere ambient, one
 // key light, a little specular) in linear light and written as sRGB, with a thin rim in the
 // viewport's colour so input, stylized and reference still read apart.
 in vec3 v_world;
@@ -20,7 +21,10 @@ out vec4 frag_color;
 
 void main() {
   vec4 albedo = u_base_color;
-  if (u_has_texture != 0) albedo *= texture(u_base_color_texture, v_uv);
+  if (u_has_texture != 0) {
+    vec4 texel = texture(u_base_color_texture, v_uv);
+    albedo *= vec4(texel.rgb * texel.rgb, texel.a);
+  }
   if (u_alpha_cutoff >= 0.0 && albedo.a < u_alpha_cutoff) discard;
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;  // double-sided materials

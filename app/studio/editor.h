@@ -233,6 +233,8 @@ class Editor {
   std::chrono::steady_clock::time_point measure_start_;
   int measure_total_ = 0;
   double measured_fps_ = 0.0;
+  double measure_cpu_start_s_ = 0.0;  // process CPU time (all threads) when measuring began
+  double measured_cpu_ms_ = 0.0;      // CPU milliseconds a frame over the timed frames
   int profile_frames_ = 0;
   struct Profile {
     double skinning_ms = 0, imgui_ms = 0;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,13 @@ namespace {
 int find_name(const std::vector<std::string>& names, const std::string& name) {
   auto it = std::find(names.begin(), names.end(), name);
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+// CPU time of the whole process (every thread, software GL's rasterizer threads too).
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 }  // namespace
@@ -37,14 +45,17 @@ void Editor::step_script() {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - measure_start_).count();
     measured_fps_ = seconds > 0 ? measure_total_ / seconds : 0.0;
+    measured_cpu_ms_ = (process_cpu_seconds() - measure_cpu_start_s_) * 1e3 / measure_total_;
     const int meshes = (state_.input.mesh ? 1 : 0) + (state_.reference.mesh ? 1 : 0) +
                        (state_.input.mesh && !state_.stylized.empty() ? 1 : 0);
     std::printf(
         "render rate: %.1f fps over %d frames (window %.0fx%.0f, 3 viewports, %d skinned "
-        "meshes, %lld mesh triangles a frame)\n",
+        "meshes, %lld mesh triangles a frame)\n"
+        "CPU time: %.1f ms a frame, all threads (software GL's included; varies less with "
+        "the machine's load than the rate)\n",
         measured_fps_, measure_total_, state_.layout.width + state_.settings.side_panel_width,
         state_.layout.y + state_.layout.height + state_.settings.timeline_height, meshes,
-        last_mesh_triangles_);
+        last_mesh_triangles_, measured_cpu_ms_);
     std::fflush(stdout);
     // Then as many frames again with each part timed (glFinish after each: slower).
     profile_frames_ = measure_total_ + 1;
@@ -215,6 +226,7 @@ void Editor::step_script() {
     measure_total_ = std::max(1, static_cast<int>(c.number(0)));
     measure_frames_ = measure_total_ + 1;
     measure_start_ = std::chrono::steady_clock::now();
+    measure_cpu_start_s_ = process_cpu_seconds();
     state_.playback.play();
   } else if (c.verb == "show") {
     if (arg == "browser") {
@@ -314,6 +326,7 @@ void Editor::write_status_file() const {
   j["reference"] = state_.reference.path;
   j["reference_folder"] = state_.reference_folder;
   j["measured_fps"] = measured_fps_;
+  j["measured_cpu_ms_per_frame"] = measured_cpu_ms_;
   j["measured_parts_ms"] = {{"skinning", measured_parts_ms_[0]}, {"floor", measured_parts_ms_[1]},
                             {"shadows", measured_parts_ms_[2]},  {"meshes", measured_parts_ms_[3]},
                             {"bones", measured_parts_ms_[4]},    {"imgui", measured_parts_ms_[5]}};
