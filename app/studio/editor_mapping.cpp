@@ -25,6 +25,7 @@ void Editor::update_mapping_view() {
   v.available = false;
   v.rows.clear();
   v.optional.clear();
+  v.warnings.clear();
   v.error.clear();
   if (new_clip) v.refused.clear();
   const Skeleton& source = state_.input.clip.skeleton;
@@ -53,6 +54,7 @@ void Editor::update_mapping_view() {
   }
   v.available = true;
   v.rows = match->joints;
+  v.warnings = anatomy_warnings(model_skeleton_, source, v.rows);
   for (const JointMatch& row : v.rows)
     v.optional.push_back(model_joint_optional(model_skeleton_, row.model_joint));
 }
@@ -128,6 +130,7 @@ void Editor::forget_rig_map() {
     return;
   }
   state_.mapping.remembered = false;
+  state_.mapping.remembered_problem.clear();
   state_.info("Mapping: the map remembered for this rig is forgotten (this take keeps its own)");
 }
 
@@ -139,13 +142,16 @@ void Editor::remember_map() {
                        : rig_maps_.save(source, state_.style.joint_map);
   if (!s) state_.warn("Cannot remember the joint map for this rig: " + s.error());
   state_.mapping.remembered = rig_maps_.has(source);
+  if (s) state_.mapping.remembered_problem.clear();
 }
 
 void Editor::apply_remembered_map() {
   state_.style.joint_map = JointMap{};
+  state_.mapping.remembered_problem.clear();
   const Skeleton& source = state_.input.clip.skeleton;
   Result<std::optional<JointMap>> stored = rig_maps_.load(source);
   if (!stored) {
+    state_.mapping.remembered_problem = stored.error();
     state_.warn(stored.error() + "; using the automatic mapping");
     return;
   }
@@ -155,6 +161,8 @@ void Editor::apply_remembered_map() {
     // required one out) is not used.
     Result<HumanoidMatch> match = check_joint_map(state_.input.clip, model_skeleton_, &**stored);
     if (!match) {
+      state_.mapping.remembered_problem =
+          "it does not fit " + state_.input_name + ": " + match.error();
       state_.warn("The joint map remembered for this rig (" + rig_maps_.path_for(source) +
                   ") does not fit " + state_.input_name + ": " + match.error() +
                   "; using the automatic mapping");

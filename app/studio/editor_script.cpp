@@ -342,6 +342,8 @@ void Editor::write_status_file() const {
   j["mapping_error"] = state_.mapping.error;
   j["mapping_refused"] = state_.mapping.refused;
   j["map_remembered"] = state_.mapping.remembered;
+  j["map_remembered_problem"] = state_.mapping.remembered_problem;
+  j["map_warnings"] = state_.mapping.warnings;
   j["script_failures"] = script_failures_;
   j["model_path"] = state_.model.path;
   j["styles"] = state_.style.styles;

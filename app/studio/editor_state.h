@@ -158,6 +158,10 @@ struct MappingView {
   std::vector<std::string> source_joints;  // the source skeleton's, in order
   int source_joint_count = 0, model_joint_count = 0;
   bool remembered = false;  // a map is stored for this rig
+  // Why the stored map was not used on this take (unreadable, or it does not fit the clip);
+  // empty when it was used or none is stored.
+  std::string remembered_problem;
+  std::vector<std::string> warnings;  // anatomy_warnings() of the mapping in use
   std::string rig_key;
   char path[512] = "";  // the Save / Load path field
 };

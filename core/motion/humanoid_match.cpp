@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/joint_names.h"
@@ -729,6 +732,48 @@ Result<HumanoidMatch> match_humanoid(const Skeleton& source, const Skeleton& mod
     out.joints.push_back(line);
   }
   return out;
+}
+
+std::vector<std::string> anatomy_warnings(const Skeleton& model, const Skeleton& source,
+                                          const std::vector<JointMatch>& joints) {
+  // The source joint driving each model joint, -1 where none does.
+  std::vector<int> driver(static_cast<size_t>(model.num_joints()), -1);
+  for (const JointMatch& line : joints) {
+    const int m = model.find(line.model_joint);
+    if (m < 0 || line.source_joint.empty() || line.method == MatchMethod::kSynthesized ||
+        line.method == MatchMethod::kUndriven)
+      continue;
+    driver[static_cast<size_t>(m)] = source.find(line.source_joint);
+  }
+  auto below = [&](int joint, int ancestor) {
+    for (int j = source.parents[static_cast<size_t>(joint)]; j >= 0;
+         j = source.parents[static_cast<size_t>(j)])
+      if (j == ancestor) return true;
+    return false;
+  };
+  std::vector<std::string> warnings;
+  std::map<int, int> first_model_of;  // source joint -> the first model joint it drives
+  for (int m = 0; m < model.num_joints(); ++m) {
+    const int s = driver[static_cast<size_t>(m)];
+    if (s < 0) continue;
+    const auto [it, fresh] = first_model_of.emplace(s, m);
+    if (!fresh) {
+      warnings.push_back(source.names[static_cast<size_t>(s)] + " drives both " +
+                         model.names[static_cast<size_t>(it->second)] + " and " +
+                         model.names[static_cast<size_t>(m)]);
+      continue;
+    }
+    int a = model.parents[static_cast<size_t>(m)];
+    while (a >= 0 && driver[static_cast<size_t>(a)] < 0) a = model.parents[static_cast<size_t>(a)];
+    if (a < 0) continue;
+    const int sa = driver[static_cast<size_t>(a)];
+    if (below(s, sa)) continue;
+    warnings.push_back(model.names[static_cast<size_t>(m)] + " (" +
+                       source.names[static_cast<size_t>(s)] + ") is not below " +
+                       model.names[static_cast<size_t>(a)] + " (" +
+                       source.names[static_cast<size_t>(sa)] + ") in the clip's hierarchy");
+  }
+  return warnings;
 }
 
 }  // namespace styleerd

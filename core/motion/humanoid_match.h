@@ -112,4 +112,13 @@ Result<HumanoidMatch> match_humanoid(const Skeleton& source, const Skeleton& mod
                                      const JointMap* overrides = nullptr,
                                      const Clip* pose = nullptr);
 
+// Assignments the matcher accepts but no body has, one sentence each (empty: none), for the
+// editor's Mapping panel and `styleerd map` to show beside a map that is used anyway:
+// - a model joint whose source joint is not below the source joint of its nearest driven
+//   model ancestor (Chest = LeftShoulder puts the neck and the right arm outside the chest);
+// - one source joint driving two model joints.
+// Synthesized and undriven model joints are skipped; `joints` is HumanoidMatch::joints.
+std::vector<std::string> anatomy_warnings(const Skeleton& model, const Skeleton& source,
+                                          const std::vector<JointMatch>& joints);
+
 }  // namespace styleerd

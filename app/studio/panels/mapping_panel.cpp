@@ -16,6 +16,7 @@ namespace styleerd::studio {
 namespace {
 
 const ImVec4 kRed(1.0f, 0.45f, 0.4f, 1.0f);
+const ImVec4 kAmber(1.0f, 0.78f, 0.35f, 1.0f);
 
 // What the row's combo shows: the source joint, or what a joint without one is.
 std::string row_preview(const JointMatch& row) {
@@ -62,8 +63,12 @@ void draw_mapping_panel(EditorState& state) {
   ImGui::TextDisabled("%s", custom ? "This take has its own joint map"
                                    : "Automatic mapping (names, hierarchy and rest pose)");
   if (v.remembered) {
-    ImGui::TextUnformatted("Map remembered for this rig");
-    ImGui::SameLine();
+    if (v.remembered_problem.empty())
+      ImGui::TextUnformatted("Map remembered for this rig");
+    else
+      ImGui::TextColored(kAmber, "A map stored for this rig is not used: %s",
+                         v.remembered_problem.c_str());
+    same_line_if_fits(ImGui::CalcTextSize("Forget").x + 2 * ImGui::GetStyle().FramePadding.x);
     if (ImGui::SmallButton("Forget")) state.requests.forget_rig_map = true;
     tooltip(
         "Stop mapping new clips of this rig with this map (the take keeps its own; the file "
@@ -71,17 +76,37 @@ void draw_mapping_panel(EditorState& state) {
   }
   if (!v.refused.empty()) ImGui::TextColored(kRed, "%s", v.refused.c_str());
   if (!v.error.empty()) ImGui::TextColored(kRed, "%s", v.error.c_str());
+  for (const std::string& warning : v.warnings) {
+    ImGui::TextColored(kAmber, "Check: %s", warning.c_str());
+    tooltip(
+        "The take is stylized with this mapping, but no body is built so: choose another "
+        "source joint in the row (Ctrl+Z takes a reassignment back)");
+  }
   ImGui::PopTextWrapPos();
 
   // The buttons and the path field at the bottom, the table above them.
   const float footer = ImGui::GetFrameHeightWithSpacing() * 2.2f;
+  // Columns as wide as their longest entry (a rig's joint names can be long: a narrow window
+  // scrolls sideways rather than cutting a name off).
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float model_w = ImGui::CalcTextSize("Model joint").x;
+  float how_w = ImGui::CalcTextSize("structure").x;
+  float source_w = ImGui::CalcTextSize("(synthesized)").x;
+  for (const JointMatch& row : v.rows) {
+    model_w = std::max(model_w, ImGui::CalcTextSize(row.model_joint.c_str()).x);
+    how_w = std::max(how_w, ImGui::CalcTextSize(match_method_name(row.method)).x);
+  }
+  for (const std::string& name : v.source_joints)
+    source_w = std::max(source_w, ImGui::CalcTextSize(name.c_str()).x);
+  source_w += ImGui::GetFrameHeight() + 2 * style.FramePadding.x;  // the combo's arrow
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
-                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
+                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX |
+                                ImGuiTableFlags_SizingFixedFit;
   if (v.available && ImGui::BeginTable("joints", 3, flags, ImVec2(0, -footer))) {
-    ImGui::TableSetupScrollFreeze(0, 1);
-    ImGui::TableSetupColumn("Model joint", ImGuiTableColumnFlags_WidthStretch, 0.9f);
-    ImGui::TableSetupColumn("Source joint", ImGuiTableColumnFlags_WidthStretch, 1.6f);
-    ImGui::TableSetupColumn("How", ImGuiTableColumnFlags_WidthStretch, 0.8f);
+    ImGui::TableSetupScrollFreeze(1, 1);
+    ImGui::TableSetupColumn("Model joint", ImGuiTableColumnFlags_WidthFixed, model_w);
+    ImGui::TableSetupColumn("Source joint", ImGuiTableColumnFlags_WidthFixed, source_w);
+    ImGui::TableSetupColumn("How", ImGuiTableColumnFlags_WidthFixed, how_w);
     ImGui::TableHeadersRow();
     for (size_t i = 0; i < v.rows.size(); ++i) {
       const JointMatch& row = v.rows[i];
@@ -89,10 +114,15 @@ void draw_mapping_panel(EditorState& state) {
       ImGui::PushID(static_cast<int>(i));
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
+      check_fit(state, "mapping model joint " + row.model_joint,
+                ImGui::CalcTextSize(row.model_joint.c_str()).x, ImGui::GetContentRegionAvail().x);
       ImGui::TextUnformatted(row.model_joint.c_str());
       ImGui::TableNextColumn();
       ImGui::SetNextItemWidth(-1);
       const std::string preview = row_preview(row);
+      check_fit(
+          state, "mapping source joint " + preview, ImGui::CalcTextSize(preview.c_str()).x,
+          ImGui::GetContentRegionAvail().x - ImGui::GetFrameHeight() - 2 * style.FramePadding.x);
       if (ImGui::BeginCombo("##source", preview.c_str(), ImGuiComboFlags_HeightLarge)) {
         if (optional && ImGui::Selectable("(synthesize)", row.method == MatchMethod::kSynthesized))
           state.requests.assign_joint = std::make_pair(row.model_joint, std::string(kSynthesize));
@@ -115,8 +145,10 @@ void draw_mapping_panel(EditorState& state) {
       tooltip(help.c_str());
       ImGui::TableNextColumn();
       // "map" for a joint the take's map gives (reassigned here or loaded from a file).
-      ImGui::TextUnformatted(row.method == MatchMethod::kGiven ? "map"
-                                                               : match_method_name(row.method));
+      const char* how = row.method == MatchMethod::kGiven ? "map" : match_method_name(row.method);
+      check_fit(state, std::string("mapping how ") + how, ImGui::CalcTextSize(how).x,
+                ImGui::GetContentRegionAvail().x);
+      ImGui::TextUnformatted(how);
       tooltip(method_help(row.method));
       ImGui::PopID();
     }

@@ -245,6 +245,19 @@ SCRIPT
     grep -q '"last_warning": "remembered joint map: .*joint_maps/.*json: .*using the automatic mapping"' \
       "$work/map_corrupt.json" ||
     { echo "map: a corrupt remembered map"; cat "$work/map_corrupt.json"; exit 1; }
+  # The panel says the stored map is not used, and why (not "remembered").
+  grep -q '"map_remembered_problem": "remembered joint map: .*joint_maps/.*json: ' \
+    "$work/map_corrupt.json" ||
+    { echo "map: the panel does not say the stored map is unused"; cat "$work/map_corrupt.json"; exit 1; }
+  # A mapping the matcher accepts but no body has (the chest on a shoulder) is used, with a
+  # warning in the panel that names the joints.
+  printf 'open %s\nshow mapping\nmap-joint Chest Shoulder_L\nscreenshot %s\nquit\n' "$rig" \
+    "$work/mapping_warning.png" >"$work/map_anatomy.script"
+  STYLEERD_STUDIO_CONFIG_DIR=$work/config_anatomy xvfb-run -a -s "-screen 0 1280x800x24" \
+    "$studio" --script "$work/map_anatomy.script" --status "$work/map_anatomy.json"
+  grep -q '"Neck (Neck) is not below Chest (Shoulder_L) in the clip.s hierarchy"' \
+    "$work/map_anatomy.json" && grep -q '"clipped_labels": \[\]' "$work/map_anatomy.json" ||
+    { echo "map: no anatomy warning for the chest on a shoulder"; cat "$work/map_anatomy.json"; exit 1; }
 fi
 
 # Style > Teach new style (issue 17 item 4), with a model, the shared bandai1 angry clips and
@@ -361,6 +374,7 @@ style-b masculine
 mix 0.5
 show export
 show log
+show mapping
 play 3
 screenshot $work/layout_$1x$2.png
 quit

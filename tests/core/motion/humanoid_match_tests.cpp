@@ -342,3 +342,73 @@ TEST_CASE("find_humanoid_roles reads the first frame where the rest pose says no
   // The model's own skeleton is trusted whatever its rest.
   CHECK(find_model_roles(s).ok());
 }
+
+TEST_CASE("anatomy_warnings finds nothing in the automatic mapping of any fixture rig") {
+  const Skeleton model = model_like_skeleton();
+  const std::vector<std::pair<std::string, RigSpec>> rigs = {{"mixamo", mixamo_spec("mixamorig:")},
+                                                             {"reallusion", reallusion_spec(false)},
+                                                             {"cc4", reallusion_spec(true)},
+                                                             {"unreal", unreal_spec()},
+                                                             {"vrm", vrm_spec()},
+                                                             {"rigify", rigify_spec()},
+                                                             {"humanik", humanik_spec()},
+                                                             {"rokoko", rokoko_spec()},
+                                                             {"xsens", xsens_spec()},
+                                                             {"neuron", neuron_spec()},
+                                                             {"no toes", cgspeed_no_toes_spec()},
+                                                             {"nameless", nameless_spec()}};
+  for (const auto& [name, spec] : rigs) {
+    INFO(name);
+    const Skeleton source = build_rig(spec).skeleton;
+    Result<HumanoidMatch> match = match_humanoid(source, model);
+    INFO((match.ok() ? std::string() : match.error()));
+    REQUIRE(match.ok());
+    const std::vector<std::string> warnings = anatomy_warnings(model, source, match->joints);
+    INFO((warnings.empty() ? std::string() : warnings.front()));
+    CHECK(warnings.empty());
+  }
+  CHECK(anatomy_warnings(model, model, match_humanoid(model, model)->joints).empty());
+}
+
+TEST_CASE("anatomy_warnings names the assignments no body has") {
+  const Skeleton model = model_like_skeleton();
+  const Skeleton source = build_rig(mixamo_spec("")).skeleton;
+  auto warnings_with = [&](std::initializer_list<std::pair<const char*, const char*>> given) {
+    JointMap map;
+    for (const auto& [m, s] : given) map.model_to_source[m] = s;
+    Result<HumanoidMatch> match = match_humanoid(source, model, &map);
+    INFO((match.ok() ? std::string() : match.error()));
+    REQUIRE(match.ok());
+    return anatomy_warnings(model, source, match->joints);
+  };
+  SECTION("the chest on a shoulder: the neck and the other arm are outside it") {
+    const std::vector<std::string> w = warnings_with({{"Chest", "LeftShoulder"}});
+    REQUIRE_FALSE(w.empty());
+    CHECK_THAT(w.front(), Catch::Contains("is not below Chest (LeftShoulder)"));
+    bool neck = false, right = false;
+    for (const std::string& line : w) {
+      neck |= line.rfind("Neck (Neck) is not below Chest (LeftShoulder)", 0) == 0;
+      right |= line.rfind("Shoulder_R (RightShoulder) is not below", 0) == 0;
+    }
+    CHECK(neck);
+    CHECK(right);
+  }
+  SECTION("the hands swapped") {
+    const std::vector<std::string> w =
+        warnings_with({{"Hand_L", "RightHand"}, {"Hand_R", "LeftHand"}});
+    REQUIRE(w.size() == 2);
+    CHECK(w[0] ==
+          "Hand_L (RightHand) is not below LowerArm_L (LeftForeArm) in the clip's hierarchy");
+    CHECK(w[1] ==
+          "Hand_R (LeftHand) is not below LowerArm_R (RightForeArm) in the clip's hierarchy");
+  }
+  SECTION("one source joint for two model joints") {
+    const std::vector<std::string> w =
+        warnings_with({{"LowerArm_L", "LeftForeArm"}, {"Hand_L", "LeftForeArm"}});
+    REQUIRE(w.size() == 1);
+    CHECK(w[0] == "LeftForeArm drives both LowerArm_L and Hand_L");
+  }
+  SECTION("a synthesized joint is skipped, its children checked against the joint above it") {
+    CHECK(warnings_with({{"Shoulder_L", ""}}).empty());
+  }
+}
