@@ -28,7 +28,9 @@ void declare_flags(CLI::App& app, MapFlags& flags) {
       "for each model joint, the input joint that drives it and how it was chosen (by its\n"
       "name, by the hierarchy and rest pose, from a map file, or synthesized from the rig's\n"
       "geometry when the rig has no such joint; synthesized joints are never written back).\n"
-      "A skeleton that is not a humanoid biped is refused, with the reason.");
+      "A skeleton that is not a humanoid biped is refused, with the reason. A mapping that is\n"
+      "accepted but that no body has (a joint not below the one driving its parent, one input\n"
+      "joint for two model joints) is used, with a warning that names the joints.");
   app.add_option("IN", flags.in, "the motion file")->required();
   app.add_option("--save-map", flags.save_map_path,
                  "write the mapping as a joint map file (for stylize --map)")
@@ -77,6 +79,10 @@ int run_map(MapFlags& flags) {
     std::printf("  %-*s  %-32s %s\n", static_cast<int>(width), j.model_joint.c_str(),
                 source.c_str(), match_method_name(j.method));
   }
+  // Accepted, but no body is built so (a map that puts the chest on a shoulder): said, not
+  // refused, as the editor's Mapping panel says it.
+  for (const std::string& w : anatomy_warnings(model->skeleton, clip->skeleton, match->joints))
+    std::fprintf(stderr, "styleerd map: warning: %s\n", w.c_str());
   if (retargeter->source_up_rotation() != glm::quat(1, 0, 0, 0)) {
     std::printf("the input stands along Z: it is turned to stand along Y on the model\n");
   }

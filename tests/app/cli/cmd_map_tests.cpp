@@ -97,6 +97,17 @@ TEST_CASE("styleerd map prints each model joint, its source joint and how it was
   const auto given = run_styleerd({"map", in, "--map", map, "--model", model_for_tests()});
   REQUIRE(given.exit_code == 0);
   CHECK_THAT(given.output, Catch::Matches(R"((.|\n)*Chest +Spine2 +map file\n(.|\n)*)"));
+  CHECK_THAT(given.output, !Catch::Contains("warning"));
+
+  // A map the matcher takes but no body has: used, with a warning naming the joints.
+  edited.model_to_source["Chest"] = "LeftShoulder";
+  edited.model_to_source["Shoulder_L"] = "";  // synthesized
+  REQUIRE(write_joint_map(edited, map).ok());
+  const auto odd = run_styleerd({"map", in, "--map", map, "--model", model_for_tests()});
+  INFO(odd.output);
+  REQUIRE(odd.exit_code == 0);
+  CHECK_THAT(odd.output, Catch::Contains("styleerd map: warning: Neck (") &&
+                             Catch::Contains(") is not below Chest (LeftShoulder)"));
 }
 
 TEST_CASE("styleerd map says a Z-up rig is turned upright") {
