@@ -25,6 +25,12 @@ std::string row_preview(const JointMatch& row) {
   return row.source_joint;
 }
 
+// The How column: "map" for a joint the take's map gives (reassigned here or loaded from a
+// file), else the matcher's word.
+const char* how_text(const JointMatch& row) {
+  return row.method == MatchMethod::kGiven ? "map" : match_method_name(row.method);
+}
+
 const char* method_help(MatchMethod method) {
   switch (method) {
     case MatchMethod::kName:
@@ -94,7 +100,7 @@ void draw_mapping_panel(EditorState& state) {
   float source_w = ImGui::CalcTextSize("(synthesized)").x;
   for (const JointMatch& row : v.rows) {
     model_w = std::max(model_w, ImGui::CalcTextSize(row.model_joint.c_str()).x);
-    how_w = std::max(how_w, ImGui::CalcTextSize(match_method_name(row.method)).x);
+    how_w = std::max(how_w, ImGui::CalcTextSize(how_text(row)).x);
   }
   for (const std::string& name : v.source_joints)
     source_w = std::max(source_w, ImGui::CalcTextSize(name.c_str()).x);
@@ -144,8 +150,7 @@ void draw_mapping_panel(EditorState& state) {
                     (optional ? "; (synthesize) makes it from the rig's geometry" : "");
       tooltip(help.c_str());
       ImGui::TableNextColumn();
-      // "map" for a joint the take's map gives (reassigned here or loaded from a file).
-      const char* how = row.method == MatchMethod::kGiven ? "map" : match_method_name(row.method);
+      const char* how = how_text(row);
       check_fit(state, std::string("mapping how ") + how, ImGui::CalcTextSize(how).x,
                 ImGui::GetContentRegionAvail().x);
       ImGui::TextUnformatted(how);

@@ -18,13 +18,6 @@ using styleerd::test::test_data;
 
 namespace {
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Largest world-position distance between same-named joints, in the first clip's file unit.
 float max_distance_units(const Clip& a, const Clip& b) {
   REQUIRE(a.num_frames() == b.num_frames());
@@ -69,11 +62,11 @@ TEST_CASE("styleerd convert: a failed convert leaves an existing OUT untouched",
   const auto run = run_styleerd({"convert", broken.string(), out.string()});
   CHECK(run.exit_code == 1);
   CHECK_THAT(run.output, Catch::Contains(broken.string() + ":4: unexpected end of file"));
-  CHECK(slurp(out) == "precious");
+  CHECK(test::file_bytes(out) == "precious");
   const auto missing = run_styleerd({"convert", (dir / "missing.bvh").string(), out.string()});
   CHECK(missing.exit_code == 1);
   CHECK_THAT(missing.output, Catch::Contains("missing.bvh"));
-  CHECK(slurp(out) == "precious");
+  CHECK(test::file_bytes(out) == "precious");
   const auto bad_type =
       run_styleerd({"convert", test_data("bvh/six_channels.bvh"), (dir / "out.txt").string()});
   CHECK(bad_type.exit_code == 1);
@@ -106,7 +99,7 @@ TEST_CASE("styleerd convert --unit: the output is in the input's unit", "[cli]")
   const auto run =
       run_styleerd({"convert", test_data("bvh/six_channels.bvh"), out.string(), "--unit", "cm"});
   REQUIRE(run.exit_code == 0);
-  CHECK_THAT(slurp(out), Catch::Contains("OFFSET 0.000000 10.000000 0.000000"));
+  CHECK_THAT(test::file_bytes(out), Catch::Contains("OFFSET 0.000000 10.000000 0.000000"));
 }
 
 TEST_CASE(
@@ -131,7 +124,7 @@ TEST_CASE(
   CHECK(converted.exit_code == 0);
   CHECK_THAT(converted.output,
              Catch::Contains("warning: " + traversal.string() + ": image 0 left out"));
-  CHECK(slurp(out).find(secret) == std::string::npos);
+  CHECK(test::file_bytes(out).find(secret) == std::string::npos);
 
   // A FIFO named like a motion file: refused at once, not waited on.
   const std::filesystem::path fifo = dir / "x.bvh";

@@ -121,7 +121,7 @@ TEST_CASE("styleerd map says a Z-up rig is turned upright") {
   CHECK_THAT(run.output, Catch::Matches(R"((.|\n)*Neck +CC_Base_NeckTwist01 +name\n(.|\n)*)"));
 }
 
-TEST_CASE("styleerd map maps every interchange file but the two-bone rig") {
+TEST_CASE("styleerd map maps every interchange file but the two-bone rig, warning of none") {
   SKIP_WITHOUT_SHARED_DATA("interchange");
   SKIP_WITHOUT_MODEL();
   const auto dir = test::shared_data() / "interchange";
@@ -132,6 +132,8 @@ TEST_CASE("styleerd map maps every interchange file but the two-bone rig") {
     const auto run = run_styleerd({"map", (dir / name).string(), "--model", model_for_tests()});
     INFO(run.output);
     CHECK(run.exit_code == 0);
+    // The automatic mapping of a real rig is one a body has.
+    CHECK_THAT(run.output, !Catch::Contains("is not below") && !Catch::Contains("drives both"));
   }
   const auto simple =
       run_styleerd({"map", (dir / "RiggedSimple.gltf").string(), "--model", model_for_tests()});

@@ -26,13 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string file_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
 // Waits for the export's thread; fails the test after a minute.
 std::vector<std::string> wait_for(BatchExport& e) {
   std::vector<std::string> lines;
@@ -159,8 +152,8 @@ TEST_CASE("BatchExport: each take with its own settings, as styleerd stylize wri
                             "youthful", "--mix", "elderly:0.3", "--no-foot-lock", "--model",
                             test::model_for_tests()});
   REQUIRE(run.exit_code == 0);
-  CHECK(file_bytes(out / "walk_a.bvh") == file_bytes(cli_a));
-  CHECK(file_bytes(out / "mover.glb") == file_bytes(cli_b));
+  CHECK(test::file_bytes(out / "walk_a.bvh") == test::file_bytes(cli_a));
+  CHECK(test::file_bytes(out / "mover.glb") == test::file_bytes(cli_b));
 }
 
 TEST_CASE("BatchExport: cancel stops before the next take and leaves no partial file") {
@@ -239,7 +232,8 @@ TEST_CASE("BatchExport: a take's joint map is used, as styleerd stylize --map wr
   wait_for(e);
   CHECK(e.progress().written == 1);
   // The map changes the result, and it is the CLI's with the same map file.
-  CHECK(file_bytes(dir / "map" / "mapped.bvh") != file_bytes(dir / "auto" / "mapped.bvh"));
+  CHECK(test::file_bytes(dir / "map" / "mapped.bvh") !=
+        test::file_bytes(dir / "auto" / "mapped.bvh"));
   const fs::path map_file = dir / "m.json";
   REQUIRE(write_joint_map(mapped.joint_map, map_file.string()).ok());
   const fs::path cli = dir / "cli.bvh";
@@ -248,5 +242,5 @@ TEST_CASE("BatchExport: a take's joint map is used, as styleerd stylize --map wr
       test::run_styleerd({"stylize", walk_path.string(), "-o", cli.string(), "--style", style,
                           "--map", map_file.string(), "--model", test::model_for_tests()});
   REQUIRE(run.exit_code == 0);
-  CHECK(file_bytes(dir / "map" / "mapped.bvh") == file_bytes(cli));
+  CHECK(test::file_bytes(dir / "map" / "mapped.bvh") == test::file_bytes(cli));
 }

@@ -26,13 +26,6 @@ std::string model_for_tests() {
   return (styleerd::test::source_dir() / "assets/models/styleerd_default.model").string();
 }
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
 int index_of(const std::vector<std::string>& names, const std::string& name) {
   for (size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return static_cast<int>(i);
@@ -50,7 +43,7 @@ std::string editor_export(Stylizer& stylizer, const std::string& input_path, con
   Result<Clip> result = pipeline.run(pipeline_settings(s));
   REQUIRE(result.ok());
   REQUIRE(write_motion(*result, out).ok());
-  return file_bytes(out);
+  return test::file_bytes(out);
 }
 
 }  // namespace
@@ -126,7 +119,7 @@ TEST_CASE("Editor exports equal styleerd stylize byte for byte, 120 fps input in
     s.use_curve = true;
     s.curve_keys = {{0.0, 0.0f}, {1.5, 1.0f}};
     const std::string editor = editor_export(stylizer, in, s, true, (dir / "ed.bvh").string());
-    CHECK(editor == file_bytes(cli_out));
+    CHECK(editor == test::file_bytes(cli_out));
     Result<Clip> back = read_motion(cli_out);
     REQUIRE(back.ok());
     CHECK(back->num_frames() == 327);
@@ -150,7 +143,7 @@ TEST_CASE("Editor exports equal styleerd stylize byte for byte, 120 fps input in
     s.online = true;
     s.foot_lock = false;
     const std::string editor = editor_export(stylizer, in, s, false, (dir / "ed.glb").string());
-    CHECK(editor == file_bytes(cli_out));
+    CHECK(editor == test::file_bytes(cli_out));
     Result<Clip> back = read_motion(cli_out);
     REQUIRE(back.ok());
     CHECK(back->num_frames() == 65);

@@ -25,13 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string file_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
 void write_file(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
@@ -240,13 +233,13 @@ TEST_CASE("TeachJob: a run moves the taught model to the output and leaves nothi
   CHECK(job.messages() == std::vector<std::string>{"teach: 1 clips (31 windows)",
                                                    "taught style 'sneaky' from 1 clips"});
   CHECK(job.messages().empty());
-  CHECK(file_bytes(s.request.out_path) == "model");
-  CHECK(file_bytes(s.out_dir / "mine.model") == "the user's model");
+  CHECK(test::file_bytes(s.request.out_path) == "model");
+  CHECK(test::file_bytes(s.out_dir / "mine.model") == "the user's model");
   CHECK(styleerd::test::file_names(s.out_dir) ==
         std::vector<std::string>{"mine.model", "mine_sneaky.model"});
   // The child got the command line teach_command builds.
   std::vector<std::string> got;
-  std::istringstream lines(file_bytes(args_file));
+  std::istringstream lines(test::file_bytes(args_file));
   for (std::string line; std::getline(lines, line);) got.push_back(line);
   const std::vector<std::string> want = teach_command(s.request);
   CHECK(got == std::vector<std::string>(want.begin() + 1, want.end()));
@@ -297,7 +290,7 @@ TEST_CASE("TeachJob: cancel stops the child and keeps nothing, stop keeps the be
   CHECK_FALSE(p.ok);
   CHECK(p.error.empty());
   CHECK(styleerd::test::file_names(s.out_dir) == std::vector<std::string>{"mine.model"});
-  CHECK(file_bytes(s.out_dir / "mine.model") == "the user's model");
+  CHECK(test::file_bytes(s.out_dir / "mine.model") == "the user's model");
 
   REQUIRE(job.start(s.request).ok());
   wait_step(job, 2);
@@ -307,7 +300,7 @@ TEST_CASE("TeachJob: cancel stops the child and keeps nothing, stop keeps the be
   CHECK(p.stopped);
   CHECK_FALSE(p.cancelled);
   CHECK_THAT(p.status, Catch::Contains("keeping the best so far"));
-  CHECK(file_bytes(s.request.out_path) == "best");
+  CHECK(test::file_bytes(s.request.out_path) == "best");
   CHECK(styleerd::test::file_names(s.out_dir) ==
         std::vector<std::string>{"mine.model", "mine_sneaky.model"});
 }
@@ -334,7 +327,7 @@ TEST_CASE("TeachJob: refusals start nothing and touch no file", "[studio][teach]
   TeachRequest r = s.request;
   r.out_path = s.request.model_path;  // the user's model
   CHECK_THAT(refused(r), Catch::Contains("mine.model exists; choose another name or file"));
-  CHECK(file_bytes(s.out_dir / "mine.model") == "the user's model");
+  CHECK(test::file_bytes(s.out_dir / "mine.model") == "the user's model");
   r = s.request;
   r.out_path = (s.dir / "missing" / "x.model").string();
   CHECK_THAT(refused(r), Catch::Contains("missing does not exist"));

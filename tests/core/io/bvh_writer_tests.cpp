@@ -79,13 +79,6 @@ std::vector<std::vector<double>> motion_rows(const std::string& text) {
   return rows;
 }
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 }  // namespace
 
 // ---- Invalid input ----------------------------------------------------------------------
@@ -137,14 +130,14 @@ TEST_CASE("BVH writer: a failed write leaves an existing file untouched", "[bvh]
   const Status status = BvhWriter::write_file(bad, path);
   REQUIRE_FALSE(status.ok());
   CHECK_THAT(status.error(), Catch::StartsWith(path + ": clip 'spin'"));
-  CHECK(slurp(path) == "keep me");
+  CHECK(test::file_bytes(path) == "keep me");
   // Nothing else left behind (no temporary file).
   CHECK(std::distance(std::filesystem::directory_iterator(dir), {}) == 1);
   const Status missing_folder =
       BvhWriter::write_file(spinning_clip(), (dir / "no/such/out.bvh").string());
   CHECK_THAT(missing_folder.error(), Catch::Contains("does not exist"));
   REQUIRE(BvhWriter::write_file(spinning_clip(), path).ok());
-  CHECK(slurp(path).rfind("HIERARCHY\n", 0) == 0);
+  CHECK(test::file_bytes(path).rfind("HIERARCHY\n", 0) == 0);
 }
 
 TEST_CASE("BVH writer: the streamed file holds the bytes the whole-text writer made", "[bvh]") {
@@ -163,8 +156,8 @@ TEST_CASE("BVH writer: the streamed file holds the bytes the whole-text writer m
     REQUIRE(clip.ok());
     const std::string path = (dir / expected).string();
     REQUIRE(BvhWriter::write_file(*clip, path).ok());
-    const std::string bytes = slurp(path);
-    CHECK(bytes == slurp(test_data(std::string("bvh/written/") + expected)));
+    const std::string bytes = test::file_bytes(path);
+    CHECK(bytes == test::file_bytes(test_data(std::string("bvh/written/") + expected)));
     CHECK(bytes == *BvhWriter::write_string(*clip));
   }
   // A clip whose text is many pieces long (about 1 MB), with scales baked in, a joint that
@@ -188,7 +181,7 @@ TEST_CASE("BVH writer: the streamed file holds the bytes the whole-text writer m
   REQUIRE(BvhWriter::write_file(long_clip, path).ok());
   const std::string text = *BvhWriter::write_string(long_clip);
   CHECK(text.size() > 1000000);
-  CHECK(slurp(path) == text);
+  CHECK(test::file_bytes(path) == text);
   CHECK(max_joint_distance_units(long_clip, round_trip(long_clip)) < kRoundTripUnits);
 }
 
