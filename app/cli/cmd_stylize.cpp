@@ -320,7 +320,7 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
                 feet.mean_joint_distance_cm, feet.foot_height_correlation);
   } else {
     std::printf(
-        "foot slide: not measured (the input's legs are no hip-knee-ankle-toe chain; "
+        "foot slide: not measured (no hip-knee-ankle chain drives the model's legs; "
         "foot lock ran on the model skeleton)\n");
   }
   return 0;

@@ -15,14 +15,15 @@ namespace {
 
 constexpr int kNumContacts = 4;
 
-bool is_chain(const Skeleton& s, const LegJoints& leg) {
-  const int n = s.num_joints();
-  if (!leg.valid() || leg.hip >= n || leg.knee >= n || leg.ankle >= n || leg.toe >= n) {
-    return false;
+// True when `ancestor` is a proper ancestor of `joint`.
+bool is_ancestor(const Skeleton& s, int ancestor, int joint) {
+  for (int j = s.parents[joint]; j >= 0; j = s.parents[j]) {
+    if (j == ancestor) return true;
   }
-  return s.parents[leg.knee] == leg.hip && s.parents[leg.ankle] == leg.knee &&
-         s.parents[leg.toe] == leg.ankle && leg.hip > 0;
+  return false;
 }
+
+float height(glm::vec3 p, glm::vec3 up) { return glm::dot(p, up); }
 
 // Lock weight and target per frame for one contact point: runs of planted frames, ramps of
 // `ramp` frames around them. Where two ramps overlap the nearer run wins.
@@ -57,7 +58,7 @@ Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ram
       // Smoothstep from 0 at `ramp + 1` frames away to 1 on the run.
       const float x = 1.0f - static_cast<float>(d) / static_cast<float>(ramp + 1);
       lock.weight[k] = x * x * (3.0f - 2.0f * x);
-      lock.frame[k] = follow.empty() ? start : std::clamp(k, start, end - 1);
+      lock.frame[k] = follow.empty() ? start : k;
       lock.target[k] = follow.empty() ? positions[start] : follow[lock.frame[k]];
     }
   }
@@ -97,14 +98,36 @@ glm::vec3 solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm
   return a + swing * from;
 }
 
+// How far the body must come down (along `up`) for a hip at `hip` to put the ankle at
+// `target` with a leg of `reach`: 0 when it reaches, at most `most`.
+float drop_to_reach(glm::vec3 hip, glm::vec3 target, float reach, glm::vec3 up, float most) {
+  const glm::vec3 v = target - hip;
+  const float h = height(v, up);
+  const float across2 = std::max(0.0f, glm::dot(v, v) - h * h);
+  if (glm::dot(v, v) <= reach * reach) return 0.0f;
+  // With the hip lowered by d the height difference is h + d (h < 0: the target is below).
+  const float d = -h - std::sqrt(std::max(0.0f, reach * reach - across2));
+  return std::clamp(d, 0.0f, most);
+}
+
 }  // namespace
+
+bool is_leg_chain(const Skeleton& s, const LegJoints& leg) {
+  const int n = s.num_joints();
+  if (!leg.valid() || leg.hip >= n || leg.knee >= n || leg.ankle >= n || leg.toe >= n ||
+      leg.hip == 0) {
+    return false;
+  }
+  return is_ancestor(s, leg.hip, leg.knee) && is_ancestor(s, leg.knee, leg.ankle) &&
+         (leg.toe < 0 || is_ancestor(s, leg.ankle, leg.toe));
+}
 
 Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right,
                        std::span<const float> contacts, const FootLockOptions& options) {
   const int frames = clip.num_frames();
   const int n = clip.num_joints();
-  if (!is_chain(clip.skeleton, left) || !is_chain(clip.skeleton, right)) {
-    return Error{"foot lock: the leg joints are not hip -> knee -> ankle -> toe chains of '" +
+  if (!is_leg_chain(clip.skeleton, left) || !is_leg_chain(clip.skeleton, right)) {
+    return Error{"foot lock: the leg joints are not hip -> knee -> ankle (-> toe) chains of '" +
                  clip.name + "'"};
   }
   if (contacts.size() != static_cast<size_t>(frames) * kNumContacts) {
@@ -118,19 +141,35 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   }
   if (frames == 0) return Status::Ok();
   const int ramp = std::max(0, static_cast<int>(std::lround(options.blend_seconds * clip.fps)));
+  const glm::vec3 up =
+      glm::length(options.up) > 1e-6f ? glm::normalize(options.up) : glm::vec3(0.0f, 1.0f, 0.0f);
+  // The toe's position, or the ankle's for a leg without a toe.
+  auto toe_of = [](const LegJoints& leg) { return leg.toe >= 0 ? leg.toe : leg.ankle; };
 
   std::vector<glm::quat> rot(n);
   std::vector<glm::vec3> pos(n);
   const LegJoints legs[2] = {left, right};
   Lock heel[2], toe[2];
-  // The reference's floor per side: the lowest ankle and toe heights over the clip.
+  // The reference's floor per side: the lowest height of the ankle, and of each joint below it
+  // (toe, toe end), over the clip.
   const bool keep_floor = ref && options.keep_above_reference_floor;
-  float floor_ankle[2] = {-1e30f, -1e30f}, floor_toe[2] = {-1e30f, -1e30f};
+  float floor_ankle[2] = {-1e30f, -1e30f};
+  std::vector<int> foot_points[2];  // the joints below the ankle (parents come first)
+  std::vector<float> floor_point[2];
+  for (int side = 0; side < 2; ++side) {
+    std::vector<char> below(n, 0);
+    for (int j = 0; j < n; ++j) {
+      const int parent = clip.skeleton.parents[j];
+      below[j] = parent >= 0 && (parent == legs[side].ankle || below[parent]);
+      if (below[j]) foot_points[side].push_back(j);
+    }
+    floor_point[side].assign(foot_points[side].size(), keep_floor ? 1e30f : -1e30f);
+  }
   // The contact points' paths (forward kinematics a frame at a time: memory per frame for
   // four points, not for every joint) and, with a reference, the reference's points and
   // foot orientation per frame: a followed foot takes it, so its heel and toe both land
   // where the reference's are, whichever of them is planted.
-  std::vector<glm::vec3> ankle_path[2], toe_path[2], ref_ankle[2], ref_toe[2];
+  std::vector<glm::vec3> ankle_path[2], toe_path[2], ref_ankle[2];
   std::vector<glm::quat> ref_foot[2];
   glm::vec3 to_right(0.0f);
   for (int side = 0; side < 2; ++side) {
@@ -138,9 +177,8 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     toe_path[side].resize(frames);
     if (ref) {
       ref_ankle[side].resize(frames);
-      ref_toe[side].resize(frames);
       ref_foot[side].resize(frames);
-      floor_ankle[side] = floor_toe[side] = 1e30f;
+      floor_ankle[side] = 1e30f;
     }
   }
   for (int f = 0; f < frames; ++f) {
@@ -150,20 +188,22 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     if (f == 0) to_right = pos[right.hip] - pos[left.hip];
     for (int side = 0; side < 2; ++side) {
       ankle_path[side][f] = pos[legs[side].ankle];
-      toe_path[side][f] = pos[legs[side].toe];
+      toe_path[side][f] = pos[toe_of(legs[side])];
     }
     if (!ref) continue;
     forward_kinematics(*ref, f, pos, rot);
     for (int side = 0; side < 2; ++side) {
       ref_ankle[side][f] = pos[legs[side].ankle];
-      ref_toe[side][f] = pos[legs[side].toe];
       ref_foot[side][f] = rot[legs[side].ankle];
-      floor_ankle[side] = std::min(floor_ankle[side], ref_ankle[side][f].y);
-      floor_toe[side] = std::min(floor_toe[side], ref_toe[side][f].y);
+      floor_ankle[side] = std::min(floor_ankle[side], height(ref_ankle[side][f], up));
+      for (size_t i = 0; i < foot_points[side].size(); ++i) {
+        floor_point[side][i] =
+            std::min(floor_point[side][i], height(pos[foot_points[side][i]], up));
+      }
     }
   }
   if (!keep_floor) {
-    for (int side = 0; side < 2; ++side) floor_ankle[side] = floor_toe[side] = -1e30f;
+    for (int side = 0; side < 2; ++side) floor_ankle[side] = -1e30f;
   }
   for (int side = 0; side < 2; ++side) {
     heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path[side], ref_ankle[side]);
@@ -175,13 +215,49 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       }
     }
     // Following a reference, a planted toe puts the ankle where the reference's is.
-    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path[side],
-                          ref ? ref_ankle[side] : ref_toe[side]);
+    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path[side], ref_ankle[side]);
     // Freed as soon as planned (a long clip's paths are four points a frame each).
     std::vector<glm::vec3>().swap(ankle_path[side]);
     std::vector<glm::vec3>().swap(toe_path[side]);
     std::vector<glm::vec3>().swap(ref_ankle[side]);
-    std::vector<glm::vec3>().swap(ref_toe[side]);
+  }
+
+  // Where the held feet would be: the ankle moved by the locks, kept above the floor.
+  auto ankle_target = [&](int side, int f, glm::vec3 ankle, glm::vec3 toe_pos) {
+    const float wh = heel[side].weight[f], wt = toe[side].weight[f];
+    const glm::vec3 toe_point = ref ? ankle : toe_pos;  // what the toe lock's target is for
+    glm::vec3 shift =
+        wh * (heel[side].target[f] - ankle) + (1.0f - wh) * wt * (toe[side].target[f] - toe_point);
+    shift += up * std::max(0.0f, floor_ankle[side] - height(ankle + shift, up));
+    return ankle + shift;
+  };
+
+  if (options.lower_hips_to_reach) {
+    // Per frame, the most either held leg lacks (weighted by its lock), then eased in and out
+    // over the ramp so the body never drops from one frame to the next.
+    std::vector<float> drop(frames, 0.0f);
+    for (int f = 0; f < frames; ++f) {
+      forward_kinematics(clip, f, pos, rot);
+      for (int side = 0; side < 2; ++side) {
+        const LegJoints& leg = legs[side];
+        const float w = std::max(heel[side].weight[f], toe[side].weight[f]);
+        if (w <= 0.0f) continue;
+        const float length =
+            glm::length(pos[leg.knee] - pos[leg.hip]) + glm::length(pos[leg.ankle] - pos[leg.knee]);
+        const glm::vec3 target = ankle_target(side, f, pos[leg.ankle], pos[toe_of(leg)]);
+        drop[f] = std::max(
+            drop[f], w * drop_to_reach(pos[leg.hip], target, 0.998f * length, up, 0.1f * length));
+      }
+    }
+    std::vector<float> eased(frames, 0.0f);
+    for (int k = 0; k < frames; ++k) {
+      if (drop[k] <= 0.0f) continue;
+      for (int f = std::max(0, k - ramp); f <= std::min(frames - 1, k + ramp); ++f) {
+        const float x = 1.0f - static_cast<float>(std::abs(f - k)) / static_cast<float>(ramp + 1);
+        eased[f] = std::max(eased[f], drop[k] * x * x * (3.0f - 2.0f * x));
+      }
+    }
+    for (int f = 0; f < frames; ++f) clip.root_translations[f] -= up * eased[f];
   }
 
   const glm::vec3 default_axis =
@@ -193,18 +269,18 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     for (int side = 0; side < 2; ++side) {
       const LegJoints& leg = legs[side];
       const float wh = heel[side].weight[f], wt = toe[side].weight[f];
-      const glm::vec3 ankle = pos[leg.ankle], toe_pos = pos[leg.toe];
-      const glm::vec3 toe_point = ref ? ankle : toe_pos;  // what the toe lock's target is for
-      glm::vec3 shift = wh * (heel[side].target[f] - ankle) +
-                        (1.0f - wh) * wt * (toe[side].target[f] - toe_point);
-      const bool under = ankle.y + shift.y < floor_ankle[side] || toe_pos.y < floor_toe[side];
+      const glm::vec3 ankle = pos[leg.ankle], toe_pos = pos[toe_of(leg)];
+      bool under = height(ankle, up) < floor_ankle[side];
+      for (size_t i = 0; i < foot_points[side].size() && !under; ++i) {
+        under = height(pos[foot_points[side][i]], up) < floor_point[side][i];
+      }
       if (wh <= 0.0f && wt <= 0.0f && !under) continue;
-      shift.y = std::max(shift.y, floor_ankle[side] - ankle.y);
+      const glm::vec3 target = ankle_target(side, f, ankle, toe_pos);
       const glm::quat parent_world = rot[clip.skeleton.parents[leg.hip]];
       glm::quat hip_world = rot[leg.hip], knee_world = rot[leg.knee];
       glm::quat ankle_world = rot[leg.ankle];
-      const glm::vec3 reached = solve_leg(pos[leg.hip], pos[leg.knee], ankle, ankle + shift,
-                                          hip_world, knee_world, bend_axis[side]);
+      const glm::vec3 reached = solve_leg(pos[leg.hip], pos[leg.knee], ankle, target, hip_world,
+                                          knee_world, bend_axis[side]);
       // Heel and toe both planted: also turn the foot so the toe points at its target.
       const glm::vec3 toe_dir = toe_pos - ankle, toe_want = toe[side].target[f] - reached;
       if (ref && (wh > 0.0f || wt > 0.0f)) {
@@ -216,38 +292,60 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
         ankle_world =
             glm::normalize(glm::slerp(glm::quat(1, 0, 0, 0), turn, wh * wt) * ankle_world);
       }
-      // A toe under the reference's floor: the foot turns about the ankle to lift it.
-      const glm::vec3 toe_now = reached + ankle_world * glm::conjugate(rot[leg.ankle]) * toe_dir;
-      const float toe_length = glm::length(toe_dir);
-      if (toe_now.y < floor_toe[side] && toe_length > 1e-6f) {
-        const glm::vec3 from = toe_now - reached;
-        const float lift = std::min(floor_toe[side] - reached.y, toe_length);
-        glm::vec3 flat(from.x, 0.0f, from.z);
-        if (glm::length(flat) < 1e-6f) flat = glm::vec3(0, 0, 1);
+      // A toe or toe end under the reference's floor: the foot turns about the ankle to lift
+      // the deepest (twice: lifting one may leave another under).
+      for (int pass = 0; pass < 2 && keep_floor; ++pass) {
+        const glm::quat turned = ankle_world * glm::conjugate(rot[leg.ankle]);
+        int deepest = -1;
+        float deficit = 1e-6f;
+        glm::vec3 from(0.0f);
+        for (size_t i = 0; i < foot_points[side].size(); ++i) {
+          const glm::vec3 offset = turned * (pos[foot_points[side][i]] - ankle);
+          const float d = floor_point[side][i] - height(reached + offset, up);
+          if (d > deficit && glm::length(offset) > 1e-6f) {
+            deficit = d;
+            deepest = static_cast<int>(i);
+            from = offset;
+          }
+        }
+        if (deepest < 0) break;
+        const float length = glm::length(from);
+        const float lift = std::min(floor_point[side][deepest] - height(reached, up), length);
+        glm::vec3 flat = from - up * height(from, up);
+        if (glm::length(flat) < 1e-6f) flat = glm::cross(up, glm::vec3(1, 0, 0));
+        if (glm::length(flat) < 1e-6f) flat = glm::cross(up, glm::vec3(0, 0, 1));
         const glm::vec3 want =
-            glm::normalize(flat) *
-                std::sqrt(std::max(0.0f, toe_length * toe_length - lift * lift)) +
-            glm::vec3(0, lift, 0);
+            glm::normalize(flat) * std::sqrt(std::max(0.0f, length * length - lift * lift)) +
+            up * lift;
         ankle_world =
             glm::normalize(glm::rotation(glm::normalize(from), glm::normalize(want)) * ankle_world);
       }
+      // Joints between hip and knee, or knee and ankle (segmented bones), turn with the joint
+      // above them.
+      const glm::quat knee_parent =
+          hip_world * glm::conjugate(rot[leg.hip]) * rot[clip.skeleton.parents[leg.knee]];
+      const glm::quat ankle_parent =
+          knee_world * glm::conjugate(rot[leg.knee]) * rot[clip.skeleton.parents[leg.ankle]];
       local[leg.hip] = glm::normalize(glm::conjugate(parent_world) * hip_world);
-      local[leg.knee] = glm::normalize(glm::conjugate(hip_world) * knee_world);
-      local[leg.ankle] = glm::normalize(glm::conjugate(knee_world) * ankle_world);
+      local[leg.knee] = glm::normalize(glm::conjugate(knee_parent) * knee_world);
+      local[leg.ankle] = glm::normalize(glm::conjugate(ankle_parent) * ankle_world);
     }
   }
   return Status::Ok();
 }
 
 float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJoints& right,
-                             std::span<const float> contacts) {
+                             std::span<const float> contacts, glm::vec3 up) {
   const int frames = clip.num_frames();
   const int n = clip.num_joints();
   if (frames < 2 || contacts.size() != static_cast<size_t>(frames) * kNumContacts) return 0.0f;
   // Forward kinematics a frame at a time, keeping the previous frame's contact points.
   std::vector<glm::vec3> pos(n);
   std::vector<glm::quat> rot(n);
-  const int points[kNumContacts] = {left.ankle, left.toe, right.ankle, right.toe};
+  if (glm::length(up) < 1e-6f) up = glm::vec3(0.0f, 1.0f, 0.0f);
+  up = glm::normalize(up);
+  const int points[kNumContacts] = {left.ankle, left.toe >= 0 ? left.toe : left.ankle, right.ankle,
+                                    right.toe >= 0 ? right.toe : right.ankle};
   glm::vec3 previous[kNumContacts];
   forward_kinematics(clip, 0, pos, rot);
   for (int c = 0; c < kNumContacts; ++c) previous[c] = pos[points[c]];
@@ -264,7 +362,7 @@ float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJ
         continue;
       }
       glm::vec3 d = now - before;
-      d.y = 0;
+      d -= up * glm::dot(d, up);
       total += glm::length(d) * clip.fps;
       ++count;
     }

@@ -14,7 +14,14 @@
 //   bending plane); the foot keeps its world orientation, except where heel and toe are both
 //   planted: then it turns so the toe points at its target too. The rest of the body is
 //   untouched.
-//   Unreachable targets are approached as far as the leg reaches.
+//   Unreachable targets are approached as far as the leg reaches; with lower_hips_to_reach the
+//   whole body is first lowered (the root's translation, along `up`, eased in and out over
+//   blend_seconds) by as much as the held legs lack, up to a tenth of the leg's length.
+// - A leg is hip -> knee -> ankle -> toe where each joint is an ancestor of the next (rigs
+//   with thigh or shin segments, Rigify's ".001" bones, have joints between), and may have no
+//   toe (toe = -1: a toe contact then holds the ankle, and no toe is lifted off the floor).
+// - `up` is the world's up axis (Y, or Z for Z-up rigs): heights and the floor are along it,
+//   slide is measured across it.
 // - Positions in metres.
 #pragma once
 
@@ -27,8 +34,13 @@ namespace styleerd {
 
 struct LegJoints {
   int hip = -1, knee = -1, ankle = -1, toe = -1;  // joint indices in the clip's skeleton
-  bool valid() const { return hip >= 0 && knee >= 0 && ankle >= 0 && toe >= 0; }
+  // The toe may be missing (-1): rigs without toe joints.
+  bool valid() const { return hip >= 0 && knee >= 0 && ankle >= 0; }
 };
+
+// True when `leg` is a leg of `s` (see the contract: each joint a proper ancestor of the next,
+// the hip not the root, indices in range; the toe optional).
+bool is_leg_chain(const Skeleton& s, const LegJoints& leg);
 
 struct FootLockOptions {
   float blend_seconds = 0.15f;  // ramp of the lock weight before and after a planted run
@@ -36,23 +48,31 @@ struct FootLockOptions {
   // output was made from): a planted contact point follows the reference's point frame by
   // frame instead of holding its own position from the run's first frame, and the foot takes
   // the reference's orientation, so a planted foot (heel, toe or both) is where the
-  // reference's is (ramp frames take the nearest run frame's target).
+  // reference's is. Ramp frames follow the reference frame by frame too, blended by the lock
+  // weight: a foot passing from one run's ramp to the next never jumps (held run frames' targets
+  // would differ where the reference's foot rolls between runs).
   const Clip* reference = nullptr;
-  // With a reference: in every frame the ankle and the toe are kept at or above the lowest
-  // height the reference's ankle and toe reach over the clip (the reference's floor), the
-  // ankle by the leg IK, the toe by turning the foot about the ankle.
+  // With a reference: in every frame the ankle and each joint below it (toe, toe end) are kept
+  // at or above the lowest height the reference's same joint reaches over the clip (the
+  // reference's floor), the ankle by the leg IK, the others by turning the foot about the
+  // ankle.
   bool keep_above_reference_floor = false;
+  // Lower the body where a held foot is out of the leg's reach (see the contract).
+  bool lower_hips_to_reach = false;
+  glm::vec3 up{0.0f, 1.0f, 0.0f};  // unit length
 };
 
-// Locks both feet of `clip` in place. Fails (clip untouched) when the joints are not a
-// hip -> knee -> ankle -> toe chain of the clip's skeleton, `contacts` has the wrong size or
+// Locks both feet of `clip` in place. Fails (clip untouched) when the joints are not a leg
+// of the clip's skeleton (is_leg_chain), `contacts` has the wrong size or
 // the reference is on another skeleton or has another frame count.
 Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right,
                        std::span<const float> contacts, const FootLockOptions& options = {});
 
-// Mean horizontal speed (m/s) of the contact points while planted according to `contacts`,
-// over both feet: the foot slide measure of DESIGN.md. 0 when nothing is planted.
+// Mean horizontal speed (m/s, across `up`) of the contact points while planted according to
+// `contacts`, over both feet: the foot slide measure of DESIGN.md (a leg without a toe counts
+// its ankle for the toe). 0 when nothing is planted.
 float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJoints& right,
-                             std::span<const float> contacts);
+                             std::span<const float> contacts,
+                             glm::vec3 up = glm::vec3(0.0f, 1.0f, 0.0f));
 
 }  // namespace styleerd

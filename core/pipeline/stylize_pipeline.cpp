@@ -45,14 +45,12 @@ LegJoints leg_of(const Skeleton& s, int ankle, int toe) {
   return leg;
 }
 
-// The source joints driving a model leg; invalid unless they form a chain on the source.
+// The source joints driving a model leg (no toe where the model's is synthesized); invalid
+// unless they form a leg on the source (is_leg_chain: segmented bones between are fine).
 LegJoints source_leg(const Retargeter& r, const Skeleton& source, const LegJoints& model) {
   LegJoints leg{r.source_of(model.hip), r.source_of(model.knee), r.source_of(model.ankle),
                 r.source_of(model.toe)};
-  if (!leg.valid()) return LegJoints{};
-  const bool chain = source.parents[leg.knee] == leg.hip && source.parents[leg.ankle] == leg.knee &&
-                     source.parents[leg.toe] == leg.ankle && leg.hip > 0;
-  return chain ? leg : LegJoints{};
+  return is_leg_chain(source, leg) ? leg : LegJoints{};
 }
 
 // Pearson correlation; 0 when either series is constant.
@@ -361,17 +359,24 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
     FootLockOptions lock;
     lock.reference = p.input.get();
     lock.keep_above_reference_floor = true;
+    lock.lower_hips_to_reach = true;
+    lock.up = source_up();
     if (Status s = apply_foot_lock(out, source_left_, source_right_, source_contacts_, lock); !s)
       return Error{s.error()};
   }
   model_result_ = std::move(model);
   if (on_source) {
-    feet_ = measure_feet(*p.input, out, source_left_, source_right_, source_contacts_);
+    feet_ = measure_feet(*p.input, out, source_left_, source_right_, source_contacts_, 0, -1,
+                         source_up(), retargeter().source_of(0));
   } else {
     feet_ = FeetReport{};
     feet_.on_source_skeleton = false;
   }
   return out;
+}
+
+glm::vec3 StylizePipeline::source_up() const {
+  return glm::conjugate(retargeter().source_up_rotation()) * glm::vec3(0.0f, 1.0f, 0.0f);
 }
 
 Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model) {
@@ -421,13 +426,33 @@ void StylizePipeline::release() {
 
 FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& left,
                         const LegJoints& right, std::span<const float> contacts, int first,
-                        int last) {
+                        int last, glm::vec3 up, int body_root) {
   FeetReport r;
   const int frames = input.num_frames(), n = input.num_joints();
-  if (frames == 0 || output.num_frames() != frames || !left.valid() || !right.valid()) return r;
+  if (frames == 0 || output.num_frames() != frames || !is_leg_chain(input.skeleton, left) ||
+      !is_leg_chain(input.skeleton, right)) {
+    return r;
+  }
   if (last < 0 || last >= frames) last = frames - 1;
-  r.slide_input_cm_s = 100.0f * mean_contact_slide_m_s(input, left, right, contacts);
-  r.slide_output_cm_s = 100.0f * mean_contact_slide_m_s(output, left, right, contacts);
+  up = glm::length(up) > 1e-6f ? glm::normalize(up) : glm::vec3(0.0f, 1.0f, 0.0f);
+  r.slide_input_cm_s = 100.0f * mean_contact_slide_m_s(input, left, right, contacts, up);
+  r.slide_output_cm_s = 100.0f * mean_contact_slide_m_s(output, left, right, contacts, up);
+  // The body: `body_root` and below (parents come before their children).
+  std::vector<char> body(static_cast<size_t>(n), body_root < 0 || body_root >= n ? 1 : 0);
+  for (int j = 0; j < n && body_root >= 0 && body_root < n; ++j) {
+    const int parent = input.skeleton.parents[j];
+    body[j] = j == body_root || (parent >= 0 && body[parent]);
+  }
+  // The feet: the ankles and below (toes, toe ends): the floor is their lowest in the input.
+  std::vector<char> foot(static_cast<size_t>(n), 0);
+  for (int j = 0; j < n; ++j) {
+    const int parent = input.skeleton.parents[j];
+    foot[j] = j == left.ankle || j == right.ankle || (parent >= 0 && foot[parent]);
+  }
+  float in_floor = 1e30f;
+  const int left_toe = left.toe >= 0 ? left.toe : left.ankle;
+  const int right_toe = right.toe >= 0 ? right.toe : right.ankle;
+  auto h = [&](glm::vec3 p) { return glm::dot(p, up); };
   // One pass over the frames, forward kinematics a frame at a time (memory per joint, not per
   // joint and frame: a 100k-frame clip would otherwise hold every world position twice).
   std::vector<glm::vec3> pi(static_cast<size_t>(n)), po(pi.size());
@@ -443,22 +468,24 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   for (int f = 0; f < frames; ++f) {
     forward_kinematics(input, f, pi, ri);
     forward_kinematics(output, f, po, ro);
-    in_heel = std::min({in_heel, pi[left.ankle].y, pi[right.ankle].y});
-    out_heel = std::min({out_heel, po[left.ankle].y, po[right.ankle].y});
-    in_toe = std::min({in_toe, pi[left.toe].y, pi[right.toe].y});
-    out_toe = std::min({out_toe, po[left.toe].y, po[right.toe].y});
+    in_heel = std::min({in_heel, h(pi[left.ankle]), h(pi[right.ankle])});
+    out_heel = std::min({out_heel, h(po[left.ankle]), h(po[right.ankle])});
+    in_toe = std::min({in_toe, h(pi[left_toe]), h(pi[right_toe])});
+    out_toe = std::min({out_toe, h(po[left_toe]), h(po[right_toe])});
     float lowest_in = 1e30f, lowest_out = 1e30f;
     for (int j = 0; j < n; ++j) {
-      lowest_in = std::min(lowest_in, pi[j].y);
-      lowest_out = std::min(lowest_out, po[j].y);
       distance += glm::length(po[j] - pi[j]);
+      if (foot[j]) in_floor = std::min(in_floor, h(pi[j]));
+      if (!body[j]) continue;
+      lowest_in = std::min(lowest_in, h(pi[j]));
+      lowest_out = std::min(lowest_out, h(po[j]));
     }
     in_lowest[f] = lowest_in;
     out_lowest[f] = lowest_out;
-    ankle_in[0][f] = pi[left.ankle].y;
-    ankle_in[1][f] = pi[right.ankle].y;
-    ankle_out[0][f] = po[left.ankle].y;
-    ankle_out[1][f] = po[right.ankle].y;
+    ankle_in[0][f] = h(pi[left.ankle]);
+    ankle_in[1][f] = h(pi[right.ankle]);
+    ankle_out[0][f] = h(po[left.ankle]);
+    ankle_out[1][f] = h(po[right.ankle]);
     if (f >= first && f <= last) {
       r.deepest_knee_input_deg =
           std::max({r.deepest_knee_input_deg, knee_bend_deg(pi, left), knee_bend_deg(pi, right)});
@@ -470,7 +497,7 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   r.lowest_heel_output_cm = 100.0f * out_heel;
   r.lowest_toe_input_cm = 100.0f * in_toe;
   r.lowest_toe_output_cm = 100.0f * out_toe;
-  r.floor_cm = std::min(r.lowest_heel_input_cm, r.lowest_toe_input_cm);
+  r.floor_cm = 100.0f * in_floor;
   const float limit_m = (r.floor_cm - 2.0f) / 100.0f;
   for (int f = 0; f < frames; ++f) {
     r.frames_under_input += in_lowest[f] < limit_m ? 1 : 0;

@@ -12,11 +12,13 @@
 //                    path and heading (pose_frame, also what the editor's online stream uses)
 //   rate ........... the model clip resampled to the input's frame rate and frame count
 //   retarget back .. onto the input's skeleton; undriven joints keep the input's animation
-//   foot lock ...... on the input's skeleton (legs: the joints driving find_foot_joints' feet
-//                    and their parents): where the input's feet are planted (its contacts)
-//                    the output's follow them, two-bone leg IK, and no ankle or toe goes
-//                    under the input's floor. A rig whose legs are no hip-knee-ankle-toe
-//                    chain gets the lock on the model skeleton instead (held feet, no floor).
+//   foot lock ...... on the input's skeleton (legs: the source joints driving the model's
+//                    hip, knee, ankle and toe; segmented bones between them and a missing
+//                    toe are fine): where the input's feet are planted (its contacts) the
+//                    output's follow them, two-bone leg IK, the body lowered where a leg
+//                    cannot reach, and no ankle or toe goes under the input's floor, along
+//                    the input's up axis. A rig whose legs are not found this way gets the
+//                    lock on the model skeleton instead (held feet, no floor).
 //   export ......... write_motion of run()'s clip (named after the input), so the CLI and
 //                    the editor write the same bytes for the same settings
 //
@@ -158,7 +160,7 @@ struct FeetReport {
   float slide_input_cm_s = 0.0f, slide_output_cm_s = 0.0f;          // while planted (DESIGN.md)
   float lowest_heel_input_cm = 0.0f, lowest_heel_output_cm = 0.0f;  // ankle joints
   float lowest_toe_input_cm = 0.0f, lowest_toe_output_cm = 0.0f;
-  float floor_cm = 0.0f;
+  float floor_cm = 0.0f;  // the lowest the input's feet (ankles and below) reach
   int frames_under_input = 0, frames_under_output = 0;  // any joint > 2 cm under the floor
   float deepest_knee_input_deg = 0.0f, deepest_knee_output_deg = 0.0f;  // 0 = straight
   // Timing and closeness (issue 14): mean distance of every joint, output to input, and the
@@ -169,10 +171,16 @@ struct FeetReport {
 };
 
 // The report for an input and its output (same skeleton and frame count), legs on that
-// skeleton, contacts 4 per frame. Knee bends are measured over frames [first, last].
+// skeleton (is_leg_chain), contacts 4 per frame. Knee bends are measured over frames
+// [first, last]. Heights are along `up` (the input's world up: Y, or Z for a Z-up rig); the
+// frames under the floor count the joints of the body, `body_root` (the source's hips) and
+// below, not a root or reference joint above the hips such as bandai2's joint_Root on the
+// floor, nor IK helpers beside them (-1: every joint); a leg without a toe counts its ankle
+// for the toe.
 FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& left,
                         const LegJoints& right, std::span<const float> contacts, int first = 0,
-                        int last = -1);
+                        int last = -1, glm::vec3 up = glm::vec3(0.0f, 1.0f, 0.0f),
+                        int body_root = -1);
 
 class StylizePipeline {
  public:
@@ -200,6 +208,8 @@ class StylizePipeline {
     return prepared() ? prepared_ : nullptr;
   }
   const InputLabels& labels() const;
+  // The input's world up (Y, or Z for a Z-up rig), from the retargeter.
+  glm::vec3 source_up() const;
   const Retargeter& retargeter() const {
     return canonical_ ? *canonical_ : stylizer_.prepared_retargeter();
   }
@@ -214,7 +224,7 @@ class StylizePipeline {
   const Clip& model_result() const { return model_result_; }
   // The last run's feet against the input's (measure_feet over the whole clip).
   const FeetReport& feet_report() const { return feet_; }
-  // The input's legs on its own skeleton (invalid when not a hip-knee-ankle-toe chain), and
+  // The input's legs on its own skeleton (invalid when not a leg, is_leg_chain), and
   // its contacts at its own rate (4 per input frame), valid after prepare().
   const LegJoints& source_left_leg() const { return source_left_; }
   const LegJoints& source_right_leg() const { return source_right_; }

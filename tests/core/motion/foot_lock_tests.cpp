@@ -6,6 +6,7 @@
 
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/core/motion/humanoid_rigs.h"
 
 using namespace styleerd;
 using namespace styleerd::test;
@@ -43,6 +44,18 @@ Clip sliding_clip() {
     clip.root_translations[f] = glm::vec3(0, 0.85f, 0) + glm::vec3(0.01f * f, 0, 0);
   }
   return clip;
+}
+
+// The left (side 0) or right leg of a rig convention: the first joint of each part, so the
+// segments of a segmented rig lie between them; no toe where the rig has none.
+LegJoints rig_leg(const Rig& rig, int side) {
+  auto first = [&](Part part) {
+    for (int j = 0; j < rig.skeleton.num_joints(); ++j) {
+      if (rig.part[j] == part && rig.side[j] == side) return j;
+    }
+    return -1;
+  };
+  return {first(Part::kThigh), first(Part::kCalf), first(Part::kFoot), first(Part::kToe)};
 }
 
 glm::vec3 joint_at(const Clip& clip, int frame, int joint) {
@@ -227,4 +240,154 @@ TEST_CASE("With a reference, planted feet follow the reference's and stay above 
     }
   }
   CHECK(out.validate().empty());
+}
+
+TEST_CASE("is_leg_chain takes segmented legs and legs without a toe, nothing else") {
+  const Rig rigify = build_rig(rigify_spec());
+  const LegJoints segmented = rig_leg(rigify, 0);
+  REQUIRE(segmented.valid());
+  CHECK(rigify.skeleton.parents[segmented.knee] != segmented.hip);  // thigh.001 between
+  CHECK(is_leg_chain(rigify.skeleton, segmented));
+  const Rig no_toes = build_rig(cgspeed_no_toes_spec());
+  const LegJoints toeless = rig_leg(no_toes, 1);
+  CHECK(toeless.toe == -1);
+  CHECK(is_leg_chain(no_toes.skeleton, toeless));
+
+  LegJoints crossed = segmented;
+  crossed.knee = rig_leg(rigify, 1).knee;  // the other leg's knee: not below this hip
+  CHECK_FALSE(is_leg_chain(rigify.skeleton, crossed));
+  LegJoints from_root = segmented;
+  from_root.hip = 0;
+  CHECK_FALSE(is_leg_chain(rigify.skeleton, from_root));
+  LegJoints reversed{segmented.knee, segmented.hip, segmented.ankle, segmented.toe};
+  CHECK_FALSE(is_leg_chain(rigify.skeleton, reversed));
+  LegJoints out_of_range = segmented;
+  out_of_range.ankle = rigify.skeleton.num_joints();
+  CHECK_FALSE(is_leg_chain(rigify.skeleton, out_of_range));
+  CHECK_FALSE(is_leg_chain(rigify.skeleton, LegJoints{}));
+}
+
+TEST_CASE("Segmented, toeless and Z-up legs are held in place like any other") {
+  struct Case {
+    const char* name;
+    RigSpec spec;
+  };
+  for (const Case& c :
+       {Case{"Rigify (segments)", rigify_spec()}, Case{"cgspeed (no toes)", cgspeed_no_toes_spec()},
+        Case{"Unreal (Z up)", unreal_spec()}}) {
+    INFO(c.name);
+    const Rig rig = build_rig(c.spec);
+    Clip clip = walk_clip(rig, 30);
+    const Clip before = clip;
+    const LegJoints left = rig_leg(rig, 0), right = rig_leg(rig, 1);
+    // The left heel planted on frames 6..11 while the body walks on (its foot slides).
+    std::vector<float> contacts(static_cast<size_t>(clip.num_frames()) * 4, 0.0f);
+    for (int f = 6; f < 12; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;
+    CHECK(mean_contact_slide_m_s(before, left, right, contacts, rig.up) > 0.1f);
+    FootLockOptions options;
+    options.up = rig.up;
+    REQUIRE(apply_foot_lock(clip, left, right, contacts, options).ok());
+    REQUIRE(clip.validate().empty());
+    const glm::vec3 held = joint_at(before, 6, left.ankle);
+    for (int f = 6; f < 12; ++f) {
+      INFO("frame " << f);
+      CHECK(glm::length(joint_at(clip, f, left.ankle) - held) < 1e-3f);
+    }
+    CHECK(mean_contact_slide_m_s(clip, left, right, contacts, rig.up) < 0.01f);
+    // The segments between hip, knee and ankle keep their own rotations (they turn with the
+    // joint above them); nothing above the hip moves.
+    for (int j = 0; j < clip.num_joints(); ++j) {
+      if (j == left.hip || j == left.knee || j == left.ankle) continue;
+      CHECK(clip.rotations(9)[j] == before.rotations(9)[j]);
+    }
+  }
+}
+
+TEST_CASE("Slide is measured across the up axis: a Z-up foot moving up is not sliding") {
+  const Rig rig = build_rig(unreal_spec());
+  Clip clip = walk_clip(rig, 10);
+  for (int f = 0; f < clip.num_frames(); ++f) {  // standing still, the body rising 1 cm a frame
+    std::copy_n(clip.rotations(0).begin(), clip.num_joints(), clip.rotations(f).begin());
+    clip.root_translations[f] = clip.skeleton.rest_offsets[0] + rig.up * (0.01f * f);
+  }
+  const LegJoints left = rig_leg(rig, 0), right = rig_leg(rig, 1);
+  std::vector<float> contacts(static_cast<size_t>(clip.num_frames()) * 4, 1.0f);
+  CHECK(mean_contact_slide_m_s(clip, left, right, contacts, rig.up) < 1e-4f);
+  CHECK(mean_contact_slide_m_s(clip, left, right, contacts) > 0.25f);  // measured across Y
+}
+
+TEST_CASE("A held foot out of the leg's reach lowers the body just enough, eased in and out") {
+  // Knees bent 30 degrees, standing, then rising 0.5 cm a frame from frame 10 (9.5 cm in all,
+  // where the bent legs have about 3 cm to give).
+  Clip clip = sliding_clip();
+  const Legs legs = legs_of(clip.skeleton);
+  const int frames = clip.num_frames();
+  for (int f = 0; f < frames; ++f) {
+    clip.root_translations[f] = glm::vec3(0, 0.85f + 0.005f * std::max(0, f - 10), 0);
+  }
+  // The left heel planted from frame 10 to the end.
+  std::vector<float> contacts(static_cast<size_t>(frames) * 4, 0.0f);
+  for (int f = 10; f < frames; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;
+  const glm::vec3 held = joint_at(clip, 10, legs.left.ankle);
+  FootLockOptions options;
+  options.blend_seconds = 0.1f;  // 3 frames
+  Clip stiff = clip;
+  REQUIRE(apply_foot_lock(stiff, legs.left, legs.right, contacts, options).ok());
+  CHECK(glm::length(joint_at(stiff, frames - 1, legs.left.ankle) - held) > 0.01f);  // trails
+  CHECK(stiff.root_translations == clip.root_translations);
+
+  options.lower_hips_to_reach = true;
+  Clip lowered = clip;
+  REQUIRE(apply_foot_lock(lowered, legs.left, legs.right, contacts, options).ok());
+  REQUIRE(lowered.validate().empty());
+  const float leg =
+      glm::length(joint_at(clip, 0, legs.left.knee) - joint_at(clip, 0, legs.left.hip)) +
+      glm::length(joint_at(clip, 0, legs.left.ankle) - joint_at(clip, 0, legs.left.knee));
+  float most = 0.0f, steepest = 0.0f;
+  for (int f = 0; f < frames; ++f) {
+    INFO("frame " << f);
+    const glm::vec3 d = lowered.root_translations[f] - clip.root_translations[f];
+    CHECK(d.x == 0.0f);
+    CHECK(d.z == 0.0f);
+    CHECK(d.y <= 0.0f);  // down along up, never up
+    most = std::max(most, -d.y);
+    if (f > 0) {
+      steepest = std::max(
+          steepest, std::abs(lowered.root_translations[f].y - lowered.root_translations[f - 1].y));
+    }
+    if (f >= 10) CHECK(glm::length(joint_at(lowered, f, legs.left.ankle) - held) < 1e-3f);
+    if (f < 6) CHECK(d.y == 0.0f);  // before the lock's ramp: untouched
+  }
+  CHECK(most > 0.005f);
+  CHECK(most <= 0.1f * leg + 1e-5f);
+  CHECK(steepest < 0.02f);  // no drop from one frame to the next
+}
+
+TEST_CASE("Following a reference between two heel runs, the foot never jumps") {
+  // The reference glides 1 cm a frame with the left heel down on frames 4..9 and 16..21 and
+  // the toe down throughout; the output is the same body sunk 5 cm. Ramps of 0.15 s overlap
+  // between the runs, where the held run frames' targets are 7 cm apart.
+  Clip reference = sliding_clip();
+  Clip out = sliding_clip();
+  for (int f = 0; f < out.num_frames(); ++f) out.root_translations[f].y -= 0.05f;
+  const Legs legs = legs_of(out.skeleton);
+  std::vector<float> contacts(static_cast<size_t>(out.num_frames()) * 4, 0.0f);
+  for (int f = 0; f < out.num_frames(); ++f) {
+    contacts[static_cast<size_t>(f) * 4 + 1] = 1.0f;
+    if ((f >= 4 && f < 10) || (f >= 16 && f < 22)) contacts[static_cast<size_t>(f) * 4] = 1.0f;
+  }
+  FootLockOptions options;
+  options.reference = &reference;
+  REQUIRE(apply_foot_lock(out, legs.left, legs.right, contacts, options).ok());
+  float steepest_ref = 0.0f, steepest_out = 0.0f;
+  for (int f = 1; f < out.num_frames(); ++f) {
+    steepest_ref = std::max(steepest_ref, glm::length(joint_at(reference, f, legs.left.ankle) -
+                                                      joint_at(reference, f - 1, legs.left.ankle)));
+    steepest_out = std::max(steepest_out, glm::length(joint_at(out, f, legs.left.ankle) -
+                                                      joint_at(out, f - 1, legs.left.ankle)));
+    INFO("frame " << f);
+    CHECK(glm::length(joint_at(out, f, legs.left.ankle) - joint_at(reference, f, legs.left.ankle)) <
+          1e-3f);
+  }
+  CHECK(steepest_out < steepest_ref + 2e-3f);
 }

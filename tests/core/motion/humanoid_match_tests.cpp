@@ -345,21 +345,9 @@ TEST_CASE("find_humanoid_roles reads the first frame where the rest pose says no
 
 TEST_CASE("anatomy_warnings finds nothing in the automatic mapping of any fixture rig") {
   const Skeleton model = model_like_skeleton();
-  const std::vector<std::pair<std::string, RigSpec>> rigs = {{"mixamo", mixamo_spec("mixamorig:")},
-                                                             {"reallusion", reallusion_spec(false)},
-                                                             {"cc4", reallusion_spec(true)},
-                                                             {"unreal", unreal_spec()},
-                                                             {"vrm", vrm_spec()},
-                                                             {"rigify", rigify_spec()},
-                                                             {"humanik", humanik_spec()},
-                                                             {"rokoko", rokoko_spec()},
-                                                             {"xsens", xsens_spec()},
-                                                             {"neuron", neuron_spec()},
-                                                             {"no toes", cgspeed_no_toes_spec()},
-                                                             {"nameless", nameless_spec()}};
-  for (const auto& [name, spec] : rigs) {
-    INFO(name);
-    const Skeleton source = build_rig(spec).skeleton;
+  for (const Convention& c : conventions()) {
+    INFO(c.name);
+    const Skeleton source = build_rig(c.spec).skeleton;
     Result<HumanoidMatch> match = match_humanoid(source, model);
     INFO((match.ok() ? std::string() : match.error()));
     REQUIRE(match.ok());

@@ -770,4 +770,26 @@ inline Skeleton quadruped_skeleton(bool human_names) {
   return s;
 }
 
+// Every convention above by the name the tests and tests/tools/rig_walks print.
+struct Convention {
+  const char* name;
+  RigSpec spec;
+};
+
+inline std::vector<Convention> conventions() {
+  return {{"Mixamo", mixamo_spec("mixamorig:")},
+          {"Mixamo without prefix", mixamo_spec("")},
+          {"Reallusion CC3", reallusion_spec(false)},
+          {"Reallusion CC4", reallusion_spec(true)},
+          {"Unreal mannequin", unreal_spec()},
+          {"VRM", vrm_spec()},
+          {"Rigify", rigify_spec()},
+          {"HumanIK", humanik_spec()},
+          {"Rokoko", rokoko_spec()},
+          {"Xsens", xsens_spec()},
+          {"Perception Neuron", neuron_spec()},
+          {"cgspeed without toes or neck", cgspeed_no_toes_spec()},
+          {"nameless", nameless_spec()}};
+}
+
 }  // namespace styleerd::test

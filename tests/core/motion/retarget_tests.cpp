@@ -337,27 +337,6 @@ TEST_CASE("Round trip keeps every joint within 1 cm on the interchange files") {
 
 namespace {
 
-struct Convention {
-  const char* name;
-  RigSpec spec;
-};
-
-std::vector<Convention> conventions() {
-  return {{"Mixamo", mixamo_spec("mixamorig:")},
-          {"Mixamo without prefix", mixamo_spec("")},
-          {"Reallusion CC3", reallusion_spec(false)},
-          {"Reallusion CC4", reallusion_spec(true)},
-          {"Unreal mannequin", unreal_spec()},
-          {"VRM", vrm_spec()},
-          {"Rigify", rigify_spec()},
-          {"HumanIK", humanik_spec()},
-          {"Rokoko", rokoko_spec()},
-          {"Xsens", xsens_spec()},
-          {"Perception Neuron", neuron_spec()},
-          {"cgspeed without toes or neck", cgspeed_no_toes_spec()},
-          {"nameless", nameless_spec()}};
-}
-
 // World position of a model joint, and of the same joint's forward coordinate.
 float lowest_foot_y(const Clip& model_clip) {
   float lowest = 1e9f;

@@ -14,6 +14,7 @@
 #include "core/pipeline/label_detector.h"
 #include "tests/core/io/joint_distance.h"
 #include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -385,13 +386,77 @@ TEST_CASE(
   for (int f = 30; f < sunk.num_frames(); ++f) sunk.root_translations[f].y -= 0.3f;
   for (int f = 0; f < 60; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;
   const FeetReport r = measure_feet(input, sunk, left, right, contacts);
-  CHECK(r.floor_cm == Approx(std::min(r.lowest_heel_input_cm, r.lowest_toe_input_cm)));
+  CHECK(r.floor_cm <= std::min(r.lowest_heel_input_cm, r.lowest_toe_input_cm));
   CHECK(r.frames_under_input == 0);
   CHECK(r.frames_under_output > 20);
   CHECK(r.frames_under_output <= 30);
   CHECK(r.lowest_heel_output_cm < r.lowest_heel_input_cm - 20.0f);
   CHECK(r.mean_joint_distance_cm == Approx(15.0f).margin(0.01));
   CHECK(r.slide_input_cm_s > 0.0f);
+}
+
+TEST_CASE("measure_feet: heights along a Z up, the body below its root, toe ends in the floor") {
+  const test::Rig rig = test::build_rig(test::unreal_spec());  // Z up, IK joints under the root
+  const Skeleton& s = rig.skeleton;
+  const LegJoints left{s.find("thigh_l"), s.find("calf_l"), s.find("foot_l"), s.find("ball_l")};
+  const LegJoints right{s.find("thigh_r"), s.find("calf_r"), s.find("foot_r"), s.find("ball_r")};
+  REQUIRE(is_leg_chain(s, left));
+  REQUIRE(is_leg_chain(s, right));
+  const int pelvis = s.find("pelvis");
+  REQUIRE(pelvis >= 0);
+  const Clip input = test::walk_clip(rig, 20);
+  std::vector<float> contacts(static_cast<size_t>(input.num_frames()) * 4, 0.0f);
+  // The same body 30 cm lower along Z: under the floor along up, while along Y nothing moved.
+  Clip sunk = input;
+  for (glm::vec3& t : sunk.root_translations) t -= rig.up * 0.3f;
+  const FeetReport z = measure_feet(input, sunk, left, right, contacts, 0, -1, rig.up, pelvis);
+  CHECK(z.frames_under_input == 0);
+  CHECK(z.frames_under_output == input.num_frames());
+  CHECK(z.lowest_heel_output_cm == Approx(z.lowest_heel_input_cm - 30.0f).margin(0.01));
+  CHECK(z.floor_cm < 15.0f);  // the foot's height above the ground, not a position along Y
+  const FeetReport y = measure_feet(input, sunk, left, right, contacts);
+  CHECK(y.lowest_heel_output_cm == Approx(y.lowest_heel_input_cm).margin(0.01));
+
+  // A joint beside the body (an IK helper under the root) far below the feet: not counted
+  // with the body's root given, counted without it.
+  Clip helper = input;
+  const int ik = s.find("ik_foot_l");
+  REQUIRE(ik >= 0);
+  helper.skeleton.rest_offsets[ik] -= rig.up * 0.5f;
+  Clip helper_out = helper;
+  const FeetReport body =
+      measure_feet(helper, helper_out, left, right, contacts, 0, -1, rig.up, pelvis);
+  CHECK(body.frames_under_input == 0);
+  const FeetReport every = measure_feet(helper, helper_out, left, right, contacts, 0, -1, rig.up);
+  CHECK(every.frames_under_input == input.num_frames());
+}
+
+TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its own skeleton") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+  for (const test::Convention& c : test::conventions()) {
+    INFO(c.name);
+    const test::Rig rig = test::build_rig(c.spec);
+    const Clip walk = test::walk_clip(rig, 45);
+    StylizePipeline pipeline(*stylizer);
+    LabelRequest labels;
+    labels.style = stylizer->find_style("normal");
+    labels.content = stylizer->find_content("walk");
+    REQUIRE(pipeline.prepare(walk, labels).ok());
+    // Segmented thighs (Rigify), no toes (cgspeed, Perception Neuron), Z up (Reallusion,
+    // Unreal): the legs are found on the rig itself.
+    REQUIRE(pipeline.source_left_leg().valid());
+    REQUIRE(pipeline.source_right_leg().valid());
+    CHECK(glm::length(pipeline.source_up() - rig.up) < 1e-4f);
+    Result<Clip> out = pipeline.run(settings);
+    REQUIRE(out.ok());
+    const FeetReport& feet = pipeline.feet_report();
+    CHECK(feet.on_source_skeleton);
+    CHECK(feet.frames_under_output == 0);
+    CHECK(feet.slide_output_cm_s <= feet.slide_input_cm_s + 0.5f);
+    CHECK(feet.lowest_heel_output_cm >= feet.floor_cm - 0.5f);
+  }
 }
 
 TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, a right one used") {
