@@ -29,3 +29,9 @@ if(STYLEERD_BUILD_STUDIO)
   add_subdirectory(render)
 endif()
 add_subdirectory(app)
+
+# tests/tools/rig_walks: a real walk on every rig convention of the test fixtures, for the
+# measurements in docs/RESULTS.md (not a test; it reads a take from the shared data).
+add_executable(rig_walks tools/rig_walks.cpp)
+target_link_libraries(rig_walks PRIVATE styleerd_warnings styleerd_model)
+target_include_directories(rig_walks PRIVATE ${CMAKE_SOURCE_DIR})
