@@ -1,6 +1,7 @@
 // styleerd info FILE: joints, frames, rate, duration, height and animations of a motion file;
 // for a Style-ERD model file, its format version, vocabularies, skeleton and sizes.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "core/model/model_file.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/printable_text.h"
+#include "core/motion/retarget.h"
 
 namespace styleerd::cli {
 
@@ -37,16 +39,16 @@ void declare_flags(CLI::App& app, InfoFlags& flags) {
   app.add_flag("--joints", flags.joints, "list every joint with its parent");
 }
 
-// The vertical extent of the joints at one frame: the rest pose of some files (bandai2) lies
+// The extent of the joints along `up` at one frame: the rest pose of some files (bandai2) lies
 // along X, so it says little about the character's size.
-float frame_height_m(const Clip& clip, int frame) {
+float frame_height_m(const Clip& clip, int frame, glm::vec3 up) {
   std::vector<glm::vec3> positions(clip.num_joints());
   std::vector<glm::quat> rotations(clip.num_joints());
   forward_kinematics(clip, frame, positions, rotations);
-  float lo = positions[0].y, hi = positions[0].y;
+  float lo = glm::dot(positions[0], up), hi = lo;
   for (const glm::vec3& p : positions) {
-    lo = std::min(lo, p.y);
-    hi = std::max(hi, p.y);
+    lo = std::min(lo, glm::dot(p, up));
+    hi = std::max(hi, glm::dot(p, up));
   }
   return hi - lo;
 }
@@ -131,11 +133,15 @@ int run_info(InfoFlags& flags) {
   std::printf("frames:     %d\n", clip->num_frames());
   std::printf("fps:        %g\n", clip->fps);
   std::printf("duration:   %.3f s\n", clip->duration_seconds());
+  // Heights along the body's up axis: Z for a Z-up file (a humanoid whose head is along Z).
+  const glm::quat upright = upright_rotation(*clip);
+  const glm::vec3 up = glm::conjugate(upright) * glm::vec3(0.0f, 1.0f, 0.0f);
+  const char* axis = std::abs(up.z) > 0.5f ? ", Z up" : "";
   if (clip->num_frames() > 0) {
-    std::printf("height:     %.3f m (frame 0), %.3f m (rest pose)\n", frame_height_m(*clip, 0),
-                rest_height_m(clip->skeleton));
+    std::printf("height:     %.3f m (frame 0), %.3f m (rest pose)%s\n",
+                frame_height_m(*clip, 0, up), rest_height_m(clip->skeleton, up), axis);
   } else {
-    std::printf("height:     %.3f m (rest pose)\n", rest_height_m(clip->skeleton));
+    std::printf("height:     %.3f m (rest pose)%s\n", rest_height_m(clip->skeleton, up), axis);
   }
   std::printf("unit:       %s (%g m per file unit)\n",
               length_unit_name(clip->source.metres_per_unit).c_str(), clip->source.metres_per_unit);

@@ -7,6 +7,7 @@
 
 #include "core/io/gltf/gltf_reader.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/motion/retarget.h"
 
 namespace styleerd::studio {
 
@@ -51,6 +52,10 @@ void Character::frame_bounds(int frame, glm::vec3& lo, glm::vec3& hi) const {
 Character make_character(Clip clip, std::string path) {
   Character c;
   c.world = world_positions_all_frames(clip);
+  c.upright = upright_rotation(clip);
+  if (c.upright != glm::quat(1.0f, 0.0f, 0.0f, 0.0f)) {
+    for (glm::vec3& p : c.world) p = c.upright * p;
+  }
   c.parents = clip.skeleton.parents;
   const int n = clip.num_joints();
   for (int j = 0; j < n; ++j) {
@@ -106,8 +111,9 @@ bool pose_character_mesh(const Character& c, const SkinnedMesh& mesh, int frame,
   joint_world.resize(static_cast<size_t>(c.clip.num_joints()));
   skinning.resize(mesh.skin_joints.size());
   joint_world_matrices(c.clip, std::clamp(frame, 0, c.num_frames() - 1), joint_world);
-  skinning_matrices(mesh, joint_world, glm::translate(glm::mat4(1.0f), c.offset_m + offset),
-                    skinning);
+  skinning_matrices(
+      mesh, joint_world,
+      glm::translate(glm::mat4(1.0f), c.offset_m + offset) * glm::mat4_cast(c.upright), skinning);
   return true;
 }
 

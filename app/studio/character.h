@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "core/motion/clip.h"
 #include "core/motion/skinned_mesh.h"
@@ -29,6 +30,9 @@ struct Character {
   float bone_radius_m = 0.03f;
   float size_m = 1.7f;  // largest extent of the first frame: frames the viewport, sizes the grid
   glm::vec3 offset_m{0.0f};  // added to every position when drawn (reference alignment)
+  // Turns the clip's world upright for display (upright_rotation: a quarter turn about X for a
+  // Z-up file, else identity); `world` and the mesh's pose are turned by it.
+  glm::quat upright{1.0f, 0.0f, 0.0f, 0.0f};
   // The file's skinned mesh (glTF with a skin), or null (BVH, no skin, or it failed to load:
   // mesh_problem says why). Shared with characters on the same skeleton (the stylized clip).
   std::shared_ptr<const SkinnedMesh> mesh;
@@ -45,7 +49,7 @@ struct Character {
   void frame_bounds(int frame, glm::vec3& lo, glm::vec3& hi) const;
 };
 
-// Builds the display data for a clip (bone radius from the rest height).
+// Builds the display data for a clip (bone radius from the rest height), stood upright.
 Character make_character(Clip clip, std::string path);
 
 // Reads the skinned mesh of a character read from glTF (GltfReader::read_skinned_mesh) into

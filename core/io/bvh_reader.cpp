@@ -413,20 +413,32 @@ class Parser {
     return false;
   }
 
-  // The Y extent of joints and end sites for world positions `p` (file units).
+  // The larger of the Y and Z extents (Y-up and Z-up files) of joints and end sites for world
+  // positions `p` (file units), from the first joint with two or more children down: a chain
+  // of helpers above the body, such as bandai2's joint_Root at the origin while the body walks
+  // away from it, says nothing of its size.
   float vertical_extent(const std::vector<glm::vec3>& p, const std::vector<glm::quat>& r) const {
-    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(std::numeric_limits<float>::lowest());
     const Skeleton& s = clip_.skeleton;
-    for (int j = 0; j < s.num_joints(); ++j) {
-      lo = std::min(lo, p[j].y);
-      hi = std::max(hi, p[j].y);
+    // Joints come depth first: a helper chain is joints 0..body-1, one child each.
+    std::vector<int> children(static_cast<size_t>(s.num_joints()), 0);
+    for (int j = 1; j < s.num_joints(); ++j) ++children[static_cast<size_t>(s.parents[j])];
+    int body = 0;
+    while (body + 1 < s.num_joints() && children[static_cast<size_t>(body)] == 1 &&
+           s.parents[body + 1] == body) {
+      ++body;
+    }
+    if (children[static_cast<size_t>(body)] < 2) body = 0;  // no branch: a chain is all body
+    for (int j = body; j < s.num_joints(); ++j) {
+      lo = glm::min(lo, p[j]);
+      hi = glm::max(hi, p[j]);
       if (s.end_sites[j]) {
-        const float y = (p[j] + r[j] * *s.end_sites[j]).y;
-        lo = std::min(lo, y);
-        hi = std::max(hi, y);
+        const glm::vec3 end = p[j] + r[j] * *s.end_sites[j];
+        lo = glm::min(lo, end);
+        hi = glm::max(hi, end);
       }
     }
-    return hi - lo;
+    return std::max(hi.y - lo.y, hi.z - lo.z);
   }
 
   bool build_clip() {

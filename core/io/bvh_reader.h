@@ -32,15 +32,16 @@ class BvhReader {
                                   const ReadOptions& options = {});
   static Result<Clip> read_file(const std::string& path, const ReadOptions& options = {});
 
-  // The unit rule. `size_in_file_units` is the character's height in file units: the larger
-  // of the vertical (Y) extents of the joint and end-site positions in the rest pose and in the
-  // first frame. Both, because some exporters (bandai2) store a rest pose with the spine lying
-  // along X, and a first frame may be crouched. Returns the factor among metres (1), the CMU
-  // ASF unit (0.0254 / 0.45 m: CMU and its cgspeed and Xia conversions), inches (0.0254),
-  // centimetres (0.01) and millimetres (0.001) that makes the height nearest 1.7 m on a log
-  // scale, i.e. a height in file units below 7.2 gives metres, 7.2 to 45 the CMU unit, 45 to
-  // 107 inches (a 1.7 m actor is 67), 107 to 538 centimetres, above that millimetres. A height
-  // of 0 or not finite gives 1 (metres). `--unit` overrides the guess.
+  // The unit rule. `size_in_file_units` is the character's height in file units: the largest
+  // of the vertical extents (along Y, or along Z for Z-up files such as Reallusion's: the larger
+  // of the two) of the joint and end-site positions in the rest pose and in the first frame. Both,
+  // because some exporters (bandai2) store a rest pose with the spine lying along X, and a first
+  // frame may be crouched. Returns the factor among metres (1), the CMU ASF unit (0.0254 / 0.45 m:
+  // CMU and its cgspeed and Xia conversions), inches (0.0254), centimetres (0.01) and millimetres
+  // (0.001) that makes the height nearest 1.7 m on a log scale, i.e. a height in file units
+  // below 7.2 gives metres, 7.2 to 45 the CMU unit, 45 to 107 inches (a 1.7 m actor is 67), 107 to
+  // 538 centimetres, above that millimetres. A height of 0 or not finite gives 1 (metres). `--unit`
+  // overrides the guess.
   static float guess_metres_per_unit(float size_in_file_units);
 
   // The frame rate for a BVH `Frame Time` written as `text` (seconds). Rates that writers

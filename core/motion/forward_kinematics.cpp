@@ -60,16 +60,16 @@ std::vector<glm::vec3> world_positions_all_frames(const Clip& clip) {
   return result;
 }
 
-float rest_height_m(const Skeleton& skeleton) {
+float rest_height_m(const Skeleton& skeleton, glm::vec3 up) {
   const int n = skeleton.num_joints();
   if (n == 0) return 0.0f;
   std::vector<glm::vec3> positions(n);
   std::vector<glm::quat> rotations(n);
   rest_pose_kinematics(skeleton, positions, rotations);
-  float lo = positions[0].y, hi = positions[0].y;
+  float lo = glm::dot(positions[0], up), hi = lo;
   for (const glm::vec3& p : positions) {
-    lo = std::min(lo, p.y);
-    hi = std::max(hi, p.y);
+    lo = std::min(lo, glm::dot(p, up));
+    hi = std::max(hi, glm::dot(p, up));
   }
   return hi - lo;
 }

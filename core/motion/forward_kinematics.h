@@ -26,7 +26,8 @@ void rest_pose_kinematics(const Skeleton& skeleton, std::span<glm::vec3> world_p
 // World positions of every joint at every frame: [frame * num_joints + joint].
 std::vector<glm::vec3> world_positions_all_frames(const Clip& clip);
 
-// Height of the character in metres: the vertical extent (Y up) of the rest pose joints.
-float rest_height_m(const Skeleton& skeleton);
+// Height of the character in metres: the extent along `up` (unit length; Y, or Z for a Z-up
+// file) of the rest pose joints.
+float rest_height_m(const Skeleton& skeleton, glm::vec3 up = glm::vec3(0.0f, 1.0f, 0.0f));
 
 }  // namespace styleerd

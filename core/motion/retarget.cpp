@@ -131,6 +131,36 @@ Result<JointMap> match_joints(const Skeleton& source, const Skeleton& model,
   return std::move(match->map);
 }
 
+glm::quat upright_rotation(const Skeleton& skeleton, int hips, int head, const Clip* clip) {
+  const int n = skeleton.num_joints();
+  if (hips < 0 || head < 0 || hips >= n || head >= n) return glm::quat(1, 0, 0, 0);
+  glm::vec3 up(0.0f);
+  std::vector<glm::vec3> pos(n);
+  std::vector<glm::quat> rot(n);
+  if (clip && clip->num_frames() > 0 && clip->num_joints() == n) {
+    const int frames = clip->num_frames();
+    const int step = std::max(1, frames / 32);
+    for (int f = 0; f < frames; f += step) {
+      forward_kinematics(*clip, f, pos, rot);
+      const glm::vec3 d = pos[head] - pos[hips];
+      if (glm::length(d) > 1e-6f) up += glm::normalize(d);
+    }
+  } else {
+    rest_pose_kinematics(skeleton, pos, rot);
+    up = pos[head] - pos[hips];
+  }
+  if (glm::length(up) > 1e-6f && std::abs(glm::normalize(up).z) > 0.8f) {
+    return glm::angleAxis(up.z > 0 ? -1.5707964f : 1.5707964f, glm::vec3(1, 0, 0));
+  }
+  return glm::quat(1, 0, 0, 0);
+}
+
+glm::quat upright_rotation(const Clip& clip) {
+  Result<HumanoidRoles> roles = find_humanoid_roles(clip.skeleton, &clip);
+  if (!roles) return glm::quat(1, 0, 0, 0);
+  return upright_rotation(clip.skeleton, roles->joint[kRoleHips], roles->joint[kRoleHead], &clip);
+}
+
 Result<Retargeter> Retargeter::create(const Skeleton& source, const Skeleton& model,
                                       const JointMap& map, const Clip* reference) {
   if (std::string problem = source.validate(); !problem.empty()) {
@@ -183,26 +213,7 @@ Result<Retargeter> Retargeter::create(const Skeleton& source, const Skeleton& mo
   rest_pose_kinematics(source, s_pos, rt.source_rest_world_);
   rest_pose_kinematics(model, m_pos, rt.model_rest_world_);
 
-  // Up: a body standing along +-Z (over the reference clip when there is one, else at rest)
-  // is turned to stand along +Y.
-  {
-    glm::vec3 up = s_pos[sr[kRoleHead]] - s_pos[sr[kRoleHips]];
-    if (reference && reference->num_frames() > 0 && reference->num_joints() == ns) {
-      std::vector<glm::vec3> pos(ns);
-      std::vector<glm::quat> rot(ns);
-      up = glm::vec3(0);
-      const int frames = reference->num_frames();
-      const int step = std::max(1, frames / 32);
-      for (int f = 0; f < frames; f += step) {
-        forward_kinematics(*reference, f, pos, rot);
-        const glm::vec3 d = pos[sr[kRoleHead]] - pos[sr[kRoleHips]];
-        if (glm::length(d) > 1e-6f) up += glm::normalize(d);
-      }
-    }
-    if (glm::length(up) > 1e-6f && std::abs(glm::normalize(up).z) > 0.8f) {
-      rt.up_ = glm::angleAxis(up.z > 0 ? -1.5707964f : 1.5707964f, glm::vec3(1, 0, 0));
-    }
-  }
+  rt.up_ = upright_rotation(source, sr[kRoleHips], sr[kRoleHead], reference);
   for (int j = 0; j < ns; ++j) {
     s_pos[j] = rt.up_ * s_pos[j];
     rt.source_rest_world_[j] = glm::normalize(rt.up_ * rt.source_rest_world_[j]);

@@ -49,6 +49,14 @@ const std::vector<std::string>& required_model_joints();
 Result<JointMap> match_joints(const Skeleton& source, const Skeleton& model,
                               const JointMap* overrides = nullptr);
 
+// The rotation that stands a body upright along +Y: a quarter turn about X when the head is
+// along +-Z from the hips (Z-up files: Reallusion, Unreal, Blender exports), else identity.
+// Judged over `clip` (up to 32 of its frames) when given, else at rest. Retargeter uses it for
+// source_up_rotation; the editor and `styleerd info` to show and measure Z-up files upright.
+glm::quat upright_rotation(const Skeleton& skeleton, int hips, int head, const Clip* clip);
+// The same with the hips and head found by find_humanoid_roles (identity when they are not).
+glm::quat upright_rotation(const Clip& clip);
+
 class Retargeter {
  public:
   // `map` as from match_joints. `reference` (optional) is a clip on `source` whose lowest

@@ -2,7 +2,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/io/motion_file.h"
 #include "tests/app/cli/run_cli.h"
+#include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
 
 using styleerd::test::run_styleerd;
@@ -47,6 +49,23 @@ TEST_CASE("styleerd info: joints, frames, fps, duration, height and unit of a BV
   const auto metres = run_styleerd({"info", test_data("bvh/six_channels.bvh"), "--unit=m"});
   REQUIRE(metres.exit_code == 0);
   CHECK_THAT(metres.output, Catch::Contains("height:     35.000 m (frame 0)"));
+}
+
+TEST_CASE("styleerd info: a Z-up rig's height is along Z, and it says so", "[cli]") {
+  const std::filesystem::path dir = temp_dir("cli-info-z-up");
+  const std::string z_up = (dir / "unreal.bvh").string();
+  const std::string y_up = (dir / "mixamo.bvh").string();
+  using namespace styleerd;
+  REQUIRE(write_motion(test::walk_clip(test::build_rig(test::unreal_spec()), 10), z_up).ok());
+  REQUIRE(write_motion(test::walk_clip(test::build_rig(test::mixamo_spec("")), 10), y_up).ok());
+  const auto z = run_styleerd({"info", z_up});
+  REQUIRE(z.exit_code == 0);
+  // The made-up body is 1.65 m from feet to head at rest (tests/core/motion/humanoid_rigs.h).
+  CHECK_THAT(z.output, Catch::Contains("(rest pose), Z up\n"));
+  CHECK_THAT(z.output, Catch::Contains("1.650 m (rest pose)"));
+  const auto y = run_styleerd({"info", y_up});
+  REQUIRE(y.exit_code == 0);
+  CHECK_THAT(y.output, !Catch::Contains("Z up"));
 }
 
 TEST_CASE("styleerd info --joints lists every joint with its parent", "[cli]") {

@@ -447,6 +447,25 @@ TEST_CASE("BVH reader: the unit is guessed from the character's height", "[bvh]"
   CHECK(in_inches->source.metres_per_unit == 0.0254f);
   CHECK(in_inches->skeleton.rest_offsets[0].y == Approx(95.0f * 0.0254f));
   CHECK(in_cm->skeleton.rest_offsets[0].y == Approx(0.95f));
+  // The same skeleton standing along Z (every OFFSET's y and z swapped): still centimetres,
+  // where its Y extent alone (its depth) would read as the CMU unit or metres.
+  std::string z_up;
+  std::istringstream lines(cm);
+  for (std::string line; std::getline(lines, line);) {
+    const size_t at = line.find("OFFSET");
+    if (at != std::string::npos) {
+      std::istringstream numbers(line.substr(at + 6));
+      float x = 0, y = 0, z = 0;
+      numbers >> x >> y >> z;
+      line = line.substr(0, at) + "OFFSET " + std::to_string(x) + " " + std::to_string(z) + " " +
+             std::to_string(y);
+    }
+    z_up += line + "\n";
+  }
+  Result<Clip> standing_on_z = BvhReader::read_string(z_up, "z_up.bvh");
+  REQUIRE(standing_on_z.ok());
+  CHECK(standing_on_z->source.metres_per_unit == 0.01f);
+  CHECK(standing_on_z->skeleton.rest_offsets[0].z == Approx(0.95f));
 }
 
 TEST_CASE("BVH reader: rotations are unit quaternions and the clip validates", "[bvh]") {

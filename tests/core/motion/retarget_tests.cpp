@@ -7,6 +7,7 @@
 
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/motion/humanoid_match.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
@@ -438,4 +439,34 @@ TEST_CASE("A Z-up rig stands along +Y on the model and keeps Z up when written b
       Retargeter::create(y_up.skeleton, model, *match_joints(y_up.skeleton, model));
   REQUIRE(plain.ok());
   CHECK(plain->source_up_rotation() == glm::quat(1, 0, 0, 0));
+}
+
+TEST_CASE("upright_rotation turns a Z-up body to stand along +Y, and nothing else") {
+  for (const Convention& c : conventions()) {
+    INFO(c.name);
+    const Rig rig = build_rig(c.spec);
+    const Clip walk = walk_clip(rig, 12);
+    const glm::quat upright = upright_rotation(walk);
+    CHECK(glm::length(upright * rig.up - glm::vec3(0, 1, 0)) < 1e-5f);
+    // The same from the rest pose alone, given the hips and the head.
+    Result<HumanoidRoles> roles = find_humanoid_roles(rig.skeleton);
+    REQUIRE(roles.ok());
+    const glm::quat at_rest =
+        upright_rotation(rig.skeleton, roles->joint[kRoleHips], roles->joint[kRoleHead], nullptr);
+    CHECK(glm::length(at_rest * rig.up - glm::vec3(0, 1, 0)) < 1e-5f);
+  }
+  // Head below the hips along Z (upside down in a Z-up file): turned the other way.
+  Rig rig = build_rig(unreal_spec());
+  Clip flipped = walk_clip(rig, 4);
+  const glm::quat half = glm::angleAxis(3.14159265f, glm::vec3(1, 0, 0));
+  for (int f = 0; f < flipped.num_frames(); ++f) {
+    flipped.rotations(f)[0] = half * flipped.rotations(f)[0];
+    flipped.root_translations[f] = half * flipped.root_translations[f];
+  }
+  CHECK(glm::length(upright_rotation(flipped) * glm::vec3(0, 0, -1) - glm::vec3(0, 1, 0)) < 1e-5f);
+  // Not a humanoid, or roles out of range: identity.
+  CHECK(upright_rotation(Clip{}) == glm::quat(1, 0, 0, 0));
+  CHECK(upright_rotation(rig.skeleton, -1, 3, nullptr) == glm::quat(1, 0, 0, 0));
+  CHECK(upright_rotation(rig.skeleton, 0, rig.skeleton.num_joints(), nullptr) ==
+        glm::quat(1, 0, 0, 0));
 }
