@@ -13,6 +13,7 @@ add_library(styleerd_train STATIC
   losses.cpp
   trainer.cpp
   teacher.cpp
+  trainer_checkpoint.cpp
   trainer_parts.cpp
 )
 target_include_directories(styleerd_train PUBLIC ${CMAKE_SOURCE_DIR})

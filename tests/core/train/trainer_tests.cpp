@@ -660,6 +660,68 @@ TEST_CASE("Trainer: a run stopped inside an epoch and resumed ends as one that n
   CHECK_FALSE(train_model(negative, &data).ok());
 }
 
+// The loss log without its timing columns (seconds, windows per second), which vary from run to
+// run.
+std::vector<std::string> log_without_timing(const fs::path& csv) {
+  std::vector<std::string> rows;
+  std::ifstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::stringstream fields_in(line);
+    for (std::string field; std::getline(fields_in, field, ',');) fields.push_back(field);
+    REQUIRE(fields.size() > 4);
+    fields.erase(fields.begin() + 2, fields.begin() + 4);
+    std::string row;
+    for (const std::string& field : fields) row += field + ",";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST_CASE("Trainer: two runs with the same seed write the same model, checkpoint and log") {
+  const fs::path data_dir = test::temp_dir("trainer-repeat-data");
+  const Dataset data = leaning_dataset(data_dir);
+  // Every term on, so that every draw of a step is made.
+  auto run_in = [&](const fs::path& dir, uint64_t seed) {
+    TrainOptions options = quick_options(dir / "m.model", 2);
+    options.classifier_epochs = 2;
+    options.num_threads = 1;
+    options.seed = seed;
+    options.ema_decay = 0.9;
+    options.w_mismatch = 1.0;
+    options.w_mismatch_content = 1.0;
+    options.w_content = 1.0;
+    options.w_content_pose = 1.0;
+    options.w_style = 1.0;
+    options.w_accel = 1.0;
+    options.w_jerk = 1.0;
+    REQUIRE(train_model(options, &data).ok());
+  };
+  const fs::path first = test::temp_dir("trainer-repeat-first");
+  const fs::path second = test::temp_dir("trainer-repeat-second");
+  const fs::path reseeded = test::temp_dir("trainer-repeat-reseeded");
+  run_in(first, 4);
+  run_in(second, 4);
+  run_in(reseeded, 5);
+
+  CHECK(test::file_bytes(first / "m.model") == test::file_bytes(second / "m.model"));
+  CHECK(test::file_bytes(first / "m.model") != test::file_bytes(reseeded / "m.model"));
+  // The optimizers' files are left out: LibTorch does not write them the same way twice.
+  for (const char* name :
+       {"model.styleerd", "state.txt", "generator.pt", "generator_ema.pt", "discriminator.pt",
+        "classifier.pt", "pose_classifier.pt", "style_classifier.pt"}) {
+    INFO(name);
+    const std::string bytes = test::file_bytes(first / "m.model.ckpt" / name);
+    CHECK_FALSE(bytes.empty());
+    CHECK(bytes == test::file_bytes(second / "m.model.ckpt" / name));
+  }
+  // 2 epochs of each of the three classifiers, 2 generator epochs.
+  const std::vector<std::string> log = log_without_timing(first / "m.model.csv");
+  CHECK(log.size() == 1 + 6 + 2);
+  CHECK(log == log_without_timing(second / "m.model.csv"));
+  CHECK(log != log_without_timing(reseeded / "m.model.csv"));
+}
+
 TEST_CASE("Trainer: a resumed run keeps the normalization of the run it continues") {
   const fs::path first_dir = test::temp_dir("trainer-norm-first");
   const Dataset first_data = fixture_dataset(first_dir);
