@@ -9,6 +9,7 @@
 #include "core/io/bvh_lexer.h"
 #include "core/io/bvh_reader.h"
 #include "core/io/euler_angles.h"
+#include "core/motion/job_progress.h"
 #include "core/motion/printable_text.h"
 
 namespace styleerd {
@@ -64,7 +65,8 @@ std::string safe_name(const std::string& name, int joint) {
 
 class Writer {
  public:
-  explicit Writer(const Clip& clip) : clip_(clip), n_(clip.num_joints()) {}
+  explicit Writer(const Clip& clip, ProgressPart progress = {})
+      : clip_(clip), n_(clip.num_joints()), progress_(progress) {}
 
   // Checks the clip and chooses the file's layout; the problem, or "" when it can be written.
   std::string check() {
@@ -126,6 +128,9 @@ class Writer {
     flush();
     return std::move(out_);
   }
+
+  // The job was cancelled while the frames were written (the text is incomplete).
+  bool cancelled() const { return cancelled_; }
 
  private:
   // Frame f's effective translations in file units into translations_ (one per joint), with
@@ -294,7 +299,12 @@ class Writer {
     out_ += '\n';
     write_frame_time();
     std::vector<glm::dvec3> previous(n_);
+    ProgressSteps steps(progress_, clip_.num_frames());
     for (int f = 0; f < clip_.num_frames(); ++f) {
+      if (!steps.step(f - 1)) {
+        cancelled_ = true;
+        return;
+      }
       frame_translations(f);
       bool first_value = true;
       for (int j : file_order_) {
@@ -321,6 +331,7 @@ class Writer {
       out_ += '\n';
       if (out_.size() >= kPieceBytes) flush();
     }
+    cancelled_ = !steps.finish();
   }
 
   // Hands the text so far to the sink, if there is one.
@@ -343,6 +354,8 @@ class Writer {
   std::vector<std::vector<int>> children_;
   std::string out_;
   std::ostream* sink_ = nullptr;
+  ProgressPart progress_;
+  bool cancelled_ = false;
 };
 
 }  // namespace
@@ -353,8 +366,8 @@ Result<std::string> BvhWriter::write_string(const Clip& clip) {
   return writer.write(nullptr);
 }
 
-Status BvhWriter::write_file(const Clip& clip, const std::string& path) {
-  Writer writer(clip);
+Status BvhWriter::write_file(const Clip& clip, const std::string& path, JobProgress* progress) {
+  Writer writer(clip, {progress, clip.num_frames()});
   if (std::string problem = writer.check(); !problem.empty()) {
     // The problem is the clip's, so the message names the file it came from.
     if (!clip.source.path.empty()) {
@@ -363,9 +376,10 @@ Status BvhWriter::write_file(const Clip& clip, const std::string& path) {
     return Error{path + ": " + problem};
   }
   // Streamed into the temporary file a piece at a time: the whole text is never held.
+  // A cancel drops the temporary file: nothing is written and an existing file stays.
   return write_file_atomically(path, [&writer](std::ostream& out) {
     writer.write(&out);
-    return Status::Ok();
+    return writer.cancelled() ? Status(cancelled_error()) : Status::Ok();
   });
 }
 

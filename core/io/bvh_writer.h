@@ -24,6 +24,7 @@
 #include <string>
 
 #include "core/motion/clip.h"
+#include "core/motion/job_progress.h"
 #include "core/motion/result.h"
 
 namespace styleerd {
@@ -36,8 +37,11 @@ class BvhWriter {
   // Writes atomically (core/io/atomic_file.h): on any error an existing file is untouched.
   // Errors start with the path (or, for a problem of the clip, its source file). The clip is
   // checked first, then its text streamed into the temporary file 64 KiB at a time, so a long
-  // clip's text is never held whole; the bytes are write_string's.
-  static Status write_file(const Clip& clip, const std::string& path);
+  // clip's text is never held whole; the bytes are write_string's. With `progress`, one unit
+  // per frame is reported as the frames are written; once it is cancelled the write stops with
+  // cancelled_error() and no file is made (an existing one is untouched).
+  static Status write_file(const Clip& clip, const std::string& path,
+                           JobProgress* progress = nullptr);
 };
 
 }  // namespace styleerd

@@ -44,10 +44,10 @@ Result<MotionFileInfo> read_motion_info(const std::string& path) {
   return Error{path + ": unknown file type '" + ext + "' (expected .bvh, .gltf or .glb)"};
 }
 
-Status write_motion(const Clip& clip, const std::string& path) {
+Status write_motion(const Clip& clip, const std::string& path, JobProgress* progress) {
   const std::string ext = file_extension(path);
-  if (ext == ".bvh") return BvhWriter::write_file(clip, path);
-  if (ext == ".gltf" || ext == ".glb") return GltfWriter::write_file(clip, path);
+  if (ext == ".bvh") return BvhWriter::write_file(clip, path, progress);
+  if (ext == ".gltf" || ext == ".glb") return GltfWriter::write_file(clip, path, progress);
   return Error{path + ": unknown file type '" + ext + "' (expected .bvh, .gltf or .glb)"};
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/motion/clip.h"
+#include "core/motion/job_progress.h"
 #include "core/motion/result.h"
 
 namespace styleerd {
@@ -39,7 +40,10 @@ Result<Clip> read_motion(const std::string& path, const ReadOptions& options = {
 Result<MotionFileInfo> read_motion_info(const std::string& path);
 
 // Writes a clip as .bvh, .gltf or .glb, chosen by the extension of path.
-Status write_motion(const Clip& clip, const std::string& path);
+// With `progress`, one unit per frame is reported as the file is written; once it is cancelled
+// the write stops with cancelled_error() and nothing is written (writes are atomic: an
+// existing file stays as it was).
+Status write_motion(const Clip& clip, const std::string& path, JobProgress* progress = nullptr);
 
 // Lower-case extension with the dot (".bvh"), or "" when there is none.
 std::string file_extension(const std::string& path);

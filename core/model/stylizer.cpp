@@ -303,12 +303,13 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
 
 // ---------------------------------------------------------------------------- whole clip
 
-Status Stylizer::prepare(const Clip& input, int input_style, int content, const JointMap* map) {
-  return prepare(std::make_shared<const Clip>(input), input_style, content, map);
+Status Stylizer::prepare(const Clip& input, int input_style, int content, const JointMap* map,
+                         ProgressPart progress) {
+  return prepare(std::make_shared<const Clip>(input), input_style, content, map, progress);
 }
 
 Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_style, int content,
-                         const JointMap* map) {
+                         const JointMap* map, ProgressPart progress) {
   Impl& m = *impl_;
   m.prepared = false;
   const Clip& input = *shared_input;
@@ -335,6 +336,11 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   m.features = std::move(features).value();
   m.frames = std::make_shared<std::vector<float>>(std::move(m.features.frames));
   m.features.frames.clear();
+  // Half the part for the retarget and the features, half for the encoder and the branches.
+  const ProgressPart features_part = progress.sub(progress.units / 2);
+  const ProgressPart branches_part = progress.sub(progress.units - features_part.units);
+  ProgressSteps features_steps(features_part, 1);
+  if (!features_steps.finish()) return cancelled_error();
 
   m.input_style = input_style;
   m.content = content;
@@ -344,6 +350,7 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   if (!m.branches_cached) {
     std::vector<float>().swap(m.neutral_out);
     std::vector<float>().swap(m.branches_out);
+    ProgressSteps(branches_part, 1).finish();
     m.prepared = true;
     return Status::Ok();
   }
@@ -354,21 +361,35 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   GeneratorBackend& g = *m.generator;
   std::vector<float> z(static_cast<size_t>(T) * L);
   g.set_labels(input_style, content);
+  // The encoder, the neutral branch and every style branch: T steps each.
+  ProgressSteps steps(branches_part, static_cast<int64_t>(2 + m.num_branches) * T);
+  int64_t step = 0;
+  // False once the job is cancelled (the stream's labels put back first).
+  auto go_on = [&] {
+    if (steps.step(step++)) return true;
+    if (m.stream_ready) g.set_labels(m.stream_style, m.stream_content);
+    return false;
+  };
   // Normalized a frame at a time into the stream's buffer (no second copy of the clip).
   for (int f = 0; f < T; ++f) {
     std::copy_n(&raw[static_cast<size_t>(f) * F], F, m.x_norm.begin());
     m.file.normalizer.normalize(m.x_norm);
     g.encode(m.x_norm.data(), &z[static_cast<size_t>(f) * L]);
+    if (!go_on()) return cancelled_error();
   }
   BranchState state;
   g.init_state(-1, content, state);
   for (int f = 0; f < T; ++f) {
     g.branch_step(-1, &z[f * L], state, &m.neutral_out[static_cast<size_t>(f) * L]);
+    if (!go_on()) return cancelled_error();
   }
   for (int b = 0; b < m.num_branches; ++b) {
     g.init_state(b, 0, state);
     float* out = &m.branches_out[static_cast<size_t>(b) * T * L];
-    for (int f = 0; f < T; ++f) g.branch_step(b, &z[f * L], state, out + f * L);
+    for (int f = 0; f < T; ++f) {
+      g.branch_step(b, &z[f * L], state, out + f * L);
+      if (!go_on()) return cancelled_error();
+    }
   }
   // The encoder's labels belong to the stream, if one runs.
   if (m.stream_ready) g.set_labels(m.stream_style, m.stream_content);

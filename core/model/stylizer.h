@@ -40,6 +40,7 @@
 #include "core/model/generator_backend.h"
 #include "core/model/stylizer_model.h"
 #include "core/motion/clip.h"
+#include "core/motion/job_progress.h"
 #include "core/motion/result.h"
 #include "core/motion/retarget.h"
 #include "core/motion/skeleton.h"
@@ -159,12 +160,16 @@ class Stylizer {
   // Retargets `input` (any humanoid skeleton; `map` overrides the joint matching) to the
   // model skeleton, resamples to fps() when needed, extracts features and runs the encoder
   // and every branch once. Fails when the skeleton cannot be mapped (the Error lists the
-  // missing joints), on fewer than 2 frames, or bad indices.
-  Status prepare(const Clip& input, int input_style, int content, const JointMap* map = nullptr);
+  // missing joints), on fewer than 2 frames, or bad indices. `progress` (job_progress.h) is
+  // reported as it goes, half once the features are made, half over the encoder and the
+  // branches; once its job is cancelled prepare stops with cancelled_error() and prepared()
+  // is false.
+  Status prepare(const Clip& input, int input_style, int content, const JointMap* map = nullptr,
+                 ProgressPart progress = {});
   // The same without copying the input: the stylizer keeps `input` (not null) as its
   // shared_prepared_input().
   Status prepare(std::shared_ptr<const Clip> input, int input_style, int content,
-                 const JointMap* map = nullptr);
+                 const JointMap* map = nullptr, ProgressPart progress = {});
   bool prepared() const;
   int prepared_num_frames() const;  // frames at fps()
   // The input as given (read-only, shared: the pipeline keeps it without a copy).

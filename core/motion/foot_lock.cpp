@@ -181,7 +181,12 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       floor_ankle[side] = 1e30f;
     }
   }
+  // The two passes over the frames, half the part each.
+  ProgressSteps paths(options.progress.sub(options.progress.units / 2), frames);
+  ProgressSteps solve(options.progress.sub(options.progress.units - options.progress.units / 2),
+                      frames);
   for (int f = 0; f < frames; ++f) {
+    if (!paths.step(f - 1)) return cancelled_error();
     forward_kinematics(clip, f, pos, rot);
     // Until a bent knee shows its axis: the pelvis' left-to-right direction at the first
     // frame, about which a knee bends the shin backwards.
@@ -232,6 +237,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     return ankle + shift;
   };
 
+  if (!paths.finish()) return cancelled_error();
   if (options.lower_hips_to_reach) {
     // Per frame, the most either held leg lacks (weighted by its lock), then eased in and out
     // over the ramp so the body never drops from one frame to the next.
@@ -264,6 +270,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       glm::length(to_right) > 1e-6f ? glm::normalize(to_right) : glm::vec3(-1, 0, 0);
   glm::vec3 bend_axis[2] = {default_axis, default_axis};
   for (int f = 0; f < frames; ++f) {
+    if (!solve.step(f - 1)) return cancelled_error();
     forward_kinematics(clip, f, pos, rot);
     std::span<glm::quat> local = clip.rotations(f);
     for (int side = 0; side < 2; ++side) {
@@ -331,6 +338,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       local[leg.ankle] = glm::normalize(glm::conjugate(ankle_parent) * ankle_world);
     }
   }
+  if (!solve.finish()) return cancelled_error();
   return Status::Ok();
 }
 

@@ -28,6 +28,7 @@
 #include <span>
 
 #include "core/motion/clip.h"
+#include "core/motion/job_progress.h"
 #include "core/motion/result.h"
 
 namespace styleerd {
@@ -60,6 +61,9 @@ struct FootLockOptions {
   // Lower the body where a held foot is out of the leg's reach (see the contract).
   bool lower_hips_to_reach = false;
   glm::vec3 up{0.0f, 1.0f, 0.0f};  // unit length
+  // Reported as the lock's two passes over the frames go (job_progress.h). Once the job is
+  // cancelled the lock stops with cancelled_error(), the clip partly locked: drop it.
+  ProgressPart progress;
 };
 
 // Locks both feet of `clip` in place. Fails (clip untouched) when the joints are not a leg

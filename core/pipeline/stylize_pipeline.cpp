@@ -171,22 +171,31 @@ void StylizePipeline::set_canonical_pose(std::vector<glm::quat> local_rotations)
 
 const InputLabels& StylizePipeline::labels() const { return labels_; }
 
-Status StylizePipeline::prepare(const Clip& input, const LabelRequest& request,
-                                const JointMap* map) {
-  return prepare(std::make_shared<const Clip>(input), request, map);
+Status StylizePipeline::prepare(const Clip& input, const LabelRequest& request, const JointMap* map,
+                                JobProgress* progress) {
+  return prepare(std::make_shared<const Clip>(input), request, map, progress);
 }
 
 Status StylizePipeline::prepare(std::shared_ptr<const Clip> input, const LabelRequest& request,
-                                const JointMap* map) {
+                                const JointMap* map, JobProgress* progress) {
   prepared_.reset();
   labels_ = InputLabels{};
   model_result_ = Clip{};
-  return choose_labels(input, request, map);
+  Status s = choose_labels(input, request, map, progress);
+  if (!s) {
+    prepared_.reset();
+    labels_ = InputLabels{};
+  }
+  return s;
 }
 
 Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_input,
-                                      const LabelRequest& request, const JointMap* map) {
+                                      const LabelRequest& request, const JointMap* map,
+                                      JobProgress* progress) {
   const Clip& input = *shared_input;
+  // prepare_units(): the stylizer's prepare, and a second one when the detector's labels
+  // change the first's (reported at once when there is none).
+  const ProgressPart whole{progress, prepare_units(input.num_frames())};
   const int num_styles = static_cast<int>(stylizer_.styles().size());
   const int num_contents = static_cast<int>(stylizer_.contents().size());
   if (request.style >= num_styles || request.style < -1) {
@@ -246,11 +255,17 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
     prepared_clip = std::make_shared<const Clip>(std::move(on_model));
     prepared_map = nullptr;
   }
-  if (Status s = stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map); !s)
-    return s;
   const bool style_open = labels.style_source == LabelSource::kDefault;
   const bool content_open = labels.content_source == LabelSource::kDefault;
-  if ((style_open || content_open) && detector_) {
+  const bool detect = (style_open || content_open) && detector_;
+  const ProgressPart first_part = whole.sub(detect ? whole.units / 2 : whole.units);
+  const ProgressPart rest_part = whole.sub(whole.units - first_part.units);
+  bool prepared_again = false;
+  if (Status s =
+          stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map, first_part);
+      !s)
+    return s;
+  if (detect) {
     Result<LabelReading> read = detector_(stylizer_.prepared_model_clip());
     if (!read) {
       labels.detector_error = read.error();
@@ -276,12 +291,16 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
         labels.content_source = LabelSource::kDetected;
       }
       if (labels.style != before_style || labels.content != before_content) {
-        if (Status s = stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map);
+        if (Status s = stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map,
+                                         rest_part);
             !s)
           return s;
+        prepared_again = true;
       }
     }
   }
+  if (!ProgressSteps(prepared_again ? ProgressPart{} : rest_part, 1).finish())
+    return cancelled_error();
 
   auto p = std::make_shared<PreparedInput>();
   // The one copy of the input, shared with the stylizer when it was given the input itself.
@@ -326,10 +345,15 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
   return Status::Ok();
 }
 
-Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
+Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress* progress) {
   if (!prepared()) return Error{"stylize pipeline: run() before prepare()"};
+  // run_units(): the decode, the foot lock and retargeting back, one unit a frame each.
+  const int64_t frames = prepared_->input->num_frames();
+  const ProgressPart decode_part{progress, frames}, lock_part{progress, frames};
+  ProgressSteps lock_skipped(settings.foot_lock ? ProgressPart{} : lock_part, 1);
+  ProgressSteps retarget_back(ProgressPart{progress, frames}, 1);
   Clip model;
-  if (Status s = decode(settings, model); !s) return Error{s.error()};
+  if (Status s = decode(settings, model, decode_part); !s) return Error{s.error()};
   if (settings.last_run) {
     // The rest of the run needs the input, the contacts and the legs, not the frame vectors or
     // the input on the model skeleton.
@@ -343,9 +367,12 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
   const PreparedInput& p = *prepared_;
   const bool on_source = source_left_.valid() && source_right_.valid();
   if (settings.foot_lock && !on_source) {
-    if (Status s = apply_foot_lock(model, p.left_leg, p.right_leg, p.contacts); !s)
+    FootLockOptions lock;
+    lock.progress = lock_part;
+    if (Status s = apply_foot_lock(model, p.left_leg, p.right_leg, p.contacts, lock); !s)
       return Error{s.error()};
   }
+  if (!lock_skipped.finish()) return cancelled_error();
   // Every input frame, at the input's rate (the model runs at its own).
   Clip at_input_rate = resample(model, p.input->fps, p.input->num_frames());
   if (settings.last_run) model = Clip{};
@@ -361,9 +388,11 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
     lock.keep_above_reference_floor = true;
     lock.lower_hips_to_reach = true;
     lock.up = source_up();
+    lock.progress = lock_part;
     if (Status s = apply_foot_lock(out, source_left_, source_right_, source_contacts_, lock); !s)
       return Error{s.error()};
   }
+  if (progress && progress->cancelled()) return cancelled_error();
   model_result_ = std::move(model);
   if (on_source) {
     feet_ = measure_feet(*p.input, out, source_left_, source_right_, source_contacts_, 0, -1,
@@ -372,6 +401,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings) {
     feet_ = FeetReport{};
     feet_.on_source_skeleton = false;
   }
+  retarget_back.finish();
   return out;
 }
 
@@ -379,7 +409,8 @@ glm::vec3 StylizePipeline::source_up() const {
   return glm::conjugate(retargeter().source_up_rotation()) * glm::vec3(0.0f, 1.0f, 0.0f);
 }
 
-Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model) {
+Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
+                               ProgressPart progress) {
   const PreparedInput& p = *prepared_;
   const int frames = p.num_model_frames();
   const size_t dim = static_cast<size_t>(p.layout.frame_dim());
@@ -387,6 +418,7 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model) {
   model.skeleton = p.model_clip->skeleton;
   model.fps = p.model_fps();
   model.resize(frames);
+  ProgressSteps steps(progress, frames);
   if (settings.online) {
     StylizeStream stream(stylizer_, prepared_);
     if (Status s = stream.reset(); !s) return s;
@@ -394,13 +426,16 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model) {
       const StyleControl control = settings.curve.at(k / p.model_fps());
       if (Status s = stream.step(k, control, model.rotations(k), model.root_translations[k]); !s)
         return s;
+      if (!steps.step(k)) return cancelled_error();
     }
   } else {
-    // Decoded in pieces of kChunkFrames, so the output's frame vectors are never all held.
-    constexpr int kChunkFrames = 2048;
-    out_features_.resize(static_cast<size_t>(std::min(frames, kChunkFrames)) * dim);
-    for (int first = 0; first < frames; first += kChunkFrames) {
-      const int count = std::min(kChunkFrames, frames - first);
+    // Decoded in pieces of kChunkFrames, so the output's frame vectors are never all held;
+    // smaller ones when a job watches, so that a cancel stops it soon (the frames are the
+    // same to the bit in pieces of any size).
+    const int chunk_frames = progress.job ? 128 : 2048;
+    out_features_.resize(static_cast<size_t>(std::min(frames, chunk_frames)) * dim);
+    for (int first = 0; first < frames; first += chunk_frames) {
+      const int count = std::min(chunk_frames, frames - first);
       const std::span<float> chunk(out_features_.data(), static_cast<size_t>(count) * dim);
       if (Status s = stylizer_.stylize_features(settings.curve, chunk, first); !s) return s;
       for (int i = 0; i < count; ++i) {
@@ -408,6 +443,7 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model) {
         pose_frame(p, k, std::span<const float>(chunk).subspan(i * dim, dim), model.rotations(k),
                    model.root_translations[k]);
       }
+      if (!steps.step(first + count - 1)) return cancelled_error();
     }
   }
   return Status::Ok();

@@ -22,6 +22,14 @@
 //   export ......... write_motion of run()'s clip (named after the input), so the CLI and
 //                    the editor write the same bytes for the same settings
 //
+// Progress and cancel: prepare(), run() and write_motion() each take an optional JobProgress
+// (core/motion/job_progress.h) and report units of the input's frames as they go (the
+// encoder and branches, the decode frame by frame, both foot-lock passes, the writer frame by
+// frame); a take's whole export is export_units() of them. Once the job is cancelled the step
+// running stops within a few dozen frames with cancelled_error() (is_cancelled()), keeps no
+// result and writes nothing. Without one each loop tests a null pointer, nothing more: the
+// online path still allocates nothing per frame.
+//
 // Threading: a pipeline uses its Stylizer and is not thread-safe. A PreparedInput is
 // immutable once made and may be read from several threads (the editor streams it on the main
 // thread while the worker owns the pipeline).
@@ -40,6 +48,7 @@
 #include "core/model/stylizer.h"
 #include "core/motion/clip.h"
 #include "core/motion/foot_lock.h"
+#include "core/motion/job_progress.h"
 #include "core/motion/result.h"
 #include "core/motion/retarget.h"
 
@@ -199,10 +208,12 @@ class StylizePipeline {
 
   // Chooses the labels (see the header comment) and prepares the clip. `map` overrides the
   // joint matching. Errors name the input.
-  Status prepare(const Clip& input, const LabelRequest& labels, const JointMap* map = nullptr);
+  // `progress` gets prepare_units() (see the header comment).
+  Status prepare(const Clip& input, const LabelRequest& labels, const JointMap* map = nullptr,
+                 JobProgress* progress = nullptr);
   // The same without copying the input (not null): the pipeline and its stylizer keep it.
   Status prepare(std::shared_ptr<const Clip> input, const LabelRequest& labels,
-                 const JointMap* map = nullptr);
+                 const JointMap* map = nullptr, JobProgress* progress = nullptr);
   bool prepared() const { return prepared_ != nullptr && prepared_->model_clip != nullptr; }
   std::shared_ptr<const PreparedInput> prepared_input() const {
     return prepared() ? prepared_ : nullptr;
@@ -215,7 +226,17 @@ class StylizePipeline {
   }
 
   // The stylized clip on the input's skeleton, with the input's frame count at its frame rate.
-  Result<Clip> run(const PipelineSettings& settings);
+  // `progress` gets run_units() (see the header comment); a cancelled run changes neither
+  // model_result() nor feet_report().
+  Result<Clip> run(const PipelineSettings& settings, JobProgress* progress = nullptr);
+
+  // JobProgress units for an input of `frames` frames: prepare() reports 2 a frame, run() 3
+  // and write_motion() of the result 1, so a take's export (prepare, run, write) is 6 a frame.
+  static int64_t prepare_units(int frames) { return 2 * static_cast<int64_t>(frames); }
+  static int64_t run_units(int frames) { return 3 * static_cast<int64_t>(frames); }
+  static int64_t export_units(int frames) {
+    return prepare_units(frames) + run_units(frames) + frames;
+  }
   // Frees the prepared input and the stylizer's caches (a long clip's memory) once no more
   // runs are needed; labels(), feet_report() and model_result() are cleared too.
   void release();
@@ -232,9 +253,9 @@ class StylizePipeline {
 
  private:
   // Decodes the prepared clip into `model` (model skeleton, model rate): run()'s first part.
-  Status decode(const PipelineSettings& settings, Clip& model);
+  Status decode(const PipelineSettings& settings, Clip& model, ProgressPart progress);
   Status choose_labels(const std::shared_ptr<const Clip>& input, const LabelRequest& request,
-                       const JointMap* map);
+                       const JointMap* map, JobProgress* progress);
 
   Stylizer& stylizer_;
   LabelDetector detector_;

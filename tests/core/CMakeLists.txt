@@ -10,6 +10,7 @@ styleerd_add_test(core_motion_tests
     motion/retarget_tests.cpp
     motion/foot_lock_tests.cpp
     motion/skinned_mesh_tests.cpp
+    motion/job_progress_tests.cpp
   LIBS styleerd_core)
 
 add_subdirectory(io)

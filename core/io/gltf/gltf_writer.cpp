@@ -317,11 +317,12 @@ void add_channel(tinygltf::Animation& animation, int input, int output, int node
 }
 
 // One animation: keys at t = k / fps, a rotation channel per joint, translation and scale
-// channels where they differ from the node's rest value.
-void add_animation(Model& out, const Clip& clip, int index, const std::vector<Trs>& node_rests,
+// channels where they differ from the node's rest value. False when the job was cancelled.
+bool add_animation(Model& out, const Clip& clip, int index, const std::vector<Trs>& node_rests,
                    const WriteTarget& target, std::map<std::pair<int, double>, int>& inputs,
-                   const KeptChannels& kept) {
+                   const KeptChannels& kept, ProgressPart progress) {
   const int frames = clip.num_frames();
+  ProgressSteps steps(progress, clip.num_joints(), 1);  // a joint's every frame at a time
   tinygltf::Animation animation;
   animation.name = clip.name.empty() ? "animation_" + std::to_string(index) : clip.name;
   animation.extras =
@@ -335,6 +336,7 @@ void add_animation(Model& out, const Clip& clip, int index, const std::vector<Tr
   const int input = inputs[key];
   std::vector<Trs> values(frames);
   for (int j = 0; j < clip.num_joints(); ++j) {
+    if (!steps.step(j - 1)) return false;
     float translation_change = 0.0f, scale_change = 0.0f;
     for (int k = 0; k < frames; ++k) {
       values[k] = to_file(target, clip_local(clip, k, j), j == 0);
@@ -380,6 +382,7 @@ void add_animation(Model& out, const Clip& clip, int index, const std::vector<Tr
     animation.channels.push_back(channel);
   }
   out.animations.push_back(std::move(animation));
+  return steps.finish();
 }
 
 bool same_skeleton(const Skeleton& a, const Skeleton& b) {
@@ -388,7 +391,8 @@ bool same_skeleton(const Skeleton& a, const Skeleton& b) {
 
 }  // namespace
 
-Status GltfWriter::write_file(std::span<const Clip> clips, const std::string& path) {
+Status GltfWriter::write_file(std::span<const Clip> clips, const std::string& path,
+                              JobProgress* progress) {
   const std::string ext = file_extension(path);
   if (ext != ".gltf" && ext != ".glb") {
     return file_error(path, "a glTF file must end in .gltf or .glb");
@@ -461,11 +465,14 @@ Status GltfWriter::write_file(std::span<const Clip> clips, const std::string& pa
   }
   std::map<std::pair<int, double>, int> inputs;
   for (size_t i = 0; i < clips.size(); ++i) {
-    add_animation(out, clips[i], static_cast<int>(i), node_rests, target, inputs, kept[i]);
+    if (!add_animation(out, clips[i], static_cast<int>(i), node_rests, target, inputs, kept[i],
+                       {progress, clips[i].num_frames()}))
+      return cancelled_error();
   }
 
   Result<std::string> bytes = gltf::serialize_document(out, ext == ".glb", path);
   if (!bytes) return Status(Error{bytes.error()});
+  if (progress && progress->cancelled()) return cancelled_error();
   return write_file_atomically(path, *bytes);
 }
 

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "core/motion/clip.h"
+#include "core/motion/job_progress.h"
 #include "core/motion/result.h"
 
 namespace styleerd {
@@ -28,9 +29,14 @@ class GltfWriter {
  public:
   // One animation per clip; all clips share the first clip's skeleton (same names and
   // parents). Binary when path ends in .glb. Written atomically (core/io/atomic_file.h).
-  static Status write_file(std::span<const Clip> clips, const std::string& path);
-  static Status write_file(const Clip& clip, const std::string& path) {
-    return write_file(std::span<const Clip>(&clip, 1), path);
+  // With `progress`, one unit per frame of every clip is reported as the animations are
+  // sampled (a joint at a time); once it is cancelled the write stops with cancelled_error()
+  // and no file is made (an existing one is untouched).
+  static Status write_file(std::span<const Clip> clips, const std::string& path,
+                           JobProgress* progress = nullptr);
+  static Status write_file(const Clip& clip, const std::string& path,
+                           JobProgress* progress = nullptr) {
+    return write_file(std::span<const Clip>(&clip, 1), path, progress);
   }
 };
 

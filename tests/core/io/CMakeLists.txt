@@ -12,5 +12,6 @@ styleerd_add_test(core_io_tests
     gltf/gltf_mesh_reader_tests.cpp
     keyframe_track_tests.cpp
     joint_map_file_tests.cpp
+    motion_file_tests.cpp
     round_trip_tests.cpp
   LIBS styleerd_core)

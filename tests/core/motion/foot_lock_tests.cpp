@@ -25,13 +25,13 @@ Legs legs_of(const Skeleton& s) {
 }
 
 // The model-like skeleton stood up (its bones lie along X at rest), knees bent 30 degrees,
-// gliding forward 0.3 m over 30 frames with the legs still: both feet slide.
-Clip sliding_clip() {
+// gliding forward 0.3 m over 30 frames (1 cm a frame) with the legs still: both feet slide.
+Clip sliding_clip(int frames = 30) {
   Clip clip;
   clip.name = "sliding";
   clip.skeleton = model_like_skeleton();
   clip.fps = 30.0;
-  clip.resize(30);
+  clip.resize(frames);
   const Legs legs = legs_of(clip.skeleton);
   const glm::quat stand = glm::angleAxis(1.5707964f, glm::vec3(0, 0, 1));  // +X -> +Y
   for (int f = 0; f < clip.num_frames(); ++f) {
@@ -390,4 +390,46 @@ TEST_CASE("Following a reference between two heel runs, the foot never jumps") {
           1e-3f);
   }
   CHECK(steepest_out < steepest_ref + 2e-3f);
+}
+
+TEST_CASE("apply_foot_lock reports its frames and stops when its job is cancelled") {
+  const Clip input = sliding_clip(400);
+  const Legs legs = legs_of(input.skeleton);
+  const std::vector<float> contacts(static_cast<size_t>(input.num_frames()) * 4, 1.0f);
+  Clip plain = input;
+  REQUIRE(apply_foot_lock(plain, legs.left, legs.right, contacts).ok());
+
+  // Watched to the end: all its units, in rising reports, and the same clip.
+  JobProgress job;
+  job.add_total(input.num_frames());
+  std::vector<int64_t> seen;
+  job.on_report = [&](int64_t done) { seen.push_back(done); };
+  FootLockOptions options;
+  options.progress = {&job, input.num_frames()};
+  Clip watched = input;
+  REQUIRE(apply_foot_lock(watched, legs.left, legs.right, contacts, options).ok());
+  CHECK(job.done() == input.num_frames());
+  CHECK(seen.size() > 10);
+  for (size_t i = 1; i < seen.size(); ++i) CHECK(seen[i] > seen[i - 1]);
+  CHECK(watched.local_rotations == plain.local_rotations);
+
+  // Cancelled in the second pass (past half its units): stops before the end, says so.
+  JobProgress stopped;
+  stopped.on_report = [&](int64_t done) {
+    if (done >= 300) stopped.cancel();
+  };
+  options.progress = {&stopped, input.num_frames()};
+  Clip partial = input;
+  Status s = apply_foot_lock(partial, legs.left, legs.right, contacts, options);
+  REQUIRE_FALSE(s.ok());
+  CHECK(is_cancelled(s));
+  CHECK(stopped.done() < input.num_frames());
+
+  // Cancelled before it starts: the clip is untouched.
+  JobProgress before;
+  before.cancel();
+  options.progress = {&before, input.num_frames()};
+  Clip untouched = input;
+  CHECK(is_cancelled(apply_foot_lock(untouched, legs.left, legs.right, contacts, options)));
+  CHECK(untouched.local_rotations == input.local_rotations);
 }

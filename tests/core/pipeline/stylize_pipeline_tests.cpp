@@ -567,3 +567,161 @@ TEST_CASE("StylizePipeline with the committed label detector on other tools' neu
         l.uncertain_reason.c_str(), change_cm, guess_cm);
   }
 }
+
+// ---- Progress and cancel (job_progress.h) -------------------------------------------------
+
+namespace {
+
+// Records every report and checks that they rise; cancels once `cancel_at` units are done.
+struct Watcher {
+  JobProgress job;
+  std::vector<int64_t> seen;
+  int64_t cancel_at = -1;
+  Watcher() {
+    job.on_report = [this](int64_t done) {
+      seen.push_back(done);
+      if (cancel_at >= 0 && done >= cancel_at) job.cancel();
+    };
+  }
+  bool rising() const {
+    for (size_t i = 1; i < seen.size(); ++i)
+      if (seen[i] <= seen[i - 1]) return false;
+    return true;
+  }
+};
+
+bool same_motion(const Clip& a, const Clip& b) {
+  return a.local_rotations == b.local_rotations && a.root_translations == b.root_translations;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "StylizePipeline: progress rises to prepare_units + run_units, the same clip as without") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  Result<LabelDetector> detector = load_label_detector(label_detector_path(model_for_tests()));
+  const Clip input = walker(400, 60.0);  // 200 model frames
+  const int n = input.num_frames();
+  for (const bool uncached : {false, true}) {
+    StylizeOptions options = stylizer->options();
+    options.cache_branches = !uncached;
+    stylizer->set_options(options);
+    for (const bool with_detector : {false, true}) {
+      if (with_detector && !detector.ok()) continue;
+      StylizePipeline pipeline(*stylizer, with_detector ? *detector : LabelDetector{});
+      for (const bool online : {false, true}) {
+        INFO("uncached " << uncached << ", detector " << with_detector << ", online " << online);
+        PipelineSettings settings = settings_for(*stylizer, "elderly", 0.8f);
+        settings.online = online;
+        REQUIRE(pipeline.prepare(input, {}).ok());
+        Result<Clip> plain = pipeline.run(settings);
+        REQUIRE(plain.ok());
+
+        Watcher w;
+        w.job.add_total(StylizePipeline::prepare_units(n) + StylizePipeline::run_units(n));
+        REQUIRE(pipeline.prepare(input, {}, nullptr, &w.job).ok());
+        CHECK(w.job.done() == StylizePipeline::prepare_units(n));
+        Result<Clip> watched = pipeline.run(settings, &w.job);
+        REQUIRE(watched.ok());
+        CHECK(w.job.done() == w.job.total());
+        CHECK(w.job.fraction() == 1.0);
+        CHECK(w.seen.size() > 20);  // frame by frame, not a jump per step
+        CHECK(w.rising());
+        CHECK(same_motion(*watched, *plain));
+      }
+    }
+  }
+}
+
+TEST_CASE(
+    "StylizePipeline: cancelled at unit k, prepare and run stop before the end and keep nothing") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  const Clip input = walker(600, 30.0);
+  const int n = input.num_frames();
+  const PipelineSettings settings = settings_for(*stylizer, "exhausted", 1.0f);
+
+  // In prepare's encoder and branches: cancelled, nothing prepared.
+  {
+    Watcher w;
+    w.cancel_at = StylizePipeline::prepare_units(n) * 3 / 4;
+    Status s = pipeline.prepare(input, {}, nullptr, &w.job);
+    REQUIRE_FALSE(s.ok());
+    CHECK(is_cancelled(s));
+    CHECK(w.job.done() < StylizePipeline::prepare_units(n));
+    CHECK(w.rising());
+    CHECK_FALSE(pipeline.prepared());
+    CHECK_FALSE(pipeline.run(settings).ok());
+  }
+
+  REQUIRE(pipeline.prepare(input, {}).ok());
+  Result<Clip> plain = pipeline.run(settings);
+  REQUIRE(plain.ok());
+  const Clip model_before = pipeline.model_result();
+  const FeetReport feet_before = pipeline.feet_report();
+  // In the decode (whole clip and online), in the foot lock, and at the very first check.
+  struct Case {
+    const char* where;
+    bool online;
+    int64_t at;
+  };
+  for (const Case c : {Case{"decode", false, n / 3}, Case{"online decode", true, n / 3},
+                       Case{"foot lock", false, n + n / 2}, Case{"start", true, 0}}) {
+    INFO(c.where);
+    PipelineSettings s = settings;
+    s.online = c.online;
+    Watcher w;
+    w.cancel_at = c.at;
+    w.job.add_total(StylizePipeline::run_units(n));
+    if (c.at == 0) w.job.cancel();
+    Result<Clip> out = pipeline.run(s, &w.job);
+    REQUIRE_FALSE(out.ok());
+    CHECK(is_cancelled(out));
+    CHECK(out.error() == kCancelledMessage);
+    // Stopped within a few dozen frames of the cancel, well before the end.
+    CHECK(w.job.done() <= c.at + 2 * ProgressSteps::kCheckEvery);
+    CHECK(w.job.done() < w.job.total());
+    CHECK(w.rising());
+    CHECK(same_motion(pipeline.model_result(), model_before));
+    CHECK(pipeline.feet_report().slide_output_cm_s == feet_before.slide_output_cm_s);
+  }
+  // Still prepared, and the next run is the first one's.
+  REQUIRE(pipeline.prepared());
+  Result<Clip> again = pipeline.run(settings);
+  REQUIRE(again.ok());
+  CHECK(same_motion(*again, *plain));
+}
+
+TEST_CASE("A take's export (prepare, run, write) cancelled in the write makes no file") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  const Clip input = walker(900, 30.0);
+  const int n = input.num_frames();
+  const PipelineSettings settings = settings_for(*stylizer, "youthful", 1.0f);
+  const std::filesystem::path dir = test::temp_dir("pipeline-export-cancel");
+  const std::string path = (dir / "walker.bvh").string();
+  auto export_take = [&](JobProgress& job) -> Status {
+    job.add_total(StylizePipeline::export_units(n));
+    if (Status s = pipeline.prepare(input, {}, nullptr, &job); !s) return s;
+    Result<Clip> out = pipeline.run(settings, &job);
+    if (!out) return Error{out.error()};
+    return write_motion(*out, path, &job);
+  };
+  // Cancelled two thirds into the write (the last export_units - run - prepare units).
+  Watcher stopped;
+  stopped.cancel_at = StylizePipeline::prepare_units(n) + StylizePipeline::run_units(n) + 2 * n / 3;
+  Status s = export_take(stopped.job);
+  CHECK(is_cancelled(s));
+  CHECK(stopped.job.done() < stopped.job.total());
+  CHECK(stopped.rising());
+  CHECK(test::file_names(dir).empty());
+  // Not cancelled: every unit, and the file.
+  Watcher whole;
+  REQUIRE(export_take(whole.job).ok());
+  CHECK(whole.job.done() == StylizePipeline::export_units(n));
+  CHECK(whole.rising());
+  CHECK(test::file_names(dir) == std::vector<std::string>{"walker.bvh"});
+}
