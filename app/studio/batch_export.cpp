@@ -1,5 +1,6 @@
 #include "app/studio/batch_export.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,7 +15,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kCancelled = "cancelled while it ran: not written";
+// "a, b and c" (at most `most` names, then "and N more").
+std::string name_list(const std::vector<std::string>& names, size_t most = 6) {
+  std::string text;
+  const size_t shown = std::min(names.size(), most);
+  for (size_t i = 0; i < shown; ++i) {
+    if (i > 0) text += i + 1 == shown && shown == names.size() ? " and " : ", ";
+    text += names[i];
+  }
+  if (shown < names.size()) text += " and " + std::to_string(names.size() - shown) + " more";
+  return text;
+}
 
 }  // namespace
 
@@ -33,8 +44,9 @@ BatchExport::Progress BatchExport::progress() const {
   p.done = done_.load();
   p.written = written_.load();
   p.failed = failed_.load();
+  p.fraction = job_->fraction();
   p.running = running_.load();
-  p.cancelled = cancel_.load();
+  p.cancelled = job_->cancelled();
   return p;
 }
 
@@ -62,7 +74,10 @@ Status BatchExport::start(std::shared_ptr<const StylizerModel> model, LabelDetec
   detector_ = std::move(detector);
   takes_ = std::move(takes);
   items_ = std::move(items).value();
-  cancel_ = false;
+  job_ = std::make_unique<JobProgress>();
+  for (const ExportTake& t : takes_)
+    job_->add_total(StylizePipeline::export_units(t.clip.num_frames()));
+  outcomes_.assign(takes_.size(), Outcome::kNotStarted);
   done_ = 0;
   written_ = 0;
   failed_ = 0;
@@ -79,45 +94,70 @@ Status BatchExport::start(std::shared_ptr<const StylizerModel> model, LabelDetec
       std::lock_guard<std::mutex> lock(mutex_);
       if (s) {
         ++written_;
+        outcomes_[i] = Outcome::kWritten;
         messages_.push_back("Exported " + takes_[i].name + " -> " + items_[i].output);
-      } else if (cancel_ && s.error() == kCancelled) {
-        messages_.push_back("Export all: " + takes_[i].name + " " + kCancelled);
+      } else if (is_cancelled(s)) {
+        outcomes_[i] = Outcome::kCancelled;
+        messages_.push_back("Export all: " + takes_[i].name + " cancelled: " + items_[i].output +
+                            " not written");
       } else {
         ++failed_;
+        outcomes_[i] = Outcome::kFailed;
         messages_.push_back("Export all: " + takes_[i].name + " failed: " + s.error());
       }
       ++done_;
     };
-    run_batch(items_.size(), threads, make_work, done, &cancel_);
+    run_batch(items_.size(), threads, make_work, done, job_->cancel_flag());
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const size_t written = written_, failed = failed_;
-    const std::string cancelled =
-        cancel_
-            ? ", cancelled: " + std::to_string(items_.size() - written - failed) + " not written"
-            : "";
-    char line[200];
-    std::snprintf(line, sizeof line, "Export all: %zu written, %zu failed%s, %.1f s", written,
-                  failed, cancelled.c_str(), seconds);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      messages_.push_back(line);
+      messages_.push_back(summary(seconds));
     }
     running_ = false;
   });
   return Status::Ok();
 }
 
+std::string BatchExport::summary(double seconds) const {
+  std::vector<std::string> written, stopped, not_started;
+  for (size_t i = 0; i < outcomes_.size(); ++i) {
+    if (outcomes_[i] == Outcome::kWritten) written.push_back(takes_[i].name);
+    if (outcomes_[i] == Outcome::kCancelled) stopped.push_back(takes_[i].name);
+    if (outcomes_[i] == Outcome::kNotStarted) not_started.push_back(takes_[i].name);
+  }
+  char line[120];
+  std::snprintf(line, sizeof line, "%zu written, %zu failed", written.size(),
+                static_cast<size_t>(failed_.load()));
+  std::string text = "Export all: " + std::string(line);
+  if (job_->cancelled()) {
+    text = "Export all cancelled: " + std::string(line);
+    if (!written.empty()) text += "; written: " + name_list(written);
+    if (!stopped.empty()) text += "; stopped mid-take, not written: " + name_list(stopped);
+    if (!not_started.empty()) text += "; not started: " + name_list(not_started);
+    text += "; no file left half written";
+  }
+  std::snprintf(line, sizeof line, ", %.1f s", seconds);
+  return text + line;
+}
+
 Status BatchExport::export_one(size_t index, StylizePipeline& pipeline) {
   const ExportTake& take = takes_[index];
   const JointMap* map = take.joint_map.model_to_source.empty() ? nullptr : &take.joint_map;
-  if (Status s = pipeline.prepare(take.clip, take.labels, map); !s) return s;
-  Result<Clip> out = pipeline.run(take.settings);
+  // This take's frames, counted in the whole export's; a take that fails reports the rest of
+  // its share at once, so the bar still reaches its end.
+  JobProgress job(job_.get());
+  const int64_t share = StylizePipeline::export_units(take.clip.num_frames());
+  auto finish = [&](Status s) {
+    if (!s && !is_cancelled(s)) job.report(share - job.done());
+    return s;
+  };
+  if (Status s = pipeline.prepare(take.clip, take.labels, map, &job); !s) return finish(s);
+  Result<Clip> out = pipeline.run(take.settings, &job);
   pipeline.release();
-  if (!out) return Error{out.error()};
-  // Cancelled while this take ran: drop it rather than write a take the user stopped.
-  if (cancel_) return Error{kCancelled};
-  return write_motion(*out, items_[index].output);
+  if (!out) return finish(Error{out.error()});
+  // Written atomically: a cancel during the write leaves no file and an existing one as it was.
+  return finish(write_motion(*out, items_[index].output, &job));
 }
 
 }  // namespace styleerd::studio

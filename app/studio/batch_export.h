@@ -1,9 +1,13 @@
 // BatchExport: the editor's "Export all", every take of the clip bin stylized with its own
 // settings and written into one folder, on a thread of its own (so the editor's worker stays
 // free for the current take) through the same batch runner as `styleerd stylize DIR`. The
-// main thread polls progress() and messages() once a frame; cancel() stops before the next
-// take and drops the take in progress, so no file is left half written (the writers write a
-// temporary name and rename it).
+// main thread polls progress() and messages() once a frame. Progress is counted in frames
+// across every take (StylizePipeline::export_units: prepare, stylize, foot lock and write of
+// each), so the bar moves inside a long take. cancel() stops the takes in progress within a
+// few dozen frames, wherever they are (prepare, decode, foot lock, the write) and starts no
+// other: a take stopped is not written and no file is left half written or replaced (the
+// writers write a temporary file and rename it only when complete); the takes written before
+// stay.
 //
 // No window and no GL: unit tests drive it directly.
 #pragma once
@@ -38,6 +42,7 @@ class BatchExport {
   struct Progress {
     size_t total = 0, done = 0;  // takes finished (written, failed or dropped by a cancel)
     size_t written = 0, failed = 0;
+    double fraction = 0.0;  // of every take's frames (export_units), 0 to 1
     bool running = false;
     bool cancelled = false;
   };
@@ -53,22 +58,27 @@ class BatchExport {
   Status start(std::shared_ptr<const StylizerModel> model, LabelDetector detector,
                std::vector<ExportTake> takes, const std::string& folder,
                const std::string& extension, int threads);
-  void cancel() { cancel_ = true; }
+  void cancel() { job_->cancel(); }
   Progress progress() const;
-  // The lines since the last call: "Exported IN -> OUT", "Export all: NAME failed: why", and
-  // at the end the summary.
+  // The lines since the last call: "Exported IN -> OUT", "Export all: NAME failed: why",
+  // "Export all: NAME cancelled: OUT not written", and at the end the summary (after a cancel:
+  // which takes were written, which were stopped and which never started).
   std::vector<std::string> messages();
   // Waits for the thread (after the last take or a cancel).
   void join();
 
  private:
   Status export_one(size_t index, StylizePipeline& pipeline);
+  std::string summary(double seconds) const;  // under mutex_
+  enum class Outcome { kNotStarted, kWritten, kFailed, kCancelled };
 
   std::shared_ptr<const StylizerModel> model_;
   LabelDetector detector_;
   std::vector<ExportTake> takes_;
   std::vector<BatchItem> items_;
-  std::atomic<bool> cancel_{false};
+  // The whole export's frames and its cancel; replaced at each start (after the join).
+  std::unique_ptr<JobProgress> job_ = std::make_unique<JobProgress>();
+  std::vector<Outcome> outcomes_;  // per take, under mutex_
   std::atomic<bool> running_{false};
   std::atomic<size_t> done_{0}, written_{0}, failed_{0};
   mutable std::mutex mutex_;

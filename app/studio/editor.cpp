@@ -1,6 +1,7 @@
 #include "app/studio/editor.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -68,7 +69,12 @@ void EditorState::error(std::string text) {
 
 Editor::Editor() = default;
 
-Editor::~Editor() = default;
+Editor::~Editor() {
+  // Quitting stops a long pass or write at once (the worker finishes only its running job);
+  // a cancelled write leaves no file.
+  if (worker_job_) worker_job_->cancel();
+  if (motion_export_job_) motion_export_job_->cancel();
+}
 
 Status Editor::init(const EditorOptions& options) {
   options_ = options;
@@ -166,7 +172,17 @@ void Editor::begin_frame(double dt_seconds) {
     state_.camera.target.x = root.x;
     state_.camera.target.z = root.z;
   }
+  if (worker_job_ && (state_.model.preparing || state_.model.stylizing))
+    state_.model.fraction = static_cast<float>(worker_job_->fraction());
   if (frame_export_.active) continue_frame_export();
+  if (motion_export_job_ && state_.progress.active) {
+    const float f = static_cast<float>(motion_export_job_->fraction());
+    char label[96];
+    std::snprintf(label, sizeof label, "%.0f%%%s", 100.0 * f,
+                  motion_export_job_->cancelled() ? " (cancelling)" : "");
+    state_.progress.label = "Exporting " + motion_export_name_ + ": " + label;
+    state_.progress.fraction = f;
+  }
   poll_export_all();
   poll_teach();
   step_script();
@@ -222,6 +238,7 @@ void Editor::process_requests() {
   if (r.remove_take >= 0) remove_take(r.remove_take);
   if (r.export_all_dir) export_all(*r.export_all_dir, r.export_all_extension);
   if (r.cancel_export) batch_export_.cancel();
+  if (r.cancel_export && motion_export_job_) motion_export_job_->cancel();
   if (r.cancel_export && frame_export_.active) {
     // Frames already handed to the worker are finished; none is started after this.
     frame_export_.end = frame_export_.next;
@@ -443,16 +460,44 @@ void Editor::export_motion(const std::string& path) {
     ++script_failures_;
     return;
   }
-  state_.progress = {true, "Exporting " + fs::path(path).filename().string(), 0.0f};
+  if (state_.progress.active) {
+    state_.error("Export: another export is running");
+    ++script_failures_;
+    return;
+  }
+  motion_export_name_ = fs::path(path).filename().string();
+  state_.progress = {true, "Exporting " + motion_export_name_, 0.0f};
   ++pending_jobs_;
   // The pipeline's clip as it is (named after the input), so `styleerd stylize` with the same
-  // settings writes the same bytes.
+  // settings writes the same bytes. Frame by frame progress; Cancel stops the write.
   Clip clip = state_.stylized.clip;
-  jobs_.submit([this, path, clip = std::move(clip)] {
-    Status status = write_motion(clip, path);
-    jobs_.post([this, path, status] {
+  motion_export_job_ = std::make_shared<JobProgress>();
+  motion_export_job_->add_total(clip.num_frames());
+  if (script_cancel_at_ >= 0.0) {
+    // A script's `export-cancel-at`: a take's write may end within one rendered frame, so the
+    // writer's own report cancels it at the share asked for, at a point that does not depend on
+    // the frame rate.
+    const int64_t at = static_cast<int64_t>(script_cancel_at_ * clip.num_frames());
+    JobProgress* job = motion_export_job_.get();
+    job->on_report = [job, at](int64_t done) {
+      if (done >= at) job->cancel();
+    };
+    std::printf("script: cancelling at %.1f%%: %s\n", 100.0 * script_cancel_at_,
+                ("Exporting " + motion_export_name_).c_str());
+    std::fflush(stdout);
+    script_cancel_at_ = -1.0;
+    script_cancel_screenshot_.clear();
+  }
+  jobs_.submit([this, path, clip = std::move(clip), job = motion_export_job_] {
+    const bool existed = fs::exists(path);
+    Status status = write_motion(clip, path, job.get());
+    jobs_.post([this, path, status, existed] {
       state_.progress = {};
-      if (!status) {
+      motion_export_job_.reset();
+      if (is_cancelled(status)) {
+        state_.warn("Export cancelled: " + path + " not written" +
+                    (existed ? " (the file there is as it was)" : ""));
+      } else if (!status) {
         state_.error("Export failed: " + status.error());
         ++script_failures_;
       } else {

@@ -105,6 +105,9 @@ class Editor {
   bool apply_detected_labels();                 // "Use": true when they changed the input labels
   void request_prepare();
   void request_stylize();
+  // The progress of the worker's next prepare or stylize pass (state_.model.fraction); the
+  // pass before it, now stale, is cancelled.
+  void start_worker_job(int64_t units);
   void reset_online();
   void run_online();
   // Drawing (editor_render.cpp).
@@ -160,10 +163,13 @@ class Editor {
   std::shared_ptr<Stylizer> online_stylizer_;
   std::unique_ptr<StylizeStream> online_stream_;
   std::shared_ptr<const PreparedInput> prepared_;  // the worker's last prepare, shared
+  std::shared_ptr<JobProgress> worker_job_;        // the latest prepare or stylize pass
   LabelDetector detector_;  // the worker pipeline's label detector, for Export all's threads
   BatchExport batch_export_;
-  bool export_all_reported_ = true;  // the last Export all's end has been shown
-  InputLabels chosen_labels_;        // what the pipeline chose for the current input
+  std::shared_ptr<JobProgress> motion_export_job_;  // the single-take export being written
+  std::string motion_export_name_;                  // its file name, for the progress label
+  bool export_all_reported_ = true;                 // the last Export all's end has been shown
+  InputLabels chosen_labels_;                       // what the pipeline chose for the current input
   bool style_given_ = false, content_given_ = false;  // picked by the user since it opened
   int neutral_style_ = -1;
   Skeleton model_skeleton_;
@@ -202,6 +208,7 @@ class Editor {
     bool active = false;
     std::string folder, format;
     int first = 0, next = 0, end = 0;  // frames [first, end); [next, end) still to draw
+    int planned_end = 0;               // end before a cancel
     int total = 0, written = 0;
     int viewport = -1;  // -1: all three side by side
     bool cancelled = false;
@@ -228,6 +235,8 @@ class Editor {
   int script_failures_ = 0;
   bool script_wait_teach_ = false;  // `wait`: until teaching ends too
   int script_wait_teach_step_ = 0;  // `teach-wait-step N`: until step N or the end
+  double script_cancel_at_ = -1.0;  // `export-cancel-at X`: < 0 when none is set
+  std::string script_cancel_screenshot_;
   bool screenshot_pending_ = false;
   int measure_frames_ = 0;
   std::chrono::steady_clock::time_point measure_start_;

@@ -116,25 +116,30 @@ void Editor::export_all(const std::string& folder, const std::string& extension)
 
 void Editor::poll_export_all() {
   if (export_all_reported_) return;
-  for (const std::string& line : batch_export_.messages()) {
-    if (line.find(" failed: ") != std::string::npos) {
-      state_.warn(line);
-      ++script_failures_;
-    } else {
-      state_.info(line);
+  // A take that failed and the end of a cancelled export go to the status line too.
+  auto show = [this](const std::vector<std::string>& lines) {
+    for (const std::string& line : lines) {
+      if (line.find(" failed: ") != std::string::npos) {
+        state_.warn(line);
+        ++script_failures_;
+      } else if (line.starts_with("Export all cancelled")) {
+        state_.warn(line);
+      } else {
+        state_.info(line);
+      }
     }
-  }
+  };
+  show(batch_export_.messages());
   const BatchExport::Progress p = batch_export_.progress();
   if (p.running) {
     char label[160];
-    std::snprintf(label, sizeof label, "Export all: %zu of %zu takes%s", p.done, p.total,
-                  p.cancelled ? " (cancelling after the take in progress)" : "");
-    state_.progress = {true, label,
-                       p.total ? static_cast<float>(p.done) / static_cast<float>(p.total) : 0.0f};
+    std::snprintf(label, sizeof label, "Export all: %zu of %zu takes done, %.0f%%%s", p.done,
+                  p.total, 100.0 * p.fraction, p.cancelled ? " (cancelling)" : "");
+    state_.progress = {true, label, static_cast<float>(p.fraction)};
     return;
   }
   batch_export_.join();
-  for (const std::string& line : batch_export_.messages()) state_.info(line);
+  show(batch_export_.messages());
   state_.progress = {};
   export_all_reported_ = true;
   if (p.failed > 0) {

@@ -231,6 +231,7 @@ void Editor::start_frame_export(const std::string& folder, const std::string& fo
   frame_export_.first = frame_export_.next = first;
   frame_export_.end = count > 0 ? std::min(first + count, last + 1) : last + 1;
   frame_export_.total = frame_export_.end - first;
+  frame_export_.planned_end = frame_export_.end;
   frame_export_.viewport = settings.viewport;
   const float width_px = state_.layout.width * scale;
   frame_export_.width = std::max(
@@ -253,9 +254,22 @@ void Editor::continue_frame_export() {
     if (fe.written + (fe.error.empty() ? 0 : 1) >= fe.total || !fe.error.empty()) {
       fe.active = false;
       state_.progress = {};
-      if (fe.error.empty()) {
-        state_.info((fe.cancelled ? "Frame export cancelled: " : "Exported ") +
-                    std::to_string(fe.total) + " frames to " + fe.folder);
+      if (fe.error.empty() && fe.cancelled) {
+        // Each frame's file is written whole (atomically) or not at all.
+        char line[160];
+        std::snprintf(line, sizeof line, "Frame export cancelled: %d of %d frames written",
+                      fe.total, fe.planned_end - fe.first);
+        std::string text = line;
+        if (fe.total > 0) {
+          std::snprintf(line, sizeof line, " (frames %d-%d, frame_%05d.%s to frame_%05d.%s)",
+                        fe.first, fe.end - 1, fe.first, fe.format.c_str(), fe.end - 1,
+                        fe.format.c_str());
+          text += line;
+        }
+        std::snprintf(line, sizeof line, "; frames %d-%d not written", fe.end, fe.planned_end - 1);
+        state_.warn(text + " to " + fe.folder + line);
+      } else if (fe.error.empty()) {
+        state_.info("Exported " + std::to_string(fe.total) + " frames to " + fe.folder);
       } else {
         state_.error("Frame export failed: " + fe.error);
         ++script_failures_;

@@ -76,6 +76,20 @@ void Editor::step_script() {
                           t.meshes_ms / n,          t.bones_ms / n, profile_.imgui_ms / n};
   }
   if (script_.empty() || quit_) return;
+  // `export-cancel-at`: the running export has got far enough; cancel it as Esc would.
+  if (script_cancel_at_ >= 0.0 && state_.progress.active &&
+      state_.progress.fraction >= script_cancel_at_) {
+    std::printf("script: cancelling at %.1f%%: %s\n", 100.0 * state_.progress.fraction,
+                state_.progress.label.c_str());
+    std::fflush(stdout);
+    state_.requests.cancel_export = true;
+    if (!script_cancel_screenshot_.empty()) {
+      state_.requests.screenshot = script_cancel_screenshot_;
+      screenshot_pending_ = true;
+    }
+    script_cancel_at_ = -1.0;
+    script_cancel_screenshot_.clear();
+  }
   // One command per frame at most, once earlier work has finished, so every command sees the
   // results of the one before it on screen. Teaching runs beside the script until `wait` or
   // `teach-wait-step` waits for it.
@@ -196,6 +210,9 @@ void Editor::step_script() {
     state_.requests.stop_teach = true;
   } else if (c.verb == "teach-cancel") {
     state_.requests.cancel_teach = true;
+  } else if (c.verb == "export-cancel-at") {
+    script_cancel_at_ = c.number(0);
+    script_cancel_screenshot_ = c.args.size() > 1 ? c.args[1] : "";
   } else if (c.verb == "screenshot") {
     state_.requests.screenshot = arg;
     screenshot_pending_ = true;
@@ -311,6 +328,9 @@ void Editor::write_status_file() const {
   for (const Message& m : state_.messages)
     if (m.level == Message::Level::kWarning) last_warning = m.text;
   j["last_warning"] = last_warning;
+  nlohmann::json log = nlohmann::json::array();  // the Log window's lines, oldest first
+  for (const Message& m : state_.messages) log.push_back(m.text);
+  j["log"] = log;
   j["stylized_frames"] = state_.stylized.num_frames();
   j["body_display"] = body_display_name(state_.body_display);
   j["input_mesh_triangles"] = state_.input.mesh ? state_.input.mesh->num_triangles() : 0;

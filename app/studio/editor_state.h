@@ -119,6 +119,7 @@ struct ModelStatus {
   bool preparing = false;  // prepare() running for the current input
   bool prepared = false;   // the cache is ready: sliders are live
   bool stylizing = false;
+  float fraction = 0.0f;         // of the running prepare or stylize pass
   double last_stylize_ms = 0.0;  // whole-clip decoder pass, wall time
   double last_prepare_ms = 0.0;
   double online_step_ms = 0.0;  // last online step

@@ -223,58 +223,61 @@ void Editor::request_prepare() {
   const int generation = ++prepare_generation_;
   ++stylize_generation_;
   ++pending_jobs_;
+  // A newer prepare makes the running one's result stale: it stops at its next check.
+  const int frames = state_.input.clip.num_frames();
+  start_worker_job(StylizePipeline::prepare_units(frames) + StylizePipeline::run_units(frames));
   Clip input = state_.input.clip;
   const LabelRequest labels = label_request(s, style_given_, content_given_, label_file_name());
   const PipelineSettings settings = pipeline_settings(s);
   JointMap map = s.joint_map;  // the take's overrides of the joint matching
-  jobs_.submit(
-      [this, input = std::move(input), labels, settings, map = std::move(map), generation] {
-        if (generation != prepare_generation_.load()) {
-          jobs_.post([] {});
-          return;
-        }
-        const auto start = Clock::now();
-        Status status =
-            worker_pipeline_->prepare(input, labels, map.model_to_source.empty() ? nullptr : &map);
-        const double prepare_ms = ms_since(start);
-        std::shared_ptr<const PreparedInput> prepared;
-        Character result;
-        double stylize_ms = 0.0;
-        std::string error = status ? "" : status.error();
-        if (status) {
-          prepared = worker_pipeline_->prepared_input();
-          const auto t = Clock::now();
-          Result<Clip> out = worker_pipeline_->run(settings);
-          stylize_ms = ms_since(t);
-          if (out) {
-            result = make_character(std::move(out).value(), "");
-          } else {
-            error = out.error();
-          }
-        }
-        jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared,
-                    result = std::move(result)]() mutable {
-          if (generation != prepare_generation_.load()) return;
-          state_.model.preparing = false;
-          state_.model.stylizing = false;
-          if (!error.empty()) {
-            state_.model.error = error;
-            state_.error("Stylization failed: " + error);
-            return;
-          }
-          state_.model.prepared = true;
-          state_.model.last_prepare_ms = prepare_ms;
-          state_.model.last_stylize_ms = stylize_ms;
-          prepared_ = prepared;
-          show_labels(prepared_->labels);
-          state_.stylized = std::move(result);
-          reset_online();
-          if (restylize_after_prepare_) {
-            restylize_after_prepare_ = false;
-            request_stylize();
-          }
-        });
-      });
+  jobs_.submit([this, input = std::move(input), labels, settings, map = std::move(map), generation,
+                job = worker_job_] {
+    if (generation != prepare_generation_.load()) {
+      jobs_.post([] {});
+      return;
+    }
+    const auto start = Clock::now();
+    Status status = worker_pipeline_->prepare(
+        input, labels, map.model_to_source.empty() ? nullptr : &map, job.get());
+    const double prepare_ms = ms_since(start);
+    std::shared_ptr<const PreparedInput> prepared;
+    Character result;
+    double stylize_ms = 0.0;
+    std::string error = status ? "" : status.error();
+    if (status) {
+      prepared = worker_pipeline_->prepared_input();
+      const auto t = Clock::now();
+      Result<Clip> out = worker_pipeline_->run(settings, job.get());
+      stylize_ms = ms_since(t);
+      if (out) {
+        result = make_character(std::move(out).value(), "");
+      } else {
+        error = out.error();
+      }
+    }
+    jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared,
+                result = std::move(result)]() mutable {
+      if (generation != prepare_generation_.load()) return;
+      state_.model.preparing = false;
+      state_.model.stylizing = false;
+      if (!error.empty()) {
+        state_.model.error = error;
+        state_.error("Stylization failed: " + error);
+        return;
+      }
+      state_.model.prepared = true;
+      state_.model.last_prepare_ms = prepare_ms;
+      state_.model.last_stylize_ms = stylize_ms;
+      prepared_ = prepared;
+      show_labels(prepared_->labels);
+      state_.stylized = std::move(result);
+      reset_online();
+      if (restylize_after_prepare_) {
+        restylize_after_prepare_ = false;
+        request_stylize();
+      }
+    });
+  });
 }
 
 void Editor::show_labels(const InputLabels& labels) {
@@ -341,18 +344,20 @@ void Editor::request_stylize() {
     request_prepare();
     return;
   }
-  // Drags raise a request every frame; only the newest one is computed.
+  // Drags raise a request every frame; only the newest one is computed, and a pass still
+  // running for older values stops at its next check.
   const int generation = ++stylize_generation_;
   state_.model.stylizing = true;
   ++pending_jobs_;
+  start_worker_job(StylizePipeline::run_units(state_.input.clip.num_frames()));
   const PipelineSettings settings = pipeline_settings(state_.style);
-  jobs_.submit([this, settings, generation] {
+  jobs_.submit([this, settings, generation, job = worker_job_] {
     if (generation != stylize_generation_.load() || !worker_pipeline_->prepared()) {
       jobs_.post([] {});
       return;
     }
     const auto start = Clock::now();
-    Result<Clip> out = worker_pipeline_->run(settings);
+    Result<Clip> out = worker_pipeline_->run(settings, job.get());
     const double ms = ms_since(start);
     std::string error = out ? "" : out.error();
     Character c;
@@ -370,6 +375,12 @@ void Editor::request_stylize() {
       state_.stylized = std::move(c);
     });
   });
+}
+
+void Editor::start_worker_job(int64_t units) {
+  if (worker_job_) worker_job_->cancel();
+  worker_job_ = std::make_shared<JobProgress>();
+  worker_job_->add_total(units);
 }
 
 void Editor::reset_online() {

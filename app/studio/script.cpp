@@ -11,7 +11,17 @@ namespace styleerd::studio {
 
 namespace {
 
-enum class Args { kNone, kPath, kWord, kNumber, kTwoNumbers, kOnOff, kPathAndWord, kWordAndPath };
+enum class Args {
+  kNone,
+  kPath,
+  kWord,
+  kNumber,
+  kTwoNumbers,
+  kOnOff,
+  kPathAndWord,
+  kWordAndPath,
+  kNumberAndOptionalPath
+};
 
 const std::map<std::string, Args>& verbs() {
   static const std::map<std::string, Args> kVerbs = {
@@ -61,6 +71,7 @@ const std::map<std::string, Args>& verbs() {
       {"teach-wait-step", Args::kNumber},
       {"teach-stop", Args::kNone},
       {"teach-cancel", Args::kNone},
+      {"export-cancel-at", Args::kNumberAndOptionalPath},
       {"undo", Args::kNone},
       {"redo", Args::kNone},
       {"quit", Args::kNone},
@@ -148,6 +159,16 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
         c.args = {tokens[0], trim(rest.substr(tokens[0].size()))};
         break;
       }
+      case Args::kNumberAndOptionalPath: {
+        // X [PATH]: the path is the rest of the line after the number.
+        if (tokens.empty() || !parse_number(tokens[0], number)) {
+          return Error{where + "'" + c.verb + "' needs a number and an optional path"};
+        }
+        c.args = {tokens[0]};
+        if (const std::string path = trim(rest.substr(tokens[0].size())); !path.empty())
+          c.args.push_back(path);
+        break;
+      }
       case Args::kPathAndWord: {
         // FOLDER FORMAT [COUNT]: the folder may contain spaces, so read from the end.
         std::string head = rest, count;
@@ -176,6 +197,9 @@ Result<std::vector<ScriptCommand>> parse_script(const std::string& text, const s
          c.verb == "teach-neutral-takes" || c.verb == "teach-wait-step") &&
         c.number(0) < 0) {
       return Error{where + "'" + c.verb + "' needs a count >= 0"};
+    }
+    if (c.verb == "export-cancel-at" && !(c.number(0) >= 0 && c.number(0) < 1)) {
+      return Error{where + "'export-cancel-at' needs a share of the export from 0 to below 1"};
     }
     if (c.verb == "teach-steps" && !(c.number(0) >= 1 && c.number(0) <= 1000000)) {
       return Error{where + "'teach-steps' needs a count from 1 to 1000000"};

@@ -24,6 +24,11 @@
 //                           first N)
 //   export-range FIRST LAST frames the next export-frames writes (LAST -1: the clip's last)
 //   export-view all|input|stylized|reference   the viewports it shows
+//   export-cancel-at X [PATH.png]   cancel the next export (export, export-all, export-frames)
+//                           once its progress bar reaches X (0 to below 1), as Esc does, with
+//                           a screenshot of that frame; the export command waits as before.
+//                           `export`, whose write may end within a frame, is cancelled by its
+//                           writer's own report at X instead (no screenshot)
 //   measure-fps N           render N frames as fast as possible and print the rate
 //   window W H              resize the window (pixels; the screenshots' size follows)
 //   show browser|export|log|mapping|teach   open a window (for screenshots of the panels)

@@ -152,6 +152,8 @@ void draw_style_panel(EditorState& state) {
   if (m.loaded) {
     if (m.preparing) {
       ImGui::TextDisabled("Preparing the clip (encoder and branches)...");
+      ImGui::ProgressBar(m.fraction, ImVec2(-1, 0));
+      tooltip("Retargeting, the encoder and every style branch over the clip, then the decoder");
     } else if (m.prepared) {
       ImGui::TextDisabled("Prepare %.1f ms, decoder pass %.1f ms%s", m.last_prepare_ms,
                           m.last_stylize_ms, m.stylizing ? " (updating)" : "");

@@ -46,6 +46,19 @@ int index_of(const std::vector<std::string>& names, const std::string& name) {
   return -1;
 }
 
+// A take of `frames` frames of the swinging walk, stylized to style index 1.
+ExportTake swinging_take(const std::string& name, int frames) {
+  StyleSettings s;
+  s.style_a = 1;
+  ExportTake t;
+  t.clip = test::swinging_clip(test::cmu_like_skeleton(), frames);
+  t.name = name;
+  t.extension = ".bvh";
+  t.labels = label_request(s, false, false, t.name);
+  t.settings = pipeline_settings(s);
+  return t;
+}
+
 }  // namespace
 
 TEST_CASE("BatchExport: refusals before any work") {
@@ -156,48 +169,88 @@ TEST_CASE("BatchExport: each take with its own settings, as styleerd stylize wri
   CHECK(test::file_bytes(out / "mover.glb") == test::file_bytes(cli_b));
 }
 
-TEST_CASE("BatchExport: cancel stops before the next take and leaves no partial file") {
+TEST_CASE("BatchExport: cancel stops inside a long take, writes no part of it, keeps the rest") {
   SKIP_WITHOUT_MODEL();
   Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(test::model_for_tests());
   REQUIRE(model);
   const fs::path dir = test::temp_dir("studio-export-all-cancel");
-  std::vector<ExportTake> takes;
-  StyleSettings s;
-  s.style_a = 1;
-  for (int i = 0; i < 12; ++i) {
-    ExportTake t;
-    t.clip = test::swinging_clip(test::cmu_like_skeleton(), 300);
-    t.name = "take_" + std::to_string(i);
-    t.extension = ".bvh";
-    t.labels = label_request(s, false, false, t.name);
-    t.settings = pipeline_settings(s);
-    takes.push_back(std::move(t));
-  }
-  BatchExport e;
+  // A short take, a long one (minutes of motion) and one more after it.
+  const std::vector<ExportTake> takes = {swinging_take("short", 200), swinging_take("long", 12000),
+                                         swinging_take("after", 200)};
   const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "long.bvh") << "an earlier export";  // replaced only by a whole file
+  BatchExport e;
   REQUIRE(e.start(*model, {}, takes, out.string(), "", 1).ok());
-  // Once the first take is written, cancel.
+  // The bar moves inside the long take: cancel a fifth of the way into it.
+  const double total = 6.0 * (200 + 12000 + 200);
+  const double into_long = 6.0 * (200 + 12000 / 5) / total;
   const auto t0 = std::chrono::steady_clock::now();
-  while (e.progress().done < 1 && e.progress().running) {
-    REQUIRE(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120));
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::vector<double> fractions;
+  while (e.progress().running && e.progress().fraction < into_long) {
+    REQUIRE(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(300));
+    fractions.push_back(e.progress().fraction);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+  const BatchExport::Progress at_cancel = e.progress();
+  REQUIRE(at_cancel.running);
+  CHECK(at_cancel.done == 1);  // in the long take
   e.cancel();
   const std::vector<std::string> lines = wait_for(e);
   const BatchExport::Progress p = e.progress();
   CHECK(p.cancelled);
-  CHECK(p.written >= 1);
-  CHECK(p.written < takes.size());
+  CHECK(p.written == 1);
   CHECK(p.failed == 0);
-  // Only whole files, one per take written: no temporary or half file.
-  const std::vector<std::string> files = test::file_names(out);
-  CHECK(files.size() == p.written);
-  for (const std::string& f : files) {
-    CHECK(f.starts_with("take_"));
-    CHECK(f.ends_with(".bvh"));
-    CHECK(read_motion((out / f).string()).ok());
-  }
-  CHECK_THAT(lines.back(), Catch::Contains("cancelled: ") && Catch::Contains(" not written"));
+  CHECK(p.done == 2);  // the long take ended cancelled; the last never started
+  CHECK(p.fraction < 6.0 * (200 + 12000 / 2) / total);  // stopped soon, not at the take's end
+  for (size_t i = 1; i < fractions.size(); ++i) CHECK(fractions[i] >= fractions[i - 1]);
+  // The short take whole, the earlier file untouched, nothing else (no temporary file).
+  CHECK(test::file_names(out) == std::vector<std::string>{"long.bvh", "short.bvh"});
+  CHECK(read_motion((out / "short.bvh").string()).ok());
+  CHECK(test::file_bytes(out / "long.bvh") == "an earlier export");
+  const std::string all = [&] {
+    std::string text;
+    for (const std::string& l : lines) text += l + "\n";
+    return text;
+  }();
+  CHECK_THAT(all,
+             Catch::Contains("long cancelled: " + (out / "long.bvh").string() + " not written"));
+  CHECK_THAT(lines.back(), Catch::Contains("Export all cancelled: 1 written") &&
+                               Catch::Contains("written: short") &&
+                               Catch::Contains("stopped mid-take, not written: long") &&
+                               Catch::Contains("not started: after"));
+  CHECK_THAT(all, !Catch::Contains("failed:"));
+}
+
+TEST_CASE("BatchExport: not cancelled, the progress reaches the end") {
+  SKIP_WITHOUT_MODEL();
+  Result<std::shared_ptr<const StylizerModel>> model = StylizerModel::load(test::model_for_tests());
+  REQUIRE(model);
+  const fs::path dir = test::temp_dir("studio-export-all-progress");
+  std::vector<ExportTake> takes;
+  for (int i = 0; i < 3; ++i)
+    takes.push_back(swinging_take("take_" + std::to_string(i), 100 + 50 * i));
+  // A take that cannot be stylized (two joints) still counts its share.
+  ExportTake bad = swinging_take("stick", 40);
+  bad.clip = Clip{};
+  bad.clip.name = "stick";
+  bad.clip.skeleton.names = {"a", "b"};
+  bad.clip.skeleton.parents = {-1, 0};
+  bad.clip.skeleton.rest_offsets = {glm::vec3(0), glm::vec3(0, 1, 0)};
+  bad.clip.skeleton.rest_rotations = {glm::quat(1, 0, 0, 0), glm::quat(1, 0, 0, 0)};
+  bad.clip.skeleton.rest_scales = {glm::vec3(1), glm::vec3(1)};
+  bad.clip.fps = 30.0;
+  bad.clip.resize(40);
+  takes.insert(takes.begin() + 1, bad);
+  BatchExport e;
+  REQUIRE(e.start(*model, {}, takes, (dir / "out").string(), "", 2).ok());
+  const std::vector<std::string> lines = wait_for(e);
+  const BatchExport::Progress p = e.progress();
+  CHECK_FALSE(p.cancelled);
+  CHECK(p.written == 3);
+  CHECK(p.failed == 1);
+  CHECK(p.fraction == 1.0);
+  CHECK_THAT(lines.back(), Catch::StartsWith("Export all: 3 written, 1 failed"));
 }
 
 TEST_CASE("BatchExport: a take's joint map is used, as styleerd stylize --map writes it") {

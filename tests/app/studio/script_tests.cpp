@@ -141,3 +141,27 @@ TEST_CASE("Scripts: the teach verbs parse and check their counts", "[script]") {
   CHECK(error_of("teach-output\n") == "t.script:1: 'teach-output' needs a path");
   CHECK(error_of("teach-cancel now\n") == "t.script:1: 'teach-cancel' takes no argument");
 }
+
+TEST_CASE("Scripts: export-cancel-at takes a share of the export and an optional screenshot",
+          "[script]") {
+  Result<std::vector<ScriptCommand>> r = parse_script(
+      "export-cancel-at 0.4\n"
+      "export-cancel-at 0 /tmp/at cancel.png\n",
+      "t.script");
+  REQUIRE(r.ok());
+  REQUIRE(r->size() == 2);
+  CHECK((*r)[0].args == std::vector<std::string>{"0.4"});
+  CHECK((*r)[1].args == std::vector<std::string>{"0", "/tmp/at cancel.png"});
+  auto error_of = [](const std::string& text) {
+    Result<std::vector<ScriptCommand>> bad = parse_script(text, "t.script");
+    return bad.ok() ? std::string() : bad.error();
+  };
+  const std::string range =
+      "t.script:1: 'export-cancel-at' needs a share of the export from 0 to below 1";
+  CHECK(error_of("export-cancel-at 1\n") == range);
+  CHECK(error_of("export-cancel-at -0.1\n") == range);
+  CHECK(error_of("export-cancel-at\n") ==
+        "t.script:1: 'export-cancel-at' needs a number and an optional path");
+  CHECK(error_of("export-cancel-at half\n") ==
+        "t.script:1: 'export-cancel-at' needs a number and an optional path");
+}

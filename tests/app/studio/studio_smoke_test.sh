@@ -167,6 +167,80 @@ else
     { echo "bin: Export all without a model must say so"; cat "$work/bin.json"; exit 1; }
 fi
 
+# Cancel inside a take: Export all of a short take and a long one (the demo export's motion
+# repeated to 12,000 frames) into a folder that holds both from a first export; cancelled at
+# 35% of the frames, i.e. inside the long take. The long take's earlier file must be as it was,
+# no file half written or temporary left, the log must say what was and was not written, and
+# the clip bin and settings unchanged. Then a single-take export cancelled mid-write leaves no
+# file, and a frame render cancelled mid-take keeps only whole frames.
+if [ "$model_loaded" = 1 ]; then
+  awk -v times=70 '
+    /^Frames:/ { next }
+    /^Frame Time:/ { frame_time = $0; motion = 1; next }
+    !motion { print; next }
+    { frames[n++] = $0 }
+    END {
+      print "Frames: " n * times; print frame_time
+      for (t = 0; t < times; ++t) for (i = 0; i < n; ++i) print frames[i]
+    }' "$work/demo_stylized.bvh" >"$work/long_take.bvh"
+  long_frames=$(sed -n 's/^Frames: //p' "$work/long_take.bvh")
+  test "$long_frames" -ge 12000 || { echo "cancel: the long take has only $long_frames frames"; exit 1; }
+  cat >"$work/cancel_first.script" <<SCRIPT
+open $take_a
+open $work/long_take.bvh
+export-all $work/cancel_all
+quit
+SCRIPT
+  xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/cancel_first.script" \
+    --status "$work/cancel_first.json"
+  test -f "$work/cancel_all/long_take.bvh" && test -f "$work/cancel_all/$name_a.bvh" ||
+    { echo "cancel: the first Export all did not write both"; ls -la "$work/cancel_all"; exit 1; }
+  cp "$work/cancel_all/long_take.bvh" "$work/long_take_earlier.bvh"
+  cp "$work/cancel_all/$name_a.bvh" "$work/take_a_earlier.bvh"
+  cat >"$work/cancel.script" <<SCRIPT
+open $take_a
+open $work/long_take.bvh
+alpha 0.6
+export-cancel-at 0.35 $work/cancel_all_at.png
+export-all $work/cancel_all
+export-cancel-at 0.3
+export $work/cancel_single.glb
+export-range 0 -1
+export-cancel-at 0.2
+export-frames $work/cancel_frames png 60
+quit
+SCRIPT
+  rc=0
+  xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/cancel.script" \
+    --status "$work/cancel.json" >"$work/cancel.out" || rc=$?
+  test "$rc" = 0 || { echo "cancel script: exit code $rc (a cancel is no failure)"; cat "$work/cancel.json"; exit 1; }
+  grep -q "script: cancelling at" "$work/cancel.out" ||
+    { echo "cancel: the export was never cancelled"; cat "$work/cancel.out"; exit 1; }
+  test "$(ls -A "$work/cancel_all" | sort | tr '\n' ' ')" = "$(printf '%s\n' "$name_a.bvh" long_take.bvh | sort | tr '\n' ' ')" ||
+    { echo "cancel: the folder holds other files"; ls -la "$work/cancel_all"; exit 1; }
+  cmp -s "$work/cancel_all/long_take.bvh" "$work/long_take_earlier.bvh" ||
+    { echo "cancel: the cancelled take replaced its earlier file"; exit 1; }
+  cmp -s "$work/cancel_all/$name_a.bvh" "$work/take_a_earlier.bvh" ||
+    { echo "cancel: the short take's file is not a whole export"; exit 1; }
+  grep -q '"Export all cancelled: 1 written, 0 failed; written: '"$name_a"'; stopped mid-take, not written: long_take; no file left half written' \
+    "$work/cancel.json" && grep -q '"Export all: long_take cancelled: .*/long_take.bvh not written"' "$work/cancel.json" ||
+    { echo "cancel: the log does not say what was and was not written"; cat "$work/cancel.json"; exit 1; }
+  grep -q '"Export cancelled: .*cancel_single.glb not written"' "$work/cancel.json" ||
+    { echo "cancel: the log does not say the single export was not written"; cat "$work/cancel.json"; exit 1; }
+  grep -q '"Frame export cancelled: [0-9]* of 60 frames written (frames 0-[0-9]*, .*; frames [0-9]*-59 not written"' "$work/cancel.json" ||
+    { echo "cancel: the log does not say which frames were written"; cat "$work/cancel.json"; exit 1; }
+  grep -q "\"takes\": \[\s*\"$name_a\",\s*\"long_take\"\s*\]" <(tr -d '\n' <"$work/cancel.json") &&
+    grep -q '"alpha": 0.6' "$work/cancel.json" && grep -q '"current_take": 1' "$work/cancel.json" ||
+    { echo "cancel: the bin or the settings changed"; cat "$work/cancel.json"; exit 1; }
+  test -f "$work/cancel_all_at.png" || { echo "cancel: no screenshot at the cancel"; exit 1; }
+  test ! -e "$work/cancel_single.glb" || { echo "cancel: the cancelled export left a file"; exit 1; }
+  frames_written=$(ls "$work/cancel_frames" | wc -l)
+  test "$frames_written" -ge 1 && test "$frames_written" -lt 60 &&
+    test -z "$(ls "$work/cancel_frames" | grep -v '^frame_[0-9]*\.png$' || true)" ||
+    { echo "cancel: frame render left $frames_written files"; ls -la "$work/cancel_frames"; exit 1; }
+  "$checker" --status "$work/cancel.json" --motion "$work/cancel_all/$name_a.bvh"
+fi
+
 # The Mapping panel: reassigning a joint re-stylizes the take (the export changes), a refused
 # reassignment (a source joint taken from a required model joint) keeps the mapping and says
 # why, undo brings the automatic mapping back (the export is the first one's bytes again), and
