@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/motion/lower_case.h"
+
 namespace styleerd::studio {
 
 namespace fs = std::filesystem;
@@ -23,11 +25,6 @@ namespace {
 bool executable(const fs::path& path) {
   std::error_code ec;
   return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 // Removes the part file, the command's checkpoint of it and the temporary files of a write the
@@ -56,7 +53,7 @@ std::string style_name_problem(const std::string& name, const std::vector<std::s
     }
   }
   for (const std::string& s : styles) {
-    if (lower(s) == lower(name)) return "The model already has a style '" + s + "'";
+    if (lower_case(s) == lower_case(name)) return "The model already has a style '" + s + "'";
   }
   return "";
 }

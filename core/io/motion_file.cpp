@@ -1,21 +1,17 @@
 #include "core/io/motion_file.h"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 #include "core/io/bvh_reader.h"
 #include "core/io/bvh_writer.h"
 #include "core/io/gltf/gltf_reader.h"
 #include "core/io/gltf/gltf_writer.h"
+#include "core/motion/lower_case.h"
 
 namespace styleerd {
 
 std::string file_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
+  return lower_case(std::filesystem::path(path).extension().string());
 }
 
 bool is_motion_file(const std::string& path) {

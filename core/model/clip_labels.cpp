@@ -1,26 +1,19 @@
 #include "core/model/clip_labels.h"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <sstream>
 
+#include "core/motion/lower_case.h"
 namespace styleerd {
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 int find_token(const std::vector<std::string>& tokens, const std::vector<std::string>& vocabulary) {
   // The last match wins: in Bandai names the style follows the content.
   int found = -1;
   for (const std::string& token : tokens) {
     for (size_t i = 0; i < vocabulary.size(); ++i) {
-      if (lower(vocabulary[i]) == token) found = static_cast<int>(i);
+      if (lower_case(vocabulary[i]) == token) found = static_cast<int>(i);
     }
   }
   return found;
@@ -30,7 +23,7 @@ int find_token(const std::vector<std::string>& tokens, const std::vector<std::st
 
 GuessedLabels guess_labels(const std::string& path, const std::vector<std::string>& styles,
                            const std::vector<std::string>& contents) {
-  const std::string stem = lower(std::filesystem::path(path).stem().string());
+  const std::string stem = lower_case(std::filesystem::path(path).stem().string());
   std::vector<std::string> tokens;
   std::istringstream in(stem);
   for (std::string token; std::getline(in, token, '_');)

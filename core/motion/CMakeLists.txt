@@ -1,6 +1,7 @@
 target_sources(styleerd_core PRIVATE
   skeleton.cpp
   printable_text.cpp
+  lower_case.cpp
   clip.cpp
   forward_kinematics.cpp
   resample.cpp

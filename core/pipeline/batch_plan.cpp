@@ -1,11 +1,11 @@
 #include "core/pipeline/batch_plan.h"
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <map>
 
 #include "core/io/motion_file.h"
+#include "core/motion/lower_case.h"
 
 namespace styleerd {
 
@@ -32,9 +32,7 @@ std::string without_extension(const fs::path& relative) {
 }  // namespace
 
 Result<std::string> parse_motion_extension(const std::string& value) {
-  std::string ext = value;
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::string ext = lower_case(value);
   if (!ext.empty() && ext[0] != '.') ext = "." + ext;
   if (ext == ".bvh" || ext == ".gltf" || ext == ".glb") return ext;
   return Error{"'" + value + "' is not a motion format (bvh, gltf or glb)"};

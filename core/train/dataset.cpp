@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cctype>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -65,12 +64,6 @@ bool same_skeleton(const Skeleton& a, const Skeleton& b) {
   return true;
 }
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 }  // namespace
 
 Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& options) {
@@ -84,7 +77,7 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
   for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
     if (!entry.is_regular_file()) continue;
     const std::string name = entry.path().filename().string();
-    if (lower(entry.path().extension().string()) != ".bvh") continue;
+    if (file_extension(entry.path().string()) != ".bvh") continue;
     if (!options.name_filters.empty() &&
         std::none_of(options.name_filters.begin(), options.name_filters.end(),
                      [&](const std::string& f) { return name.find(f) != std::string::npos; })) {

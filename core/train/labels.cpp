@@ -6,15 +6,10 @@
 #include <set>
 #include <sstream>
 
+#include "core/motion/lower_case.h"
 namespace styleerd {
 
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> parts;
@@ -48,7 +43,7 @@ std::optional<std::string> xia_content(const std::string& code) {
 }  // namespace
 
 std::optional<ClipLabels> labels_from_file_name(const std::string& path) {
-  const std::string stem = lower(std::filesystem::path(path).stem().string());
+  const std::string stem = lower_case(std::filesystem::path(path).stem().string());
   const std::vector<std::string> parts = split(stem, '_');
   if (parts.size() == 4 && parts[0].rfind("dataset-", 0) == 0 && !parts[1].empty() &&
       !parts[2].empty() && all_digits(parts[3])) {
@@ -79,7 +74,7 @@ Result<std::map<std::string, ClipLabels>> parse_labels_csv(const std::string& te
                    " fields"};
     }
     for (std::string& f : fields) f = trim(f);
-    if (line_number == 1 && lower(fields[0]) == "file") continue;  // header
+    if (line_number == 1 && lower_case(fields[0]) == "file") continue;  // header
     if (fields[0].empty() || fields[1].empty() || fields[2].empty()) {
       return Error{path + ":" + std::to_string(line_number) + ": empty field"};
     }
@@ -87,7 +82,7 @@ Result<std::map<std::string, ClipLabels>> parse_labels_csv(const std::string& te
     if (labels.count(file)) {
       return Error{path + ":" + std::to_string(line_number) + ": '" + file + "' listed twice"};
     }
-    labels[file] = ClipLabels{lower(fields[1]), lower(fields[2])};
+    labels[file] = ClipLabels{lower_case(fields[1]), lower_case(fields[2])};
   }
   return labels;
 }

@@ -1,6 +1,7 @@
 styleerd_add_test(core_motion_tests
   SOURCES
     motion/printable_text_tests.cpp
+    motion/lower_case_tests.cpp
     motion/skeleton_tests.cpp
     motion/clip_tests.cpp
     motion/forward_kinematics_tests.cpp
