@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/studio/character.h"
+#include "app/studio/take_edits.h"
 #include "core/motion/joint_map.h"
 #include "core/pipeline/batch_plan.h"
 #include "core/pipeline/stylize_pipeline.h"
@@ -20,20 +21,7 @@ namespace styleerd::studio {
 
 // What a take keeps of StyleSettings (editor_state.h): everything but the vocabularies and the
 // online view (stylize_settings.h copies it in and out).
-struct TakeSettings {
-  int input_style = -1, content = -1;
-  bool labels_from_file_name = false;
-  std::string detected_style, detected_content;
-  double detected_style_share = 0.0, detected_content_share = 0.0;
-  bool detected_style_uncertain = false, detected_content_uncertain = false;
-  std::string detected_uncertain_reason;
-  int style_a = -1;
-  float alpha = 1.0f;
-  int style_b = -1;
-  float mix = 0.5f;
-  bool use_curve = false;
-  std::vector<AlphaKey> curve_keys;
-  bool foot_lock = true;
+struct TakeSettings : TakeEdits, LabelOrigin {
   JointMap joint_map;  // the user's joint assignments (joint_mapping.h); empty: automatic
   // The pipeline's label choice for the take and whether the user picked its labels.
   InputLabels chosen;

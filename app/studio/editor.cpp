@@ -377,10 +377,7 @@ void Editor::set_input(Character input, const std::string& name) {
   state_.playback.seek_frame(0);
   state_.style.curve_keys.clear();
   state_.style.use_curve = false;
-  state_.style.detected_style.clear();
-  state_.style.detected_content.clear();
-  state_.style.detected_style_uncertain = state_.style.detected_content_uncertain = false;
-  state_.style.detected_uncertain_reason.clear();
+  state_.style.detected = LabelReading{};
   ++input_generation_;
   guess_input_labels();
   apply_remembered_map();

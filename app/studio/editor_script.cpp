@@ -311,10 +311,10 @@ void Editor::write_status_file() const {
   };
   j["input_style"] = label(labels.styles, labels.input_style);
   j["input_content"] = label(labels.contents, labels.content);
-  j["detected_style"] = labels.detected_style;
-  j["detected_content"] = labels.detected_content;
-  j["detected_style_uncertain"] = labels.detected_style_uncertain;
-  j["detected_content_uncertain"] = labels.detected_content_uncertain;
+  j["detected_style"] = labels.detected.style;
+  j["detected_content"] = labels.detected.content;
+  j["detected_style_uncertain"] = labels.detected.style_uncertain;
+  j["detected_content_uncertain"] = labels.detected.content_uncertain;
   int errors = 0;
   std::string last_error;
   for (const Message& m : state_.messages) {

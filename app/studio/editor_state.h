@@ -13,6 +13,7 @@
 #include "app/studio/clip_bin.h"
 #include "app/studio/playback.h"
 #include "app/studio/settings.h"
+#include "app/studio/take_edits.h"
 #include "core/model/stylizer.h"
 #include "core/motion/humanoid_match.h"
 #include "core/motion/joint_map.h"
@@ -86,27 +87,12 @@ struct FileBrowser {
   std::string error;
 };
 
-struct StyleSettings {
+// The current take's settings (take_edits.h: the edits and where the labels came from) and the
+// model's vocabularies they index.
+struct StyleSettings : TakeEdits, LabelOrigin {
   std::vector<std::string> styles;  // the model's vocabulary (or the dataset's when no model)
   std::vector<std::string> contents;
-  int input_style = -1;  // indices into styles / contents
-  int content = -1;
-  bool labels_from_file_name = false;  // input_style / content came from the file name
-  // The label detector's reading of the input (core/pipeline/label_detector.h), once per clip;
-  // empty names until it ran, or when assets/models/motion_judges.txt is absent. Uncertain
-  // labels are guesses: shown as such, not applied.
-  std::string detected_style, detected_content;
-  double detected_style_share = 0.0, detected_content_share = 0.0;  // calibrated confidence
-  bool detected_style_uncertain = false, detected_content_uncertain = false;
-  std::string detected_uncertain_reason;
-  int style_a = -1;
-  float alpha = 1.0f;
-  int style_b = -1;  // -1: no mixing
-  float mix = 0.5f;
-  bool use_curve = false;
-  std::vector<AlphaKey> curve_keys;  // seconds, alpha
   bool online = false;
-  bool foot_lock = true;
   // The user's joint assignments for the current take (joint_mapping.h): overrides of the
   // automatic matching, empty for none; "" as a source: synthesized.
   JointMap joint_map;

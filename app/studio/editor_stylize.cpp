@@ -282,29 +282,24 @@ void Editor::request_prepare() {
 
 void Editor::show_labels(const InputLabels& labels) {
   StyleSettings& s = state_.style;
-  const bool first_reading = chosen_labels_.windows == 0 && labels.windows > 0;
+  const bool first_reading = chosen_labels_.detected.windows == 0 && labels.detected.windows > 0;
   const bool content_changed = s.content != labels.content;
   chosen_labels_ = labels;
   s.input_style = labels.style;
   s.content = labels.content;
   s.labels_from_file_name = labels.style_source == LabelSource::kFileName &&
                             labels.content_source == LabelSource::kFileName;
-  s.detected_style = labels.detected_style;
-  s.detected_content = labels.detected_content;
-  s.detected_style_share = labels.style_share;
-  s.detected_content_share = labels.content_share;
-  s.detected_style_uncertain = labels.style_uncertain;
-  s.detected_content_uncertain = labels.content_uncertain;
-  s.detected_uncertain_reason = labels.uncertain_reason;
+  s.detected = labels.detected;
   if (!labels.detector_error.empty()) state_.info("Label detector: " + labels.detector_error);
   if (first_reading) {
     char line[200];
-    std::snprintf(
-        line, sizeof line, "Detected: %s (%.0f%%%s, %d windows), %s (%.0f%%%s)%s%s",
-        labels.detected_style.c_str(), 100.0 * labels.style_share,
-        labels.style_uncertain ? ", a guess" : "", labels.windows, labels.detected_content.c_str(),
-        100.0 * labels.content_share, labels.content_uncertain ? ", a guess" : "",
-        labels.uncertain_reason.empty() ? "" : "; uncertain: ", labels.uncertain_reason.c_str());
+    std::snprintf(line, sizeof line, "Detected: %s (%.0f%%%s, %d windows), %s (%.0f%%%s)%s%s",
+                  labels.detected.style.c_str(), 100.0 * labels.detected.style_share,
+                  labels.detected.style_uncertain ? ", a guess" : "", labels.detected.windows,
+                  labels.detected.content.c_str(), 100.0 * labels.detected.content_share,
+                  labels.detected.content_uncertain ? ", a guess" : "",
+                  labels.detected.uncertain_reason.empty() ? "" : "; uncertain: ",
+                  labels.detected.uncertain_reason.c_str());
     state_.info(line);
   }
   if (content_changed) rescan_references();
@@ -317,8 +312,8 @@ bool Editor::apply_detected_labels() {
       if (names[i] == name) return static_cast<int>(i);
     return -1;
   };
-  const int style = index_of(s.styles, s.detected_style);
-  const int content = index_of(s.contents, s.detected_content);
+  const int style = index_of(s.styles, s.detected.style);
+  const int content = index_of(s.contents, s.detected.content);
   bool changed = false;
   if (style >= 0 && style != s.input_style) {
     s.input_style = style;

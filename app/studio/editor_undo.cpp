@@ -10,15 +10,7 @@ EditSnapshot Editor::edit_snapshot() const {
   EditSnapshot e;
   e.clip_path = state_.input.path;
   e.clip_name = state_.input_name;
-  e.input_style = s.input_style;
-  e.content = s.content;
-  e.style_a = s.style_a;
-  e.style_b = s.style_b;
-  e.alpha = s.alpha;
-  e.mix = s.mix;
-  e.use_curve = s.use_curve;
-  e.curve_keys = s.curve_keys;
-  e.foot_lock = s.foot_lock;
+  static_cast<TakeEdits&>(e) = s;
   e.joint_map = s.joint_map.model_to_source;
   return e;
 }
@@ -29,15 +21,7 @@ void Editor::restore_settings(const EditSnapshot& e) {
   const bool labels =
       s.input_style != e.input_style || s.content != e.content || s.foot_lock != e.foot_lock || map;
   const bool references = s.content != e.content || s.style_a != e.style_a;
-  s.input_style = e.input_style;
-  s.content = e.content;
-  s.style_a = e.style_a;
-  s.style_b = e.style_b;
-  s.alpha = e.alpha;
-  s.mix = e.mix;
-  s.use_curve = e.use_curve;
-  s.curve_keys = e.curve_keys;
-  s.foot_lock = e.foot_lock;
+  static_cast<TakeEdits&>(s) = e;
   s.joint_map.model_to_source = e.joint_map;
   if (map) {
     state_.mapping.refused.clear();

@@ -32,45 +32,15 @@ LabelRequest label_request(const StyleSettings& s, bool style_given, bool conten
 
 TakeSettings take_settings(const StyleSettings& s) {
   TakeSettings t;
-  t.input_style = s.input_style;
-  t.content = s.content;
-  t.labels_from_file_name = s.labels_from_file_name;
-  t.detected_style = s.detected_style;
-  t.detected_content = s.detected_content;
-  t.detected_style_share = s.detected_style_share;
-  t.detected_content_share = s.detected_content_share;
-  t.detected_style_uncertain = s.detected_style_uncertain;
-  t.detected_content_uncertain = s.detected_content_uncertain;
-  t.detected_uncertain_reason = s.detected_uncertain_reason;
-  t.style_a = s.style_a;
-  t.alpha = s.alpha;
-  t.style_b = s.style_b;
-  t.mix = s.mix;
-  t.use_curve = s.use_curve;
-  t.curve_keys = s.curve_keys;
-  t.foot_lock = s.foot_lock;
+  static_cast<TakeEdits&>(t) = s;
+  static_cast<LabelOrigin&>(t) = s;
   t.joint_map = s.joint_map;
   return t;
 }
 
 void apply_take_settings(const TakeSettings& t, StyleSettings& s) {
-  s.input_style = t.input_style;
-  s.content = t.content;
-  s.labels_from_file_name = t.labels_from_file_name;
-  s.detected_style = t.detected_style;
-  s.detected_content = t.detected_content;
-  s.detected_style_share = t.detected_style_share;
-  s.detected_content_share = t.detected_content_share;
-  s.detected_style_uncertain = t.detected_style_uncertain;
-  s.detected_content_uncertain = t.detected_content_uncertain;
-  s.detected_uncertain_reason = t.detected_uncertain_reason;
-  s.style_a = t.style_a;
-  s.alpha = t.alpha;
-  s.style_b = t.style_b;
-  s.mix = t.mix;
-  s.use_curve = t.use_curve;
-  s.curve_keys = t.curve_keys;
-  s.foot_lock = t.foot_lock;
+  static_cast<TakeEdits&>(s) = t;
+  static_cast<LabelOrigin&>(s) = t;
   s.joint_map = t.joint_map;
 }
 

@@ -14,19 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "core/model/stylizer.h"
+#include "app/studio/take_edits.h"
 
 namespace styleerd::studio {
 
-struct EditSnapshot {
+struct EditSnapshot : TakeEdits {
   std::string clip_path;  // "" for the built-in demo walk
   std::string clip_name;
-  int input_style = -1, content = -1;  // indices into the vocabularies
-  int style_a = -1, style_b = -1;
-  float alpha = 1.0f, mix = 0.5f;
-  bool use_curve = false;
-  std::vector<AlphaKey> curve_keys;
-  bool foot_lock = true;
   std::map<std::string, std::string> joint_map;  // StyleSettings::joint_map's overrides
 
   bool same_clip(const EditSnapshot& other) const {

@@ -30,8 +30,9 @@ std::string default_text(const InputLabels& l, const std::string& guess, double 
   if (uncertain && !guess.empty()) {
     char confidence[32];
     std::snprintf(confidence, sizeof confidence, " %.0f%%", 100.0 * share);
+    const std::string& reason = l.detected.uncertain_reason;
     text += " (the detector is uncertain: " + guess + confidence +
-            (l.uncertain_reason.empty() ? std::string() : ", " + l.uncertain_reason) + ")";
+            (reason.empty() ? std::string() : ", " + reason) + ")";
   }
   return text + "; pass " + flag + " to set it";
 }
@@ -88,11 +89,12 @@ std::string InputLabels::style_source_text() const {
     case LabelSource::kFileName:
       return "file name";
     case LabelSource::kDetected:
-      return detected_text(style_share, windows);
+      return detected_text(detected.style_share, detected.windows);
     case LabelSource::kDefault:
       break;
   }
-  return default_text(*this, detected_style, style_share, style_uncertain, "--input-style");
+  return default_text(*this, detected.style, detected.style_share, detected.style_uncertain,
+                      "--input-style");
 }
 
 std::string InputLabels::content_source_text() const {
@@ -102,11 +104,12 @@ std::string InputLabels::content_source_text() const {
     case LabelSource::kFileName:
       return "file name";
     case LabelSource::kDetected:
-      return detected_text(content_share, windows);
+      return detected_text(detected.content_share, detected.windows);
     case LabelSource::kDefault:
       break;
   }
-  return default_text(*this, detected_content, content_share, content_uncertain, "--content");
+  return default_text(*this, detected.content, detected.content_share, detected.content_uncertain,
+                      "--content");
 }
 
 std::vector<glm::quat> canonical_pose(const std::vector<float>& mean, int num_joints) {
@@ -270,14 +273,7 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
     if (!read) {
       labels.detector_error = read.error();
     } else {
-      labels.detected_style = read->style;
-      labels.detected_content = read->content;
-      labels.windows = read->windows;
-      labels.style_share = read->style_share;
-      labels.content_share = read->content_share;
-      labels.style_uncertain = read->style_uncertain;
-      labels.content_uncertain = read->content_uncertain;
-      labels.uncertain_reason = read->uncertain_reason;
+      labels.detected = *read;
       const int before_style = labels.style, before_content = labels.content;
       // An uncertain reading is a guess: shown, never used (the default stays).
       if (const int s = stylizer_.find_style(read->style);

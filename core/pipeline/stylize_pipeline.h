@@ -85,13 +85,9 @@ struct LabelRequest {
 struct InputLabels {
   int style = -1, content = -1;
   LabelSource style_source = LabelSource::kDefault, content_source = LabelSource::kDefault;
-  // What the detector read, when it ran (used or not): names, confidences, windows, and
-  // whether each was only a guess (then the default was kept).
-  std::string detected_style, detected_content;
-  double style_share = 0.0, content_share = 0.0;
-  int windows = 0;
-  bool style_uncertain = false, content_uncertain = false;
-  std::string uncertain_reason;
+  // What the detector read, when it ran (used or not; windows 0 when it did not): names,
+  // confidences, windows, and whether each was only a guess (then the default was kept).
+  LabelReading detected;
   std::string detector_error;  // why the detector could not read the clip, "" otherwise
 
   // "given", "file name", "detected, 93% confidence over 12 windows", "default; pass

@@ -80,28 +80,28 @@ void draw_style_panel(EditorState& state) {
       "reference clips.");
   ImGui::TextDisabled(s.labels_from_file_name ? "(read from the file name)"
                                               : "(not in the file name: detected or guessed)");
-  if (!s.detected_style.empty()) {
-    const bool guess = s.detected_style_uncertain || s.detected_content_uncertain;
+  if (!s.detected.style.empty()) {
+    const bool guess = s.detected.style_uncertain || s.detected.content_uncertain;
     char line[200];
     std::snprintf(line, sizeof line, "Detector%s: %s %.0f%%%s, %s %.0f%%%s",
-                  guess ? " (uncertain)" : "", s.detected_style.c_str(),
-                  100.0 * s.detected_style_share, s.detected_style_uncertain ? " (guess)" : "",
-                  s.detected_content.c_str(), 100.0 * s.detected_content_share,
-                  s.detected_content_uncertain ? " (guess)" : "");
+                  guess ? " (uncertain)" : "", s.detected.style.c_str(),
+                  100.0 * s.detected.style_share, s.detected.style_uncertain ? " (guess)" : "",
+                  s.detected.content.c_str(), 100.0 * s.detected.content_share,
+                  s.detected.content_uncertain ? " (guess)" : "");
     ImGui::PushTextWrapPos();
     ImGui::TextDisabled("%s", line);
     ImGui::PopTextWrapPos();
     tooltip(guess ? ("The label detector's reading of the input, with its calibrated confidence. "
                      "A guess is not applied (the input stays a neutral walk unless you choose): " +
-                     (s.detected_uncertain_reason.empty() ? std::string("its confidence is low")
-                                                          : s.detected_uncertain_reason) +
+                     (s.detected.uncertain_reason.empty() ? std::string("its confidence is low")
+                                                          : s.detected.uncertain_reason) +
                      ".")
                         .c_str()
                   : "The label detector's reading of the input's style and content, with its "
                     "calibrated confidence.");
     const bool differs =
-        (s.input_style >= 0 && s.styles[static_cast<size_t>(s.input_style)] != s.detected_style) ||
-        (s.content >= 0 && s.contents[static_cast<size_t>(s.content)] != s.detected_content);
+        (s.input_style >= 0 && s.styles[static_cast<size_t>(s.input_style)] != s.detected.style) ||
+        (s.content >= 0 && s.contents[static_cast<size_t>(s.content)] != s.detected.content);
     if (differs) {
       // On the line's end when it fits there, else below it: never cut off.
       const float button = ImGui::CalcTextSize("Use").x + 2 * ImGui::GetStyle().FramePadding.x;

@@ -156,7 +156,7 @@ TEST_CASE("StylizePipeline: labels come from the request, the file name, the det
   CHECK(pipeline.labels().style == s.neutral_style());
   CHECK(pipeline.labels().content == s.find_content("walk"));
   CHECK(pipeline.labels().style_source_text() == "default; pass --input-style to set it");
-  CHECK(pipeline.labels().detected_style == "dancing");
+  CHECK(pipeline.labels().detected.style == "dancing");
   failure = "clip too short for the judges";
   REQUIRE(pipeline.prepare(input, {}).ok());
   CHECK(pipeline.labels().detector_error == failure);
@@ -170,8 +170,8 @@ TEST_CASE("StylizePipeline: labels come from the request, the file name, the det
   CHECK(pipeline.labels().style == s.neutral_style());
   CHECK(pipeline.labels().content == s.find_content("walk"));
   CHECK(pipeline.labels().style_source == LabelSource::kDefault);
-  CHECK(pipeline.labels().detected_style == "elderly");
-  CHECK(pipeline.labels().style_uncertain);
+  CHECK(pipeline.labels().detected.style == "elderly");
+  CHECK(pipeline.labels().detected.style_uncertain);
   CHECK(pipeline.labels().style_source_text() ==
         "default (the detector is uncertain: elderly 97%, unlike the training data (distance "
         "3.00, limit 2.00)); pass --input-style to set it");
@@ -538,14 +538,14 @@ TEST_CASE("StylizePipeline with the committed label detector on other tools' neu
     REQUIRE(detected.prepare(*input, {}).ok());
     const InputLabels& l = detected.labels();
     CHECK(l.detector_error.empty());
-    CHECK_FALSE(l.detected_style.empty());
+    CHECK_FALSE(l.detected.style.empty());
     // Every label used is right; a wrong one was only a guess.
     CHECK(s.styles()[static_cast<size_t>(l.style)] == "normal");
     CHECK(s.contents()[static_cast<size_t>(l.content)] == "walk");
-    if (l.detected_style != "normal") CHECK(l.style_uncertain);
-    if (l.detected_content != "walk") CHECK(l.content_uncertain);
-    if (l.style_source == LabelSource::kDetected) CHECK(l.detected_style == "normal");
-    if (l.content_source == LabelSource::kDetected) CHECK(l.detected_content == "walk");
+    if (l.detected.style != "normal") CHECK(l.detected.style_uncertain);
+    if (l.detected.content != "walk") CHECK(l.detected.content_uncertain);
+    if (l.style_source == LabelSource::kDetected) CHECK(l.detected.style == "normal");
+    if (l.content_source == LabelSource::kDetected) CHECK(l.detected.content == "walk");
     REQUIRE(detected.run(settings).ok());
     const Clip with_detected = detected.model_result();
     LabelRequest normal_walk{s.neutral_style(), s.find_content("walk"), ""};
@@ -554,17 +554,18 @@ TEST_CASE("StylizePipeline with the committed label detector on other tools' neu
     const double change_cm = mean_distance_cm(with_detected, given.model_result());
     CHECK(change_cm == 0.0);  // the labels used are the given ones
     // Had the guesses been taken:
-    LabelRequest guessed{std::max(0, s.find_style(l.detected_style)),
-                         std::max(0, s.find_content(l.detected_content)), ""};
+    LabelRequest guessed{std::max(0, s.find_style(l.detected.style)),
+                         std::max(0, s.find_content(l.detected.content)), ""};
     REQUIRE(given.prepare(*input, guessed).ok());
     REQUIRE(given.run(settings).ok());
     const double guess_cm = mean_distance_cm(given.model_result(), with_detected);
     std::printf(
         "%s: detected style %s %.0f%%%s, content %s %.0f%%%s (%s); elderly result with the "
         "detected vs the given labels: %.2f cm mean joint distance; with the guesses: %.2f cm\n",
-        name, l.detected_style.c_str(), 100.0 * l.style_share, l.style_uncertain ? " (guess)" : "",
-        l.detected_content.c_str(), 100.0 * l.content_share, l.content_uncertain ? " (guess)" : "",
-        l.uncertain_reason.c_str(), change_cm, guess_cm);
+        name, l.detected.style.c_str(), 100.0 * l.detected.style_share,
+        l.detected.style_uncertain ? " (guess)" : "", l.detected.content.c_str(),
+        100.0 * l.detected.content_share, l.detected.content_uncertain ? " (guess)" : "",
+        l.detected.uncertain_reason.c_str(), change_cm, guess_cm);
   }
 }
 

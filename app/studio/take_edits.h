@@ -1,0 +1,40 @@
+// What a take of the editor keeps, stated once for the three places that hold it: the current
+// take's StyleSettings (editor_state.h), the other takes' TakeSettings (clip_bin.h) and the undo
+// history's EditSnapshot (undo_history.h). Each derives from what it holds, so copying between
+// them copies these parts whole, and a field added here reaches all three (EditSnapshot's
+// comparison and describe_change name each edit, to compare and to name it).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/model/stylizer.h"
+#include "core/pipeline/stylize_pipeline.h"
+
+namespace styleerd::studio {
+
+// The settings a user edits on a take, each change a step of undo (the joint map, held
+// differently by each, aside): the input's labels, the target styles, alpha or its curve, the
+// mix and foot lock.
+struct TakeEdits {
+  int input_style = -1;  // indices into the model's styles / contents
+  int content = -1;
+  int style_a = -1;
+  float alpha = 1.0f;
+  int style_b = -1;  // -1: no mixing
+  float mix = 0.5f;
+  bool use_curve = false;
+  std::vector<AlphaKey> curve_keys;  // seconds, alpha
+  bool foot_lock = true;
+};
+
+// Where a take's input labels came from: its file name, or the label detector's reading
+// (core/pipeline/label_detector.h), once per clip; empty names until it ran, or when
+// assets/models/motion_judges.txt is absent. Uncertain labels are guesses: shown as such, not
+// applied.
+struct LabelOrigin {
+  bool labels_from_file_name = false;  // input_style / content came from the file name
+  LabelReading detected;
+};
+
+}  // namespace styleerd::studio
