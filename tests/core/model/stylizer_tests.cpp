@@ -10,6 +10,7 @@
 #include "core/motion/resample.h"
 #include "tests/core/model/model_skeleton_fixture.h"
 #include "tests/core/model/network_fixture.h"
+#include "tests/core/model/stylizer_fixture.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/test_paths.h"
 
@@ -17,33 +18,10 @@ using namespace styleerd;
 
 namespace {
 
+using test::load_tiny;
+using test::max_abs_diff;
+using test::run_online;
 using test::tiny_model_path;
-
-std::unique_ptr<Stylizer> load_tiny() {
-  Result<std::unique_ptr<Stylizer>> s = Stylizer::load(tiny_model_path());
-  REQUIRE(s.ok());
-  return std::move(s).value();
-}
-
-float max_abs_diff(std::span<const float> a, std::span<const float> b) {
-  REQUIRE(a.size() == b.size());
-  float worst = 0;
-  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
-  return worst;
-}
-
-std::vector<float> run_online(Stylizer& s, std::span<const float> raw, int input_style, int content,
-                              const StyleCurve& curve) {
-  const int F = s.layout().frame_dim();
-  const int T = static_cast<int>(raw.size()) / F;
-  REQUIRE(s.reset(input_style, content).ok());
-  std::vector<float> out(raw.size());
-  for (int f = 0; f < T; ++f) {
-    REQUIRE(s.step(raw.subspan(f * F, F), curve.at(f / s.fps()), std::span(out).subspan(f * F, F))
-                .ok());
-  }
-  return out;
-}
 
 }  // namespace
 

@@ -11,30 +11,22 @@
 #include "core/model/stylizer.h"
 #include "core/model/torch_generator.h"
 #include "tests/core/model/network_fixture.h"
+#include "tests/core/model/stylizer_fixture.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 
 using namespace styleerd;
 
 namespace {
 
-std::unique_ptr<Stylizer> load_tiny() {
-  Result<std::unique_ptr<Stylizer>> s = Stylizer::load(test::tiny_model_path());
-  REQUIRE(s.ok());
-  return std::move(s).value();
-}
+using test::load_tiny;
+using test::max_abs_diff;
+using test::run_online;
 
 void use_torch(Stylizer& s) {
   Result<std::unique_ptr<GeneratorBackend>> torch = make_torch_generator(s.model());
   REQUIRE(torch.ok());
   s.set_generator(std::move(torch).value());
   REQUIRE_FALSE(s.uses_fast_path());
-}
-
-float max_abs_diff(std::span<const float> a, std::span<const float> b) {
-  REQUIRE(a.size() == b.size());
-  float worst = 0;
-  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
-  return worst;
 }
 
 // Parts of the frame vectors: rotations, positions, velocities (contacts are copies).
@@ -84,19 +76,6 @@ std::vector<float> training_graph(const std::string& model_path, std::span<const
     }
   }
   return frames;
-}
-
-std::vector<float> run_online(Stylizer& s, std::span<const float> raw, int input_style, int content,
-                              const StyleCurve& curve) {
-  const int F = s.layout().frame_dim();
-  const int T = static_cast<int>(raw.size()) / F;
-  REQUIRE(s.reset(input_style, content).ok());
-  std::vector<float> out(raw.size());
-  for (int f = 0; f < T; ++f) {
-    REQUIRE(s.step(raw.subspan(f * F, F), curve.at(f / s.fps()), std::span(out).subspan(f * F, F))
-                .ok());
-  }
-  return out;
 }
 
 }  // namespace

@@ -18,6 +18,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Writes `clip` into dir as the Bandai take dataset-2_{content}_{style}_00{id}.bvh.
+void write_take(const fs::path& dir, const Clip& clip, const std::string& content,
+                const std::string& style, int id) {
+  const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id);
+  REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
+}
+
+Dataset load_takes(const fs::path& dir) {
+  Result<Dataset> data = load_dataset(dir.string());
+  REQUIRE(data.ok());
+  return std::move(data).value();
+}
+
 // Six fixture walks in three styles, two contents.
 Dataset fixture_dataset(const fs::path& dir) {
   const std::vector<std::pair<std::string, std::string>> takes = {
@@ -25,13 +38,10 @@ Dataset fixture_dataset(const fs::path& dir) {
       {"run", "proud"},   {"walk", "angry"}, {"run", "angry"}};
   int id = 1;
   for (const auto& [content, style] : takes) {
-    Clip clip = test::walking_fixture(48, 0.15f * id);
-    const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
-    REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
+    write_take(dir, test::walking_fixture(48, 0.15f * id), content, style, id);
+    ++id;
   }
-  Result<Dataset> data = load_dataset(dir.string());
-  REQUIRE(data.ok());
-  return std::move(data).value();
+  return load_takes(dir);
 }
 
 // Like fixture_dataset, but each style bends the trunk its own way (proud leans back, angry
@@ -48,13 +58,10 @@ Dataset leaning_dataset(const fs::path& dir) {
         glm::quat& q = clip.rotations(f)[spine];
         q = glm::angleAxis(lean, glm::vec3(1, 0, 0)) * q;
       }
-      const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
-      REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
+      write_take(dir, clip, content, style, id++);
     }
   }
-  Result<Dataset> data = load_dataset(dir.string());
-  REQUIRE(data.ok());
-  return std::move(data).value();
+  return load_takes(dir);
 }
 
 // Fixture walks whose two contents differ by the right arm: "wave" waves it (raised, swinging
@@ -72,13 +79,20 @@ Dataset posed_contents_dataset(const fs::path& dir) {
           clip.rotations(f)[arm] = glm::angleAxis(1.2f + swing, glm::vec3(0, 0, 1));
         }
       }
-      const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
-      REQUIRE(write_motion(clip, (dir / (name + ".bvh")).string()).ok());
+      write_take(dir, clip, content, style, id++);
     }
   }
-  Result<Dataset> data = load_dataset(dir.string());
-  REQUIRE(data.ok());
-  return std::move(data).value();
+  return load_takes(dir);
+}
+
+// A test's data set, written by `make` into the folder NAME-data, and its output folder NAME.
+struct TrainerFixture {
+  Dataset data;
+  fs::path dir;
+};
+
+TrainerFixture trainer_fixture(const std::string& name, Dataset (*make)(const fs::path&)) {
+  return {make(test::temp_dir(name + "-data")), test::temp_dir(name)};
 }
 
 // A few quick epochs on the fixture datasets: batch 6, one classifier epoch, no progress bar.
@@ -90,6 +104,33 @@ TrainOptions quick_options(const fs::path& out_path, int epochs) {
   options.batch_size = 6;
   options.progress = false;
   return options;
+}
+
+// train_model refuses `options` with a message that contains `what`.
+void check_refused(const TrainOptions& options, const Dataset& data, const std::string& what) {
+  Result<TrainSummary> refused = train_model(options, &data);
+  REQUIRE_FALSE(refused.ok());
+  CHECK_THAT(refused.error(), Catch::Contains(what));
+}
+
+// The mean of a logged value over the last three epochs, which swing from batch to batch on
+// the fixtures' 24 windows.
+double last_three(const std::vector<EpochLog>& log, double EpochLog::*field) {
+  REQUIRE(log.size() >= 3);
+  double sum = 0.0;
+  for (size_t k = log.size() - 3; k < log.size(); ++k) sum += log[k].*field;
+  return sum / 3.0;
+}
+
+// A run with a classifier's term on: its last epoch is a generator epoch that logs the
+// classifier's cross-entropy of the transfer and the share it reads right.
+void check_term_logged(const TrainSummary& run, double EpochLog::*ce, double EpochLog::*acc) {
+  REQUIRE_FALSE(run.log.empty());
+  const EpochLog& last = run.log.back();
+  CHECK(last.stage == "generator");
+  CHECK(last.*ce > 0.0);
+  CHECK(last.*acc >= 0.0);
+  CHECK(last.*acc <= 1.0);
 }
 
 int count_lines(const fs::path& path) {
@@ -124,9 +165,7 @@ TEST_CASE("Trainer: bad options and a missing checkpoint are errors") {
 }
 
 TEST_CASE("Trainer: the full objective runs, logs, checkpoints and resumes") {
-  const fs::path data_dir = test::temp_dir("trainer-full-data");
-  const Dataset data = fixture_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-full");
+  const auto [data, dir] = trainer_fixture("trainer-full", fixture_dataset);
   TrainOptions options = quick_options(dir / "m.model", 2);
   Result<TrainSummary> summary = train_model(options, &data);
   REQUIRE(summary.ok());
@@ -169,9 +208,7 @@ TEST_CASE("Trainer: the full objective runs, logs, checkpoints and resumes") {
 }
 
 TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current columns") {
-  const fs::path data_dir = test::temp_dir("trainer-csv-data");
-  const Dataset data = fixture_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-csv");
+  const auto [data, dir] = trainer_fixture("trainer-csv", fixture_dataset);
   TrainOptions options = quick_options(dir / "m.model", 1);
   REQUIRE(train_model(options, &data).ok());
   const fs::path csv = dir / "m.model.csv";
@@ -207,9 +244,7 @@ TEST_CASE("Trainer: resuming onto an older loss log pads its rows to the current
 }
 
 TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
-  const fs::path data_dir = test::temp_dir("trainer-ema-data");
-  const Dataset data = fixture_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-ema");
+  const auto [data, dir] = trainer_fixture("trainer-ema", fixture_dataset);
   TrainOptions options = quick_options(dir / "plain.model", 2);
   options.seed = 3;
   REQUIRE(train_model(options, &data).ok());
@@ -238,15 +273,11 @@ TEST_CASE("Trainer: the EMA of the generator is what the model file holds") {
   REQUIRE(train_model(options, &data).ok());
 
   options.ema_decay = 1.0;
-  Result<TrainSummary> bad = train_model(options, &data);
-  REQUIRE_FALSE(bad.ok());
-  CHECK_THAT(bad.error(), Catch::Contains("EMA"));
+  check_refused(options, data, "EMA");
 }
 
 TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart") {
-  const fs::path data_dir = test::temp_dir("trainer-mismatch-data");
-  const Dataset data = leaning_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-mismatch");
+  const auto [data, dir] = trainer_fixture("trainer-mismatch", leaning_dataset);
   // 30 epochs: with 15, one of four seeds left the scores within 0.1 of each other.
   TrainOptions options = quick_options(dir / "plain.model", 30);
   options.lr_discriminator = 2e-3;
@@ -279,18 +310,14 @@ TEST_CASE("Trainer: mismatched pairs teach the critic to tell the styles apart")
   CHECK(content->log.back().score_mismatch_content != 0.0);
 
   options.w_mismatch = -1.0;
-  Result<TrainSummary> bad = train_model(options, &data);
-  REQUIRE_FALSE(bad.ok());
-  CHECK_THAT(bad.error(), Catch::Contains("mismatched"));
+  check_refused(options, data, "mismatched");
   options.w_mismatch = 1.0;
   options.w_mismatch_content = 101.0;
   CHECK_FALSE(train_model(options, &data).ok());
 }
 
 TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's content") {
-  const fs::path data_dir = test::temp_dir("trainer-content-data");
-  const Dataset data = posed_contents_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-content");
+  const auto [data, dir] = trainer_fixture("trainer-content", posed_contents_dataset);
   TrainOptions options = quick_options(dir / "plain.model", 1);
   options.classifier_epochs = 40;
   options.lr_generator = 3e-3;
@@ -311,10 +338,7 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   REQUIRE(content.ok());
   REQUIRE(content->log.front().stage == "classifier");  // D_C is trained for the term
   CHECK(content->classifier_accuracy > 0.9);
-  const EpochLog& with_term = content->log.back();
-  CHECK(with_term.content_ce > 0.0);
-  CHECK(with_term.content_acc >= 0.0);
-  CHECK(with_term.content_acc <= 1.0);
+  check_term_logged(*content, &EpochLog::content_ce, &EpochLog::content_acc);
 
   // The same run with the perceptual loss on (at weight 0) and the term off logs D_C's
   // judgement too. With the term D_C reads clearly more of the transfers as their input's
@@ -327,29 +351,19 @@ TEST_CASE("Trainer: the content term makes D_C read the transfer as the input's 
   REQUIRE(logged.ok());
   const EpochLog& without_term = logged->log.back();
   CHECK(without_term.content_ce > 0.0);
-  // Means over the last three epochs, which swing from batch to batch on 24 windows.
-  auto last_three = [](const std::vector<EpochLog>& log, double EpochLog::*field) {
-    double sum = 0.0;
-    for (size_t k = log.size() - 3; k < log.size(); ++k) sum += log[k].*field;
-    return sum / 3.0;
-  };
   CHECK(last_three(content->log, &EpochLog::content_acc) >
         last_three(logged->log, &EpochLog::content_acc) + 0.2);
   CHECK(last_three(content->log, &EpochLog::content_ce) <
         last_three(logged->log, &EpochLog::content_ce));
 
   options.w_content = -1.0;
-  Result<TrainSummary> bad = train_model(options, &data);
-  REQUIRE_FALSE(bad.ok());
-  CHECK_THAT(bad.error(), Catch::Contains("content-classification"));
+  check_refused(options, data, "content-classification");
   options.w_content = 101.0;
   CHECK_FALSE(train_model(options, &data).ok());
 }
 
 TEST_CASE("Trainer: the acceleration and jerk terms lower the transfer's excess beyond limits") {
-  const fs::path data_dir = test::temp_dir("trainer-accel-data");
-  const Dataset data = fixture_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-accel");
+  const auto [data, dir] = trainer_fixture("trainer-accel", fixture_dataset);
   TrainOptions options = quick_options(dir / "plain.model", 12);
   options.lr_generator = 3e-3;
   options.adversarial = false;  // isolate the term: no critic,
@@ -365,13 +379,8 @@ TEST_CASE("Trainer: the acceleration and jerk terms lower the transfer's excess 
   options.w_accel = 50.0;
   Result<TrainSummary> smooth = train_model(options, &data);
   REQUIRE(smooth.ok());
-  auto last_three = [](const std::vector<EpochLog>& log) {
-    double sum = 0.0;
-    for (size_t k = log.size() - 3; k < log.size(); ++k) sum += log[k].accel;
-    return sum / 3.0;
-  };
-  CHECK(last_three(plain->log) > 0.0);
-  CHECK(last_three(smooth->log) < 0.5 * last_three(plain->log));
+  CHECK(last_three(plain->log, &EpochLog::accel) > 0.0);
+  CHECK(last_three(smooth->log, &EpochLog::accel) < 0.5 * last_three(plain->log, &EpochLog::accel));
   CHECK(count_lines(dir / "accel.model.csv") == 1 + 1 + 12);  // header, D_C, generator
 
   // The jerk term likewise, at the median-like limit of the fixture walks' jerks.
@@ -381,41 +390,26 @@ TEST_CASE("Trainer: the acceleration and jerk terms lower the transfer's excess 
   options.jerk_quantile = 0.6;
   Result<TrainSummary> steady = train_model(options, &data);
   REQUIRE(steady.ok());
-  auto last_three_jerk = [](const std::vector<EpochLog>& log) {
-    double sum = 0.0;
-    for (size_t k = log.size() - 3; k < log.size(); ++k) sum += log[k].jerk;
-    return sum / 3.0;
-  };
-  CHECK(last_three_jerk(plain->log) > 0.0);
-  CHECK(last_three_jerk(steady->log) < 0.5 * last_three_jerk(plain->log));
+  CHECK(last_three(plain->log, &EpochLog::jerk) > 0.0);
+  CHECK(last_three(steady->log, &EpochLog::jerk) < 0.5 * last_three(plain->log, &EpochLog::jerk));
 
   options.w_jerk = -1.0;
-  Result<TrainSummary> bad_jerk = train_model(options, &data);
-  REQUIRE_FALSE(bad_jerk.ok());
-  CHECK_THAT(bad_jerk.error(), Catch::Contains("jerk weight"));
+  check_refused(options, data, "jerk weight");
   options.w_jerk = 1.0;
   options.jerk_quantile = 1.5;
-  Result<TrainSummary> bad_jerk_quantile = train_model(options, &data);
-  REQUIRE_FALSE(bad_jerk_quantile.ok());
-  CHECK_THAT(bad_jerk_quantile.error(), Catch::Contains("jerk quantile"));
+  check_refused(options, data, "jerk quantile");
   options.w_jerk = 0.0;
   options.jerk_quantile = 0.95;
 
   options.w_accel = -1.0;
-  Result<TrainSummary> bad = train_model(options, &data);
-  REQUIRE_FALSE(bad.ok());
-  CHECK_THAT(bad.error(), Catch::Contains("acceleration weight"));
+  check_refused(options, data, "acceleration weight");
   options.w_accel = 1.0;
   options.accel_quantile = 0.2;
-  Result<TrainSummary> bad_quantile = train_model(options, &data);
-  REQUIRE_FALSE(bad_quantile.ok());
-  CHECK_THAT(bad_quantile.error(), Catch::Contains("acceleration quantile"));
+  check_refused(options, data, "acceleration quantile");
 }
 
 TEST_CASE("Trainer: the pose-aware content term trains its classifier, checkpoints and resumes") {
-  const fs::path data_dir = test::temp_dir("trainer-pose-data");
-  const Dataset data = posed_contents_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-pose");
+  const auto [data, dir] = trainer_fixture("trainer-pose", posed_contents_dataset);
   TrainOptions options = quick_options(dir / "plain.model", 1);
   options.classifier_epochs = 3;
   // A checkpoint written without the term has no pose classifier.
@@ -433,11 +427,7 @@ TEST_CASE("Trainer: the pose-aware content term trains its classifier, checkpoin
   CHECK(pose->log[3].stage == "pose-classifier");
   CHECK(pose->log[5].epoch == 3);
   CHECK(pose->pose_classifier_accuracy > 0.0);
-  const EpochLog& last = pose->log.back();
-  CHECK(last.stage == "generator");
-  CHECK(last.content_pose_ce > 0.0);
-  CHECK(last.content_pose_acc >= 0.0);
-  CHECK(last.content_pose_acc <= 1.0);
+  check_term_logged(*pose, &EpochLog::content_pose_ce, &EpochLog::content_pose_acc);
   CHECK(fs::exists(dir / "pose.model.ckpt" / "pose_classifier.pt"));
   std::ifstream csv(dir / "pose.model.csv");
   std::string header;
@@ -464,15 +454,11 @@ TEST_CASE("Trainer: the pose-aware content term trains its classifier, checkpoin
   CHECK(added->log[3].stage == "generator");
 
   options.w_content_pose = 101.0;
-  Result<TrainSummary> bad = train_model(options, &data);
-  REQUIRE_FALSE(bad.ok());
-  CHECK_THAT(bad.error(), Catch::Contains("content-classification"));
+  check_refused(options, data, "content-classification");
 }
 
 TEST_CASE("Trainer: ablations switch their losses off") {
-  const fs::path data_dir = test::temp_dir("trainer-ablation-data");
-  const Dataset data = fixture_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-ablation");
+  const auto [data, dir] = trainer_fixture("trainer-ablation", fixture_dataset);
   TrainOptions options = quick_options(dir / "m.model", 1);
   options.reconstruction_only = true;
   Result<TrainSummary> rec_only = train_model(options, &data);
@@ -495,9 +481,7 @@ TEST_CASE("Trainer: ablations switch their losses off") {
 }
 
 TEST_CASE("Trainer: routing by branch gives the same losses as running every branch") {
-  const fs::path data_dir = test::temp_dir("trainer-routing-data");
-  const Dataset data = fixture_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-routing");
+  const auto [data, dir] = trainer_fixture("trainer-routing", fixture_dataset);
   TrainOptions options;
   options.out_path = (dir / "m.model").string();
   options.epochs = 1;
@@ -546,9 +530,7 @@ std::string read_text(const fs::path& path) {
 }
 
 TEST_CASE("Trainer: the style term trains D_S on the real styles, checkpoints and resumes") {
-  const fs::path data_dir = test::temp_dir("trainer-style-data");
-  const Dataset data = leaning_dataset(data_dir);
-  const fs::path dir = test::temp_dir("trainer-style");
+  const auto [data, dir] = trainer_fixture("trainer-style", leaning_dataset);
   TrainOptions options = quick_options(dir / "m.model", 2);
   options.classifier_epochs = 3;
   options.w_style = 2.0;
@@ -559,11 +541,7 @@ TEST_CASE("Trainer: the style term trains D_S on the real styles, checkpoints an
   CHECK(summary->log[3].stage == "style-classifier");
   CHECK(summary->log[5].epoch == 3);
   CHECK(summary->style_classifier_accuracy > 0.0);
-  const EpochLog& last = summary->log.back();
-  CHECK(last.stage == "generator");
-  CHECK(last.style_ce > 0.0);
-  CHECK(last.style_acc >= 0.0);
-  CHECK(last.style_acc <= 1.0);
+  check_term_logged(*summary, &EpochLog::style_ce, &EpochLog::style_acc);
   const fs::path ckpt = dir / "m.model.ckpt";
   CHECK(fs::exists(ckpt / "style_classifier.pt"));
   CHECK(fs::exists(ckpt / "opt_style_classifier.pt"));
@@ -586,9 +564,7 @@ TEST_CASE("Trainer: the style term trains D_S on the real styles, checkpoints an
 
   for (double bad : {-1.0, 101.0, std::nan("")}) {
     options.w_style = bad;
-    Result<TrainSummary> refused = train_model(options, &data);
-    REQUIRE_FALSE(refused.ok());
-    CHECK_THAT(refused.error(), Catch::Contains("style-classification weight"));
+    check_refused(options, data, "style-classification weight");
   }
 }
 
