@@ -243,6 +243,10 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     // over the ramp so the body never drops from one frame to the next.
     std::vector<float> drop(frames, 0.0f);
     for (int f = 0; f < frames; ++f) {
+      // A pass of its own, checked for cancel like the others (its time is in theirs).
+      if (f % ProgressSteps::kCheckEvery == 0 && options.progress.cancelled()) {
+        return cancelled_error();
+      }
       forward_kinematics(clip, f, pos, rot);
       for (int side = 0; side < 2; ++side) {
         const LegJoints& leg = legs[side];
