@@ -102,9 +102,9 @@ glm::vec3 solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm
 // `target` with a leg of `reach`: 0 when it reaches, at most `most`.
 float drop_to_reach(glm::vec3 hip, glm::vec3 target, float reach, glm::vec3 up, float most) {
   const glm::vec3 v = target - hip;
+  if (glm::dot(v, v) <= reach * reach) return 0.0f;
   const float h = height(v, up);
   const float across2 = std::max(0.0f, glm::dot(v, v) - h * h);
-  if (glm::dot(v, v) <= reach * reach) return 0.0f;
   // With the hip lowered by d the height difference is h + d (h < 0: the target is below).
   const float d = -h - std::sqrt(std::max(0.0f, reach * reach - across2));
   return std::clamp(d, 0.0f, most);

@@ -9,20 +9,22 @@
 // convention's made-up body (its names, hierarchy, axes and size) and written as
 // OUT_DIR/<convention>.bvh at the model's rate (30 fps). Nothing of the take is committed: the
 // files are made where they are measured.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
+#include "core/motion/lower_case.h"
 #include "core/motion/retarget.h"
 #include "tests/core/motion/humanoid_rigs.h"
 
 namespace {
 
 std::string file_name(const std::string& convention) {
-  std::string out;
-  for (char c : convention) out += (c == ' ') ? '_' : static_cast<char>(std::tolower(c));
+  std::string out = styleerd::lower_case(convention);
+  std::replace(out.begin(), out.end(), ' ', '_');
   return out + ".bvh";
 }
 
