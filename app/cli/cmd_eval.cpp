@@ -32,7 +32,9 @@ struct EvalFlags {
   std::string judges_path = beside_default_model("judges.model");
   std::string motion_path = beside_default_model("motion_judges.txt");
   std::string train_dir, val_dir;  // "": beside data_dir
-  bool train_judges = false, train_motion = false, foot_lock = true, quiet = false;
+  bool train_judges = false, train_motion = false, foot_lock = true, follow_stride = true,
+       quiet = false;
+  std::vector<float> smooth;  // empty: off; else min cutoff (Hz), beta
   MotionJudgeOptions motion_options;
   JudgeOptions judge_options;
   double judge_minutes = 5.0;
@@ -105,6 +107,15 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
   app.add_flag_callback(
       "--no-foot-lock", [&flags] { flags.foot_lock = false; },
       "evaluate the stylizer without its foot lock");
+  app.add_option("--smooth", flags.smooth,
+                 "filter the output's rotations with the 1-euro filter: the cutoff\n"
+                 "of a still joint (Hz) and beta (Hz per unit of speed)")
+      ->type_name("HZ BETA")
+      ->expected(2)
+      ->check(flags::number_in({0, 1000}));
+  app.add_flag_callback(
+      "--keep-pace", [&flags] { flags.follow_stride = false; },
+      "evaluate the stylizer with the input's root speed (not its legs' pace)");
   app.add_option("--threads", flags.threads,
                  "LibTorch threads (the judges are small, and more threads only\n"
                  "wait on each other on a busy machine)")
@@ -324,6 +335,12 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
     stylizer = std::move(*loaded);
     StylizeOptions options = stylizer->options();
     options.foot_lock = flags.foot_lock;
+    options.follow_stride = flags.follow_stride;
+    if (!flags.smooth.empty()) {
+      options.smooth_output = true;
+      options.smoothing.min_cutoff_hz = flags.smooth[0];
+      options.smoothing.beta = flags.smooth[1];
+    }
     stylizer->set_options(options);
   }
 
@@ -400,7 +417,7 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
   md << "Produced by `" << command_line(argv) << "`";
   if (!flags.model_path.empty()) {
     md << " (model " << flags.model_path << ", foot lock " << (flags.foot_lock ? "on" : "off")
-       << ")";
+       << ", pace " << (flags.follow_stride ? "from the stride" : "the input's") << ")";
   } else {
     md << " (no model: judges and floors only)";
   }

@@ -97,6 +97,13 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
                "run frame by frame (streaming) instead of the cached whole clip");
   app.add_flag_callback(
       "--no-foot-lock", [&flags] { flags.foot_lock = false; }, "do not hold planted feet in place");
+  app.add_flag_callback(
+      "--keep-pace", [&flags] { flags.follow_stride = false; },
+      "keep the input's root speed (by default the root moves at the pace\n"
+      "the stylized legs step at: an elderly walk is slower)");
+  app.add_flag("--smooth", flags.smooth_output,
+               "filter the stylized rotations (1-euro filter, no look-ahead): less\n"
+               "jitter and fewer one-frame spikes, slightly softer fast motion");
   app.add_flag("--canonical-rest", flags.canonical_rest,
                "retarget a foreign skeleton onto the model posed as the training\n"
                "data stands (experimental: better step timing on Xia and m21\n"
@@ -276,8 +283,12 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
     }
   }
   const bool online = flags.online;
-  Result<Clip> result = pipeline.run(
-      {.curve = curve, .online = online, .foot_lock = flags.foot_lock, .last_run = true});
+  Result<Clip> result = pipeline.run({.curve = curve,
+                                      .online = online,
+                                      .foot_lock = flags.foot_lock,
+                                      .follow_stride = flags.follow_stride,
+                                      .smooth_output = flags.smooth_output,
+                                      .last_run = true});
   if (!result) {
     std::fprintf(stderr, "styleerd stylize: %s\n", result.error().c_str());
     return 1;
@@ -316,8 +327,12 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
         feet.lowest_heel_input_cm, feet.lowest_heel_output_cm, feet.lowest_toe_input_cm,
         feet.lowest_toe_output_cm, feet.frames_under_input, feet.frames_under_output,
         feet.deepest_knee_input_deg, feet.deepest_knee_output_deg);
-    std::printf("output vs input: mean joint distance %.1f cm, foot-height correlation %.2f\n",
-                feet.mean_joint_distance_cm, feet.foot_height_correlation);
+    std::printf(
+        "output vs input: mean joint distance %.1f cm, foot-height correlation %.2f, pace %.2f of "
+        "the input's (%s)\n",
+        feet.mean_joint_distance_cm, feet.foot_height_correlation, feet.pace,
+        flags.follow_stride ? "the stylized legs' stride; --keep-pace keeps the input's"
+                            : "--keep-pace");
   } else {
     std::printf(
         "foot slide: not measured (no hip-knee-ankle chain drives the model's legs; "

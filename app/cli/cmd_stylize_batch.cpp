@@ -35,8 +35,11 @@ Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& 
   labels.file_name = item.input;
   if (Status s = pipeline.prepare(*input, labels, flags.map ? &*flags.map : nullptr); !s) return s;
   const InputLabels chosen = pipeline.labels();
-  Result<Clip> result =
-      pipeline.run({.curve = flags.curve, .online = flags.online, .foot_lock = flags.foot_lock});
+  Result<Clip> result = pipeline.run({.curve = flags.curve,
+                                      .online = flags.online,
+                                      .foot_lock = flags.foot_lock,
+                                      .follow_stride = flags.follow_stride,
+                                      .smooth_output = flags.smooth_output});
   pipeline.release();
   *input = Clip{};
   if (!result) return Error{result.error()};

@@ -31,7 +31,8 @@ struct StylizeFlags {
   std::string map_path, save_map_path;
   std::string input_style, content;
   ReadOptions read_options;  // --animation, --unit (warnings: set per file)
-  bool online = false, foot_lock = true, canonical_rest = false, torch = false;
+  bool online = false, foot_lock = true, follow_stride = true, smooth_output = false,
+       canonical_rest = false, torch = false;
   // Batch form only.
   std::string ext;  // normalized by parse_motion_extension ("" when absent)
   int jobs = 0;     // 0: every hardware thread

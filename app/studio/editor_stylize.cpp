@@ -385,7 +385,10 @@ void Editor::reset_online() {
   state_.model.online_mean_ms = 0.0;
   online_stream_.reset();
   if (!state_.style.online || !online_stylizer_ || !prepared_) return;
-  online_stream_ = std::make_unique<StylizeStream>(*online_stylizer_, prepared_);
+  const PipelineSettings settings = pipeline_settings(state_.style);
+  online_stream_ = std::make_unique<StylizeStream>(
+      *online_stylizer_, prepared_, settings.follow_stride,
+      settings.smooth_output ? std::optional(settings.smoothing) : std::nullopt);
   if (Status st = online_stream_->reset(); !st) {
     state_.error("Online mode: " + st.error());
     state_.style.online = false;

@@ -18,8 +18,9 @@ EditSnapshot Editor::edit_snapshot() const {
 void Editor::restore_settings(const EditSnapshot& e) {
   StyleSettings& s = state_.style;
   const bool map = s.joint_map.model_to_source != e.joint_map;
-  const bool labels =
-      s.input_style != e.input_style || s.content != e.content || s.foot_lock != e.foot_lock || map;
+  const bool labels = s.input_style != e.input_style || s.content != e.content ||
+                      s.foot_lock != e.foot_lock || s.follow_stride != e.follow_stride ||
+                      s.smooth_output != e.smooth_output || map;
   const bool references = s.content != e.content || s.style_a != e.style_a;
   static_cast<TakeEdits&>(s) = e;
   s.joint_map.model_to_source = e.joint_map;

@@ -18,6 +18,8 @@ PipelineSettings pipeline_settings(const StyleSettings& s) {
   settings.curve = style_curve(s);
   settings.online = s.online;
   settings.foot_lock = s.foot_lock;
+  settings.follow_stride = s.follow_stride;
+  settings.smooth_output = s.smooth_output;
   return settings;
 }
 

@@ -11,6 +11,7 @@
 #include "core/motion/foot_lock.h"
 #include "core/motion/humanoid_match.h"
 #include "core/motion/resample.h"
+#include "core/motion/stride_speed.h"
 
 namespace styleerd {
 
@@ -215,7 +216,7 @@ struct Stylizer::Impl {
   Status run_stylize_features(const StyleCurve& curve, std::span<float> out, int first);
   // `stylized` frames -> clip on the model skeleton (trajectory of the input), foot lock,
   // back onto the source skeleton.
-  Result<Clip> finish_clip();
+  Result<Clip> finish_clip(const StyleCurve& curve);
 };
 
 Stylizer::Stylizer(std::shared_ptr<const StylizerModel> model)
@@ -535,7 +536,7 @@ Result<Clip> Stylizer::stylize(const StyleCurve& curve) {
   Impl& m = *impl_;
   m.stylized.resize(static_cast<size_t>(m.features.num_frames) * m.frame_dim);
   if (Status s = m.run_stylize_features(curve, m.stylized, 0); !s) return Error{s.error()};
-  return m.finish_clip();
+  return m.finish_clip(curve);
 }
 
 Result<Clip> Stylizer::stylize_online(const StyleCurve& curve) {
@@ -550,22 +551,39 @@ Result<Clip> Stylizer::stylize_online(const StyleCurve& curve) {
                     std::span(m.stylized).subspan(static_cast<size_t>(f) * F, F));
     if (!s) return Error{s.error()};
   }
-  return m.finish_clip();
+  return m.finish_clip(curve);
 }
 
-Result<Clip> Stylizer::Impl::finish_clip() {
+Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
   Impl& m = *this;
+  if (m.options.smooth_output) {
+    RotationFilter filter(m.file.skeleton.num_joints(), m.features.fps, m.options.smoothing);
+    for (int f = 0; f < m.features.num_frames; ++f) {
+      filter.step(m.stylized.data() + static_cast<size_t>(f) * m.frame_dim +
+                      m.features.layout.rotation_offset(),
+                  m.file.skeleton.num_joints());
+    }
+  }
   ClipFeatures out = m.features;
   out.frames = m.stylized;
   Clip model_clip = features_to_clip(out, m.file.skeleton);
   model_clip.name = m.input->name;
-  if (m.options.foot_lock) {
-    const int T = m.features.num_frames;
-    std::vector<float> contacts(static_cast<size_t>(T) * FeatureLayout::kNumContacts);
-    for (int f = 0; f < T; ++f) {
-      std::copy_n(&(*m.frames)[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
-                  FeatureLayout::kNumContacts, &contacts[static_cast<size_t>(f) * 4]);
+  const int T = m.features.num_frames;
+  std::vector<float> contacts(static_cast<size_t>(T) * FeatureLayout::kNumContacts);
+  for (int f = 0; f < T; ++f) {
+    std::copy_n(&(*m.frames)[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
+                FeatureLayout::kNumContacts, &contacts[static_cast<size_t>(f) * 4]);
+  }
+  if (m.options.follow_stride && m.model_clip) {
+    std::vector<float> alpha(static_cast<size_t>(T));
+    for (int f = 0; f < T; ++f) alpha[f] = curve.at(f / m.features.fps).alpha;
+    if (Status s = follow_stride(model_clip, *m.model_clip, m.model->left_leg(),
+                                 m.model->right_leg(), contacts, alpha);
+        !s) {
+      return Error{s.error()};
     }
+  }
+  if (m.options.foot_lock) {
     if (Status s = apply_foot_lock(model_clip, m.model->left_leg(), m.model->right_leg(), contacts);
         !s) {
       return Error{s.error()};

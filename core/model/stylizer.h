@@ -41,6 +41,7 @@
 #include "core/model/stylizer_model.h"
 #include "core/motion/clip.h"
 #include "core/motion/job_progress.h"
+#include "core/motion/one_euro.h"
 #include "core/motion/result.h"
 #include "core/motion/retarget.h"
 #include "core/motion/skeleton.h"
@@ -94,6 +95,13 @@ struct StyleCurve {
 
 struct StylizeOptions {
   bool foot_lock = true;  // hold planted input feet in place in the output (foot_lock.h)
+  // Move the output's root at the pace its legs imply instead of the input's (stride_speed.h):
+  // a slower, shorter-stepping style walks slower. Off: the root follows the input's path.
+  bool follow_stride = true;
+  // Filter the output's joint rotations frame by frame with the 1-euro filter (one_euro.h):
+  // less jitter and fewer single-frame spikes, no look-ahead. Off: the network's rotations.
+  bool smooth_output = false;
+  OneEuroOptions smoothing{};
   // Online only: advance just the branches whose weight is not zero (about 3x faster for a
   // single target style). A branch that gains weight later then starts from its learned
   // initial state at that frame instead of having run from the stream's start, so the

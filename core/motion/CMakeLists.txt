@@ -9,5 +9,7 @@ target_sources(styleerd_core PRIVATE
   humanoid_match.cpp
   retarget.cpp
   foot_lock.cpp
+  stride_speed.cpp
+  one_euro.cpp
   skinned_mesh.cpp
 )

@@ -65,6 +65,41 @@ Lock plan_lock(std::span<const float> contacts, int channel, int frames, int ram
   return lock;
 }
 
+// Adds to `path` (one foot's followed reference path) the body shift of each planted stretch of
+// that foot (heel or toe down) at its first frame, held through the stretch and interpolated
+// linearly between stretches (the nearest stretch's before the first and after the last).
+void shift_planted(std::span<const float> contacts, int side, const std::vector<glm::vec3>& shift,
+                   std::vector<glm::vec3>& path) {
+  const int frames = static_cast<int>(path.size());
+  auto planted = [&](int f) {
+    return contacts[static_cast<size_t>(f) * kNumContacts + 2 * side] > 0.5f ||
+           contacts[static_cast<size_t>(f) * kNumContacts + 2 * side + 1] > 0.5f;
+  };
+  int last_end = -1;  // the last stretch's last frame
+  glm::vec3 last_shift(0.0f);
+  int f = 0;
+  while (f < frames) {
+    if (!planted(f)) {
+      ++f;
+      continue;
+    }
+    const int start = f;
+    while (f < frames && planted(f)) ++f;
+    const glm::vec3 s = shift[start];
+    for (int k = last_end + 1; k < start; ++k) {
+      const float t = last_end < 0
+                          ? 1.0f
+                          : static_cast<float>(k - last_end) / static_cast<float>(start - last_end);
+      path[k] += last_end < 0 ? s : last_shift + t * (s - last_shift);
+    }
+    for (int k = start; k < f; ++k) path[k] += s;
+    last_end = f - 1;
+    last_shift = s;
+  }
+  // After the last stretch its shift holds; a foot never planted follows the body.
+  for (int k = last_end + 1; k < frames; ++k) path[k] += last_end < 0 ? shift[k] : last_shift;
+}
+
 // Two-bone IK in world space: rotates the hip and knee so that the ankle reaches `target`
 // (or gets as near as the leg allows). `bend_axis` carries the last good knee axis.
 // Returns where the ankle ends up.
@@ -139,6 +174,11 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     return Error{"foot lock: the reference clip '" + ref->name + "' is not on the skeleton of '" +
                  clip.name + "' with " + std::to_string(frames) + " frames"};
   }
+  const int body = ref ? options.shift_with_body : -1;
+  if (body >= n) {
+    return Error{"foot lock: shift_with_body " + std::to_string(body) + " is not a joint of '" +
+                 clip.name + "'"};
+  }
   if (frames == 0) return Status::Ok();
   const int ramp = std::max(0, static_cast<int>(std::lround(options.blend_seconds * clip.fps)));
   const glm::vec3 up =
@@ -170,6 +210,8 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   // foot orientation per frame: a followed foot takes it, so its heel and toe both land
   // where the reference's are, whichever of them is planted.
   std::vector<glm::vec3> ankle_path[2], toe_path[2], ref_ankle[2];
+  std::vector<glm::vec3> body_shift;  // this clip's body minus the reference's, across up
+  if (body >= 0) body_shift.resize(frames);
   std::vector<glm::quat> ref_foot[2];
   glm::vec3 to_right(0.0f);
   for (int side = 0; side < 2; ++side) {
@@ -196,7 +238,12 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       toe_path[side][f] = pos[toe_of(legs[side])];
     }
     if (!ref) continue;
+    const glm::vec3 own_body = body >= 0 ? pos[body] : glm::vec3(0.0f);
     forward_kinematics(*ref, f, pos, rot);
+    if (body >= 0) {
+      const glm::vec3 d = own_body - pos[body];
+      body_shift[f] = d - up * height(d, up);
+    }
     for (int side = 0; side < 2; ++side) {
       ref_ankle[side][f] = pos[legs[side].ankle];
       ref_foot[side][f] = rot[legs[side].ankle];
@@ -209,6 +256,10 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   }
   if (!keep_floor) {
     for (int side = 0; side < 2; ++side) floor_ankle[side] = -1e30f;
+  }
+  if (body >= 0) {
+    for (int side = 0; side < 2; ++side) shift_planted(contacts, side, body_shift, ref_ankle[side]);
+    std::vector<glm::vec3>().swap(body_shift);
   }
   for (int side = 0; side < 2; ++side) {
     heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path[side], ref_ankle[side]);

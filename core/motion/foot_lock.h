@@ -58,6 +58,14 @@ struct FootLockOptions {
   // reference's floor), the ankle by the leg IK, the others by turning the foot about the
   // ankle.
   bool keep_above_reference_floor = false;
+  // With a reference whose body travels another path than this clip's (StrideSpeed moved this
+  // clip's root, stride_speed.h): the body joint (the source's hips). A followed foot then
+  // takes the reference's foot motion shifted, on each planted stretch of that foot (heel or
+  // toe down), by how far this clip's body is from the reference's across `up` at the
+  // stretch's first frame, so a planted foot stays planted under a body that walks slower or
+  // faster; between stretches the shift goes linearly from one stretch's to the next. -1: no
+  // shift (the feet are where the reference's are).
+  int shift_with_body = -1;
   // Lower the body where a held foot is out of the leg's reach (see the contract).
   bool lower_hips_to_reach = false;
   glm::vec3 up{0.0f, 1.0f, 0.0f};  // unit length
@@ -67,8 +75,9 @@ struct FootLockOptions {
 };
 
 // Locks both feet of `clip` in place. Fails (clip untouched) when the joints are not a leg
-// of the clip's skeleton (is_leg_chain), `contacts` has the wrong size or
-// the reference is on another skeleton or has another frame count.
+// of the clip's skeleton (is_leg_chain), `contacts` has the wrong size,
+// the reference is on another skeleton or has another frame count, or shift_with_body is not
+// a joint.
 Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right,
                        std::span<const float> contacts, const FootLockOptions& options = {});
 

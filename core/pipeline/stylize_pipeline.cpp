@@ -143,12 +143,22 @@ void pose_frame(const PreparedInput& p, int k, std::span<const float> row,
 
 // ------------------------------------------------------------------------------ stream
 
-StylizeStream::StylizeStream(Stylizer& stylizer, std::shared_ptr<const PreparedInput> prepared)
+StylizeStream::StylizeStream(Stylizer& stylizer, std::shared_ptr<const PreparedInput> prepared,
+                             bool follow_stride, std::optional<OneEuroOptions> smoothing)
     : stylizer_(stylizer),
       prepared_(std::move(prepared)),
-      out_(static_cast<size_t>(prepared_->layout.frame_dim()), 0.0f) {}
+      out_(static_cast<size_t>(prepared_->layout.frame_dim()), 0.0f) {
+  const PreparedInput& p = *prepared_;
+  if (smoothing) filter_.emplace(p.layout.num_joints, p.model_fps(), *smoothing);
+  if (follow_stride && p.model_clip && is_leg_chain(p.model_clip->skeleton, p.left_leg) &&
+      is_leg_chain(p.model_clip->skeleton, p.right_leg)) {
+    stride_.emplace(p.model_clip->skeleton, p.left_leg, p.right_leg, p.model_fps());
+  }
+}
 
 Status StylizeStream::reset() {
+  if (stride_) stride_->reset();
+  if (filter_) filter_->reset();
   return stylizer_.reset(prepared_->labels.style, prepared_->labels.content);
 }
 
@@ -159,7 +169,16 @@ Status StylizeStream::step(int k, const StyleControl& control, std::span<glm::qu
                  std::to_string(prepared_->num_model_frames()) + " frames"};
   }
   if (Status s = stylizer_.step(prepared_->frame(k), control, out_); !s) return s;
+  if (filter_) {
+    filter_->step(out_.data() + prepared_->layout.rotation_offset(), prepared_->layout.num_joints);
+  }
   pose_frame(*prepared_, k, out_, local, root_translation);
+  if (stride_) {
+    const PreparedInput& p = *prepared_;
+    root_translation = stride_->step(
+        p.model_clip->rotations(k), local, root_translation,
+        std::span<const float>(p.contacts).subspan(static_cast<size_t>(k) * 4, 4), control.alpha);
+  }
   return Status::Ok();
 }
 
@@ -383,6 +402,8 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     lock.reference = p.input.get();
     lock.keep_above_reference_floor = true;
     lock.lower_hips_to_reach = true;
+    // The root at the output's own pace: planted feet stay where its body put them.
+    if (settings.follow_stride) lock.shift_with_body = retargeter().source_of(0);
     lock.up = source_up();
     lock.progress = lock_part;
     if (Status s = apply_foot_lock(out, source_left_, source_right_, source_contacts_, lock); !s)
@@ -416,7 +437,8 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
   model.resize(frames);
   ProgressSteps steps(progress, frames);
   if (settings.online) {
-    StylizeStream stream(stylizer_, prepared_);
+    StylizeStream stream(stylizer_, prepared_, settings.follow_stride,
+                         settings.smooth_output ? std::optional(settings.smoothing) : std::nullopt);
     if (Status s = stream.reset(); !s) return s;
     for (int k = 0; k < frames; ++k) {
       const StyleControl control = settings.curve.at(k / p.model_fps());
@@ -429,6 +451,14 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
     // smaller ones when a job watches, so that a cancel stops it soon (the frames are the
     // same to the bit in pieces of any size).
     const int chunk_frames = progress.job ? 128 : 2048;
+    std::optional<RotationFilter> filter;
+    if (settings.smooth_output)
+      filter.emplace(p.layout.num_joints, p.model_fps(), settings.smoothing);
+    std::optional<StrideSpeed> stride;
+    if (settings.follow_stride && is_leg_chain(model.skeleton, p.left_leg) &&
+        is_leg_chain(model.skeleton, p.right_leg)) {
+      stride.emplace(p.model_clip->skeleton, p.left_leg, p.right_leg, p.model_fps());
+    }
     out_features_.resize(static_cast<size_t>(std::min(frames, chunk_frames)) * dim);
     for (int first = 0; first < frames; first += chunk_frames) {
       const int count = std::min(chunk_frames, frames - first);
@@ -436,8 +466,17 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
       if (Status s = stylizer_.stylize_features(settings.curve, chunk, first); !s) return s;
       for (int i = 0; i < count; ++i) {
         const int k = first + i;
+        if (filter) {
+          filter->step(chunk.data() + i * dim + p.layout.rotation_offset(), p.layout.num_joints);
+        }
         pose_frame(p, k, std::span<const float>(chunk).subspan(i * dim, dim), model.rotations(k),
                    model.root_translations[k]);
+        if (stride) {
+          model.root_translations[k] = stride->step(
+              p.model_clip->rotations(k), model.rotations(k), model.root_translations[k],
+              std::span<const float>(p.contacts).subspan(static_cast<size_t>(k) * 4, 4),
+              settings.curve.at(k / p.model_fps()).alpha);
+        }
       }
       if (!steps.step(first + count - 1)) return cancelled_error();
     }
@@ -496,10 +535,19 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
     ankle_out[side].resize(static_cast<size_t>(frames));
   }
   std::vector<float> in_lowest(static_cast<size_t>(frames)), out_lowest(in_lowest.size());
-  double distance = 0.0;
+  double distance = 0.0, travel_in = 0.0, travel_out = 0.0;
+  const int traveller = body_root >= 0 && body_root < n ? body_root : 0;
+  glm::vec3 last_in(0.0f), last_out(0.0f);
+  auto across = [&](glm::vec3 v) { return glm::length(v - up * h(v)); };
   for (int f = 0; f < frames; ++f) {
     forward_kinematics(input, f, pi, ri);
     forward_kinematics(output, f, po, ro);
+    if (f > 0) {
+      travel_in += across(pi[traveller] - last_in);
+      travel_out += across(po[traveller] - last_out);
+    }
+    last_in = pi[traveller];
+    last_out = po[traveller];
     in_heel = std::min({in_heel, h(pi[left.ankle]), h(pi[right.ankle])});
     out_heel = std::min({out_heel, h(po[left.ankle]), h(po[right.ankle])});
     in_toe = std::min({in_toe, h(pi[left_toe]), h(pi[right_toe])});
@@ -537,6 +585,8 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   }
   r.mean_joint_distance_cm =
       static_cast<float>(100.0 * distance / (static_cast<double>(frames) * n));
+  // Under a centimetre of travel there is no pace to compare.
+  r.pace = travel_in > 0.01 ? static_cast<float>(travel_out / travel_in) : 1.0f;
   for (int side = 0; side < 2; ++side) {
     r.foot_height_correlation += 0.5f * correlation(ankle_in[side], ankle_out[side]);
   }

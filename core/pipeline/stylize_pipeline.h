@@ -10,6 +10,10 @@
 //                    (cached branches) or online (reset + step per frame)
 //   pose ........... each output frame vector -> a model-skeleton pose on the input's root
 //                    path and heading (pose_frame, also what the editor's online stream uses)
+//   smooth ......... optionally, the output's rotations through the 1-euro filter
+//                    (one_euro.h; PipelineSettings::smooth_output), frame by frame
+//   pace ........... the root moved at the pace the output's legs imply (stride_speed.h;
+//                    PipelineSettings::follow_stride), still on the input's path
 //   rate ........... the model clip resampled to the input's frame rate and frame count
 //   retarget back .. onto the input's skeleton; undriven joints keep the input's animation
 //   foot lock ...... on the input's skeleton (legs: the source joints driving the model's
@@ -49,8 +53,10 @@
 #include "core/motion/clip.h"
 #include "core/motion/foot_lock.h"
 #include "core/motion/job_progress.h"
+#include "core/motion/one_euro.h"
 #include "core/motion/result.h"
 #include "core/motion/retarget.h"
+#include "core/motion/stride_speed.h"
 
 namespace styleerd {
 
@@ -101,6 +107,13 @@ struct PipelineSettings {
   StyleCurve curve;       // styles and mix from curve.target, alpha from curve.keys
   bool online = false;    // frame by frame through reset/step instead of the cached branches
   bool foot_lock = true;  // hold the input's planted feet (foot_lock.h)
+  // The root at the pace the output's legs imply (stride_speed.h), on the input's path; the
+  // foot lock then holds each planted foot where the output's body put it. Off: the input's
+  // root path as it is.
+  bool follow_stride = true;
+  // The output's rotations through the 1-euro filter (one_euro.h) before they are posed.
+  bool smooth_output = false;
+  OneEuroOptions smoothing{};
   // The last run on this preparation (the CLI, for which a long clip's memory counts): what
   // the rest of the run no longer needs is freed as it goes, the prepared frame vectors, the
   // input on the model skeleton and the stylizer's caches once decoded, the decoded model clip
@@ -145,10 +158,14 @@ void pose_frame(const PreparedInput& prepared, int k, std::span<const float> fra
 // construction; step() allocates nothing.
 class StylizeStream {
  public:
-  StylizeStream(Stylizer& stylizer, std::shared_ptr<const PreparedInput> prepared);
+  // follow_stride: the root at the pace of the output's legs; smoothing: the 1-euro filter
+  // on the output's rotations, none without (PipelineSettings).
+  StylizeStream(Stylizer& stylizer, std::shared_ptr<const PreparedInput> prepared,
+                bool follow_stride = true, std::optional<OneEuroOptions> smoothing = {});
   // Starts from the learned initial states for the prepared labels.
   Status reset();
-  // Model frame k (0 <= k < num_model_frames, in order after reset) -> its pose.
+  // Model frame k (0 <= k < num_model_frames, in order after reset) -> its pose; with
+  // follow_stride the frames must come in order from 0, as a stream's do.
   Status step(int k, const StyleControl& control, std::span<glm::quat> local_rotations,
               glm::vec3& root_translation);
   std::span<const float> last_frame_vector() const { return out_; }
@@ -157,6 +174,8 @@ class StylizeStream {
   Stylizer& stylizer_;
   std::shared_ptr<const PreparedInput> prepared_;
   std::vector<float> out_;
+  std::optional<StrideSpeed> stride_;
+  std::optional<RotationFilter> filter_;
 };
 
 // How the output's feet compare with the input's, on the input's skeleton at its rate.
@@ -172,6 +191,9 @@ struct FeetReport {
   // correlation (Pearson, lag 0) of the ankle heights, mean of both feet (1 = in step).
   float mean_joint_distance_cm = 0.0f;
   float foot_height_correlation = 0.0f;
+  // The output body's horizontal travel (the path length of `body_root`, else the root) over
+  // the input's: below 1 where the output walks slower (PipelineSettings::follow_stride).
+  float pace = 1.0f;
   bool on_source_skeleton = true;  // false: legs not found on the input's skeleton
 };
 

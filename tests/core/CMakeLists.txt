@@ -10,6 +10,8 @@ styleerd_add_test(core_motion_tests
     motion/humanoid_match_tests.cpp
     motion/retarget_tests.cpp
     motion/foot_lock_tests.cpp
+    motion/stride_speed_tests.cpp
+    motion/one_euro_tests.cpp
     motion/skinned_mesh_tests.cpp
     motion/job_progress_tests.cpp
   LIBS styleerd_core)

@@ -136,6 +136,14 @@ void draw_style_panel(EditorState& state) {
   tooltip("Share of style B in the mix: 0 is all A, 1 all B.");
   if (ImGui::Checkbox("Foot lock", &s.foot_lock)) state.requests.reprepare = true;
   tooltip("Pin feet that touch the floor so they do not slide.");
+  if (ImGui::Checkbox("Pace from the stride", &s.follow_stride)) state.requests.reprepare = true;
+  tooltip(
+      "Move the character at the pace its stylized legs step at (an elderly walk is slower). "
+      "Off: the input's root path and speed exactly.");
+  if (ImGui::Checkbox("Smooth", &s.smooth_output)) state.requests.reprepare = true;
+  tooltip(
+      "Filter the stylized rotations (1-euro filter, no look-ahead): less jitter and fewer "
+      "one-frame spikes, slightly softer fast motion.");
   ImGui::PopItemWidth();
 
   ImGui::Separator();

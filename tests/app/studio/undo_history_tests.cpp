@@ -87,6 +87,14 @@ TEST_CASE("UndoHistory drops the redo steps when a new edit is made", "[undo]") 
   REQUIRE(h.observe(b, false, kStyles, kContents));
   CHECK(h.undo_label() == "foot lock off");
   CHECK_FALSE(h.can_redo());
+  EditSnapshot c = b;
+  c.follow_stride = false;
+  REQUIRE(h.observe(c, false, kStyles, kContents));
+  CHECK(h.undo_label() == "input's pace");
+  EditSnapshot d = c;
+  d.smooth_output = true;
+  REQUIRE(h.observe(d, false, kStyles, kContents));
+  CHECK(h.undo_label() == "smoothing on");
 }
 
 TEST_CASE("UndoHistory takes in the editor's own changes without a step", "[undo]") {

@@ -433,3 +433,43 @@ TEST_CASE("apply_foot_lock reports its frames and stops when its job is cancelle
   CHECK(is_cancelled(apply_foot_lock(untouched, legs.left, legs.right, contacts, options)));
   CHECK(untouched.local_rotations == input.local_rotations);
 }
+
+TEST_CASE("With the body on another path than the reference's, planted feet shift with it") {
+  // The reference stands still; the output's body glides 0.5 cm a frame (its root walks at
+  // another pace). The left foot is planted on frames 0..9 and 20..29.
+  Clip reference = sliding_clip();
+  for (int f = 0; f < reference.num_frames(); ++f)
+    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
+  Clip out = reference;
+  for (int f = 0; f < out.num_frames(); ++f) out.root_translations[f].x += 0.005f * f;
+  const Legs legs = legs_of(out.skeleton);
+  std::vector<float> contacts(static_cast<size_t>(out.num_frames()) * 4, 0.0f);
+  for (int f = 0; f < out.num_frames(); ++f) {
+    if (f < 10 || f >= 20) contacts[static_cast<size_t>(f) * 4] = 1.0f;
+  }
+  FootLockOptions options;
+  options.reference = &reference;
+  options.shift_with_body = 0;
+  Clip shifted = out;
+  REQUIRE(apply_foot_lock(shifted, legs.left, legs.right, contacts, options).ok());
+  const glm::vec3 at_start = joint_at(reference, 0, legs.left.ankle);
+  for (int f = 0; f < out.num_frames(); ++f) {
+    INFO("frame " << f);
+    const glm::vec3 ankle = joint_at(shifted, f, legs.left.ankle);
+    // Held where the body was at each run's first frame: 0 cm, then 10 cm along.
+    if (f < 10) CHECK(glm::length(ankle - at_start) < 1e-3f);
+    if (f >= 20) CHECK(glm::length(ankle - (at_start + glm::vec3(0.10f, 0, 0))) < 1e-3f);
+  }
+  // Without the shift the second run's foot is pulled back to the reference's.
+  options.shift_with_body = -1;
+  REQUIRE(apply_foot_lock(out, legs.left, legs.right, contacts, options).ok());
+  CHECK(glm::length(joint_at(out, 25, legs.left.ankle) - at_start) < 1e-3f);
+
+  // A body joint that is not one is refused, the clip untouched.
+  Clip again = reference;
+  options.shift_with_body = again.num_joints();
+  const Status s = apply_foot_lock(again, legs.left, legs.right, contacts, options);
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error(), Catch::Contains("shift_with_body"));
+  CHECK(again.local_rotations == reference.local_rotations);
+}

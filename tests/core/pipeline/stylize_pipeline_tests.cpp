@@ -459,6 +459,59 @@ TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its ow
   }
 }
 
+TEST_CASE("StylizePipeline: the root walks at the stride's pace, the input's at alpha 0 or kept") {
+  SKIP_WITHOUT_MODEL();
+  SKIP_WITHOUT_SHARED_DATA("bandai2/val");
+  Result<Clip> walk =
+      read_motion((test::shared_data() / "bandai2/val/dataset-2_walk_normal_008.bvh").string());
+  REQUIRE(walk.ok());
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  REQUIRE(pipeline.prepare(*walk, {}).ok());
+  // Elderly legs take shorter steps: the body travels less, its feet still planted.
+  PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+  Result<Clip> slower = pipeline.run(settings);
+  REQUIRE(slower.ok());
+  const FeetReport follow = pipeline.feet_report();
+  CHECK(follow.pace < 0.9f);
+  CHECK(follow.pace > 0.5f);
+  CHECK(follow.slide_output_cm_s <= follow.slide_input_cm_s + 0.5f);
+  CHECK(follow.frames_under_output == 0);
+  settings.follow_stride = false;
+  Result<Clip> kept = pipeline.run(settings);
+  REQUIRE(kept.ok());
+  CHECK(pipeline.feet_report().pace == Approx(1.0f).margin(0.01f));
+  // At alpha 0 the pace is the input's to the bit, followed or not.
+  PipelineSettings zero = settings_for(*stylizer, "elderly", 0.0f);
+  Result<Clip> followed_zero = pipeline.run(zero);
+  zero.follow_stride = false;
+  Result<Clip> kept_zero = pipeline.run(zero);
+  REQUIRE(followed_zero.ok());
+  REQUIRE(kept_zero.ok());
+  CHECK(followed_zero->root_translations == kept_zero->root_translations);
+  CHECK(followed_zero->local_rotations == kept_zero->local_rotations);
+}
+
+TEST_CASE("StylizePipeline: smoothing changes the output, online equals whole clip with it") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  REQUIRE(pipeline.prepare(walker(60, 30.0), {}).ok());
+  PipelineSettings settings = settings_for(*stylizer, "feminine", 1.0f);
+  Result<Clip> plain = pipeline.run(settings);
+  settings.smooth_output = true;
+  Result<Clip> whole = pipeline.run(settings);
+  settings.online = true;
+  Result<Clip> online = pipeline.run(settings);
+  REQUIRE(plain.ok());
+  REQUIRE(whole.ok());
+  REQUIRE(online.ok());
+  CHECK(test::max_joint_distance_m(*whole, *online) < 1e-3f);
+  CHECK(test::max_joint_distance_m(*whole, *plain) > 1e-3f);
+  // The first frame passes the filter as it is.
+  CHECK(whole->rotations(0)[1] == plain->rotations(0)[1]);
+}
+
 TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, a right one used") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
