@@ -161,6 +161,15 @@ void Editor::step_script() {
   } else if (c.verb == "online") {
     s.online = on;
     state_.requests.online_changed = true;
+  } else if (c.verb == "foot-lock") {
+    s.foot_lock = on;
+    state_.requests.reprepare = true;
+  } else if (c.verb == "pace") {
+    s.follow_stride = on;
+    state_.requests.reprepare = true;
+  } else if (c.verb == "smooth") {
+    s.smooth_output = on;
+    state_.requests.reprepare = true;
   } else if (c.verb == "display") {
     if (arg == "mesh") {
       state_.body_display = BodyDisplay::kMesh;
@@ -311,6 +320,9 @@ void Editor::write_status_file() const {
   };
   j["input_style"] = label(labels.styles, labels.input_style);
   j["input_content"] = label(labels.contents, labels.content);
+  j["foot_lock"] = labels.foot_lock;
+  j["pace_from_stride"] = labels.follow_stride;
+  j["smooth"] = labels.smooth_output;
   j["detected_style"] = labels.detected.style;
   j["detected_content"] = labels.detected.content;
   j["detected_style_uncertain"] = labels.detected.style_uncertain;

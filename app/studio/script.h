@@ -10,6 +10,9 @@
 //   alpha X                 intensity in [0, 1]         mix X          share of style B
 //   curve-key SECONDS X     add an alpha key (turns the curve on)   curve off
 //   online on|off           stream frame by frame while playing
+//   foot-lock on|off        hold planted feet (the Style panel's "Foot lock")
+//   pace on|off             the root at the stylized legs' pace ("Pace from the stride")
+//   smooth on|off           the 1-euro filter on the output ("Smooth")
 //   overlay on|off          follow on|off               loop on|off     speed X
 //   display mesh|mesh+bones|bones   how characters are drawn (a mesh where the file has one)
 //   reference-folder PATH   reference PATH (a clip for the Reference viewport)
