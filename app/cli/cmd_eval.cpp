@@ -44,6 +44,9 @@ struct EvalFlags {
   // --taught STYLE (taught_eval.h); the lists comma-separated.
   std::string taught_style, taught_takes;
   std::string teaching_contents = "walk,run", input_contents = "walk,run";
+  std::string taught_mix;  // built-in styles to mix the taught one with, comma-separated
+  std::string taught_alphas = "1,0.5";
+  float taught_mix_share = 0.5f;
 };
 
 void declare_flags(CLI::App& app, EvalFlags& flags) {
@@ -149,6 +152,25 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
       ->group("a taught style")
       ->needs(taught)
       ->capture_default_str();
+  app.add_option("--taught-mix", flags.taught_mix,
+                 "also mix STYLE with each of these built-in styles (comma-\n"
+                 "separated), read by STYLE's judge and by the motion judges")
+      ->type_name("L")
+      ->group("a taught style")
+      ->needs(taught);
+  app.add_option("--taught-alphas", flags.taught_alphas,
+                 "intensities to judge STYLE at, comma-separated, each in [0, 2]")
+      ->type_name("L")
+      ->group("a taught style")
+      ->needs(taught)
+      ->capture_default_str();
+  app.add_option("--taught-mix-share", flags.taught_mix_share,
+                 "the built-in style's share of the mix")
+      ->type_name("S")
+      ->group("a taught style")
+      ->needs(taught)
+      ->check(flags::number_in({0, 1}))
+      ->capture_default_str();
   app.add_option("--input-contents", flags.input_contents,
                  "contents of the neutral inputs transferred, comma-separated\n"
                  "(empty: every content)")
@@ -209,30 +231,50 @@ std::string command_line(const std::vector<std::string>& argv) {
 }
 
 // Whole-clip mode: prepare each input once, then stylize for every target and alpha. Empty
-// without a stylizer.
-TransferFn transfer_with(Stylizer* stylizer) {
+// without a stylizer. `prepared` names the input the stylizer holds; transfer functions on the
+// same stylizer share it.
+Result<Clip> stylize_input(Stylizer& stylizer, std::string& prepared, const LabeledClip& input,
+                           const std::string& target, const std::string& mix_with, float alpha,
+                           float mix) {
+  const int input_style = stylizer.find_style(input.style);
+  const int content = stylizer.find_content(input.content);
+  const int target_style = stylizer.find_style(target);
+  const int style_b = mix_with.empty() ? -1 : stylizer.find_style(mix_with);
+  if (input_style < 0 || content < 0 || target_style < 0 || (!mix_with.empty() && style_b < 0)) {
+    return Error{"the model does not know style '" + input.style + "', '" + target +
+                 (mix_with.empty() ? "" : "', '" + mix_with) + "' or content '" + input.content +
+                 "'"};
+  }
+  if (prepared != input.path) {
+    if (Status s = stylizer.prepare(input.model_clip, input_style, content); !s) {
+      prepared.clear();
+      return Error{s.error()};
+    }
+    prepared = input.path;
+  }
+  StyleControl control;
+  control.style_a = target_style;
+  control.alpha = alpha;
+  control.style_b = style_b;
+  control.mix = style_b < 0 ? 0.0f : mix;
+  auto out = stylizer.stylize(control);
+  if (!out) return Error{out.error()};
+  return stylizer.last_model_clip();
+}
+
+TransferFn transfer_with(Stylizer* stylizer,
+                         std::shared_ptr<std::string> prepared = std::make_shared<std::string>()) {
   if (stylizer == nullptr) return {};
-  return [stylizer, prepared = std::string()](const LabeledClip& input, const std::string& target,
-                                              float alpha) mutable -> Result<Clip> {
-    const int input_style = stylizer->find_style(input.style);
-    const int content = stylizer->find_content(input.content);
-    const int target_style = stylizer->find_style(target);
-    if (input_style < 0 || content < 0 || target_style < 0) {
-      return Error{"the model does not know style '" + input.style + "', '" + target +
-                   "' or content '" + input.content + "'"};
-    }
-    if (prepared != input.path) {
-      if (Status s = stylizer->prepare(input.model_clip, input_style, content); !s) {
-        return Error{s.error()};
-      }
-      prepared = input.path;
-    }
-    StyleControl control;
-    control.style_a = target_style;
-    control.alpha = alpha;
-    auto out = stylizer->stylize(control);
-    if (!out) return Error{out.error()};
-    return stylizer->last_model_clip();
+  return [stylizer, prepared](const LabeledClip& input, const std::string& target,
+                              float alpha) -> Result<Clip> {
+    return stylize_input(*stylizer, *prepared, input, target, "", alpha, 0.0f);
+  };
+}
+
+MixTransferFn mix_transfer_with(Stylizer* stylizer, std::shared_ptr<std::string> prepared) {
+  return [stylizer, prepared](const LabeledClip& input, const std::string& a, const std::string& b,
+                              float mix) -> Result<Clip> {
+    return stylize_input(*stylizer, *prepared, input, a, b, 1.0f, mix);
   };
 }
 
@@ -267,6 +309,34 @@ int run_taught_eval(const EvalFlags& flags, const Judges& judges, Stylizer& styl
   options.teaching_contents = split_list(flags.teaching_contents);
   options.input_contents = split_list(flags.input_contents);
   options.log = log;
+  options.alphas.clear();
+  for (const std::string& a : split_list(flags.taught_alphas)) {
+    char* end = nullptr;
+    const float alpha = std::strtof(a.c_str(), &end);
+    if (end == a.c_str() || *end != '\0' || !(alpha >= 0.0f && alpha <= 2.0f)) {
+      std::fprintf(stderr, "styleerd eval: --taught-alphas: '%s' is not a number in [0, 2]\n",
+                   a.c_str());
+      return 2;
+    }
+    options.alphas.push_back(alpha);
+  }
+  options.mix_with = split_list(flags.taught_mix);
+  options.mix = flags.taught_mix_share;
+  std::optional<MotionJudges> builtin;
+  if (!options.mix_with.empty()) {
+    Result<MotionJudges> loaded = MotionJudges::load(flags.motion_path);
+    if (!loaded) {
+      std::fprintf(stderr,
+                   "styleerd eval: %s (the motion judges read the built-in styles of a mix)\n",
+                   loaded.error().c_str());
+      return 1;
+    }
+    builtin = std::move(loaded).value();
+    log("motion judges: loaded " + flags.motion_path);
+    options.builtin_judges = &*builtin;
+  }
+  auto prepared = std::make_shared<std::string>();
+  options.mix_transfer = mix_transfer_with(&stylizer, prepared);
   auto takes = load_labeled_clips(flags.taught_takes, flags.load_options);
   if (!takes) {
     std::fprintf(stderr, "styleerd eval: %s\n", takes.error().c_str());
@@ -292,7 +362,8 @@ int run_taught_eval(const EvalFlags& flags, const Judges& judges, Stylizer& styl
     std::fprintf(stderr, "styleerd eval: %s\n", inputs.error().c_str());
     return 1;
   }
-  auto report = evaluate_taught_style(*takes, *inputs, judges, transfer_with(&stylizer), options);
+  auto report =
+      evaluate_taught_style(*takes, *inputs, judges, transfer_with(&stylizer, prepared), options);
   if (!report) {
     std::fprintf(stderr, "styleerd eval: %s\n", report.error().c_str());
     return 1;

@@ -89,6 +89,12 @@ void declare_flags(CLI::App& app, TeachOptions& o) {
                     weight, "W");
   flags::add_number(app, "--w-mismatch", o.w_mismatch, "weight of mismatched pairs in the critic",
                     weight, "W");
+  flags::add_number(app, "--w-stats", o.w_stats,
+                    "weight of the statistics term: the transfers' per-feature mean\n"
+                    "and spread matched to the clips', per content",
+                    weight, "W");
+  flags::add_whole_number(app, "--stats-batch", o.stats_batch,
+                          "neutral windows per content per step for --w-stats", {2, 1e6});
   app.add_flag("--keep-last", o.keep_last, "write the last state, even one that loses the content");
   app.add_flag("--keep-closest", o.keep_lowest_distance,
                "write the state closest to the clips' statistics (among those\n"
@@ -162,6 +168,13 @@ int run_teach(TeachOptions options, const std::vector<std::string>& argv) {
       taught->copied_from.c_str(), taught->initial_distance, taught->best_distance,
       taught->best_step, 100 * taught->best_content_accuracy, 100 * taught->input_content_accuracy,
       options.out_path.c_str());
+  if (!taught->stats_contents.empty()) {
+    std::string contents;
+    for (const std::string& c : taught->stats_contents)
+      contents += (contents.empty() ? "" : ", ") + c;
+    std::printf("statistics term (%s): %.4f at the first step, %.4f at the last\n",
+                contents.c_str(), taught->stats_first, taught->stats_last);
+  }
   return 0;
 }
 

@@ -27,15 +27,33 @@ Windows windows_of(int num_frames, int length, int stride) {
   return w;
 }
 
-// Windows of `features` the style judge reads as class `target`: (hits, windows).
-Result<std::pair<int, int>> style_hits(const MotionJudges& judge, const ClipFeatures& features,
-                                       int target) {
+// How the style judge reads the windows of `features`: those read as class `target`, the
+// windows, and the sum of the judge's probabilities of `target`.
+struct StyleHits {
+  int hits = 0, windows = 0;
+  double probability = 0.0;
+  StyleHits& operator+=(const StyleHits& o) {
+    hits += o.hits;
+    windows += o.windows;
+    probability += o.probability;
+    return *this;
+  }
+};
+
+Result<StyleHits> style_hits(const MotionJudges& judge, const ClipFeatures& features, int target) {
   const Windows w = windows_of(features.num_frames, judge.window_frames(), judge.stride_frames());
-  if (w.starts.empty() || w.length < kMinMotionWindowFrames) return std::make_pair(0, 0);
-  Result<std::vector<int>> read = judge.classify(MotionLabel::kStyle, features, w.starts, w.length);
+  StyleHits h;
+  if (w.starts.empty() || w.length < kMinMotionWindowFrames) return h;
+  Result<std::vector<WindowReading>> read = judge.read_windows(features, w.starts, w.length);
   if (!read) return Error{read.error()};
-  const int hits = static_cast<int>(std::count(read->begin(), read->end(), target));
-  return std::make_pair(hits, static_cast<int>(read->size()));
+  for (const WindowReading& r : *read) {
+    const int cls =
+        static_cast<int>(std::max_element(r.style.begin(), r.style.end()) - r.style.begin());
+    h.hits += cls == target ? 1 : 0;
+    h.probability += r.style[static_cast<size_t>(target)];
+  }
+  h.windows = static_cast<int>(read->size());
+  return h;
 }
 
 Result<std::pair<int, int>> content_hits(const Judges& judges, const ClipFeatures& features,
@@ -61,6 +79,7 @@ Status add_fmd_rows(const Judges& judges, const ClipFeatures& features, FeatureR
 }
 
 double share(int hits, int total) { return total > 0 ? static_cast<double>(hits) / total : 0.0; }
+double mean_of(double sum, int n) { return n > 0 ? sum / n : 0.0; }
 
 }  // namespace
 
@@ -133,10 +152,10 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
       Result<ClipFeatures> f = extract_features(*t.model_clip);
       if (!f) return Error{f.error()};
       const int cls = partial->find_style(t.style);
-      Result<std::pair<int, int>> h = style_hits(*partial, *f, cls);
+      Result<StyleHits> h = style_hits(*partial, *f, cls);
       if (!h) return Error{h.error()};
-      held_hits += h->first;
-      held_windows += h->second;
+      held_hits += h->hits;
+      held_windows += h->windows;
     }
   }
   report.judge_held_out_windows = held_windows;
@@ -147,18 +166,18 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
   // Real takes of the teaching contents (the judge never saw any): how it reads a real walk
   // or run of the style, and of the neutral style.
   {
-    int hits[2] = {0, 0}, windows[2] = {0, 0};
+    StyleHits hits[2];
     for (const LabeledClip* t : teaching_takes) {
-      const int k = t->style == o.style ? 0 : 1;
-      Result<std::pair<int, int>> h = style_hits(*judge, t->features, target);
+      Result<StyleHits> h = style_hits(*judge, t->features, target);
       if (!h) return Error{t->path + ": " + h.error()};
-      hits[k] += h->first;
-      windows[k] += h->second;
+      hits[t->style == o.style ? 0 : 1] += *h;
     }
-    report.teaching_style_windows = windows[0];
-    report.teaching_style_share = share(hits[0], windows[0]);
-    report.teaching_neutral_windows = windows[1];
-    report.teaching_neutral_share = share(hits[1], windows[1]);
+    report.teaching_style_windows = hits[0].windows;
+    report.teaching_style_share = share(hits[0].hits, hits[0].windows);
+    report.teaching_style_probability = mean_of(hits[0].probability, hits[0].windows);
+    report.teaching_neutral_windows = hits[1].windows;
+    report.teaching_neutral_share = share(hits[1].hits, hits[1].windows);
+    report.teaching_neutral_probability = mean_of(hits[1].probability, hits[1].windows);
   }
 
   FeatureRows real_rows, neutral_rows, input_rows;
@@ -172,10 +191,42 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
     if (Status s = add_fmd_rows(judges, *f, neutral_rows); !s) return Error{s.error()};
   }
 
-  std::vector<int> alpha_hits(o.alphas.size()), alpha_windows(o.alphas.size()),
-      alpha_content_hits(o.alphas.size()), alpha_content_windows(o.alphas.size());
+  // Mixing: each built-in style the taught style is mixed with must be known to the built-in
+  // judges (and to the model: the transfer says so).
+  const bool mixing = !o.mix_with.empty();
+  std::vector<int> builtin_targets;
+  if (mixing) {
+    if (!o.mix_transfer) return Error{"taught eval: mixing needs a model that mixes"};
+    if (o.builtin_judges == nullptr) {
+      return Error{"taught eval: mixing needs the built-in styles' motion judges"};
+    }
+    if (!(o.mix >= 0.0f && o.mix <= 1.0f)) {
+      return Error{"taught eval: the mix must be in [0, 1]"};
+    }
+    for (const std::string& with : o.mix_with) {
+      const int k = o.builtin_judges->find_style(with);
+      if (k < 0 || with == o.style || with == o.neutral_style) {
+        return Error{"taught eval: '" + with +
+                     "' is not a built-in style the motion judges know (the taught style and "
+                     "the neutral style are not mixed with)"};
+      }
+      builtin_targets.push_back(k);
+    }
+  }
+  // Per mixed style: taught judge on pure B, on the mix; built-in judges on pure taught, pure
+  // B, the mix; content on the mix.
+  struct MixSums {
+    StyleHits taught_on_taught, taught_on_b, taught_on_mix, builtin_on_taught, builtin_on_b,
+        builtin_on_mix;
+    int content_hits = 0, content_windows = 0;
+  };
+  std::vector<MixSums> mix_sums(o.mix_with.size());
+
+  std::vector<StyleHits> alpha_hits(o.alphas.size());
+  std::vector<int> alpha_content_hits(o.alphas.size()), alpha_content_windows(o.alphas.size());
   std::vector<FeatureRows> alpha_rows(o.alphas.size());
-  int input_hits = 0, input_windows = 0, input_content_hits = 0, input_content_windows = 0;
+  StyleHits input_hits;
+  int input_content_hits = 0, input_content_windows = 0;
   std::map<std::string, std::vector<int>> per_content;  // inputs, in hits/win, out hits/win, kept
   for (const LabeledClip& input : inputs) {
     if (input.style != o.neutral_style) continue;
@@ -188,42 +239,80 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
     std::vector<int>& row = per_content[input.content];
     row.resize(7);
     ++row[0];
-    Result<std::pair<int, int>> in = style_hits(*judge, input.features, target);
+    Result<StyleHits> in = style_hits(*judge, input.features, target);
     if (!in) return Error{input.path + ": " + in.error()};
     Result<std::pair<int, int>> in_content = content_hits(judges, input.features, input.content);
     if (!in_content) return Error{input.path + ": " + in_content.error()};
-    input_hits += in->first;
-    input_windows += in->second;
+    input_hits += *in;
     input_content_hits += in_content->first;
     input_content_windows += in_content->second;
-    row[1] += in->first;
-    row[2] += in->second;
+    row[1] += in->hits;
+    row[2] += in->windows;
     if (Status s = add_fmd_rows(judges, input.features, input_rows); !s) return Error{s.error()};
     for (size_t a = 0; a < o.alphas.size(); ++a) {
       Result<Clip> out = transfer(input, o.style, o.alphas[a]);
       if (!out) return Error{input.path + ": " + out.error()};
       Result<ClipFeatures> f = extract_features(*out);
       if (!f) return Error{input.path + ": " + f.error()};
-      Result<std::pair<int, int>> h = style_hits(*judge, *f, target);
+      Result<StyleHits> h = style_hits(*judge, *f, target);
       if (!h) return Error{input.path + ": " + h.error()};
       Result<std::pair<int, int>> c = content_hits(judges, *f, input.content);
       if (!c) return Error{input.path + ": " + c.error()};
-      alpha_hits[a] += h->first;
-      alpha_windows[a] += h->second;
+      alpha_hits[a] += *h;
       alpha_content_hits[a] += c->first;
       alpha_content_windows[a] += c->second;
       if (Status s = add_fmd_rows(judges, *f, alpha_rows[a]); !s) return Error{s.error()};
       if (a == 0) {
-        row[3] += h->first;
-        row[4] += h->second;
+        row[3] += h->hits;
+        row[4] += h->windows;
         row[5] += c->first;
         row[6] += c->second;
+      }
+    }
+    if (mixing) {
+      Result<Clip> pure = transfer(input, o.style, 1.0f);
+      if (!pure) return Error{input.path + ": " + pure.error()};
+      Result<ClipFeatures> pure_f = extract_features(*pure);
+      if (!pure_f) return Error{input.path + ": " + pure_f.error()};
+      for (size_t m = 0; m < o.mix_with.size(); ++m) {
+        MixSums& sums = mix_sums[m];
+        const int bt = builtin_targets[m];
+        Result<StyleHits> on_taught = style_hits(*o.builtin_judges, *pure_f, bt);
+        if (!on_taught) return Error{input.path + ": " + on_taught.error()};
+        sums.builtin_on_taught += *on_taught;
+        Result<Clip> to_b = transfer(input, o.mix_with[m], 1.0f);
+        if (!to_b) return Error{input.path + ": " + to_b.error()};
+        Result<ClipFeatures> b_f = extract_features(*to_b);
+        if (!b_f) return Error{input.path + ": " + b_f.error()};
+        Result<Clip> mixed = o.mix_transfer(input, o.style, o.mix_with[m], o.mix);
+        if (!mixed) return Error{input.path + ": " + mixed.error()};
+        Result<ClipFeatures> mix_f = extract_features(*mixed);
+        if (!mix_f) return Error{input.path + ": " + mix_f.error()};
+        auto judge_into = [&](const MotionJudges& j, const ClipFeatures& f, int cls,
+                              StyleHits& sum) -> Status {
+          Result<StyleHits> h = style_hits(j, f, cls);
+          if (!h) return Error{input.path + ": " + h.error()};
+          sum += *h;
+          return Status::Ok();
+        };
+        for (Status s : {judge_into(*judge, *pure_f, target, sums.taught_on_taught),
+                         judge_into(*judge, *b_f, target, sums.taught_on_b),
+                         judge_into(*judge, *mix_f, target, sums.taught_on_mix),
+                         judge_into(*o.builtin_judges, *b_f, bt, sums.builtin_on_b),
+                         judge_into(*o.builtin_judges, *mix_f, bt, sums.builtin_on_mix)}) {
+          if (!s) return Error{s.error()};
+        }
+        Result<std::pair<int, int>> c = content_hits(judges, *mix_f, input.content);
+        if (!c) return Error{input.path + ": " + c.error()};
+        sums.content_hits += c->first;
+        sums.content_windows += c->second;
       }
     }
     say("taught eval: " + input.path + " done");
   }
   if (report.inputs == 0) return Error{"taught eval: no neutral input of the chosen contents"};
-  report.input_style_share = share(input_hits, input_windows);
+  report.input_style_share = share(input_hits.hits, input_hits.windows);
+  report.input_style_probability = mean_of(input_hits.probability, input_hits.windows);
   report.input_content_kept = share(input_content_hits, input_content_windows);
   auto fmd = [&](const FeatureRows& a) -> double {
     Result<double> d = frechet_distance(a, real_rows);
@@ -234,12 +323,31 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
   for (size_t a = 0; a < o.alphas.size(); ++a) {
     TaughtAlpha r;
     r.alpha = o.alphas[a];
-    r.windows = alpha_windows[a];
-    r.style_share = share(alpha_hits[a], alpha_windows[a]);
+    r.windows = alpha_hits[a].windows;
+    r.style_share = share(alpha_hits[a].hits, alpha_hits[a].windows);
+    r.style_probability = mean_of(alpha_hits[a].probability, alpha_hits[a].windows);
     r.content_windows = alpha_content_windows[a];
     r.content_kept = share(alpha_content_hits[a], alpha_content_windows[a]);
     r.fmd = fmd(alpha_rows[a]);
     report.alphas.push_back(r);
+  }
+  for (size_t m = 0; m < o.mix_with.size(); ++m) {
+    const MixSums& sums = mix_sums[m];
+    TaughtMix r;
+    r.with = o.mix_with[m];
+    r.mix = o.mix;
+    r.windows = sums.taught_on_mix.windows;
+    r.taught_share_pure_taught = share(sums.taught_on_taught.hits, sums.taught_on_taught.windows);
+    r.taught_share_pure_b = share(sums.taught_on_b.hits, sums.taught_on_b.windows);
+    r.taught_share = share(sums.taught_on_mix.hits, sums.taught_on_mix.windows);
+    r.taught_probability = mean_of(sums.taught_on_mix.probability, sums.taught_on_mix.windows);
+    r.builtin_windows = sums.builtin_on_mix.windows;
+    r.builtin_share_pure_taught =
+        share(sums.builtin_on_taught.hits, sums.builtin_on_taught.windows);
+    r.builtin_share_pure_b = share(sums.builtin_on_b.hits, sums.builtin_on_b.windows);
+    r.builtin_share = share(sums.builtin_on_mix.hits, sums.builtin_on_mix.windows);
+    r.content_kept = share(sums.content_hits, sums.content_windows);
+    report.mixes.push_back(r);
   }
   for (const auto& [content, row] : per_content) {
     TaughtContentRow r;
@@ -266,25 +374,50 @@ std::string format_taught_markdown(const TaughtEvalReport& r) {
                 contents.c_str(), 100 * r.judge_held_out_accuracy, r.judge_held_out_windows);
   md << buf;
   md << "| transfer of " << r.inputs << " neutral inputs | read as " << r.style
-     << " | content kept (conv judge) | FMD vs real " << r.style << " |\n|---|---:|---:|---:|\n";
-  std::snprintf(buf, sizeof(buf), "| untouched inputs | %.1f%% | %.1f%% | %.2f |\n",
-                100 * r.input_style_share, 100 * r.input_content_kept, r.fmd_inputs);
+     << " | judge's mean P(" << r.style << ") | content kept (conv judge) | FMD vs real " << r.style
+     << " |\n|---|---:|---:|---:|---:|\n";
+  std::snprintf(buf, sizeof(buf), "| untouched inputs | %.1f%% | %.3f | %.1f%% | %.2f |\n",
+                100 * r.input_style_share, r.input_style_probability, 100 * r.input_content_kept,
+                r.fmd_inputs);
   md << buf;
   for (const TaughtAlpha& a : r.alphas) {
-    std::snprintf(buf, sizeof(buf), "| alpha %.2g | %.1f%% (%d windows) | %.1f%% | %.2f |\n",
-                  a.alpha, 100 * a.style_share, a.windows, 100 * a.content_kept, a.fmd);
+    std::snprintf(buf, sizeof(buf), "| alpha %.2g | %.1f%% (%d windows) | %.3f | %.1f%% | %.2f |\n",
+                  a.alpha, 100 * a.style_share, a.windows, a.style_probability,
+                  100 * a.content_kept, a.fmd);
     md << buf;
   }
-  std::snprintf(buf, sizeof(buf), "| (real neutral takes) | | | %.2f |\n", r.fmd_neutral);
+  std::snprintf(buf, sizeof(buf), "| (real neutral takes) | | | | %.2f |\n", r.fmd_neutral);
   md << buf;
   std::snprintf(buf, sizeof(buf),
-                "| (real %s takes of the teaching contents) | %.1f%% (%d windows) | | |\n",
-                r.style.c_str(), 100 * r.teaching_style_share, r.teaching_style_windows);
+                "| (real %s takes of the teaching contents) | %.1f%% (%d windows) | %.3f | | |\n",
+                r.style.c_str(), 100 * r.teaching_style_share, r.teaching_style_windows,
+                r.teaching_style_probability);
   md << buf;
   std::snprintf(buf, sizeof(buf),
-                "| (real neutral takes of the teaching contents) | %.1f%% (%d windows) | | |\n\n",
-                100 * r.teaching_neutral_share, r.teaching_neutral_windows);
+                "| (real neutral takes of the teaching contents) | %.1f%% (%d windows) | %.3f | | "
+                "|\n\n",
+                100 * r.teaching_neutral_share, r.teaching_neutral_windows,
+                r.teaching_neutral_probability);
   md << buf;
+  if (!r.mixes.empty()) {
+    md << "Mixing " << r.style << " with built-in styles (alpha 1; the taught judge reads "
+       << r.style << ", the built-in motion judges read the other style):\n\n"
+       << "| mixed with | share of it | read as " << r.style << ": " << r.style
+       << " alone / mix / other alone | P(" << r.style
+       << ") of the mix | read as the other: " << r.style
+       << " alone / mix / other alone | content kept (mix) |\n|---|---:|---:|---:|---:|---:|\n";
+    for (const TaughtMix& m : r.mixes) {
+      std::snprintf(buf, sizeof(buf),
+                    "| %s | %.2g | %.1f%% / %.1f%% / %.1f%% | %.3f | %.1f%% / %.1f%% / %.1f%% | "
+                    "%.1f%% |\n",
+                    m.with.c_str(), m.mix, 100 * m.taught_share_pure_taught, 100 * m.taught_share,
+                    100 * m.taught_share_pure_b, m.taught_probability,
+                    100 * m.builtin_share_pure_taught, 100 * m.builtin_share,
+                    100 * m.builtin_share_pure_b, 100 * m.content_kept);
+      md << buf;
+    }
+    md << "\n";
+  }
   md << "| input content | inputs | untouched read as " << r.style << " | alpha "
      << (r.alphas.empty() ? 1.0f : r.alphas[0].alpha) << " read as " << r.style
      << " | content kept |\n|---|---:|---:|---:|---:|\n";

@@ -33,6 +33,11 @@
 
 namespace styleerd {
 
+// Runs the generator on one input mixing two styles at full intensity: weights
+// (1 - mix) e_A + mix e_B (the stylizer's StyleControl with alpha 1), on the model skeleton.
+using MixTransferFn = std::function<Result<Clip>(
+    const LabeledClip& input, const std::string& style_a, const std::string& style_b, float mix)>;
+
 struct TaughtEvalOptions {
   std::string style;  // the taught style
   std::string neutral_style = "normal";
@@ -42,16 +47,41 @@ struct TaughtEvalOptions {
   std::vector<std::string> input_contents = {"walk", "run"};
   std::vector<float> alphas = {1.0f, 0.5f};
   MotionJudgeOptions judge;
+  // Mixing the taught style with built-in ones (none: no mixing measured): each of mix_with
+  // mixed with share `mix`, by mix_transfer; the built-in styles read by builtin_judges (the
+  // motion judges of `styleerd eval`, which know the built-in styles and not the taught one).
+  std::vector<std::string> mix_with;
+  float mix = 0.5f;
+  MixTransferFn mix_transfer;
+  const MotionJudges* builtin_judges = nullptr;
   std::function<void(const std::string&)> log;  // may be empty
+};
+
+// The taught style mixed with built-in style `with` (share `mix` of `with`), beside both
+// styles alone: what the taught judge and the built-in judges read.
+struct TaughtMix {
+  std::string with;
+  float mix = 0.5f;
+  int windows = 0;                         // the taught judge's, per transfer
+  double taught_share_pure_taught = 0.0;   // transfers to the taught style alone, read as it
+  double taught_share_pure_b = 0.0;        // transfers to `with` alone read as the taught style
+  double taught_share = 0.0;               // the mixes read as the taught style
+  double taught_probability = 0.0;         // the taught judge's mean probability of it on the mixes
+  int builtin_windows = 0;                 // the built-in judges', per transfer
+  double builtin_share_pure_taught = 0.0;  // transfers to the taught style read as `with`
+  double builtin_share_pure_b = 0.0;       // transfers to `with` alone read as `with`
+  double builtin_share = 0.0;              // the mixes read as `with`
+  double content_kept = 0.0;               // the mixes, conv content judge
 };
 
 struct TaughtAlpha {
   float alpha = 1.0f;
-  int windows = 0;            // the style judge's
-  double style_share = 0.0;   // windows read as the style
-  int content_windows = 0;    // the conv content judge's
-  double content_kept = 0.0;  // windows read as the input's content
-  double fmd = 0.0;           // against the style's real takes
+  int windows = 0;                 // the style judge's
+  double style_share = 0.0;        // windows read as the style
+  double style_probability = 0.0;  // the judge's mean probability of the style
+  int content_windows = 0;         // the conv content judge's
+  double content_kept = 0.0;       // windows read as the input's content
+  double fmd = 0.0;                // against the style's real takes
 };
 
 struct TaughtContentRow {  // per input content, at the first alpha
@@ -73,13 +103,16 @@ struct TaughtEvalReport {
   // Real takes of the teaching contents (the clips and the same actors' neutral takes of those
   // contents), read by the judge: shares read as the style.
   double teaching_style_share = 0.0, teaching_neutral_share = 0.0;
+  double teaching_style_probability = 0.0, teaching_neutral_probability = 0.0;  // mean
   int teaching_style_windows = 0, teaching_neutral_windows = 0;
   int inputs = 0;
-  double input_style_share = 0.0;   // untouched inputs read as the style
+  double input_style_share = 0.0;  // untouched inputs read as the style
+  double input_style_probability = 0.0;
   double input_content_kept = 0.0;  // and as their own content
   double fmd_inputs = 0.0;          // untouched inputs vs the style's real takes
   double fmd_neutral = 0.0;         // the neutral judge takes vs the style's real takes
   std::vector<TaughtAlpha> alphas;
+  std::vector<TaughtMix> mixes;  // one per options.mix_with
   std::vector<TaughtContentRow> contents;
 };
 

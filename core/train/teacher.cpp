@@ -83,6 +83,22 @@ double stats_distance(const std::pair<torch::Tensor, torch::Tensor>& a,
   return ((a.first - b.first).pow(2) + (a.second - b.second).pow(2)).mean().item<double>();
 }
 
+// The same as a differentiable loss; the standard deviation kept off zero, where its
+// gradient is not finite.
+torch::Tensor stats_loss(const torch::Tensor& x, const std::pair<torch::Tensor, torch::Tensor>& b) {
+  const torch::Tensor flat = x.reshape({-1, x.size(-1)});
+  const torch::Tensor mean = flat.mean(0);
+  const torch::Tensor std = ((flat - mean).pow(2).mean(0) + 1e-8).sqrt();
+  return ((mean - b.first).pow(2) + (std - b.second).pow(2)).mean();
+}
+
+// One content of the statistics term: the neutral windows to draw from and the clips'
+// statistics to match.
+struct StatsGroup {
+  torch::Tensor neutral_windows;                   // [n] int64, indices into the neutral set
+  std::pair<torch::Tensor, torch::Tensor> target;  // per-feature mean, std of the clips'
+};
+
 // Windows of `frames` every `stride` frames plus one ending at the last frame.
 void add_windows(Dataset& data, int clip_index, int stride) {
   const DatasetClip& clip = data.clips[clip_index];
@@ -128,7 +144,8 @@ Status check_options(const TeachOptions& o) {
     return Error{"teach: eval_every must be at least 1 and eval_windows at least 2"};
   }
   if (o.clip_stride_frames < 1) return Error{"teach: the clip stride must be at least 1"};
-  for (double w : {o.w_rec, o.w_adv, o.w_per, o.w_content, o.w_gp, o.w_mismatch}) {
+  if (o.stats_batch < 2) return Error{"teach: the statistics batch must be at least 2"};
+  for (double w : {o.w_rec, o.w_adv, o.w_per, o.w_content, o.w_gp, o.w_mismatch, o.w_stats}) {
     if (!(w >= 0.0 && w <= kMaxTeachLossWeight)) {
       return Error{"teach: loss weights must be in [0, " +
                    std::to_string(static_cast<int>(kMaxTeachLossWeight)) + "]"};
@@ -626,6 +643,35 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
     }
     const torch::Tensor eval_z = z_all.index_select(0, eval_idx);
     const torch::Tensor eval_r0 = r0_all.index_select(0, eval_idx);
+
+    // ---- The statistics term's contents: each content of the clips that neutral windows
+    // have, then the rest of the clips pooled against every neutral window.
+    std::vector<StatsGroup> stats_groups;
+    if (o.w_stats > 0) {
+      auto clip_stats_of = [&](const torch::Tensor& windows) {
+        const Batch b = make_batch(tc, windows);
+        return feature_stats(
+            torch::cat({positions_part(tc, b.x_norm), velocities_part(tc, b.x_norm)}, -1));
+      };
+      std::vector<int64_t> pooled;
+      const torch::Tensor clip_contents = tc.window_content;
+      for (int c = 0; c < num_contents; ++c) {
+        const torch::Tensor mine = clip_contents.eq(c).nonzero().flatten();
+        if (mine.size(0) == 0) continue;
+        const torch::Tensor neutral_c = tn.window_content.eq(c).nonzero().flatten();
+        if (neutral_c.size(0) < 2) {
+          for (int64_t k = 0; k < mine.size(0); ++k) pooled.push_back(mine[k].item<int64_t>());
+          continue;
+        }
+        stats_groups.push_back({neutral_c, clip_stats_of(mine)});
+        summary.stats_contents.push_back(old_file.contents[c]);
+      }
+      if (!pooled.empty()) {
+        stats_groups.push_back({torch::arange(num_neutral, torch::kInt64),
+                                clip_stats_of(torch::tensor(pooled, torch::kInt64))});
+        summary.stats_contents.push_back("(pooled)");
+      }
+    }
     auto onehot_new = [&](int64_t n) {
       return torch::one_hot(torch::full({n}, inserted, torch::kInt64), old_styles + 1)
           .to(torch::kFloat32);
@@ -691,7 +737,7 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
     Clock::time_point last_checkpoint = Clock::now();
     const Clock::time_point loop_start = Clock::now();  // the ETA leaves the loading out
     double last_d = d0, last_acc = acc0;
-    double rec_mean = 0, adv_mean = 0, cri_mean = 0;
+    double rec_mean = 0, adv_mean = 0, cri_mean = 0, stats_mean = 0, stats_value = 0;
     int step = 0;
     while (step < o.steps) {
       if (o.cancel != nullptr && o.cancel->load()) {
@@ -733,8 +779,21 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
           r0c + branch(zc, branch->initial_state(torch::zeros({batch}, torch::kInt64))).output,
           target);
       const RecLoss rec = reconstruction_loss(tc, bc, rec_out, normalized_positions(tc, rec_out));
-      const torch::Tensor loss_g =
-          o.w_rec * rec.total + o.w_adv * adv + o.w_per * per + o.w_content * ce;
+      torch::Tensor loss_g = o.w_rec * rec.total + o.w_adv * adv + o.w_per * per + o.w_content * ce;
+      if (!stats_groups.empty()) {
+        torch::Tensor st = torch::zeros({}, torch::kFloat32);
+        for (const StatsGroup& g : stats_groups) {
+          const torch::Tensor pick = g.neutral_windows.index_select(
+              0, torch::randint(0, g.neutral_windows.size(0), {o.stats_batch}, torch::kInt64));
+          const GeneratorOutput so =
+              transfer(z_all.index_select(0, pick), r0_all.index_select(0, pick));
+          st = st + stats_loss(torch::cat({normalized_positions(tn, so), so.velocities_norm}, -1),
+                               g.target);
+        }
+        stats_value = st.item<double>() / static_cast<double>(stats_groups.size());
+        if (step == 0) summary.stats_first = stats_value;
+        loss_g = loss_g + (o.w_stats / static_cast<double>(stats_groups.size())) * st;
+      }
       opt_g->zero_grad();
       loss_g.backward();
       opt_g->step();
@@ -765,6 +824,8 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
       rec_mean += (rec.total.item<double>() - rec_mean) / n;
       adv_mean += (adv.item<double>() - adv_mean) / n;
       cri_mean += (cri.item<double>() - cri_mean) / n;
+      stats_mean += (stats_value - stats_mean) / n;
+      summary.stats_last = stats_mean;
       if (step % o.eval_every == 0 || step == o.steps) {
         std::tie(last_d, last_acc) = measure(step);
       }
@@ -774,10 +835,10 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
           std::min(seconds_since(loop_start) / step * (o.steps - step), limit_s - elapsed);
       char line[256];
       std::snprintf(line, sizeof(line),
-                    "teach %s: step %d/%d %3d%% ETA %s | rec %.4f adv %.3f cri %.3f | distance "
-                    "%.4f content %.1f%% | best at step %d: %.4f",
+                    "teach %s: step %d/%d %3d%% ETA %s | rec %.4f adv %.3f cri %.3f stats %.4f | "
+                    "distance %.4f content %.1f%% | best at step %d: %.4f",
                     o.name.c_str(), step, o.steps, 100 * step / o.steps,
-                    format_duration(eta).c_str(), rec_mean, adv_mean, cri_mean, last_d,
+                    format_duration(eta).c_str(), rec_mean, adv_mean, cri_mean, stats_mean, last_d,
                     100 * last_acc, summary.best_step, summary.best_distance);
       progress.update(line, step == o.steps);
       if (seconds_since(last_checkpoint) > o.checkpoint_minutes * 60.0) {

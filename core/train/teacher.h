@@ -20,6 +20,13 @@
 //     fake, and neutral windows under NAME are fakes too (the matching-aware pairs of
 //     TrainOptions::w_mismatch), so the transfer is pushed away from neutral towards the
 //     clips. Neutral windows come from a folder of neutral takes (bandai2 train/).
+//     With w_stats > 0 a statistics term is added, per content of the clips:
+//       w_stats * mean over contents c of |mean_T - mean_C|^2 + |std_T - std_C|^2
+//     (averaged over the features), where mean_C, std_C are the per-feature statistics
+//     (normalized positions and velocities) of the clips' windows of content c and mean_T,
+//     std_T those of the transfers of stats_batch neutral windows of content c drawn every
+//     step: a walk is pushed to walk as the clips walk. Contents of the clips that no neutral
+//     window has are pooled: the rest of the clips against neutral windows of any content.
 // The critic and the content classifier D_C come from the model's training checkpoint when
 // it has one (MODEL.ckpt/ or MODEL's name with .ckpt beside it, with the model's
 // vocabularies); otherwise D_C is trained on the neutral windows first and the critic starts
@@ -98,6 +105,10 @@ struct TeachOptions {
 
   double w_rec = 1.0, w_adv = 1.0, w_per = 1.0, w_content = 4.0;
   double w_gp = 128.0, w_mismatch = 4.0;
+  // The statistics term (see the header comment): weight, and neutral windows per content per
+  // step.
+  double w_stats = 0.0;
+  int stats_batch = 16;
   double lr_generator = 1e-3, lr_discriminator = 2e-4;
 
   bool progress = true;                       // progress line on stderr
@@ -123,7 +134,11 @@ struct TeachSummary {
   std::vector<TeachClip> clips;
   int neutral_takes = 0, neutral_windows = 0;
   bool from_checkpoint = false;  // critic and D_C from the model's checkpoint
-  int steps = 0;                 // trained
+  // The statistics term (w_stats > 0): its contents ("(pooled)" for the clips' contents no
+  // neutral window has), its value at the first step and its running mean at the last.
+  std::vector<std::string> stats_contents;
+  double stats_first = 0.0, stats_last = 0.0;
+  int steps = 0;  // trained
   int best_step = 0;
   double initial_distance = 0.0, best_distance = 0.0;
   double input_content_accuracy = 0.0, best_content_accuracy = 0.0;

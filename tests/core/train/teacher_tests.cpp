@@ -301,6 +301,68 @@ TEST_CASE("teach_style: trains only the new style and keeps every old one") {
   }
 }
 
+TEST_CASE("teach_style: the statistics term matches the clips per content and keeps old styles") {
+  const TinySetup setup = tiny_setup("teacher-stats");
+  const fs::path out = test::temp_dir("teacher-stats-out") / "taught.model";
+  TeachOptions o = tiny_options(setup, out);
+  o.steps = 30;
+  o.lr_generator = 1e-2;
+  o.w_rec = o.w_adv = o.w_per = o.w_content = 0.0;  // the statistics term alone
+  o.w_stats = 1.0;
+  o.stats_batch = 3;
+  Result<TeachSummary> summary = teach_style(o);
+  REQUIRE(summary.ok());
+  // Both clips' contents have neutral windows: one group each, none pooled.
+  std::vector<std::string> contents = summary->stats_contents;
+  std::sort(contents.begin(), contents.end());
+  REQUIRE_FALSE(contents.empty());
+  CHECK(std::find(contents.begin(), contents.end(), "walk") != contents.end());
+  CHECK(std::find(contents.begin(), contents.end(), "(pooled)") == contents.end());
+  CHECK(summary->stats_first > 0.0);
+  CHECK(summary->stats_last < summary->stats_first);  // it learns to match them
+  Result<ModelFile> original = read_model_file(setup.model.string());
+  Result<ModelFile> taught = read_model_file(out.string());
+  REQUIRE(original.ok());
+  REQUIRE(taught.ok());
+  check_old_styles_kept_torch(*original, *taught);
+
+  // Without the term nothing is matched.
+  TeachOptions off = tiny_options(setup, out);
+  Result<TeachSummary> plain = teach_style(off);
+  REQUIRE(plain.ok());
+  CHECK(plain->stats_contents.empty());
+  CHECK(plain->stats_first == 0.0);
+
+  // A clip of a content no neutral window has is pooled against every neutral window.
+  const fs::path walks_only = test::temp_dir("teacher-stats-walks");
+  for (const fs::directory_entry& e : fs::directory_iterator(setup.neutral_dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.find("_walk_normal_") != std::string::npos) fs::copy_file(e.path(), walks_only / name);
+  }
+  const std::string run_clip =
+      (test::temp_dir("teacher-stats-run") / "dataset-1_run_sneaky_001.bvh").string();
+  REQUIRE(write_motion(leaning_walk(40, 0.2f, 0.7f), run_clip).ok());
+  TeachOptions pooled = o;
+  pooled.steps = 2;
+  pooled.neutral_dir = walks_only.string();
+  pooled.clip_paths = {setup.clips[0], run_clip};
+  Result<TeachSummary> p = teach_style(pooled);
+  REQUIRE(p.ok());
+  CHECK(p->stats_contents == std::vector<std::string>{"walk", "(pooled)"});
+
+  // Bad settings are refused before any training.
+  TeachOptions small = o;
+  small.stats_batch = 1;
+  Result<TeachSummary> refused = teach_style(small);
+  REQUIRE_FALSE(refused.ok());
+  CHECK_THAT(refused.error(), Catch::Contains("statistics batch"));
+  TeachOptions negative = o;
+  negative.w_stats = -1.0;
+  Result<TeachSummary> refused_weight = teach_style(negative);
+  REQUIRE_FALSE(refused_weight.ok());
+  CHECK_THAT(refused_weight.error(), Catch::Contains("loss weights"));
+}
+
 TEST_CASE("teach_style: a cancel keeps the best so far") {
   const TinySetup setup = tiny_setup("teacher-cancel-setup");
   const fs::path out = test::temp_dir("teacher-cancel") / "taught.model";
