@@ -95,6 +95,9 @@ void declare_flags(CLI::App& app, TeachOptions& o) {
                     weight, "W");
   flags::add_whole_number(app, "--stats-batch", o.stats_batch,
                           "neutral windows per content per step for --w-stats", {2, 1e6});
+  app.add_flag("--stats-alphas", o.stats_alphas,
+               "with --w-stats, also match at a random intensity: alpha of the\n"
+               "way from the untouched transfer's statistics to the clips'");
   app.add_flag("--keep-last", o.keep_last, "write the last state, even one that loses the content");
   app.add_flag("--keep-closest", o.keep_lowest_distance,
                "write the state closest to the clips' statistics (among those\n"

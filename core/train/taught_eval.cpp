@@ -1,6 +1,7 @@
 #include "core/train/taught_eval.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -29,16 +30,32 @@ Windows windows_of(int num_frames, int length, int stride) {
 
 // How the style judge reads the windows of `features`: those read as class `target`, the
 // windows, and the sum of the judge's probabilities of `target`.
+// The log-odds sum is the judge's decision value, log P(target) - log P(any other class),
+// clamped to +-kMaxLogOdds where a probability is 0 or 1 in float.
+constexpr double kMaxLogOdds = 30.0;
+
 struct StyleHits {
   int hits = 0, windows = 0;
-  double probability = 0.0;
+  double probability = 0.0, log_odds = 0.0;
   StyleHits& operator+=(const StyleHits& o) {
     hits += o.hits;
     windows += o.windows;
     probability += o.probability;
+    log_odds += o.log_odds;
     return *this;
   }
 };
+
+double log_odds_of(const std::vector<float>& p, int target) {
+  double others = 0.0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    if (static_cast<int>(k) != target) others += p[k];
+  }
+  const double mine = p[static_cast<size_t>(target)];
+  if (mine <= 0.0) return -kMaxLogOdds;
+  if (others <= 0.0) return kMaxLogOdds;
+  return std::clamp(std::log(mine) - std::log(others), -kMaxLogOdds, kMaxLogOdds);
+}
 
 Result<StyleHits> style_hits(const MotionJudges& judge, const ClipFeatures& features, int target) {
   const Windows w = windows_of(features.num_frames, judge.window_frames(), judge.stride_frames());
@@ -51,6 +68,7 @@ Result<StyleHits> style_hits(const MotionJudges& judge, const ClipFeatures& feat
         static_cast<int>(std::max_element(r.style.begin(), r.style.end()) - r.style.begin());
     h.hits += cls == target ? 1 : 0;
     h.probability += r.style[static_cast<size_t>(target)];
+    h.log_odds += log_odds_of(r.style, target);
   }
   h.windows = static_cast<int>(read->size());
   return h;
@@ -175,9 +193,38 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
     report.teaching_style_windows = hits[0].windows;
     report.teaching_style_share = share(hits[0].hits, hits[0].windows);
     report.teaching_style_probability = mean_of(hits[0].probability, hits[0].windows);
+    report.teaching_style_log_odds = mean_of(hits[0].log_odds, hits[0].windows);
     report.teaching_neutral_windows = hits[1].windows;
     report.teaching_neutral_share = share(hits[1].hits, hits[1].windows);
     report.teaching_neutral_probability = mean_of(hits[1].probability, hits[1].windows);
+    report.teaching_neutral_log_odds = mean_of(hits[1].log_odds, hits[1].windows);
+  }
+
+  // The same real takes of the style passed through the model as neutral inputs: at alpha 0
+  // (the neutral branch alone, what the model makes of the clip before any style) and at
+  // alpha 1 (to the taught style). How far the model itself carries the style.
+  if (o.through_model) {
+    StyleHits at[2];
+    for (const LabeledClip* t : teaching_takes) {
+      if (t->style != o.style) continue;
+      LabeledClip as_neutral = *t;
+      as_neutral.style = o.neutral_style;
+      as_neutral.path = t->path + " (as a neutral input)";
+      for (int k = 0; k < 2; ++k) {
+        Result<Clip> out = transfer(as_neutral, o.style, k == 0 ? 0.0f : 1.0f);
+        if (!out) return Error{as_neutral.path + ": " + out.error()};
+        Result<ClipFeatures> f = extract_features(*out);
+        if (!f) return Error{as_neutral.path + ": " + f.error()};
+        Result<StyleHits> h = style_hits(*judge, *f, target);
+        if (!h) return Error{as_neutral.path + ": " + h.error()};
+        at[k] += *h;
+      }
+    }
+    report.through_model_windows = at[0].windows;
+    for (int k = 0; k < 2; ++k) {
+      report.through_model_share[k] = share(at[k].hits, at[k].windows);
+      report.through_model_log_odds[k] = mean_of(at[k].log_odds, at[k].windows);
+    }
   }
 
   FeatureRows real_rows, neutral_rows, input_rows;
@@ -313,6 +360,7 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
   if (report.inputs == 0) return Error{"taught eval: no neutral input of the chosen contents"};
   report.input_style_share = share(input_hits.hits, input_hits.windows);
   report.input_style_probability = mean_of(input_hits.probability, input_hits.windows);
+  report.input_style_log_odds = mean_of(input_hits.log_odds, input_hits.windows);
   report.input_content_kept = share(input_content_hits, input_content_windows);
   auto fmd = [&](const FeatureRows& a) -> double {
     Result<double> d = frechet_distance(a, real_rows);
@@ -326,6 +374,7 @@ Result<TaughtEvalReport> evaluate_taught_style(const std::vector<LabeledClip>& t
     r.windows = alpha_hits[a].windows;
     r.style_share = share(alpha_hits[a].hits, alpha_hits[a].windows);
     r.style_probability = mean_of(alpha_hits[a].probability, alpha_hits[a].windows);
+    r.style_log_odds = mean_of(alpha_hits[a].log_odds, alpha_hits[a].windows);
     r.content_windows = alpha_content_windows[a];
     r.content_kept = share(alpha_content_hits[a], alpha_content_windows[a]);
     r.fmd = fmd(alpha_rows[a]);
@@ -374,31 +423,45 @@ std::string format_taught_markdown(const TaughtEvalReport& r) {
                 contents.c_str(), 100 * r.judge_held_out_accuracy, r.judge_held_out_windows);
   md << buf;
   md << "| transfer of " << r.inputs << " neutral inputs | read as " << r.style
-     << " | judge's mean P(" << r.style << ") | content kept (conv judge) | FMD vs real " << r.style
+     << " | judge's mean P(" << r.style
+     << "), mean log-odds | content kept (conv judge) | FMD vs real " << r.style
      << " |\n|---|---:|---:|---:|---:|\n";
-  std::snprintf(buf, sizeof(buf), "| untouched inputs | %.1f%% | %.3f | %.1f%% | %.2f |\n",
-                100 * r.input_style_share, r.input_style_probability, 100 * r.input_content_kept,
-                r.fmd_inputs);
+  std::snprintf(buf, sizeof(buf), "| untouched inputs | %.1f%% | %.3f, %+.1f | %.1f%% | %.2f |\n",
+                100 * r.input_style_share, r.input_style_probability, r.input_style_log_odds,
+                100 * r.input_content_kept, r.fmd_inputs);
   md << buf;
   for (const TaughtAlpha& a : r.alphas) {
-    std::snprintf(buf, sizeof(buf), "| alpha %.2g | %.1f%% (%d windows) | %.3f | %.1f%% | %.2f |\n",
-                  a.alpha, 100 * a.style_share, a.windows, a.style_probability,
+    std::snprintf(buf, sizeof(buf),
+                  "| alpha %.2g | %.1f%% (%d windows) | %.3f, %+.1f | %.1f%% | %.2f |\n", a.alpha,
+                  100 * a.style_share, a.windows, a.style_probability, a.style_log_odds,
                   100 * a.content_kept, a.fmd);
     md << buf;
   }
   std::snprintf(buf, sizeof(buf), "| (real neutral takes) | | | | %.2f |\n", r.fmd_neutral);
   md << buf;
-  std::snprintf(buf, sizeof(buf),
-                "| (real %s takes of the teaching contents) | %.1f%% (%d windows) | %.3f | | |\n",
-                r.style.c_str(), 100 * r.teaching_style_share, r.teaching_style_windows,
-                r.teaching_style_probability);
+  std::snprintf(
+      buf, sizeof(buf),
+      "| (real %s takes of the teaching contents) | %.1f%% (%d windows) | %.3f, %+.1f | | "
+      "|\n",
+      r.style.c_str(), 100 * r.teaching_style_share, r.teaching_style_windows,
+      r.teaching_style_probability, r.teaching_style_log_odds);
   md << buf;
   std::snprintf(buf, sizeof(buf),
-                "| (real neutral takes of the teaching contents) | %.1f%% (%d windows) | %.3f | | "
-                "|\n\n",
+                "| (real neutral takes of the teaching contents) | %.1f%% (%d windows) | %.3f, "
+                "%+.1f | | |\n\n",
                 100 * r.teaching_neutral_share, r.teaching_neutral_windows,
-                r.teaching_neutral_probability);
+                r.teaching_neutral_probability, r.teaching_neutral_log_odds);
   md << buf;
+  if (r.through_model_windows > 0) {
+    std::snprintf(buf, sizeof(buf),
+                  "The real %s takes of the teaching contents passed through the model as neutral "
+                  "inputs are read as %s in %.1f%% of %d windows at alpha 0 (mean log-odds %+.1f) "
+                  "and %.1f%% at alpha 1 (%+.1f).\n\n",
+                  r.style.c_str(), r.style.c_str(), 100 * r.through_model_share[0],
+                  r.through_model_windows, r.through_model_log_odds[0],
+                  100 * r.through_model_share[1], r.through_model_log_odds[1]);
+    md << buf;
+  }
   if (!r.mixes.empty()) {
     md << "Mixing " << r.style << " with built-in styles (alpha 1; the taught judge reads "
        << r.style << ", the built-in motion judges read the other style):\n\n"

@@ -46,6 +46,9 @@ struct TaughtEvalOptions {
   // Neutral inputs of these contents are transferred (empty: every content).
   std::vector<std::string> input_contents = {"walk", "run"};
   std::vector<float> alphas = {1.0f, 0.5f};
+  // Also pass the real takes of the style of the teaching contents through the model as
+  // neutral inputs, at alpha 0 and 1 (TaughtEvalReport::through_model_*).
+  bool through_model = true;
   MotionJudgeOptions judge;
   // Mixing the taught style with built-in ones (none: no mixing measured): each of mix_with
   // mixed with share `mix`, by mix_transfer; the built-in styles read by builtin_judges (the
@@ -79,9 +82,13 @@ struct TaughtAlpha {
   int windows = 0;                 // the style judge's
   double style_share = 0.0;        // windows read as the style
   double style_probability = 0.0;  // the judge's mean probability of the style
-  int content_windows = 0;         // the conv content judge's
-  double content_kept = 0.0;       // windows read as the input's content
-  double fmd = 0.0;                // against the style's real takes
+  // Its mean log-odds, log P(style) - log P(neutral) per window, clamped to +-30: unlike the
+  // share and the probability it does not saturate, so it shows how far alpha moves a
+  // transfer along the judge's own direction.
+  double style_log_odds = 0.0;
+  int content_windows = 0;    // the conv content judge's
+  double content_kept = 0.0;  // windows read as the input's content
+  double fmd = 0.0;           // against the style's real takes
 };
 
 struct TaughtContentRow {  // per input content, at the first alpha
@@ -104,10 +111,15 @@ struct TaughtEvalReport {
   // contents), read by the judge: shares read as the style.
   double teaching_style_share = 0.0, teaching_neutral_share = 0.0;
   double teaching_style_probability = 0.0, teaching_neutral_probability = 0.0;  // mean
+  double teaching_style_log_odds = 0.0, teaching_neutral_log_odds = 0.0;
   int teaching_style_windows = 0, teaching_neutral_windows = 0;
+  // The real takes of the style of the teaching contents through the model as neutral inputs:
+  // [0] at alpha 0 (the neutral branch: the model's own pass), [1] at alpha 1.
+  int through_model_windows = 0;
+  double through_model_share[2] = {0.0, 0.0}, through_model_log_odds[2] = {0.0, 0.0};
   int inputs = 0;
   double input_style_share = 0.0;  // untouched inputs read as the style
-  double input_style_probability = 0.0;
+  double input_style_probability = 0.0, input_style_log_odds = 0.0;
   double input_content_kept = 0.0;  // and as their own content
   double fmd_inputs = 0.0;          // untouched inputs vs the style's real takes
   double fmd_neutral = 0.0;         // the neutral judge takes vs the style's real takes

@@ -145,6 +145,11 @@ Status check_options(const TeachOptions& o) {
   }
   if (o.clip_stride_frames < 1) return Error{"teach: the clip stride must be at least 1"};
   if (o.stats_batch < 2) return Error{"teach: the statistics batch must be at least 2"};
+  if (o.stats_alphas && !(o.w_stats > 0.0)) {
+    return Error{
+        "teach: matching the statistics at random intensities needs a statistics "
+        "term (w_stats > 0)"};
+  }
   for (double w : {o.w_rec, o.w_adv, o.w_per, o.w_content, o.w_gp, o.w_mismatch, o.w_stats}) {
     if (!(w >= 0.0 && w <= kMaxTeachLossWeight)) {
       return Error{"teach: loss weights must be in [0, " +
@@ -681,6 +686,15 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
       return generator->decode(r0 + branch(z, branch->initial_state(zeros)).output,
                                onehot_new(z.size(0)));
     };
+    // At intensity alpha, as the stylizer weighs it: alpha e_new + (1 - alpha) e_neutral.
+    auto transfer_at = [&](const torch::Tensor& z, const torch::Tensor& r0, double alpha) {
+      const torch::Tensor zeros = torch::zeros({z.size(0)}, torch::kInt64);
+      const torch::Tensor neutral_onehot =
+          torch::one_hot(torch::full({z.size(0)}, new_neutral, torch::kInt64), old_styles + 1)
+              .to(torch::kFloat32);
+      return generator->decode(r0 + alpha * branch(z, branch->initial_state(zeros)).output,
+                               alpha * onehot_new(z.size(0)) + (1.0 - alpha) * neutral_onehot);
+    };
 
     // ---- The best so far.
     double best_distance = 1e30, best_accuracy = -1.0;
@@ -782,13 +796,36 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
       torch::Tensor loss_g = o.w_rec * rec.total + o.w_adv * adv + o.w_per * per + o.w_content * ce;
       if (!stats_groups.empty()) {
         torch::Tensor st = torch::zeros({}, torch::kFloat32);
+        std::vector<torch::Tensor> picks;
         for (const StatsGroup& g : stats_groups) {
-          const torch::Tensor pick = g.neutral_windows.index_select(
-              0, torch::randint(0, g.neutral_windows.size(0), {o.stats_batch}, torch::kInt64));
-          const GeneratorOutput so =
-              transfer(z_all.index_select(0, pick), r0_all.index_select(0, pick));
+          picks.push_back(g.neutral_windows.index_select(
+              0, torch::randint(0, g.neutral_windows.size(0), {o.stats_batch}, torch::kInt64)));
+        }
+        const torch::Tensor alphas =
+            torch::rand({static_cast<int64_t>(stats_groups.size())}, torch::kFloat64);
+        for (size_t k = 0; k < stats_groups.size(); ++k) {
+          const StatsGroup& g = stats_groups[k];
+          const torch::Tensor z = z_all.index_select(0, picks[k]);
+          const torch::Tensor r0 = r0_all.index_select(0, picks[k]);
+          const GeneratorOutput so = transfer(z, r0);
           st = st + stats_loss(torch::cat({normalized_positions(tn, so), so.velocities_norm}, -1),
                                g.target);
+          if (o.stats_alphas) {
+            // At a random intensity the statistics go the same share of the way from the
+            // untouched transfer's (alpha 0) to the clips'.
+            const double a = alphas[static_cast<int64_t>(k)].item<double>();
+            std::pair<torch::Tensor, torch::Tensor> start;
+            {
+              torch::NoGradGuard no_grad;
+              const GeneratorOutput s0 = transfer_at(z, r0, 0.0);
+              start =
+                  feature_stats(torch::cat({normalized_positions(tn, s0), s0.velocities_norm}, -1));
+            }
+            const GeneratorOutput sa = transfer_at(z, r0, a);
+            st = st + stats_loss(torch::cat({normalized_positions(tn, sa), sa.velocities_norm}, -1),
+                                 {start.first + a * (g.target.first - start.first),
+                                  start.second + a * (g.target.second - start.second)});
+          }
         }
         stats_value = st.item<double>() / static_cast<double>(stats_groups.size());
         if (step == 0) summary.stats_first = stats_value;

@@ -109,6 +109,9 @@ struct TeachOptions {
   // step.
   double w_stats = 0.0;
   int stats_batch = 16;
+  // With the statistics term, also at a random intensity alpha each step: the transfer's
+  // statistics a share alpha of the way from the alpha-0 transfer's to the clips'.
+  bool stats_alphas = false;
   double lr_generator = 1e-3, lr_discriminator = 2e-4;
 
   bool progress = true;                       // progress line on stderr

@@ -48,7 +48,15 @@ TEST_CASE(
   CHECK(report->teaching_style_windows > 0);
   CHECK(report->teaching_neutral_windows > 0);
   CHECK(report->inputs == 2);  // one neutral walk and one neutral run
-  CHECK(calls == 2 * 2);       // two alphas
+  // Two alphas per input, and alpha 0 and 1 for each real proud walk and run (through the
+  // model: here the identity, so they read as the real takes do).
+  CHECK(report->through_model_windows == report->teaching_style_windows);
+  CHECK(calls == 2 * 2 + 2 * 3);
+  CHECK(report->through_model_share[0] == report->teaching_style_share);
+  CHECK(report->through_model_share[1] == report->teaching_style_share);
+  CHECK(report->through_model_log_odds[1] == Approx(report->teaching_style_log_odds));
+  CHECK(report->teaching_style_log_odds > 0.0);
+  CHECK(report->teaching_neutral_log_odds < 0.0);
   REQUIRE(report->alphas.size() == 2);
   for (const TaughtAlpha& a : report->alphas) {
     CHECK(a.style_share == report->input_style_share);
@@ -82,7 +90,17 @@ TEST_CASE(
   Result<TaughtEvalReport> failed =
       evaluate_taught_style(*takes, *inputs, *judges, failing, options);
   REQUIRE_FALSE(failed.ok());
-  CHECK_THAT(failed.error(), Catch::Contains("dataset-2_") && Catch::Contains("out of cheese"));
+  // The real takes go through the model first: the failure names the take.
+  CHECK_THAT(failed.error(), Catch::Contains("dataset-1_") &&
+                                 Catch::Contains("(as a neutral input)") &&
+                                 Catch::Contains("out of cheese"));
+  TaughtEvalOptions inputs_only = options;
+  inputs_only.through_model = false;
+  Result<TaughtEvalReport> failed_input =
+      evaluate_taught_style(*takes, *inputs, *judges, failing, inputs_only);
+  REQUIRE_FALSE(failed_input.ok());
+  CHECK_THAT(failed_input.error(),
+             Catch::Contains("dataset-2_") && Catch::Contains("out of cheese"));
   CHECK_FALSE(evaluate_taught_style(*takes, *inputs, *judges, {}, options).ok());
 }
 

@@ -326,6 +326,26 @@ TEST_CASE("teach_style: the statistics term matches the clips per content and ke
   REQUIRE(taught.ok());
   check_old_styles_kept_torch(*original, *taught);
 
+  // At random intensities too: the same first draws plus a second, non-negative term.
+  TeachOptions with_alphas = o;
+  with_alphas.steps = 2;
+  TeachOptions alpha_one = with_alphas;
+  with_alphas.stats_alphas = true;
+  Result<TeachSummary> at_one = teach_style(alpha_one);
+  Result<TeachSummary> at_alphas = teach_style(with_alphas);  // written last: read below
+  REQUIRE(at_alphas.ok());
+  REQUIRE(at_one.ok());
+  CHECK(at_alphas->stats_first > at_one->stats_first);
+  Result<ModelFile> taught_alphas = read_model_file(out.string());
+  REQUIRE(taught_alphas.ok());
+  check_old_styles_kept_torch(*original, *taught_alphas);
+  TeachOptions alphas_alone = o;
+  alphas_alone.w_stats = 0.0;
+  alphas_alone.stats_alphas = true;
+  Result<TeachSummary> refused_alphas = teach_style(alphas_alone);
+  REQUIRE_FALSE(refused_alphas.ok());
+  CHECK_THAT(refused_alphas.error(), Catch::Contains("statistics term"));
+
   // Without the term nothing is matched.
   TeachOptions off = tiny_options(setup, out);
   Result<TeachSummary> plain = teach_style(off);
