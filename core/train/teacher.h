@@ -20,7 +20,7 @@
 //     fake, and neutral windows under NAME are fakes too (the matching-aware pairs of
 //     TrainOptions::w_mismatch), so the transfer is pushed away from neutral towards the
 //     clips. Neutral windows come from a folder of neutral takes (bandai2 train/).
-//     With w_stats > 0 a statistics term is added, per content of the clips:
+//     With w_stats > 0 (the default, 4) a statistics term is added, per content of the clips:
 //       w_stats * mean over contents c of |mean_T - mean_C|^2 + |std_T - std_C|^2
 //     (averaged over the features), where mean_C, std_C are the per-feature statistics
 //     (normalized positions and velocities) of the clips' windows of content c and mean_T,
@@ -107,12 +107,12 @@ struct TeachOptions {
   double w_gp = 128.0, w_mismatch = 4.0;
   // The statistics term (see the header comment): weight, and neutral windows per content per
   // step.
-  double w_stats = 0.0;
+  double w_stats = 4.0;  // chosen on bandai2 val/ (docs/RESULTS.md, "Taught styles")
   int stats_batch = 16;
   // With the statistics term, also at a random intensity alpha each step: the transfer's
   // statistics a share alpha of the way from the alpha-0 transfer's to the clips'.
   bool stats_alphas = false;
-  double lr_generator = 1e-3, lr_discriminator = 2e-4;
+  double lr_generator = 3e-3, lr_discriminator = 2e-4;  // lr_generator: as w_stats
 
   bool progress = true;                       // progress line on stderr
   const std::atomic<bool>* cancel = nullptr;  // set (Ctrl+C, the editor): stop, keep the best

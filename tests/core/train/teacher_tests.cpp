@@ -348,6 +348,7 @@ TEST_CASE("teach_style: the statistics term matches the clips per content and ke
 
   // Without the term nothing is matched.
   TeachOptions off = tiny_options(setup, out);
+  off.w_stats = 0.0;
   Result<TeachSummary> plain = teach_style(off);
   REQUIRE(plain.ok());
   CHECK(plain->stats_contents.empty());
