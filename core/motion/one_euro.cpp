@@ -47,14 +47,4 @@ void RotationFilter::step(float* data, int count) {
   started_ = true;
 }
 
-void RotationFilter::step(std::span<glm::quat> rotations) {
-  const int n = std::min(static_cast<int>(rotations.size()), joints_);
-  for (int j = 0; j < n; ++j) {
-    float q[4] = {rotations[j].w, rotations[j].x, rotations[j].y, rotations[j].z};
-    step_one(j, q);
-    rotations[j] = glm::quat(q[0], q[1], q[2], q[3]);
-  }
-  started_ = true;
-}
-
 }  // namespace styleerd

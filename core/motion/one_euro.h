@@ -11,10 +11,9 @@
 // Allocates only at construction.
 #pragma once
 
-#include <span>
 #include <vector>
 
-#include <glm/gtc/quaternion.hpp>
+#include <glm/glm.hpp>
 
 namespace styleerd {
 
@@ -31,9 +30,8 @@ class RotationFilter {
  public:
   RotationFilter(int num_joints, double fps, OneEuroOptions options = {});
   void reset();
-  // Filters one frame's rotations in place (num_joints of them, in order after reset()).
-  void step(std::span<glm::quat> rotations);
-  // The same on `count` rotations stored as (w, x, y, z) floats every 4 from `data`.
+  // Filters one frame's rotations in place, in order after reset(): `count` of them (at most
+  // num_joints) stored as (w, x, y, z) floats every 4 from `data`, as in a frame vector.
   void step(float* data, int count);
 
  private:

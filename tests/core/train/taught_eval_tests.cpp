@@ -13,19 +13,37 @@ std::unique_ptr<Judges> committed_judges() {
   return std::move(judges).value();
 }
 
+// The bandai1 takes of the taught styles, one take of each style and content of bandai2 val/
+// (the inputs) and the committed judges.
+struct TaughtData {
+  std::vector<LabeledClip> takes, inputs;
+  std::unique_ptr<Judges> judges;
+};
+
+TaughtData taught_data() {
+  TaughtData d;
+  auto takes = load_labeled_clips((test::shared_data() / "bandai1/styles").string());
+  REQUIRE(takes.ok());
+  d.takes = std::move(takes).value();
+  LoadOptions one;
+  one.max_per_group = 1;
+  auto inputs = load_labeled_clips((test::shared_data() / "bandai2/val").string(), one);
+  REQUIRE(inputs.ok());
+  d.inputs = std::move(inputs).value();
+  d.judges = committed_judges();
+  return d;
+}
+
 TEST_CASE(
     "Taught eval: the style judge leaves the teaching contents out, an identity transfer "
     "scores as its inputs",
     "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai1/styles");
   SKIP_WITHOUT_SHARED_DATA("bandai2/val");
-  auto takes = load_labeled_clips((test::shared_data() / "bandai1/styles").string());
-  REQUIRE(takes.ok());
-  LoadOptions one;
-  one.max_per_group = 1;
-  auto inputs = load_labeled_clips((test::shared_data() / "bandai2/val").string(), one);
-  REQUIRE(inputs.ok());
-  const std::unique_ptr<Judges> judges = committed_judges();
+  const TaughtData data = taught_data();
+  const std::vector<LabeledClip>* takes = &data.takes;
+  const std::vector<LabeledClip>* inputs = &data.inputs;
+  const Judges* judges = data.judges.get();
   int calls = 0;
   TransferFn identity = [&](const LabeledClip& input, const std::string& style,
                             float) -> Result<Clip> {
@@ -107,13 +125,10 @@ TEST_CASE(
 TEST_CASE("Taught eval: mixing with a built-in style is judged by both judges", "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai1/styles");
   SKIP_WITHOUT_SHARED_DATA("bandai2/val");
-  auto takes = load_labeled_clips((test::shared_data() / "bandai1/styles").string());
-  REQUIRE(takes.ok());
-  LoadOptions one;
-  one.max_per_group = 1;
-  auto inputs = load_labeled_clips((test::shared_data() / "bandai2/val").string(), one);
-  REQUIRE(inputs.ok());
-  const std::unique_ptr<Judges> judges = committed_judges();
+  const TaughtData data = taught_data();
+  const std::vector<LabeledClip>* takes = &data.takes;
+  const std::vector<LabeledClip>* inputs = &data.inputs;
+  const Judges* judges = data.judges.get();
   auto motion =
       MotionJudges::load((test::source_dir() / "assets/models/motion_judges.txt").string());
   REQUIRE(motion.ok());
@@ -124,9 +139,7 @@ TEST_CASE("Taught eval: mixing with a built-in style is judged by both judges", 
     if (t.style == "proud" && t.content == "walk") proud_walk = &t;
   }
   const LabeledClip* elderly = nullptr;
-  auto all_val = load_labeled_clips((test::shared_data() / "bandai2/val").string(), one);
-  REQUIRE(all_val.ok());
-  for (const LabeledClip& t : *all_val) {
+  for (const LabeledClip& t : *inputs) {
     if (t.style == "elderly" && t.content == "walk") elderly = &t;
   }
   REQUIRE(proud_walk != nullptr);
