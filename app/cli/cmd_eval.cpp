@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "app/cli/commands.h"
+#include "app/cli/stylize_options.h"
 #include "app/flags/flags.h"
 #include "core/io/atomic_file.h"
 #include "core/judge/motion_judges.h"
@@ -35,6 +36,7 @@ struct EvalFlags {
   bool train_judges = false, train_motion = false, foot_lock = true, follow_stride = true,
        quiet = false;
   std::vector<float> smooth;  // empty: off; else min cutoff (Hz), beta
+  InputResidual input_residual = StylizeOptions{}.input_residual;
   MotionJudgeOptions motion_options;
   JudgeOptions judge_options;
   double judge_minutes = 5.0;
@@ -119,6 +121,11 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
   app.add_flag_callback(
       "--keep-pace", [&flags] { flags.follow_stride = false; },
       "evaluate the stylizer with the input's root speed (not its legs' pace)");
+  app.add_option("--residual", flags.input_residual,
+                 "the input's own detail in the output (full, fade, off: stylizer.h)")
+      ->type_name("full|fade|off")
+      ->transform(CLI::CheckedTransformer(residual_names(), CLI::ignore_case))
+      ->capture_default_str();
   app.add_option("--threads", flags.threads,
                  "LibTorch threads (the judges are small, and more threads only\n"
                  "wait on each other on a busy machine)")
@@ -407,6 +414,7 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
     StylizeOptions options = stylizer->options();
     options.foot_lock = flags.foot_lock;
     options.follow_stride = flags.follow_stride;
+    options.input_residual = flags.input_residual;
     if (!flags.smooth.empty()) {
       options.smooth_output = true;
       options.smoothing.min_cutoff_hz = flags.smooth[0];
@@ -488,7 +496,8 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
   md << "Produced by `" << command_line(argv) << "`";
   if (!flags.model_path.empty()) {
     md << " (model " << flags.model_path << ", foot lock " << (flags.foot_lock ? "on" : "off")
-       << ", pace " << (flags.follow_stride ? "from the stride" : "the input's") << ")";
+       << ", pace " << (flags.follow_stride ? "from the stride" : "the input's")
+       << ", input residual " << input_residual_name(flags.input_residual) << ")";
   } else {
     md << " (no model: judges and floors only)";
   }

@@ -39,6 +39,7 @@ Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& 
                                       .online = flags.online,
                                       .foot_lock = flags.foot_lock,
                                       .follow_stride = flags.follow_stride,
+                                      .input_residual = flags.input_residual,
                                       .smooth_output = flags.smooth_output});
   pipeline.release();
   *input = Clip{};

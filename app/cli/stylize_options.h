@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,7 @@ struct StylizeFlags {
   ReadOptions read_options;  // --animation, --unit (warnings: set per file)
   bool online = false, foot_lock = true, follow_stride = true, smooth_output = false,
        canonical_rest = false, torch = false;
+  InputResidual input_residual = StylizeOptions{}.input_residual;  // --residual
   // Batch form only.
   std::string ext;  // normalized by parse_motion_extension ("" when absent)
   int jobs = 0;     // 0: every hardware thread
@@ -42,6 +44,14 @@ struct StylizeFlags {
   LabelRequest labels;  // --input-style, --content (file_name: set per file)
   std::optional<JointMap> map;
 };
+
+// --residual's values (InputResidual), for CLI's CheckedTransformer.
+inline std::map<std::string, InputResidual> residual_names() {
+  std::map<std::string, InputResidual> names;
+  for (InputResidual r : {InputResidual::kFull, InputResidual::kFade, InputResidual::kOff})
+    names.emplace(input_residual_name(r), r);
+  return names;
+}
 
 // Declares every flag of `stylize` on `app`, bound to `flags`.
 void declare_stylize_flags(CLI::App& app, StylizeFlags& flags);

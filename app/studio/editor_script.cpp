@@ -170,6 +170,14 @@ void Editor::step_script() {
   } else if (c.verb == "smooth") {
     s.smooth_output = on;
     state_.requests.reprepare = true;
+  } else if (c.verb == "input-detail") {
+    const std::optional<InputResidual> residual = parse_input_residual(arg);
+    if (!residual) {
+      fail("unknown input detail '" + arg + "' (full, fade or off)");
+      return;
+    }
+    s.input_residual = *residual;
+    state_.requests.restylize = true;
   } else if (c.verb == "display") {
     if (arg == "mesh") {
       state_.body_display = BodyDisplay::kMesh;
@@ -323,6 +331,7 @@ void Editor::write_status_file() const {
   j["foot_lock"] = labels.foot_lock;
   j["pace_from_stride"] = labels.follow_stride;
   j["smooth"] = labels.smooth_output;
+  j["input_detail"] = input_residual_name(labels.input_residual);
   j["detected_style"] = labels.detected.style;
   j["detected_content"] = labels.detected.content;
   j["detected_style_uncertain"] = labels.detected.style_uncertain;

@@ -419,6 +419,10 @@ void Editor::run_online() {
   if (state_.online.empty() || !online_stream_) return;
   const int joints = model_skeleton_.num_joints();
   const StyleCurve curve = style_curve(state_.style);
+  // The input's detail as the Style panel has it now, as alpha and the styles are.
+  StylizeOptions options = online_stylizer_->options();
+  options.input_residual = state_.style.input_residual;
+  online_stylizer_->set_options(options);
   // Catch up at most a few frames per rendered frame so the UI stays responsive.
   int budget = 8;
   while (state_.online_frames_done <= target && state_.online_frames_done < n && budget-- > 0) {

@@ -20,6 +20,7 @@ PipelineSettings pipeline_settings(const StyleSettings& s) {
   settings.foot_lock = s.foot_lock;
   settings.follow_stride = s.follow_stride;
   settings.smooth_output = s.smooth_output;
+  settings.input_residual = s.input_residual;
   return settings;
 }
 

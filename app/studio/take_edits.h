@@ -15,7 +15,7 @@ namespace styleerd::studio {
 
 // The settings a user edits on a take, each change a step of undo (the joint map, held
 // differently by each, aside): the input's labels, the target styles, alpha or its curve, the
-// mix, foot lock, pace and smoothing.
+// mix, foot lock, pace, smoothing and the input's detail.
 struct TakeEdits {
   int input_style = -1;  // indices into the model's styles / contents
   int content = -1;
@@ -28,6 +28,8 @@ struct TakeEdits {
   bool foot_lock = true;
   bool follow_stride = true;   // the root at the stylized legs' pace (PipelineSettings)
   bool smooth_output = false;  // the 1-euro filter on the output's rotations
+  // What the output keeps of the input's own detail ("Input detail", stylizer.h).
+  InputResidual input_residual = StylizeOptions{}.input_residual;
 };
 
 // Where a take's input labels came from: its file name, or the label detector's reading

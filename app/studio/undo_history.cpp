@@ -49,7 +49,8 @@ bool EditSnapshot::operator==(const EditSnapshot& o) const {
          style_a == o.style_a && style_b == o.style_b && alpha == o.alpha && mix == o.mix &&
          use_curve == o.use_curve && same_keys(curve_keys, o.curve_keys) &&
          foot_lock == o.foot_lock && follow_stride == o.follow_stride &&
-         smooth_output == o.smooth_output && joint_map == o.joint_map;
+         smooth_output == o.smooth_output && input_residual == o.input_residual &&
+         joint_map == o.joint_map;
 }
 
 std::string describe_change(const EditSnapshot& before, const EditSnapshot& after,
@@ -82,6 +83,8 @@ std::string describe_change(const EditSnapshot& before, const EditSnapshot& afte
     changes.push_back(after.follow_stride ? "pace from the stride" : "input's pace");
   if (before.smooth_output != after.smooth_output)
     changes.push_back(after.smooth_output ? "smoothing on" : "smoothing off");
+  if (before.input_residual != after.input_residual)
+    changes.push_back(std::string("input detail ") + input_residual_name(after.input_residual));
   if (before.joint_map != after.joint_map) changes.push_back(describe_map_change(before, after));
   if (changes.empty()) return "edit";
   // Adding the first key also turns the curve on: one edit, named by the key.

@@ -91,6 +91,25 @@ Result<std::vector<AlphaKey>> StyleCurve::load_keys(const std::string& path) {
   return parse_keys(*bytes, path);
 }
 
+const char* input_residual_name(InputResidual residual) {
+  switch (residual) {
+    case InputResidual::kOff:
+      return "off";
+    case InputResidual::kFade:
+      return "fade";
+    case InputResidual::kFull:
+      return "full";
+  }
+  return "full";
+}
+
+std::optional<InputResidual> parse_input_residual(std::string_view name) {
+  for (InputResidual r : {InputResidual::kOff, InputResidual::kFade, InputResidual::kFull}) {
+    if (name == input_residual_name(r)) return r;
+  }
+  return std::nullopt;
+}
+
 // ---------------------------------------------------------------------------------- Impl
 
 struct Stylizer::Impl {
@@ -109,6 +128,8 @@ struct Stylizer::Impl {
   std::vector<BranchState> states;   // neutral first, then branches
   std::vector<char> branch_running;  // per branch: stepped on the previous frame
   std::vector<float> x_norm, z, z_prime, branch_out, weights, rotations, velocities;
+  // The reconstruction (the input's own style as the target), for the input residual.
+  std::vector<float> z_prime_rec, weights_rec, rotations_rec, velocities_rec;
 
   // Whole-clip state.
   bool prepared = false;
@@ -124,8 +145,10 @@ struct Stylizer::Impl {
   std::vector<float> neutral_out;              // T * latent
   std::vector<float> branches_out;             // branch * T * latent
   std::vector<float> frame_weights;            // T * num_styles, scratch
+  std::vector<float> residual_weights;         // T, scratch
   std::vector<float> stylized;                 // T * frame_dim, scratch
   std::vector<float> stylized_z_prime;         // T * latent, scratch
+  std::vector<float> stylized_z_prime_rec;     // T * latent, scratch: the reconstruction's
   // Without cached branches (StylizeOptions::cache_branches off): the branches' states after
   // frame uncached_next - 1 (neutral first), so that pieces in order continue them.
   bool branches_cached = true;
@@ -135,7 +158,9 @@ struct Stylizer::Impl {
   // Fills zp (count * latent) with z' = r_0(z)_t + sum_s w_s(t) r_s(z)_t for frames
   // [first, first + count) by running the encoder and the branches, as prepare() does for the
   // cache and in the same order of operations, so the floats are the cached path's.
-  void run_uncached_branches(int first, size_t count, std::vector<float>& zp);
+  // With `zp_rec`, the reconstruction's z' (weight 1 on input_style) into it as well.
+  void run_uncached_branches(int first, size_t count, std::vector<float>& zp,
+                             std::vector<float>* zp_rec);
 
   explicit Impl(std::shared_ptr<const StylizerModel> m)
       : model(std::move(m)), file(model->file()), fast(model->weights()), generator(&fast) {
@@ -151,7 +176,62 @@ struct Stylizer::Impl {
     weights.assign(file.styles.size(), 0.0f);
     rotations.assign(4 * file.layout.num_joints, 0.0f);
     velocities.assign(3 * file.layout.num_joints, 0.0f);
+    z_prime_rec.assign(latent, 0.0f);
+    weights_rec.assign(file.styles.size(), 0.0f);
+    rotations_rec.assign(4 * file.layout.num_joints, 0.0f);
+    velocities_rec.assign(3 * file.layout.num_joints, 0.0f);
     states.resize(1 + num_branches);
+  }
+
+  // The residual's weight at `alpha` (InputResidual).
+  float residual_weight(float alpha) const {
+    switch (options.input_residual) {
+      case InputResidual::kOff:
+        return 0.0f;
+      case InputResidual::kFade:
+        return std::clamp(1.0f - alpha, 0.0f, 1.0f);
+      case InputResidual::kFull:
+        return 1.0f;
+    }
+    return 0.0f;
+  }
+
+  // The reconstruction's style weights: all on the input's own style.
+  void fill_reconstruction_weights(int input) {
+    std::fill(weights_rec.begin(), weights_rec.end(), 0.0f);
+    weights_rec[input] = 1.0f;
+  }
+
+  // Composes the residual from the reconstruction (rec_rot, rec_vel: decoded, velocities
+  // normalized) to the input (a raw frame vector) onto the decoded rot and vel at weight w.
+  void apply_residual(const float* rec_rot, const float* rec_vel, const float* input_raw, float w,
+                      float* rot, float* vel) const {
+    if (w == 0.0f) return;
+    const int J = file.layout.num_joints;
+    const float* in_rot = input_raw + file.layout.rotation_offset();
+    for (int j = 0; j < J; ++j) {
+      const float* r = rec_rot + 4 * j;
+      const float* i = in_rot + 4 * j;
+      const glm::quat q_rec(r[0], r[1], r[2], r[3]);
+      const glm::quat q_in(i[0], i[1], i[2], i[3]);
+      glm::quat c = glm::conjugate(q_rec) * q_in;
+      if (c.w < 0.0f) c = -c;
+      if (w != 1.0f) c = glm::slerp(glm::quat(1.0f, 0.0f, 0.0f, 0.0f), c, w);
+      float* o = rot + 4 * j;
+      const glm::quat q_style(o[0], o[1], o[2], o[3]);
+      glm::quat q = glm::normalize(q_style * c);
+      // The stylized rotation's hemisphere, as the decoder gave it.
+      if (glm::dot(q, q_style) < 0.0f) q = -q;
+      o[0] = q.w;
+      o[1] = q.x;
+      o[2] = q.y;
+      o[3] = q.z;
+    }
+    for (int k = 0; k < 3 * J; ++k) {
+      const float in_norm = (input_raw[vel_offset + k] - file.normalizer.mean[vel_offset + k]) /
+                            file.normalizer.std[vel_offset + k];
+      vel[k] += w * (in_norm - rec_vel[k]);
+    }
   }
 
   Status check_control(const StyleControl& c) const {
@@ -280,14 +360,19 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
     m.x_norm[k] = (frame[k] - m.file.normalizer.mean[k]) / m.file.normalizer.std[k];
   }
   GeneratorBackend& g = *m.generator;
+  const float residual = m.residual_weight(control.alpha);
+  const int input_branch = m.model->branch_of_style(m.stream_style);
   g.encode(m.x_norm.data(), m.z.data());
   g.branch_step(-1, m.z.data(), m.states[0], m.z_prime.data());
+  if (residual != 0.0f) std::copy(m.z_prime.begin(), m.z_prime.end(), m.z_prime_rec.begin());
   // Every branch advances, so a style change later in the stream finds its state current
-  // (unless the options ask for active branches only).
+  // (unless the options ask for active branches only; the input's own style's branch is
+  // active while the residual needs it).
   for (int b = 0; b < m.num_branches; ++b) {
     const float w = m.weights[m.model->style_of_branch(b)];
+    const bool for_residual = residual != 0.0f && b == input_branch;
     if (m.options.online_active_branches_only) {
-      if (w == 0.0f) {
+      if (w == 0.0f && !for_residual) {
         if (m.branch_running[b]) g.init_state(b, 0, m.states[1 + b]);
         m.branch_running[b] = false;
         continue;
@@ -296,8 +381,18 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
     }
     g.branch_step(b, m.z.data(), m.states[1 + b], m.branch_out.data());
     for (int k = 0; k < m.latent; ++k) m.z_prime[k] += w * m.branch_out[k];
+    if (for_residual) {
+      for (int k = 0; k < m.latent; ++k) m.z_prime_rec[k] += m.branch_out[k];
+    }
   }
   g.decode(m.z_prime.data(), m.weights.data(), m.rotations.data(), m.velocities.data());
+  if (residual != 0.0f) {
+    m.fill_reconstruction_weights(m.stream_style);
+    g.decode(m.z_prime_rec.data(), m.weights_rec.data(), m.rotations_rec.data(),
+             m.velocities_rec.data());
+    m.apply_residual(m.rotations_rec.data(), m.velocities_rec.data(), frame.data(), residual,
+                     m.rotations.data(), m.velocities.data());
+  }
   m.assemble(m.rotations.data(), m.velocities.data(), frame.data(), out.data());
   return Status::Ok();
 }
@@ -398,7 +493,8 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   return Status::Ok();
 }
 
-void Stylizer::Impl::run_uncached_branches(int first, size_t count, std::vector<float>& zp) {
+void Stylizer::Impl::run_uncached_branches(int first, size_t count, std::vector<float>& zp,
+                                           std::vector<float>* zp_rec) {
   const int F = frame_dim, L = latent;
   const int S = static_cast<int>(file.styles.size());
   GeneratorBackend& g = *generator;
@@ -410,6 +506,8 @@ void Stylizer::Impl::run_uncached_branches(int first, size_t count, std::vector<
     uncached_next = 0;
   }
   zp.resize(count * L);
+  if (zp_rec) zp_rec->resize(count * L);
+  const int input_branch = model->branch_of_style(input_style);
   const int end = first + static_cast<int>(count);
   for (int f = uncached_next; f < end; ++f) {
     std::copy_n(&(*frames)[static_cast<size_t>(f) * F], F, x_norm.begin());
@@ -419,9 +517,14 @@ void Stylizer::Impl::run_uncached_branches(int first, size_t count, std::vector<
     const bool in_piece = f >= first;
     float* out = in_piece ? &zp[static_cast<size_t>(f - first) * L] : z_prime.data();
     g.branch_step(-1, z.data(), uncached_states[0], out);
+    float* rec = in_piece && zp_rec ? &(*zp_rec)[static_cast<size_t>(f - first) * L] : nullptr;
+    if (rec) std::copy_n(out, L, rec);
     for (int b = 0; b < num_branches; ++b) {
       g.branch_step(b, z.data(), uncached_states[1 + b], branch_out.data());
       if (!in_piece) continue;
+      if (rec && b == input_branch) {
+        for (int k = 0; k < L; ++k) rec[k] += branch_out[k];
+      }
       const float w = frame_weights[static_cast<size_t>(f - first) * S + model->style_of_branch(b)];
       if (w == 0.0f) continue;
       for (int k = 0; k < L; ++k) out[k] += w * branch_out[k];
@@ -467,7 +570,8 @@ void Stylizer::release_prepared_frames() {
   m.uncached_next = -1;
   std::vector<BranchState>().swap(m.uncached_states);
   for (std::vector<float>* v :
-       {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.stylized, &m.stylized_z_prime}) {
+       {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.residual_weights, &m.stylized,
+        &m.stylized_z_prime, &m.stylized_z_prime_rec}) {
     std::vector<float>().swap(*v);
   }
 }
@@ -486,15 +590,21 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
                  std::to_string(T) + " frames of " + std::to_string(F)};
   }
   frame_weights.resize(count * S);
+  residual_weights.resize(count);
+  bool any_residual = false;
   for (size_t i = 0; i < count; ++i) {
     const StyleControl c = curve.at((first + static_cast<double>(i)) / features.fps);
     if (!std::isfinite(c.alpha)) return Error{"stylizer: the alpha curve is not finite"};
     c.fill_weights(model->neutral_style(), std::span(frame_weights).subspan(i * S, S));
+    // The residual's weight; the reconstruction is decoded where it is not 0.
+    residual_weights[i] = residual_weight(c.alpha);
+    any_residual = any_residual || residual_weights[i] != 0.0f;
   }
   // z'_t = r_0(z)_t + sum_s w_s(t) r_s(z)_t over the cached branch outputs.
   std::vector<float>& zp = stylized_z_prime;
+  std::vector<float>& zp_rec = stylized_z_prime_rec;
   if (!branches_cached) {
-    run_uncached_branches(first, count, zp);
+    run_uncached_branches(first, count, zp, any_residual ? &zp_rec : nullptr);
   } else {
     const size_t at = static_cast<size_t>(first) * L;
     zp.assign(neutral_out.begin() + at, neutral_out.begin() + at + count * L);
@@ -507,10 +617,25 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
         for (int k = 0; k < L; ++k) zp[i * L + k] += w * o[i * L + k];
       }
     }
+    if (any_residual) {
+      zp_rec.assign(neutral_out.begin() + at, neutral_out.begin() + at + count * L);
+      if (const int b = model->branch_of_style(input_style); b >= 0) {
+        const float* o = &branches_out[static_cast<size_t>(b) * T * L + at];
+        for (size_t k = 0; k < count * L; ++k) zp_rec[k] += o[k];
+      }
+    }
   }
+  if (any_residual) fill_reconstruction_weights(input_style);
   for (size_t i = 0; i < count; ++i) {
+    const float* input_raw = &(*frames)[(first + i) * F];
     generator->decode(&zp[i * L], &frame_weights[i * S], rotations.data(), velocities.data());
-    assemble(rotations.data(), velocities.data(), &(*frames)[(first + i) * F], &out[i * F]);
+    if (residual_weights[i] != 0.0f) {
+      generator->decode(&zp_rec[i * L], weights_rec.data(), rotations_rec.data(),
+                        velocities_rec.data());
+      apply_residual(rotations_rec.data(), velocities_rec.data(), input_raw, residual_weights[i],
+                     rotations.data(), velocities.data());
+    }
+    assemble(rotations.data(), velocities.data(), input_raw, &out[i * F]);
   }
   return Status::Ok();
 }

@@ -11,7 +11,8 @@
 //   caches their outputs; stylize() then re-runs only the weighted sum of the branches and the
 //   decoder for a StyleControl or a StyleCurve, and returns the clip on the source skeleton
 //   (retargeted back, foot lock applied).
-// Both give the training graph's output (within 1e-5) for the same inputs.
+// Both give the training graph's output (within 1e-5) for the same inputs, the input residual
+// (InputResidual) off; with it, both compose the same residual onto that output.
 //
 // The networks run on a GeneratorBackend (generator_backend.h): the fast path (FastGenerator:
 // weights laid out once at load, plain loops, no allocation per frame) unless
@@ -31,6 +32,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -93,8 +95,28 @@ struct StyleCurve {
   static Result<std::vector<AlphaKey>> load_keys(const std::string& path);
 };
 
+// What the output keeps of the input's own detail. The decoder given the input's own style as
+// the target (the reconstruction) differs from the input by what the model does not reproduce:
+// about 2 cm on bandai2, whole steps on other tools' skeletons (docs/RESULTS.md). The residual
+// is that difference, per joint the rotation from the reconstruction to the input; it is
+// composed onto the stylized rotation, q = q_style * (conj(q_reconstruction) * q_input)^w, and
+// added to the decoded velocities, at a weight w of:
+enum class InputResidual {
+  kOff,   // 0: the network's output as it is
+  kFade,  // 1 - alpha, clamped to [0, 1]: alpha 0 is the input, alpha 1 the network's output
+  kFull,  // 1 at every alpha: the style's change applied to the input itself
+};
+
+// "off", "fade", "full" and back; parse gives nullopt for anything else.
+const char* input_residual_name(InputResidual residual);
+std::optional<InputResidual> parse_input_residual(std::string_view name);
+
 struct StylizeOptions {
   bool foot_lock = true;  // hold planted input feet in place in the output (foot_lock.h)
+  // The input's own detail kept in the output (InputResidual): by default alpha 0 is the input
+  // and alpha 1 the network's output. Costs a second decoder pass on each frame where its
+  // weight is not 0, online and in the whole clip.
+  InputResidual input_residual = InputResidual::kFade;
   // Move the output's root at the pace its legs imply instead of the input's (stride_speed.h):
   // a slower, shorter-stepping style walks slower. Off: the root follows the input's path.
   bool follow_stride = true;

@@ -436,6 +436,9 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
   model.fps = p.model_fps();
   model.resize(frames);
   ProgressSteps steps(progress, frames);
+  StylizeOptions options = stylizer_.options();
+  options.input_residual = settings.input_residual;
+  stylizer_.set_options(options);
   if (settings.online) {
     StylizeStream stream(stylizer_, prepared_, settings.follow_stride,
                          settings.smooth_output ? std::optional(settings.smoothing) : std::nullopt);

@@ -111,6 +111,9 @@ struct PipelineSettings {
   // foot lock then holds each planted foot where the output's body put it. Off: the input's
   // root path as it is.
   bool follow_stride = true;
+  // What the output keeps of the input's own detail (stylizer.h, InputResidual): run() sets it
+  // on the stylizer's options.
+  InputResidual input_residual = StylizeOptions{}.input_residual;
   // The output's rotations through the 1-euro filter (one_euro.h) before they are posed.
   bool smooth_output = false;
   OneEuroOptions smoothing{};

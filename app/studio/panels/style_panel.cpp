@@ -144,6 +144,21 @@ void draw_style_panel(EditorState& state) {
   tooltip(
       "Filter the stylized rotations (1-euro filter, no look-ahead): less jitter and fewer "
       "one-frame spikes, slightly softer fast motion.");
+  static const char* const kDetail[] = {"full", "fade", "off"};
+  static const InputResidual kDetailValue[] = {InputResidual::kFull, InputResidual::kFade,
+                                               InputResidual::kOff};
+  int detail = 0;
+  for (int i = 0; i < 3; ++i)
+    if (kDetailValue[i] == s.input_residual) detail = i;
+  if (ImGui::Combo("Input detail", &detail, kDetail, 3)) {
+    s.input_residual = kDetailValue[detail];
+    state.requests.restylize = true;
+  }
+  tooltip(
+      "What the result keeps of the input itself. full: the style's change applied to the "
+      "input, so its steps and the details the model does not reproduce stay (alpha 0 is the "
+      "input). fade: alpha 0 is the input, alpha 1 the network's own output. off: the "
+      "network's output at every alpha.");
   ImGui::PopItemWidth();
 
   ImGui::Separator();

@@ -42,6 +42,7 @@ curve-key 0 0.3
 curve-key 3 1
 pace off
 smooth on
+input-detail full
 online on
 play 25
 screenshot $work/studio.png
@@ -52,8 +53,9 @@ quit
 SCRIPT
   xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/main.script" \
     --status "$work/main.json"
-  grep -q '"pace_from_stride": false' "$work/main.json" && grep -q '"smooth": true' "$work/main.json" ||
-    { echo "main: the pace and smoothing settings did not take"; cat "$work/main.json"; exit 1; }
+  grep -q '"pace_from_stride": false' "$work/main.json" && grep -q '"smooth": true' "$work/main.json" &&
+    grep -q '"input_detail": "full"' "$work/main.json" ||
+    { echo "main: the pace, smoothing and input detail settings did not take"; cat "$work/main.json"; exit 1; }
   "$checker" --status "$work/main.json" --screenshot "$work/studio.png" \
     --motion "$work/demo_stylized.bvh" --motion "$work/stylized.glb" \
     --motion "$work/stylized.gltf" --frames "$work/exr" exr 8

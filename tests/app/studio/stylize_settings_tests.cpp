@@ -66,6 +66,7 @@ TEST_CASE("Editor stylize settings: the curve, the mode and the labels the user 
   CHECK(p.foot_lock);
   CHECK(p.follow_stride);
   CHECK_FALSE(p.smooth_output);
+  CHECK(p.input_residual == StylizeOptions{}.input_residual);
   // Curve keys only when the curve is on and has keys.
   s.curve_keys = {{0.0, 0.0f}, {2.0, 1.0f}};
   CHECK(pipeline_settings(s).curve.alpha_at(1.0) == 0.4f);
@@ -76,9 +77,11 @@ TEST_CASE("Editor stylize settings: the curve, the mode and the labels the user 
   s.foot_lock = false;
   s.follow_stride = false;
   s.smooth_output = true;
+  s.input_residual = InputResidual::kOff;
   p = pipeline_settings(s);
   CHECK_FALSE(p.follow_stride);
   CHECK(p.smooth_output);
+  CHECK(p.input_residual == InputResidual::kOff);
   CHECK(p.curve.target.style_b == 0);
   CHECK(p.curve.target.mix == 0.7f);
   CHECK(p.online);

@@ -95,6 +95,10 @@ TEST_CASE("UndoHistory drops the redo steps when a new edit is made", "[undo]") 
   d.smooth_output = true;
   REQUIRE(h.observe(d, false, kStyles, kContents));
   CHECK(h.undo_label() == "smoothing on");
+  EditSnapshot e = d;
+  e.input_residual = styleerd::InputResidual::kFull;
+  REQUIRE(h.observe(e, false, kStyles, kContents));
+  CHECK(h.undo_label() == "input detail full");
 }
 
 TEST_CASE("UndoHistory takes in the editor's own changes without a step", "[undo]") {

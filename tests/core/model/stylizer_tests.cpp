@@ -296,3 +296,148 @@ TEST_CASE("The model lookup: $STYLEERD_MODEL first, else the built-in default") 
     ::unsetenv("STYLEERD_MODEL");
   }
 }
+
+namespace {
+
+// The rotations of frame vectors `a` and `b`: the largest 1 - |dot| over frames and joints.
+float rotation_gap(std::span<const float> a, std::span<const float> b, const FeatureLayout& L) {
+  const int F = L.frame_dim(), J = L.num_joints;
+  float worst = 0.0f;
+  for (size_t f = 0; f < a.size() / F; ++f) {
+    for (int j = 0; j < J; ++j) {
+      const float* p = &a[f * F + L.rotation_offset() + 4 * j];
+      const float* q = &b[f * F + L.rotation_offset() + 4 * j];
+      const float dot = p[0] * q[0] + p[1] * q[1] + p[2] * q[2] + p[3] * q[3];
+      worst = std::max(worst, 1.0f - std::abs(dot));
+    }
+  }
+  return worst;
+}
+
+glm::quat rotation_of(std::span<const float> frames, const FeatureLayout& L, int f, int j) {
+  const float* p = &frames[static_cast<size_t>(f) * L.frame_dim() + L.rotation_offset() + 4 * j];
+  return {p[0], p[1], p[2], p[3]};
+}
+
+std::vector<float> stylized_with(Stylizer& s, InputResidual residual, const StyleCurve& curve) {
+  StylizeOptions options = s.options();
+  options.input_residual = residual;
+  s.set_options(options);
+  std::vector<float> out(s.prepared_features().size());
+  REQUIRE(s.stylize_features(curve, out).ok());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "The input residual: alpha 0 is the input, fade ends in the network's, full adds the "
+    "style's change to the input") {
+  std::unique_ptr<Stylizer> s = load_tiny();
+  const int neutral = s->neutral_style();
+  const int target = neutral == 0 ? 2 : 0;
+  REQUIRE(s->prepare(test::walking_fixture(40), neutral, 0).ok());
+  const FeatureLayout& L = s->layout();
+  const int T = s->prepared_num_frames(), J = L.num_joints;
+  const std::vector<float> raw(s->prepared_features().begin(), s->prepared_features().end());
+  auto at = [&](float alpha) { return StyleCurve::constant({target, alpha, -1, 0.0f}); };
+  const std::vector<float> off0 = stylized_with(*s, InputResidual::kOff, at(0.0f));
+  const std::vector<float> off1 = stylized_with(*s, InputResidual::kOff, at(1.0f));
+  const std::vector<float> full0 = stylized_with(*s, InputResidual::kFull, at(0.0f));
+  const std::vector<float> full1 = stylized_with(*s, InputResidual::kFull, at(1.0f));
+  const std::vector<float> fade0 = stylized_with(*s, InputResidual::kFade, at(0.0f));
+  const std::vector<float> fade1 = stylized_with(*s, InputResidual::kFade, at(1.0f));
+
+  // The random network does not reproduce its input; with the residual, alpha 0 does, joint
+  // rotations, the positions posed from them and the velocities.
+  CHECK(rotation_gap(off0, raw, L) > 1e-3f);
+  CHECK(rotation_gap(full0, raw, L) < 1e-6f);
+  CHECK(rotation_gap(fade0, raw, L) < 1e-6f);
+  auto group_gap = [&](const std::vector<float>& a, int offset, int size) {
+    float worst = 0.0f;
+    for (int f = 0; f < T; ++f) {
+      const size_t at_f = static_cast<size_t>(f) * L.frame_dim() + offset;
+      worst = std::max(worst, max_abs_diff(std::span(a).subspan(at_f, size),
+                                           std::span(raw).subspan(at_f, size)));
+    }
+    return worst;
+  };
+  CHECK(group_gap(off0, L.position_offset(), 3 * J) > 1e-3f);
+  CHECK(group_gap(full0, L.position_offset(), 3 * J) < 1e-4f);
+  CHECK(group_gap(full0, L.velocity_offset(), 3 * J) < 1e-3f);
+
+  // Fade at alpha 1 is the network's output to the bit.
+  CHECK(fade1 == off1);
+  // Full at alpha 1: the style's change (from the alpha-0 output, which for a neutral input is
+  // the reconstruction) composed onto the input, per joint.
+  float worst = 0.0f;
+  for (int f = 0; f < T; ++f) {
+    for (int j = 0; j < J; ++j) {
+      const glm::quat expected =
+          rotation_of(off1, L, f, j) *
+          (glm::conjugate(rotation_of(off0, L, f, j)) * rotation_of(raw, L, f, j));
+      const float dot = glm::dot(glm::normalize(expected), rotation_of(full1, L, f, j));
+      worst = std::max(worst, 1.0f - std::abs(dot));
+    }
+  }
+  CHECK(worst < 1e-5f);
+  CHECK(rotation_gap(full1, off1, L) > 1e-3f);  // not the network's output alone
+
+  // Fade at alpha 0.5 turns each joint half as far from the network's output as full does.
+  const std::vector<float> off_half = stylized_with(*s, InputResidual::kOff, at(0.5f));
+  const std::vector<float> full_half = stylized_with(*s, InputResidual::kFull, at(0.5f));
+  const std::vector<float> fade_half = stylized_with(*s, InputResidual::kFade, at(0.5f));
+  double fade_angle = 0.0, full_angle = 0.0;
+  for (int f = 0; f < T; ++f) {
+    for (int j = 0; j < J; ++j) {
+      const glm::quat o = rotation_of(off_half, L, f, j);
+      fade_angle += glm::angle(glm::conjugate(o) * rotation_of(fade_half, L, f, j));
+      full_angle += glm::angle(glm::conjugate(o) * rotation_of(full_half, L, f, j));
+    }
+  }
+  REQUIRE(full_angle > 0.0);
+  CHECK(fade_angle / full_angle == Approx(0.5).margin(0.05));
+}
+
+TEST_CASE(
+    "The input residual: online equals whole clip, with every branch or the active ones, "
+    "and a styled input is its own reconstruction") {
+  std::unique_ptr<Stylizer> s = load_tiny();
+  const int neutral = s->neutral_style();
+  const int styled = neutral == 0 ? 2 : 0;
+  const int target = neutral == 1 ? 2 : 1;
+  REQUIRE(s->prepare(test::walking_fixture(40), styled, 0).ok());
+  const FeatureLayout& L = s->layout();
+  const std::vector<float> raw(s->prepared_features().begin(), s->prepared_features().end());
+  StyleCurve ramp;
+  ramp.target = {target, -1, 0.0f};
+  ramp.keys = {{0.0, 0.0f}, {1.0, 1.0f}};
+  for (InputResidual r : {InputResidual::kFull, InputResidual::kFade}) {
+    const std::vector<float> whole = stylized_with(*s, r, ramp);
+    CHECK(max_abs_diff(run_online(*s, raw, styled, 0, ramp), whole) < 1e-5f);
+    StylizeOptions options = s->options();
+    options.online_active_branches_only = true;
+    s->set_options(options);
+    // At alpha 1 only the target's branch has weight; the input's own style's runs for the
+    // residual.
+    const StyleCurve one = StyleCurve::constant({target, 1.0f, -1, 0.0f});
+    const std::vector<float> all_one = stylized_with(*s, r, one);
+    CHECK(max_abs_diff(run_online(*s, raw, styled, 0, one), all_one) < 1e-5f);
+    options.online_active_branches_only = false;
+    s->set_options(options);
+  }
+  // The input's own style as the target at alpha 1: the reconstruction itself, so with the
+  // residual the output is the input; without it, it is not.
+  const StyleCurve own = StyleCurve::constant({styled, 1.0f, -1, 0.0f});
+  CHECK(rotation_gap(stylized_with(*s, InputResidual::kFull, own), raw, L) < 1e-6f);
+  CHECK(rotation_gap(stylized_with(*s, InputResidual::kOff, own), raw, L) > 1e-3f);
+}
+
+TEST_CASE("The input residual's names parse and print, and others are refused") {
+  for (InputResidual r : {InputResidual::kOff, InputResidual::kFade, InputResidual::kFull}) {
+    CHECK(parse_input_residual(input_residual_name(r)) == r);
+  }
+  CHECK_FALSE(parse_input_residual("none").has_value());
+  CHECK_FALSE(parse_input_residual("").has_value());
+  CHECK(StylizeOptions{}.input_residual == InputResidual::kFade);
+}

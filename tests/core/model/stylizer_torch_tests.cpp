@@ -128,6 +128,8 @@ TEST_CASE("Weights saved from torch load into torch and into the fast layout unc
 TEST_CASE("Online, whole-clip and the training graph agree (LibTorch within 1e-5)") {
   std::unique_ptr<Stylizer> s = load_tiny();
   use_torch(*s);
+  // The network's own output: the training graph has no input residual.
+  s->set_options({.input_residual = InputResidual::kOff});
   REQUIRE(s->prepare(test::walking_fixture(40), 1, 0).ok());
   const std::vector<float> raw(s->prepared_features().begin(), s->prepared_features().end());
   const StyleCurve curve = StyleCurve::constant({0, 0.7f, 2, 0.4f});

@@ -56,6 +56,14 @@ PipelineSettings settings_for(const Stylizer& s, const std::string& style, float
   return settings;
 }
 
+// The labels of a neutral walk.
+LabelRequest normal_walk(const Stylizer& s) {
+  LabelRequest labels;
+  labels.style = s.find_style("normal");
+  labels.content = s.find_content("walk");
+  return labels;
+}
+
 }  // namespace
 
 TEST_CASE("StylizePipeline: calls out of order, bad labels and unmappable skeletons fail") {
@@ -438,12 +446,8 @@ TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its ow
   for (const test::Convention& c : test::conventions()) {
     INFO(c.name);
     const test::Rig rig = test::build_rig(c.spec);
-    const Clip walk = test::walk_clip(rig, 45);
     StylizePipeline pipeline(*stylizer);
-    LabelRequest labels;
-    labels.style = stylizer->find_style("normal");
-    labels.content = stylizer->find_content("walk");
-    REQUIRE(pipeline.prepare(walk, labels).ok());
+    REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), normal_walk(*stylizer)).ok());
     // Segmented thighs (Rigify), no toes (cgspeed, Perception Neuron), Z up (Reallusion,
     // Unreal): the legs are found on the rig itself.
     REQUIRE(pipeline.source_left_leg().valid());
@@ -457,6 +461,38 @@ TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its ow
     CHECK(feet.slide_output_cm_s <= feet.slide_input_cm_s + 0.5f);
     CHECK(feet.lowest_heel_output_cm >= feet.floor_cm - 0.5f);
   }
+}
+
+TEST_CASE("StylizePipeline: at alpha 0 every rig convention's walk is its input (input residual)") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  PipelineSettings settings = settings_for(*stylizer, "elderly", 0.0f);
+  REQUIRE(settings.input_residual == InputResidual::kFade);
+  float off_distance = 0.0f, fade_distance = 0.0f;
+  for (const test::Convention& c : test::conventions()) {
+    INFO(c.name);
+    const test::Rig rig = test::build_rig(c.spec);
+    StylizePipeline pipeline(*stylizer);
+    REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), normal_walk(*stylizer)).ok());
+    settings.input_residual = InputResidual::kFade;
+    settings.online = false;
+    Result<Clip> whole = pipeline.run(settings);
+    REQUIRE(whole.ok());
+    const FeetReport fade = pipeline.feet_report();
+    CHECK(fade.mean_joint_distance_cm < 1.0f);
+    CHECK(fade.foot_height_correlation > 0.9f);
+    fade_distance += fade.mean_joint_distance_cm;
+    settings.online = true;
+    Result<Clip> online = pipeline.run(settings);
+    REQUIRE(online.ok());
+    CHECK(test::max_joint_distance_m(*whole, *online) < 1e-3f);
+    settings.online = false;
+    settings.input_residual = InputResidual::kOff;
+    REQUIRE(pipeline.run(settings).ok());
+    off_distance += pipeline.feet_report().mean_joint_distance_cm;
+  }
+  // Without the residual alpha 0 is the network's reconstruction, further from the input.
+  CHECK(off_distance > fade_distance + 1.0f);
 }
 
 TEST_CASE("StylizePipeline: the root walks at the stride's pace, the input's at alpha 0 or kept") {
