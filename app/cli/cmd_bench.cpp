@@ -32,7 +32,9 @@ struct BenchFlags {
 
 void declare_flags(CLI::App& app, BenchFlags& flags) {
   app.footer(
-      "Measures the stylizer on one thread: microseconds per frame online (the fast path, and\n"
+      "Measures the stylizer on one thread: microseconds per frame online (all branches, active\n"
+      "branches only, and all at alpha 0.5 where the input residual decodes twice; the fast path, "
+      "and\n"
       "LibTorch with --torch), whole-clip time for 60, 90, 120 and 300 frames (prepare =\n"
       "retarget, features, encoder and every branch; stylize = weighted sum, decoder, clip\n"
       "rebuild, foot lock, retarget back), the time to re-stylize a cached 300-frame clip after\n"
@@ -210,21 +212,26 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
   std::vector<float> online_out[2];
   std::printf("online, per frame (%d-frame stream):\n", T);
   std::vector<float> scratch(frames.size());
-  for (int config = 0; config < 2 * static_cast<int>(fast_flags.size()); ++config) {
-    // all branches advancing (exact style switching), then the active ones only
-    const bool fast = fast_flags[config % fast_flags.size()];
-    const bool active_only = config >= static_cast<int>(fast_flags.size());
+  // All branches advancing (exact style switching), the active ones only, then all at alpha
+  // 0.5, where the input residual (stylizer.h, fade by default) decodes the reconstruction too.
+  const int backends = static_cast<int>(fast_flags.size());
+  for (int config = 0; config < 3 * backends; ++config) {
+    const bool fast = fast_flags[config % backends];
+    const bool active_only = config / backends == 1;
+    const bool half = config / backends == 2;
     if (!use_backend(fast)) return 1;
     s.set_options({.foot_lock = true, .online_active_branches_only = active_only});
+    StyleControl at = control;
+    if (half) at.alpha = 0.5f;
     std::vector<double> per_frame_us, per_frame_cpu_us;
-    std::vector<float>& keep = active_only ? scratch : online_out[fast];
+    std::vector<float>& keep = config < backends ? online_out[fast] : scratch;
     keep.assign(frames.size(), 0.0f);
     for (int r = 0; r < repeats + 1; ++r) {
       if (Status st = s.reset(input_style, content); !st) return 1;
       const auto t0 = Clock::now();
       const double c0 = thread_cpu_seconds();
       for (int f = 0; f < T; ++f) {
-        Status st = s.step(std::span(frames).subspan(static_cast<size_t>(f) * F, F), control,
+        Status st = s.step(std::span(frames).subspan(static_cast<size_t>(f) * F, F), at,
                            std::span(keep).subspan(static_cast<size_t>(f) * F, F));
         if (!st) {
           std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
@@ -237,9 +244,11 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
       }
     }
     const Stat st = stat_of(per_frame_us), cpu = stat_of(per_frame_cpu_us);
+    const char* what = half          ? "all, alpha 0.5"
+                       : active_only ? "active branches only"
+                                     : "all branches";
     std::printf("  %-9s %-22s %9.1f us/frame [%.1f]   cpu %9.1f us/frame [%.1f]\n",
-                backend_name(fast), active_only ? "active branches only" : "all branches",
-                st.median, st.min, cpu.median, cpu.min);
+                backend_name(fast), what, st.median, st.min, cpu.median, cpu.min);
   }
   s.set_options({});
   if (fast_flags.size() == 2) {

@@ -149,6 +149,10 @@ struct Stylizer::Impl {
   std::vector<float> stylized;                 // T * frame_dim, scratch
   std::vector<float> stylized_z_prime;         // T * latent, scratch
   std::vector<float> stylized_z_prime_rec;     // T * latent, scratch: the reconstruction's
+  // With cached branches: every frame's reconstruction (rotations 4J, then normalized
+  // velocities 3J), decoded once by the first stylization that needs it; it depends on the
+  // prepared clip alone, so slider changes only compose it. Empty until then.
+  std::vector<float> reconstruction;
   // Without cached branches (StylizeOptions::cache_branches off): the branches' states after
   // frame uncached_next - 1 (neutral first), so that pieces in order continue them.
   bool branches_cached = true;
@@ -158,6 +162,8 @@ struct Stylizer::Impl {
   // Fills zp (count * latent) with z' = r_0(z)_t + sum_s w_s(t) r_s(z)_t for frames
   // [first, first + count) by running the encoder and the branches, as prepare() does for the
   // cache and in the same order of operations, so the floats are the cached path's.
+  // Fills `reconstruction` from the cached branches.
+  void decode_reconstruction();
   // With `zp_rec`, the reconstruction's z' (weight 1 on input_style) into it as well.
   void run_uncached_branches(int first, size_t count, std::vector<float>& zp,
                              std::vector<float>* zp_rec);
@@ -441,6 +447,7 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   m.input_style = input_style;
   m.content = content;
   m.stylized.clear();  // sized by stylize() and stylize_online(), which need it
+  m.reconstruction.clear();
   m.branches_cached = m.options.cache_branches;
   m.uncached_next = -1;
   if (!m.branches_cached) {
@@ -534,6 +541,23 @@ void Stylizer::Impl::run_uncached_branches(int first, size_t count, std::vector<
   if (stream_ready) g.set_labels(stream_style, stream_content);
 }
 
+void Stylizer::Impl::decode_reconstruction() {
+  const int T = features.num_frames, L = latent, J = file.layout.num_joints;
+  const int b = model->branch_of_style(input_style);
+  fill_reconstruction_weights(input_style);
+  reconstruction.resize(static_cast<size_t>(T) * 7 * J);
+  for (int f = 0; f < T; ++f) {
+    const size_t at = static_cast<size_t>(f) * L;
+    std::copy_n(&neutral_out[at], L, z_prime_rec.begin());
+    if (b >= 0) {
+      const float* o = &branches_out[static_cast<size_t>(b) * T * L + at];
+      for (int k = 0; k < L; ++k) z_prime_rec[k] += o[k];
+    }
+    float* rot = &reconstruction[static_cast<size_t>(f) * 7 * J];
+    generator->decode(z_prime_rec.data(), weights_rec.data(), rot, rot + 4 * J);
+  }
+}
+
 bool Stylizer::prepared() const { return impl_->prepared; }
 int Stylizer::prepared_num_frames() const {
   return impl_->prepared ? impl_->features.num_frames : 0;
@@ -571,7 +595,7 @@ void Stylizer::release_prepared_frames() {
   std::vector<BranchState>().swap(m.uncached_states);
   for (std::vector<float>* v :
        {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.residual_weights, &m.stylized,
-        &m.stylized_z_prime, &m.stylized_z_prime_rec}) {
+        &m.stylized_z_prime, &m.stylized_z_prime_rec, &m.reconstruction}) {
     std::vector<float>().swap(*v);
   }
 }
@@ -617,23 +641,25 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
         for (int k = 0; k < L; ++k) zp[i * L + k] += w * o[i * L + k];
       }
     }
-    if (any_residual) {
-      zp_rec.assign(neutral_out.begin() + at, neutral_out.begin() + at + count * L);
-      if (const int b = model->branch_of_style(input_style); b >= 0) {
-        const float* o = &branches_out[static_cast<size_t>(b) * T * L + at];
-        for (size_t k = 0; k < count * L; ++k) zp_rec[k] += o[k];
-      }
-    }
+    if (any_residual && reconstruction.empty()) decode_reconstruction();
   }
   if (any_residual) fill_reconstruction_weights(input_style);
+  const size_t R = 7 * static_cast<size_t>(file.layout.num_joints);
   for (size_t i = 0; i < count; ++i) {
     const float* input_raw = &(*frames)[(first + i) * F];
     generator->decode(&zp[i * L], &frame_weights[i * S], rotations.data(), velocities.data());
     if (residual_weights[i] != 0.0f) {
-      generator->decode(&zp_rec[i * L], weights_rec.data(), rotations_rec.data(),
-                        velocities_rec.data());
-      apply_residual(rotations_rec.data(), velocities_rec.data(), input_raw, residual_weights[i],
-                     rotations.data(), velocities.data());
+      const float* rec_rot = rotations_rec.data();
+      const float* rec_vel = velocities_rec.data();
+      if (branches_cached) {
+        rec_rot = &reconstruction[(first + i) * R];
+        rec_vel = rec_rot + 4 * file.layout.num_joints;
+      } else {
+        generator->decode(&zp_rec[i * L], weights_rec.data(), rotations_rec.data(),
+                          velocities_rec.data());
+      }
+      apply_residual(rec_rot, rec_vel, input_raw, residual_weights[i], rotations.data(),
+                     velocities.data());
     }
     assemble(rotations.data(), velocities.data(), input_raw, &out[i * F]);
   }

@@ -441,3 +441,21 @@ TEST_CASE("The input residual's names parse and print, and others are refused") 
   CHECK_FALSE(parse_input_residual("").has_value());
   CHECK(StylizeOptions{}.input_residual == InputResidual::kFade);
 }
+
+TEST_CASE("The input residual's cached reconstruction belongs to the clip prepared last") {
+  std::unique_ptr<Stylizer> reused = load_tiny();
+  std::unique_ptr<Stylizer> fresh = load_tiny();
+  const int neutral = reused->neutral_style();
+  const StyleCurve half = StyleCurve::constant({neutral == 0 ? 2 : 0, 0.5f, -1, 0.0f});
+  REQUIRE(reused->prepare(test::walking_fixture(40), neutral, 0).ok());
+  std::vector<float> first(reused->prepared_features().size());
+  REQUIRE(reused->stylize_features(half, first).ok());
+  const Clip other = test::walking_fixture(40, -0.8f);
+  REQUIRE(reused->prepare(other, neutral, 0).ok());
+  REQUIRE(fresh->prepare(other, neutral, 0).ok());
+  std::vector<float> a(reused->prepared_features().size()), b(a.size());
+  REQUIRE(reused->stylize_features(half, a).ok());
+  REQUIRE(fresh->stylize_features(half, b).ok());
+  CHECK(a == b);
+  CHECK(max_abs_diff(a, first) > 1e-3f);
+}
