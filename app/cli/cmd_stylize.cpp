@@ -74,7 +74,7 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
                  "target style (see the list the command prints on a bad name)")
       ->type_name("S")
       ->required();
-  app.add_option("--alpha", flags.alpha, "intensity, 0 = neutral .. 1 = full style")
+  app.add_option("--alpha", flags.alpha, "intensity, 0 = the input as it is .. 1 = full style")
       ->type_name("A")
       ->check(flags::number_in({0, 1}))
       ->capture_default_str();

@@ -9,6 +9,7 @@
 #include "core/io/atomic_file.h"
 #include "core/model/fast_generator.h"
 #include "core/motion/foot_lock.h"
+#include "core/motion/forward_kinematics.h"
 #include "core/motion/humanoid_match.h"
 #include "core/motion/resample.h"
 #include "core/motion/stride_speed.h"
@@ -17,16 +18,16 @@ namespace styleerd {
 
 // ------------------------------------------------------------------------- controls, curves
 
-std::vector<float> StyleControl::weights(int num_styles, int neutral_style) const {
+std::vector<float> StyleControl::weights(int num_styles, int input_style) const {
   std::vector<float> w(num_styles, 0.0f);
-  fill_weights(neutral_style, w);
+  fill_weights(input_style, w);
   return w;
 }
 
-void StyleControl::fill_weights(int neutral_style, std::span<float> w) const {
+void StyleControl::fill_weights(int input_style, std::span<float> w) const {
   std::fill(w.begin(), w.end(), 0.0f);
   const float b_share = style_b >= 0 ? mix : 0.0f;
-  w[neutral_style] += 1.0f - alpha;
+  w[input_style] += 1.0f - alpha;
   w[style_a] += alpha * (1.0f - b_share);
   if (style_b >= 0) w[style_b] += alpha * b_share;
 }
@@ -153,6 +154,7 @@ struct Stylizer::Impl {
   // velocities 3J), decoded once by the first stylization that needs it; it depends on the
   // prepared clip alone, so slider changes only compose it. Empty until then.
   std::vector<float> reconstruction;
+  std::vector<float> input_heading;  // per frame of the prepared input, from finish_clip on
   // Without cached branches (StylizeOptions::cache_branches off): the branches' states after
   // frame uncached_next - 1 (neutral first), so that pieces in order continue them.
   bool branches_cached = true;
@@ -361,7 +363,7 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
                  std::to_string(frame.size()) + " in and " + std::to_string(out.size()) + " out"};
   }
   if (Status s = m.check_control(control); !s) return s;
-  control.fill_weights(m.model->neutral_style(), m.weights);
+  control.fill_weights(m.stream_style, m.weights);
   for (int k = 0; k < m.frame_dim; ++k) {
     m.x_norm[k] = (frame[k] - m.file.normalizer.mean[k]) / m.file.normalizer.std[k];
   }
@@ -448,6 +450,7 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   m.content = content;
   m.stylized.clear();  // sized by stylize() and stylize_online(), which need it
   m.reconstruction.clear();
+  m.input_heading.clear();
   m.branches_cached = m.options.cache_branches;
   m.uncached_next = -1;
   if (!m.branches_cached) {
@@ -595,7 +598,7 @@ void Stylizer::release_prepared_frames() {
   std::vector<BranchState>().swap(m.uncached_states);
   for (std::vector<float>* v :
        {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.residual_weights, &m.stylized,
-        &m.stylized_z_prime, &m.stylized_z_prime_rec, &m.reconstruction}) {
+        &m.stylized_z_prime, &m.stylized_z_prime_rec, &m.reconstruction, &m.input_heading}) {
     std::vector<float>().swap(*v);
   }
 }
@@ -619,7 +622,7 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
   for (size_t i = 0; i < count; ++i) {
     const StyleControl c = curve.at((first + static_cast<double>(i)) / features.fps);
     if (!std::isfinite(c.alpha)) return Error{"stylizer: the alpha curve is not finite"};
-    c.fill_weights(model->neutral_style(), std::span(frame_weights).subspan(i * S, S));
+    c.fill_weights(input_style, std::span(frame_weights).subspan(i * S, S));
     // The residual's weight; the reconstruction is decoded where it is not 0.
     residual_weights[i] = residual_weight(c.alpha);
     any_residual = any_residual || residual_weights[i] != 0.0f;
@@ -720,6 +723,29 @@ Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
   Clip model_clip = features_to_clip(out, m.file.skeleton);
   model_clip.name = m.input->name;
   const int T = m.features.num_frames;
+  // The input's own path and heading, as the pipeline poses its frames (pose_frame): the
+  // trajectory features integrated again would drift from the input's root.
+  if (m.model_clip && m.model_clip->num_frames() == T) {
+    if (m.input_heading.empty()) {
+      m.input_heading.resize(static_cast<size_t>(T));
+      std::vector<glm::vec3> world(static_cast<size_t>(m.model_clip->num_joints()));
+      std::vector<glm::quat> world_rotations(world.size());
+      for (int f = 0; f < T; ++f) {
+        forward_kinematics(*m.model_clip, f, world, world_rotations);
+        m.input_heading[f] = heading_from_positions(m.model_clip->skeleton, world);
+      }
+    }
+    for (int f = 0; f < T; ++f) {
+      const float* q =
+          &m.stylized[static_cast<size_t>(f) * m.frame_dim + m.features.layout.rotation_offset()];
+      glm::quat r(q[0], q[1], q[2], q[3]);
+      const float len = glm::length(r);
+      r = len > 1e-8f ? r / len : glm::quat(1, 0, 0, 0);
+      model_clip.rotations(f)[0] =
+          glm::normalize(glm::angleAxis(m.input_heading[f], glm::vec3(0, 1, 0)) * r);
+      model_clip.root_translations[f] = m.model_clip->root_translations[f];
+    }
+  }
   std::vector<float> contacts(static_cast<size_t>(T) * FeatureLayout::kNumContacts);
   for (int f = 0; f < T; ++f) {
     std::copy_n(&(*m.frames)[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],

@@ -24,8 +24,10 @@
 // model once and runs any number of streams.
 //
 // Style weights are over the whole style vocabulary and sum to 1 (networks.h):
-//   w = alpha * ((1 - mix) e_A + mix e_B) + (1 - alpha) e_neutral
-// so alpha = 0 gives the neutral branch alone and alpha = 1, mix = 0 plain transfer to A.
+//   w = alpha * ((1 - mix) e_A + mix e_B) + (1 - alpha) e_input
+// where e_input is the input's own style, so alpha = 0 gives the input's style (the neutral
+// branch alone for a neutral input: the model's reconstruction of its input, which the input
+// residual brings back to the input itself) and alpha = 1, mix = 0 plain transfer to A.
 //
 // Threading: a Stylizer is not thread-safe; use one per thread, all on one StylizerModel. No
 // method throws; bad input gives an Error naming the problem.
@@ -53,15 +55,15 @@ namespace styleerd {
 // The target style of one frame.
 struct StyleControl {
   int style_a = 0;     // index into Stylizer::styles()
-  float alpha = 1.0f;  // intensity; 0 = neutral, 1 = full style (values outside extrapolate)
+  float alpha = 1.0f;  // intensity; 0 = the input's style, 1 = full style (outside: extrapolate)
   int style_b = -1;    // second style for mixing, -1 for none
   float mix = 0.0f;    // share of style_b in [0, 1]; ignored when style_b < 0
 
   // The weight vector over num_styles styles (see the header comment). Indices out of range
   // are the caller's mistake (Stylizer checks them and returns an Error).
-  std::vector<float> weights(int num_styles, int neutral_style) const;
+  std::vector<float> weights(int num_styles, int input_style) const;
   // The same into `out` (num_styles floats), allocating nothing: the one place the rule is.
-  void fill_weights(int neutral_style, std::span<float> out) const;
+  void fill_weights(int input_style, std::span<float> out) const;
 };
 
 // The target style without its intensity: what a StyleCurve holds beside its alpha keys.

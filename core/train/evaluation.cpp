@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/motion/forward_kinematics.h"
 #include "core/train/eval_metrics.h"
 
 namespace styleerd {
@@ -77,6 +78,7 @@ Result<Judged> judge_clip(const Judges& judges, const ClipFeatures& features, in
 // What the motion judges say about one clip's windows (their window length, `stride` apart).
 struct MotionJudged {
   std::vector<int> styles, contents;
+  std::vector<std::vector<float>> style_probabilities;  // per window, over the judges' styles
 };
 
 Result<MotionJudged> judge_motion(const MotionJudges* judges, const ClipFeatures& features,
@@ -86,13 +88,51 @@ Result<MotionJudged> judge_motion(const MotionJudges* judges, const ClipFeatures
   const int length = motion_window_length(features.num_frames, judges->window_frames());
   const std::vector<int> starts = motion_window_starts(features.num_frames, length, stride);
   if (starts.empty()) return out;
-  auto styles = judges->classify(MotionLabel::kStyle, features, starts, length);
-  if (!styles) return Error{styles.error()};
-  auto contents = judges->classify(MotionLabel::kContent, features, starts, length);
-  if (!contents) return Error{contents.error()};
-  out.styles = std::move(*styles);
-  out.contents = std::move(*contents);
+  // What classify() gives (the most probable class), with the probabilities kept.
+  Result<std::vector<WindowReading>> read = judges->read_windows(features, starts, length);
+  if (!read) return Error{read.error()};
+  auto most_probable = [](const std::vector<float>& p) {
+    return static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+  };
+  for (WindowReading& w : *read) {
+    out.styles.push_back(most_probable(w.style));
+    out.contents.push_back(most_probable(w.content));
+    out.style_probabilities.push_back(std::move(w.style));
+  }
   return out;
+}
+
+// The mean over windows of the probability of style `target` (0 without windows or target).
+double mean_probability(const MotionJudged& judged, int target) {
+  if (target < 0 || judged.style_probabilities.empty()) return 0.0;
+  double sum = 0.0;
+  for (const std::vector<float>& p : judged.style_probabilities) {
+    sum += p[static_cast<size_t>(target)];
+  }
+  return sum / static_cast<double>(judged.style_probabilities.size());
+}
+
+// Mean distance (m) between the world positions of the same joints in two clips on one
+// skeleton, over the frames both have, each clip standing on its own floor (its lowest joint
+// height over the clip at 0): the stylizer retargets its input onto the model's floor, which
+// moves a bandai2 clip by a few centimetres of height that the way back takes off again.
+double mean_joint_distance_m(const Clip& a, const Clip& b) {
+  const int frames = std::min(a.num_frames(), b.num_frames());
+  const int joints = a.num_joints();
+  if (frames <= 0 || joints <= 0 || b.num_joints() != joints) return 0.0;
+  const std::vector<glm::vec3> pa = world_positions_all_frames(a);
+  const std::vector<glm::vec3> pb = world_positions_all_frames(b);
+  auto floor_of = [](const std::vector<glm::vec3>& p) {
+    float lowest = p.front().y;
+    for (const glm::vec3& v : p) lowest = std::min(lowest, v.y);
+    return glm::vec3(0.0f, lowest, 0.0f);
+  };
+  const glm::vec3 floor_a = floor_of(pa), floor_b = floor_of(pb);
+  double sum = 0.0;
+  for (size_t k = 0; k < static_cast<size_t>(frames) * joints; ++k) {
+    sum += glm::length((pa[k] - floor_a) - (pb[k] - floor_b));
+  }
+  return sum / (static_cast<double>(frames) * joints);
 }
 
 // Windows judged something other than `expected`.
@@ -374,7 +414,18 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
     std::map<std::string, std::vector<int64_t>> content_judged;
     // Per target style, at the first alpha: windows judged each style.
     std::map<std::string, std::vector<int64_t>> style_judged;
+    // Intensity, per target: the motion judges' mean probability of the target per alpha
+    // (summed over inputs), inputs whose probability never falls as alpha rises, and the
+    // distance to the input at alpha 0.
+    std::map<std::string, std::vector<double>> probability_sum;
+    std::map<std::string, int> monotone, judged_inputs, alpha0_inputs;
+    std::map<std::string, double> alpha0_distance_sum;
+    std::vector<size_t> by_alpha(num_alphas);
+    for (size_t a = 0; a < num_alphas; ++a) by_alpha[a] = a;
+    std::sort(by_alpha.begin(), by_alpha.end(),
+              [&](size_t x, size_t y) { return options.alphas[x] < options.alphas[y]; });
     for (const std::string& s : styles) {
+      probability_sum[s].assign(num_alphas, 0.0);
       rows[s].resize(num_alphas);
       style_hits[s].resize(num_alphas);
       content_hits[s].resize(num_alphas);
@@ -389,6 +440,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         if (neutral_input ? target == options.neutral_style : target != options.neutral_style) {
           continue;
         }
+        std::vector<double> probability(num_alphas, 0.0);
         for (size_t a = 0; a < num_alphas; ++a) {
           auto out = transfer(input, target, options.alphas[a]);
           if (!out) return Error{input.path + " -> " + target + ": " + out.error()};
@@ -407,6 +459,11 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
           motion_style_hits[target][a].add(motion_judged->styles, motion_style(target));
           motion_content_hits[target][a].add(motion_judged->contents,
                                              motion_content(input.content));
+          probability[a] = mean_probability(*motion_judged, motion_style(target));
+          if (options.alphas[a] == 0.0f) {
+            alpha0_distance_sum[target] += mean_joint_distance_m(*out, input.model_clip);
+            ++alpha0_inputs[target];
+          }
           if (a == 0) {
             const auto cell = std::make_pair(target, input.content);
             cell_style[cell].add(judged->styles, judges.find_style(target));
@@ -463,6 +520,15 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
                                                  motion_content(input.content));
           }
         }
+        if (motion && num_alphas > 1) {
+          bool rising = true;
+          for (size_t k = 1; k < num_alphas; ++k) {
+            rising = rising && probability[by_alpha[k]] >= probability[by_alpha[k - 1]];
+          }
+          monotone[target] += rising ? 1 : 0;
+          ++judged_inputs[target];
+          for (size_t a = 0; a < num_alphas; ++a) probability_sum[target][a] += probability[a];
+        }
       }
       if (++done % 20 == 0)
         log("transferred " + std::to_string(done) + " of " + std::to_string(test.size()) +
@@ -481,7 +547,14 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         ar.motion_style_accuracy = motion_style_hits[r.style][a].share();
         ar.motion_content_accuracy = motion_content_hits[r.style][a].share();
         ar.motion_windows = static_cast<int>(motion_style_hits[r.style][a].total);
+        const int n = judged_inputs[r.style];
+        ar.motion_target_probability = n > 0 ? probability_sum[r.style][a] / n : 0.0;
         r.alphas.push_back(ar);
+      }
+      r.inputs_monotone = monotone[r.style];
+      r.inputs_judged_over_alphas = judged_inputs[r.style];
+      if (alpha0_inputs[r.style] > 0) {
+        r.alpha0_joint_distance_cm = 100.0 * alpha0_distance_sum[r.style] / alpha0_inputs[r.style];
       }
       r.response_accuracy = response[r.style].share();
       r.perturbed_style_accuracy = perturbed_style[r.style].share();
@@ -754,6 +827,29 @@ std::string format_markdown(const EvalReport& report) {
          << fixed(100.0 * r.spike_share_output, 3) << "% | " << r.outputs_above_real_peak << " of "
          << r.outputs_with_real_peak << " | " << fixed(r.median_peak_accel_output, 1) << " | "
          << fixed(r.real_peak_accel_max, 1) << " |\n";
+    }
+  }
+  if (report.has_transfer && !report.styles.empty() && report.has_motion &&
+      report.styles.front().alphas.size() > 1) {
+    const std::vector<AlphaResult>& alphas = report.styles.front().alphas;
+    md << "\n### Intensity: the target's probability over alpha\n\n"
+       << "The motion judges' probability of the target style (mean over windows, then over "
+          "inputs) at each alpha; monotone: inputs whose probability never falls as alpha rises "
+          "(goal: every input). At alpha 0: the mean joint distance of the transfers to their "
+          "inputs (world positions, model skeleton; goal for neutral inputs: at most 1 cm).\n\n"
+       << "| target |";
+    for (const AlphaResult& a : alphas) md << " P(target) a=" << fixed(a.alpha, 1) << " |";
+    md << " monotone | joint distance at alpha 0, cm |\n|---|";
+    for (size_t a = 0; a < alphas.size(); ++a) md << "---:|";
+    md << "---:|---:|\n";
+    for (const StyleResult& r : report.styles) {
+      md << "| " << r.style << " |";
+      for (const AlphaResult& a : r.alphas)
+        md << " " << fixed(a.motion_target_probability, 3) << " |";
+      md << " " << r.inputs_monotone << " of " << r.inputs_judged_over_alphas << " | "
+         << (r.alpha0_joint_distance_cm < 0.0 ? std::string("-")
+                                              : fixed(r.alpha0_joint_distance_cm, 2))
+         << " |\n";
     }
   }
   if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {

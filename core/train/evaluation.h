@@ -29,7 +29,7 @@ using TransferFn = std::function<Result<Clip>(const LabeledClip& input,
 
 struct EvalOptions {
   std::string neutral_style = "normal";
-  std::vector<float> alphas = {1.0f, 0.5f};
+  std::vector<float> alphas = {1.0f, 0.5f, 0.0f};  // the first is the headline's
   int stride_frames = 12;    // between judged windows (window length: the judges')
   int response_frames = 10;  // responsiveness: the first frames only
   float contact_height_m = 0.025f;
@@ -57,6 +57,9 @@ struct AlphaResult {
   int windows = 0;
   double motion_style_accuracy = 0.0, motion_content_accuracy = 0.0;  // the motion judges
   int motion_windows = 0;
+  // The motion judges' probability of the target, mean over windows, then over inputs (0
+  // without motion judges or with one alpha).
+  double motion_target_probability = 0.0;
   // The lower of the two families (the conv judges' alone without motion judges).
   double headline_style_accuracy() const;
   double headline_content_accuracy() const;
@@ -89,6 +92,12 @@ struct StyleResult {
   int outputs_above_real_peak = 0, outputs_with_real_peak = 0;
   double median_peak_accel_output = 0.0;  // m/s^2
   double real_peak_accel_max = 0.0;       // the largest over the real clips of the style
+  // Intensity (issue 14 item 3), with motion judges and more than one alpha: the inputs whose
+  // target probability (the motion judges', mean over windows) never falls as alpha rises,
+  // of those judged. With alpha 0 among the alphas: the mean joint distance of the transfers
+  // at alpha 0 to their inputs, world positions on the model skeleton (-1 without).
+  int inputs_monotone = 0, inputs_judged_over_alphas = 0;
+  double alpha0_joint_distance_cm = -1.0;
 };
 
 // Content kept, per input content: how the content judge reads real clips of it and the

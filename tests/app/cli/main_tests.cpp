@@ -126,8 +126,9 @@ TEST_CASE("styleerd: a command's help is generated from its flags' declarations"
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.output, Catch::StartsWith("usage: styleerd stylize [options] IN...\n"));
   // Each flag with its value's name, help, range and default, from the one declaration.
-  CHECK_THAT(run.output, Catch::Matches(R"([\s\S]*\n  --alpha A +intensity, 0 = neutral \.\. 1 = )"
-                                        R"(full style \(in \[0, 1\]; default 1\)\n[\s\S]*)"));
+  CHECK_THAT(run.output,
+             Catch::Matches(R"([\s\S]*\n  --alpha A +intensity, 0 = the input as it is \.\. 1 = )"
+                            R"(full style \(in \[0, 1\]; default 1\)\n[\s\S]*)"));
   CHECK_THAT(run.output, Catch::Contains("  -o,--output OUT"));
   CHECK_THAT(run.output, Catch::Contains("  --mix S2:W "));
   CHECK_THAT(run.output, Catch::Contains("batch form only:\n"));

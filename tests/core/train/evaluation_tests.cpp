@@ -1,6 +1,7 @@
 #include "core/train/evaluation.h"
 
 #include <algorithm>
+#include <map>
 
 #include <catch2/catch.hpp>
 
@@ -65,12 +66,15 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
   int neutral = 0;
   for (const LabeledClip& c : *test_clips) neutral += c.style == "normal" ? 1 : 0;
   const int styled = static_cast<int>(test_clips->size()) - neutral;
-  CHECK(calls == 2 * (6 * neutral + styled));  // two alphas
+  CHECK(calls == 3 * (6 * neutral + styled));  // three alphas: 1, 0.5, 0
   for (const StyleResult& r : report->styles) {
     INFO(r.style);
-    REQUIRE(r.alphas.size() == 2);
+    REQUIRE(r.alphas.size() == 3);
     CHECK(r.alphas[0].fmd == Approx(r.fmd_identity).margin(1e-6));
     CHECK(r.alphas[1].fmd == Approx(r.fmd_identity).margin(1e-6));
+    // The identity at alpha 0 is its input; without motion judges no intensity is judged.
+    CHECK(r.alpha0_joint_distance_cm == Approx(0.0).margin(1e-9));
+    CHECK(r.inputs_judged_over_alphas == 0);
     CHECK(r.foot_slide_output_cm_s == Approx(r.foot_slide_input_cm_s).margin(1e-9));
     // Smoothness: the identity's spikes are the inputs'. Every (style, content) has a real
     // clip here, so every output is compared with a real peak.
@@ -205,4 +209,54 @@ TEST_CASE("Evaluation reports both judge families, the cells and the label detec
                      Catch::Contains("### Target style x input content (alpha 1.0)") &&
                      Catch::Contains("| elderly | wave-left-hand |") &&
                      Catch::Contains("### The motion judges as the label detector"));
+}
+
+TEST_CASE("Evaluation's intensity: the target's probability over alpha, monotone or not",
+          "[evaluation]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/val");
+  auto judges = Judges::load((test::source_dir() / "assets/models/judges.model").string());
+  REQUIRE(judges);
+  auto motion =
+      MotionJudges::load((test::source_dir() / "assets/models/motion_judges.txt").string());
+  REQUIRE(motion);
+  LoadOptions load;
+  load.max_per_group = 1;
+  auto clips = load_labeled_clips((test::shared_data() / "bandai2/val").string(), load);
+  REQUIRE(clips);
+  // A real clip of each style stands in for a full transfer to it.
+  std::map<std::string, Clip> real;
+  for (const LabeledClip& c : *clips) real.emplace(c.style, c.model_clip);
+  EvalOptions options;
+  options.alphas = {1.0f, 0.5f, 0.0f};
+  options.motion_judges = &*motion;
+  // Rising: the input up to alpha 0.5, the target's real clip at 1. Falling: the target's
+  // real clip at 0.5 only, the input at 0 and 1.
+  for (const bool rising : {true, false}) {
+    INFO((rising ? "rising" : "falling"));
+    TransferFn transfer = [&](const LabeledClip& input, const std::string& target,
+                              float alpha) -> Result<Clip> {
+      const bool styled = rising ? alpha == 1.0f : alpha == 0.5f;
+      return styled ? real.at(target) : input.model_clip;
+    };
+    auto report = evaluate(**judges, *clips, transfer, options);
+    REQUIRE(report);
+    for (const StyleResult& r : report->styles) {
+      if (r.style == "normal") continue;  // its inputs are styled clips read as their own
+      INFO(r.style);
+      REQUIRE(r.alphas.size() == 3);
+      CHECK(r.inputs_judged_over_alphas == r.inputs);
+      CHECK(r.alpha0_joint_distance_cm == Approx(0.0).margin(1e-9));
+      const double p_high = r.alphas[rising ? 0 : 1].motion_target_probability;
+      CHECK(p_high > 0.5);
+      CHECK(r.alphas[2].motion_target_probability < 0.2);
+      if (rising) {
+        CHECK(r.inputs_monotone == r.inputs);
+      } else {
+        CHECK(r.inputs_monotone < r.inputs / 4);
+      }
+    }
+    const std::string md = format_markdown(*report);
+    CHECK_THAT(md, Catch::Contains("### Intensity: the target's probability over alpha") &&
+                       Catch::Contains("| P(target) a=0.5 |"));
+  }
 }
