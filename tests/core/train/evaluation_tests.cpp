@@ -9,6 +9,30 @@
 
 using namespace styleerd;
 
+namespace {
+
+// The committed judges of both families and one bandai2 val/ clip per (style, content).
+struct CommittedJudges {
+  std::unique_ptr<Judges> judges;
+  MotionJudges motion;
+  std::vector<LabeledClip> clips;
+};
+
+CommittedJudges load_committed_judges() {
+  auto judges = Judges::load((test::source_dir() / "assets/models/judges.model").string());
+  REQUIRE(judges);
+  auto motion =
+      MotionJudges::load((test::source_dir() / "assets/models/motion_judges.txt").string());
+  REQUIRE(motion);
+  LoadOptions load;
+  load.max_per_group = 1;
+  auto clips = load_labeled_clips((test::shared_data() / "bandai2/val").string(), load);
+  REQUIRE(clips);
+  return {std::move(*judges), std::move(*motion), std::move(*clips)};
+}
+
+}  // namespace
+
 TEST_CASE("Content families group a hand's raise and wave, and walks with turns", "[evaluation]") {
   CHECK(content_family("raise-up-left-hand") == "left-hand");
   CHECK(content_family("wave-left-hand") == "left-hand");
@@ -147,22 +171,17 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
 TEST_CASE("Evaluation reports both judge families, the cells and the label detector",
           "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai2/val");
-  auto judges = Judges::load((test::source_dir() / "assets/models/judges.model").string());
-  REQUIRE(judges);
-  auto motion =
-      MotionJudges::load((test::source_dir() / "assets/models/motion_judges.txt").string());
-  REQUIRE(motion);
-  LoadOptions load;
-  load.max_per_group = 1;
-  auto clips = load_labeled_clips((test::shared_data() / "bandai2/val").string(), load);
-  REQUIRE(clips);
+  const CommittedJudges committed = load_committed_judges();
+  const Judges& judges = *committed.judges;
+  const MotionJudges* motion = &committed.motion;
+  const std::vector<LabeledClip>* clips = &committed.clips;
   TransferFn identity = [](const LabeledClip& input, const std::string&, float) -> Result<Clip> {
     return input.model_clip;
   };
   EvalOptions options;
   options.alphas = {1.0f};
-  options.motion_judges = &*motion;
-  auto report = evaluate(**judges, *clips, identity, options);
+  options.motion_judges = motion;
+  auto report = evaluate(judges, *clips, identity, options);
   REQUIRE(report);
   CHECK(report->has_motion);
   REQUIRE(report->judges.size() == 6);
@@ -214,21 +233,16 @@ TEST_CASE("Evaluation reports both judge families, the cells and the label detec
 TEST_CASE("Evaluation's intensity: the target's probability over alpha, monotone or not",
           "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai2/val");
-  auto judges = Judges::load((test::source_dir() / "assets/models/judges.model").string());
-  REQUIRE(judges);
-  auto motion =
-      MotionJudges::load((test::source_dir() / "assets/models/motion_judges.txt").string());
-  REQUIRE(motion);
-  LoadOptions load;
-  load.max_per_group = 1;
-  auto clips = load_labeled_clips((test::shared_data() / "bandai2/val").string(), load);
-  REQUIRE(clips);
+  const CommittedJudges committed = load_committed_judges();
+  const Judges& judges = *committed.judges;
+  const MotionJudges* motion = &committed.motion;
+  const std::vector<LabeledClip>* clips = &committed.clips;
   // A real clip of each style stands in for a full transfer to it.
   std::map<std::string, Clip> real;
   for (const LabeledClip& c : *clips) real.emplace(c.style, c.model_clip);
   EvalOptions options;
   options.alphas = {1.0f, 0.5f, 0.0f};
-  options.motion_judges = &*motion;
+  options.motion_judges = motion;
   // Rising: the input up to alpha 0.5, the target's real clip at 1. Falling: the target's
   // real clip at 0.5 only, the input at 0 and 1.
   for (const bool rising : {true, false}) {
@@ -238,7 +252,7 @@ TEST_CASE("Evaluation's intensity: the target's probability over alpha, monotone
       const bool styled = rising ? alpha == 1.0f : alpha == 0.5f;
       return styled ? real.at(target) : input.model_clip;
     };
-    auto report = evaluate(**judges, *clips, transfer, options);
+    auto report = evaluate(judges, *clips, transfer, options);
     REQUIRE(report);
     for (const StyleResult& r : report->styles) {
       if (r.style == "normal") continue;  // its inputs are styled clips read as their own
