@@ -483,10 +483,13 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
   }
   log("evaluating on " + std::to_string(test->size()) + " clips from " + data_dir);
 
-  const TransferFn transfer = transfer_with(stylizer.get());
+  // One preparation shared by the transfers and the mixes (both run per input in turn).
+  auto prepared = std::make_shared<std::string>();
+  const TransferFn transfer = transfer_with(stylizer.get(), prepared);
   EvalOptions eval_options = flags.eval_options;
   eval_options.log = log;
   eval_options.motion_judges = &*motion;
+  if (stylizer) eval_options.mix_transfer = mix_transfer_with(stylizer.get(), prepared);
   auto report = evaluate(*judges, *test, transfer, eval_options);
   if (!report) {
     std::fprintf(stderr, "styleerd eval: %s\n", report.error().c_str());

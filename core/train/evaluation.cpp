@@ -1,6 +1,7 @@
 #include "core/train/evaluation.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -534,6 +535,59 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         log("transferred " + std::to_string(done) + " of " + std::to_string(test.size()) +
             " test clips");
     }
+    // Mixing: every pair of styled targets on every neutral input (input by input, so that
+    // each is prepared once).
+    if (options.mix_transfer && motion) {
+      std::vector<std::string> mixed;
+      for (const std::string& s : styles) {
+        if (s != options.neutral_style) mixed.push_back(s);
+      }
+      for (size_t x = 0; x < mixed.size(); ++x) {
+        for (size_t y = x + 1; y < mixed.size(); ++y) {
+          MixResult mr;
+          mr.style_a = mixed[x];
+          mr.style_b = mixed[y];
+          mr.share = options.mix_share;
+          report.mixes.push_back(mr);
+        }
+      }
+      std::vector<std::array<int64_t, 3>> hits(report.mixes.size(), {0, 0, 0});  // A, B, both
+      for (const LabeledClip& input : test) {
+        if (input.style != options.neutral_style) continue;
+        for (size_t k = 0; k < report.mixes.size(); ++k) {
+          MixResult& mr = report.mixes[k];
+          const int ia = motion_style(mr.style_a), ib = motion_style(mr.style_b);
+          auto out = options.mix_transfer(input, mr.style_a, mr.style_b, mr.share);
+          const std::string what = input.path + " -> " + mr.style_a + "+" + mr.style_b;
+          if (!out) return Error{what + ": " + out.error()};
+          auto features = extract_features(*out);
+          if (!features) return Error{what + ": " + features.error()};
+          auto judged = judge_motion(motion, *features, options.stride_frames);
+          if (!judged) return Error{what + ": " + judged.error()};
+          ++mr.inputs;
+          for (size_t w = 0; w < judged->styles.size(); ++w) {
+            const std::vector<float>& p = judged->style_probabilities[w];
+            hits[k][0] += judged->styles[w] == ia ? 1 : 0;
+            hits[k][1] += judged->styles[w] == ib ? 1 : 0;
+            hits[k][2] += ia >= 0 && ib >= 0 && p[static_cast<size_t>(ia)] >= 0.2f &&
+                                  p[static_cast<size_t>(ib)] >= 0.2f
+                              ? 1
+                              : 0;
+            ++mr.windows;
+          }
+        }
+      }
+      for (size_t k = 0; k < report.mixes.size(); ++k) {
+        MixResult& mr = report.mixes[k];
+        if (mr.windows == 0) continue;
+        const double n = static_cast<double>(mr.windows);
+        mr.read_a = hits[k][0] / n;
+        mr.read_b = hits[k][1] / n;
+        mr.read_either = (hits[k][0] + hits[k][1]) / n;
+        mr.both_probable = hits[k][2] / n;
+      }
+      log("mixed " + std::to_string(report.mixes.size()) + " pairs of styles");
+    }
     for (StyleResult& r : report.styles) {
       for (size_t a = 0; a < num_alphas; ++a) {
         AlphaResult ar;
@@ -851,6 +905,28 @@ std::string format_markdown(const EvalReport& report) {
                                               : fixed(r.alpha0_joint_distance_cm, 2))
          << " |\n";
     }
+  }
+  if (!report.mixes.empty()) {
+    md << "\n### Mixing two styles (alpha 1, share of B " << fixed(report.mixes.front().share, 2)
+       << ", neutral inputs, motion judges)\n\n"
+       << "Windows whose most probable style is A, B, either, and windows where both A and B have "
+          "probability at least 0.2 (goal for a 50/50 mix: either in at least 90% of windows, "
+          "each with probability at least 0.2).\n\n"
+       << "| A + B | inputs | windows | read A | read B | read A or B | both at least 0.2 "
+          "|\n|---|---:|---:|---:|---:|---:|---:|\n";
+    double sums[4] = {0, 0, 0, 0};
+    for (const MixResult& m : report.mixes) {
+      md << "| " << m.style_a << " + " << m.style_b << " | " << m.inputs << " | " << m.windows
+         << " | " << percent(m.read_a) << " | " << percent(m.read_b) << " | "
+         << percent(m.read_either) << " | " << percent(m.both_probable) << " |\n";
+      sums[0] += m.read_a;
+      sums[1] += m.read_b;
+      sums[2] += m.read_either;
+      sums[3] += m.both_probable;
+    }
+    const double n = static_cast<double>(report.mixes.size());
+    md << "| **mean** | | | " << percent(sums[0] / n) << " | " << percent(sums[1] / n) << " | "
+       << percent(sums[2] / n) << " | " << percent(sums[3] / n) << " |\n";
   }
   if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
     md << "\n### Transfers judged under noise and blur (alpha "

@@ -27,6 +27,11 @@ namespace styleerd {
 using TransferFn = std::function<Result<Clip>(const LabeledClip& input,
                                               const std::string& target_style, float alpha)>;
 
+// Runs the generator on one input mixing two styles at full intensity: weights
+// (1 - mix) e_A + mix e_B (the stylizer's StyleControl with alpha 1), on the model skeleton.
+using MixTransferFn = std::function<Result<Clip>(
+    const LabeledClip& input, const std::string& style_a, const std::string& style_b, float mix)>;
+
 struct EvalOptions {
   std::string neutral_style = "normal";
   std::vector<float> alphas = {1.0f, 0.5f, 0.0f};  // the first is the headline's
@@ -37,6 +42,21 @@ struct EvalOptions {
   // The second family of judges; null: the conv judges only. Judged every stride_frames with
   // the motion judges' own window length.
   const MotionJudges* motion_judges = nullptr;
+  // Mixing (issue 14 item 3), with motion judges: every pair of the styles other than the
+  // neutral one, mixed at `mix_share` on every neutral input. Empty: not measured.
+  MixTransferFn mix_transfer;
+  float mix_share = 0.5f;
+};
+
+// One pair of styles mixed on the neutral inputs, judged by the motion judges per window: the
+// shares of windows whose most probable style is A, is B, is either; and of windows where both
+// A and B have probability at least 0.2 (issue 14: a 50/50 mix is one of its two styles in at
+// least 90% of windows, each with probability at least 0.2).
+struct MixResult {
+  std::string style_a, style_b;
+  float share = 0.5f;  // of style_b
+  int inputs = 0, windows = 0;
+  double read_a = 0.0, read_b = 0.0, read_either = 0.0, both_probable = 0.0;
 };
 
 // Accuracy of the judges on real test windows under one condition ("clean", "noise 1 deg", ...).
@@ -158,6 +178,7 @@ struct EvalReport {
   std::vector<StyleResult> styles;
   std::vector<ContentResult> contents;  // empty without a generator
   std::vector<CellResult> cells;        // target x content; empty without a generator
+  std::vector<MixResult> mixes;         // empty without EvalOptions::mix_transfer
   double real_spike_share = 0.0;        // frames of every real test clip with a spike
   double seconds = 0.0;
 };

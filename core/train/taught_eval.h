@@ -33,10 +33,7 @@
 
 namespace styleerd {
 
-// Runs the generator on one input mixing two styles at full intensity: weights
-// (1 - mix) e_A + mix e_B (the stylizer's StyleControl with alpha 1), on the model skeleton.
-using MixTransferFn = std::function<Result<Clip>(
-    const LabeledClip& input, const std::string& style_a, const std::string& style_b, float mix)>;
+// MixTransferFn: evaluation.h.
 
 struct TaughtEvalOptions {
   std::string style;  // the taught style

@@ -274,3 +274,50 @@ TEST_CASE("Evaluation's intensity: the target's probability over alpha, monotone
                        Catch::Contains("| P(target) a=0.5 |"));
   }
 }
+
+TEST_CASE("Evaluation's mixing: every pair of styles on every neutral input, by the motion judges",
+          "[evaluation]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/val");
+  const CommittedJudges committed = load_committed_judges();
+  std::map<std::string, Clip> real;
+  int neutral = 0;
+  for (const LabeledClip& c : committed.clips) {
+    real.emplace(c.style, c.model_clip);
+    neutral += c.style == "normal" ? 1 : 0;
+  }
+  TransferFn identity = [](const LabeledClip& input, const std::string&, float) -> Result<Clip> {
+    return input.model_clip;
+  };
+  EvalOptions options;
+  options.alphas = {1.0f};
+  options.motion_judges = &committed.motion;
+  // A real clip of style A stands in for every mix: read as A, not B.
+  std::vector<float> shares;
+  options.mix_transfer = [&](const LabeledClip&, const std::string& a, const std::string&,
+                             float share) -> Result<Clip> {
+    shares.push_back(share);
+    return real.at(a);
+  };
+  auto report = evaluate(*committed.judges, committed.clips, identity, options);
+  REQUIRE(report);
+  REQUIRE(report->mixes.size() == 15);  // the pairs of six styled targets
+  CHECK(shares.size() == 15 * static_cast<size_t>(neutral));
+  CHECK(std::all_of(shares.begin(), shares.end(), [](float s) { return s == 0.5f; }));
+  for (const MixResult& m : report->mixes) {
+    INFO(m.style_a << " + " << m.style_b);
+    CHECK(m.style_a != m.style_b);
+    CHECK(m.inputs == neutral);
+    CHECK(m.windows > 0);
+    CHECK(m.read_a > 0.8);
+    CHECK(m.read_b < 0.2);
+    CHECK(m.read_either == Approx(m.read_a + m.read_b));
+    CHECK(m.both_probable <= m.read_either + 1e-9);
+  }
+  CHECK_THAT(format_markdown(*report),
+             Catch::Contains("### Mixing two styles") && Catch::Contains("| active + elderly |"));
+  // Without a mix transfer nothing is mixed.
+  options.mix_transfer = nullptr;
+  auto plain = evaluate(*committed.judges, committed.clips, identity, options);
+  REQUIRE(plain);
+  CHECK(plain->mixes.empty());
+}
