@@ -552,6 +552,9 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         }
       }
       std::vector<std::array<int64_t, 3>> hits(report.mixes.size(), {0, 0, 0});  // A, B, both
+      // Per pair, windows read as each of the motion judges' styles.
+      std::vector<std::vector<int64_t>> read(report.mixes.size(),
+                                             std::vector<int64_t>(motion->styles().size(), 0));
       for (const LabeledClip& input : test) {
         if (input.style != options.neutral_style) continue;
         for (size_t k = 0; k < report.mixes.size(); ++k) {
@@ -573,6 +576,8 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
                                   p[static_cast<size_t>(ib)] >= 0.2f
                               ? 1
                               : 0;
+            if (const int r = judged->styles[w]; r >= 0 && r < static_cast<int>(read[k].size()))
+              ++read[k][static_cast<size_t>(r)];
             ++mr.windows;
           }
         }
@@ -585,6 +590,15 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         mr.read_b = hits[k][1] / n;
         mr.read_either = (hits[k][0] + hits[k][1]) / n;
         mr.both_probable = hits[k][2] / n;
+        const int ia = motion_style(mr.style_a), ib = motion_style(mr.style_b);
+        int64_t most = 0;
+        for (size_t c = 0; c < read[k].size(); ++c) {
+          if (static_cast<int>(c) == ia || static_cast<int>(c) == ib || read[k][c] <= most)
+            continue;
+          most = read[k][c];
+          mr.most_read_other = motion->styles()[c];
+          mr.most_read_other_share = read[k][c] / n;
+        }
       }
       log("mixed " + std::to_string(report.mixes.size()) + " pairs of styles");
     }
@@ -912,13 +926,17 @@ std::string format_markdown(const EvalReport& report) {
        << "Windows whose most probable style is A, B, either, and windows where both A and B have "
           "probability at least 0.2 (goal for a 50/50 mix: either in at least 90% of windows, "
           "each with probability at least 0.2).\n\n"
-       << "| A + B | inputs | windows | read A | read B | read A or B | both at least 0.2 "
-          "|\n|---|---:|---:|---:|---:|---:|---:|\n";
+       << "| A + B | inputs | windows | read A | read B | read A or B | both at least 0.2 | read "
+          "most as another style |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
     double sums[4] = {0, 0, 0, 0};
     for (const MixResult& m : report.mixes) {
       md << "| " << m.style_a << " + " << m.style_b << " | " << m.inputs << " | " << m.windows
          << " | " << percent(m.read_a) << " | " << percent(m.read_b) << " | "
-         << percent(m.read_either) << " | " << percent(m.both_probable) << " |\n";
+         << percent(m.read_either) << " | " << percent(m.both_probable) << " | "
+         << (m.most_read_other.empty()
+                 ? std::string("-")
+                 : m.most_read_other + " (" + percent(m.most_read_other_share) + ")")
+         << " |\n";
       sums[0] += m.read_a;
       sums[1] += m.read_b;
       sums[2] += m.read_either;
@@ -926,7 +944,7 @@ std::string format_markdown(const EvalReport& report) {
     }
     const double n = static_cast<double>(report.mixes.size());
     md << "| **mean** | | | " << percent(sums[0] / n) << " | " << percent(sums[1] / n) << " | "
-       << percent(sums[2] / n) << " | " << percent(sums[3] / n) << " |\n";
+       << percent(sums[2] / n) << " | " << percent(sums[3] / n) << " | |\n";
   }
   if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
     md << "\n### Transfers judged under noise and blur (alpha "

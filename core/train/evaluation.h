@@ -57,6 +57,9 @@ struct MixResult {
   float share = 0.5f;  // of style_b
   int inputs = 0, windows = 0;
   double read_a = 0.0, read_b = 0.0, read_either = 0.0, both_probable = 0.0;
+  // The style most windows read that is neither A nor B, and its share ("" when none).
+  std::string most_read_other;
+  double most_read_other_share = 0.0;
 };
 
 // Accuracy of the judges on real test windows under one condition ("clean", "noise 1 deg", ...).

@@ -312,6 +312,9 @@ TEST_CASE("Evaluation's mixing: every pair of styles on every neutral input, by 
     CHECK(m.read_b < 0.2);
     CHECK(m.read_either == Approx(m.read_a + m.read_b));
     CHECK(m.both_probable <= m.read_either + 1e-9);
+    CHECK(m.most_read_other != m.style_a);
+    CHECK(m.most_read_other != m.style_b);
+    CHECK(m.most_read_other_share <= 1.0 - m.read_either + 1e-9);
   }
   CHECK_THAT(format_markdown(*report),
              Catch::Contains("### Mixing two styles") && Catch::Contains("| active + elderly |"));
