@@ -121,11 +121,8 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
   app.add_flag_callback(
       "--keep-pace", [&flags] { flags.follow_stride = false; },
       "evaluate the stylizer with the input's root speed (not its legs' pace)");
-  app.add_option("--residual", flags.input_residual,
-                 "the input's own detail in the output (full, fade, off: stylizer.h)")
-      ->type_name("full|fade|off")
-      ->transform(CLI::CheckedTransformer(residual_names(), CLI::ignore_case))
-      ->capture_default_str();
+  add_residual_option(app, flags.input_residual,
+                      "the input's own detail in the output (fade, full, off: stylizer.h)");
   app.add_option("--threads", flags.threads,
                  "LibTorch threads (the judges are small, and more threads only\n"
                  "wait on each other on a busy machine)")

@@ -101,14 +101,11 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
       "--keep-pace", [&flags] { flags.follow_stride = false; },
       "keep the input's root speed (by default the root moves at the pace\n"
       "the stylized legs step at: an elderly walk is slower)");
-  app.add_option("--residual", flags.input_residual,
-                 "what the output keeps of the input's own detail: fade (alpha 0 is\n"
-                 "the input, alpha 1 the network's output), full (the style's change\n"
-                 "applied to the input at every alpha: its steps kept, less style) or\n"
-                 "off (the network's output at every alpha)")
-      ->type_name("full|fade|off")
-      ->transform(CLI::CheckedTransformer(residual_names(), CLI::ignore_case))
-      ->capture_default_str();
+  add_residual_option(app, flags.input_residual,
+                      "what the output keeps of the input's own detail: fade (alpha 0 is\n"
+                      "the input, alpha 1 the network's output), full (the style's change\n"
+                      "applied to the input at every alpha: its steps kept, less style) or\n"
+                      "off (the network's output at every alpha)");
   app.add_flag("--smooth", flags.smooth_output,
                "filter the stylized rotations (1-euro filter, no look-ahead): less\n"
                "jitter and fewer one-frame spikes, slightly softer fast motion");

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstdio>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,12 +44,21 @@ struct StylizeFlags {
   std::optional<JointMap> map;
 };
 
-// --residual's values (InputResidual), for CLI's CheckedTransformer.
-inline std::map<std::string, InputResidual> residual_names() {
-  std::map<std::string, InputResidual> names;
-  for (InputResidual r : {InputResidual::kFull, InputResidual::kFade, InputResidual::kOff})
-    names.emplace(input_residual_name(r), r);
-  return names;
+// --residual fade|full|off into `residual` (InputResidual); another value is refused with
+// "--residual: 'V' is not fade, full or off". The help gets the default appended.
+inline CLI::Option* add_residual_option(CLI::App& app, InputResidual& residual,
+                                        const std::string& help) {
+  return app
+      .add_option_function<std::string>(
+          "--residual",
+          [&residual](const std::string& value) {
+            const std::optional<InputResidual> r = parse_input_residual(value);
+            if (!r)
+              throw CLI::ValidationError("--residual", "'" + value + "' is not fade, full or off");
+            residual = *r;
+          },
+          help + " (default " + input_residual_name(StylizeOptions{}.input_residual) + ")")
+      ->type_name("fade|full|off");
 }
 
 // Declares every flag of `stylize` on `app`, bound to `flags`.

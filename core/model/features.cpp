@@ -79,6 +79,17 @@ float heading_from_positions(const Skeleton& s, std::span<const glm::vec3> p) {
   return std::atan2(forward.x, forward.z);
 }
 
+std::vector<float> clip_headings(const Clip& model_clip) {
+  std::vector<float> headings(static_cast<size_t>(model_clip.num_frames()));
+  std::vector<glm::vec3> world(static_cast<size_t>(model_clip.num_joints()));
+  std::vector<glm::quat> world_rotations(world.size());
+  for (int f = 0; f < model_clip.num_frames(); ++f) {
+    forward_kinematics(model_clip, f, world, world_rotations);
+    headings[f] = heading_from_positions(model_clip.skeleton, world);
+  }
+  return headings;
+}
+
 Result<ClipFeatures> extract_features(const Clip& clip, const ContactOptions& contact_options) {
   const std::string where = clip.name.empty() ? std::string("clip") : clip.name;
   if (clip.num_frames() < 2) return Error{where + ": needs at least 2 frames for features"};

@@ -104,6 +104,8 @@ Result<Clip> to_model_skeleton(const Clip& bandai_clip);
 // not from the root rotation.
 float heading_from_positions(const Skeleton& model_skeleton,
                              std::span<const glm::vec3> world_positions);
+// heading_from_positions of every frame of a clip on the model skeleton.
+std::vector<float> clip_headings(const Clip& model_clip);
 
 // Per-dimension mean and standard deviation of training features.
 struct Normalizer {

@@ -9,7 +9,6 @@
 #include "core/io/atomic_file.h"
 #include "core/model/fast_generator.h"
 #include "core/motion/foot_lock.h"
-#include "core/motion/forward_kinematics.h"
 #include "core/motion/humanoid_match.h"
 #include "core/motion/resample.h"
 #include "core/motion/stride_speed.h"
@@ -154,7 +153,6 @@ struct Stylizer::Impl {
   // velocities 3J), decoded once by the first stylization that needs it; it depends on the
   // prepared clip alone, so slider changes only compose it. Empty until then.
   std::vector<float> reconstruction;
-  std::vector<float> input_heading;  // per frame of the prepared input, from finish_clip on
   // Without cached branches (StylizeOptions::cache_branches off): the branches' states after
   // frame uncached_next - 1 (neutral first), so that pieces in order continue them.
   bool branches_cached = true;
@@ -450,7 +448,6 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   m.content = content;
   m.stylized.clear();  // sized by stylize() and stylize_online(), which need it
   m.reconstruction.clear();
-  m.input_heading.clear();
   m.branches_cached = m.options.cache_branches;
   m.uncached_next = -1;
   if (!m.branches_cached) {
@@ -598,7 +595,7 @@ void Stylizer::release_prepared_frames() {
   std::vector<BranchState>().swap(m.uncached_states);
   for (std::vector<float>* v :
        {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.residual_weights, &m.stylized,
-        &m.stylized_z_prime, &m.stylized_z_prime_rec, &m.reconstruction, &m.input_heading}) {
+        &m.stylized_z_prime, &m.stylized_z_prime_rec, &m.reconstruction}) {
     std::vector<float>().swap(*v);
   }
 }
@@ -723,29 +720,6 @@ Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
   Clip model_clip = features_to_clip(out, m.file.skeleton);
   model_clip.name = m.input->name;
   const int T = m.features.num_frames;
-  // The input's own path and heading, as the pipeline poses its frames (pose_frame): the
-  // trajectory features integrated again would drift from the input's root.
-  if (m.model_clip && m.model_clip->num_frames() == T) {
-    if (m.input_heading.empty()) {
-      m.input_heading.resize(static_cast<size_t>(T));
-      std::vector<glm::vec3> world(static_cast<size_t>(m.model_clip->num_joints()));
-      std::vector<glm::quat> world_rotations(world.size());
-      for (int f = 0; f < T; ++f) {
-        forward_kinematics(*m.model_clip, f, world, world_rotations);
-        m.input_heading[f] = heading_from_positions(m.model_clip->skeleton, world);
-      }
-    }
-    for (int f = 0; f < T; ++f) {
-      const float* q =
-          &m.stylized[static_cast<size_t>(f) * m.frame_dim + m.features.layout.rotation_offset()];
-      glm::quat r(q[0], q[1], q[2], q[3]);
-      const float len = glm::length(r);
-      r = len > 1e-8f ? r / len : glm::quat(1, 0, 0, 0);
-      model_clip.rotations(f)[0] =
-          glm::normalize(glm::angleAxis(m.input_heading[f], glm::vec3(0, 1, 0)) * r);
-      model_clip.root_translations[f] = m.model_clip->root_translations[f];
-    }
-  }
   std::vector<float> contacts(static_cast<size_t>(T) * FeatureLayout::kNumContacts);
   for (int f = 0; f < T; ++f) {
     std::copy_n(&(*m.frames)[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],

@@ -325,20 +325,16 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
   p->layout = stylizer_.layout();
   p->labels = labels;
   labels_ = labels;
-  const int frames = p->model_clip->num_frames(), joints = p->model_clip->num_joints();
+  const int frames = p->model_clip->num_frames();
   const int dim = p->layout.frame_dim();
   p->contacts.resize(static_cast<size_t>(frames) * FeatureLayout::kNumContacts);
-  p->heading_rad.resize(static_cast<size_t>(frames));
-  std::vector<glm::vec3> world(static_cast<size_t>(joints));
-  std::vector<glm::quat> world_rotations(world.size());
   for (int k = 0; k < frames; ++k) {
     for (int c = 0; c < FeatureLayout::kNumContacts; ++c) {
       p->contacts[static_cast<size_t>(k) * FeatureLayout::kNumContacts + c] =
           (*p->features)[static_cast<size_t>(k) * dim + p->layout.contact_offset() + c];
     }
-    forward_kinematics(*p->model_clip, k, world, world_rotations);
-    p->heading_rad[k] = heading_from_positions(p->model_clip->skeleton, world);
   }
+  p->heading_rad = clip_headings(*p->model_clip);
   const Skeleton& model_skeleton = p->model_clip->skeleton;
   const FootJoints feet = find_foot_joints(model_skeleton);
   p->left_leg = leg_of(model_skeleton, feet.left_heel, feet.left_toe);

@@ -35,6 +35,8 @@ TEST_CASE("styleerd eval: usage errors exit 2 and name the flag and the value", 
   refused({"eval", "--seed", "-1"}, "--seed: -1 not in [0, 4294967295]");
   refused({"eval", "--max-per-group", "1e3"}, "--max-per-group: '1e3' is not a whole number");
   refused({"eval", "--no-foot-lock=maybe"}, "--no-foot-lock");
+  refused({"eval", "--residual", "none"},
+          "styleerd eval: --residual: 'none' is not fade, full or off");
 }
 
 TEST_CASE("styleerd eval --taught: its flags come together and are refused alone", "[cli]") {

@@ -66,6 +66,11 @@ TEST_CASE("styleerd stylize: usage errors exit 2 and say what is wrong") {
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.output, Catch::Contains("--mix: 'x' is not a number"));
 
+  run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--residual", "1"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output,
+             Catch::Contains("styleerd stylize: --residual: '1' is not fade, full or off"));
+
   run = run_styleerd({"stylize", "in.bvh", "-o"});
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --output needs a value"));

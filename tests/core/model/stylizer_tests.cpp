@@ -459,3 +459,20 @@ TEST_CASE("The input residual's cached reconstruction belongs to the clip prepar
   CHECK(a == b);
   CHECK(max_abs_diff(a, first) > 1e-3f);
 }
+
+TEST_CASE("The whole clip at alpha 0 is the prepared input: its rotations, path and heading") {
+  std::unique_ptr<Stylizer> s = load_tiny();
+  s->set_options({.foot_lock = false});
+  const int neutral = s->neutral_style();
+  REQUIRE(s->prepare(test::walking_fixture(60, 0.9f), neutral, 0).ok());
+  REQUIRE(s->stylize(StyleControl{neutral == 0 ? 2 : 0, 0.0f, -1, 0.0f}).ok());
+  const Clip& out = s->last_model_clip();
+  const Clip& in = s->prepared_model_clip();
+  REQUIRE(out.num_frames() == in.num_frames());
+  const std::vector<glm::vec3> a = world_positions_all_frames(out);
+  const std::vector<glm::vec3> b = world_positions_all_frames(in);
+  float worst = 0.0f;
+  for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, glm::length(a[k] - b[k]));
+  CHECK(worst < 1e-4f);
+  CHECK(out.root_translations == in.root_translations);
+}
