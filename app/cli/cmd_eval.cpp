@@ -123,6 +123,11 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
       "evaluate the stylizer with the input's root speed (not its legs' pace)");
   add_residual_option(app, flags.input_residual,
                       "the input's own detail in the output (fade, full, off: stylizer.h)");
+  app.add_option("--mix-share", flags.eval_options.mix_share,
+                 "the second style's share in the mixing table's pairs")
+      ->type_name("S")
+      ->check(flags::number_in({0, 1, true, true}))
+      ->capture_default_str();
   app.add_option("--threads", flags.threads,
                  "LibTorch threads (the judges are small, and more threads only\n"
                  "wait on each other on a busy machine)")

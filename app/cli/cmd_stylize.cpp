@@ -78,7 +78,9 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
       ->type_name("A")
       ->check(flags::number_in({0, 1}))
       ->capture_default_str();
-  app.add_option("--mix", flags.mix, "mix a second style S2 with share W in [0, 1]")
+  app.add_option("--mix", flags.mix,
+                 "mix a second style S2 with share W in [0, 1]; each style keeps\n"
+                 "full strength until the other's share passes one half")
       ->option_text("S2:W")
       ->check(flags::checked_by(mix_problem));
   app.add_option("--alpha-curve", flags.curve_path,

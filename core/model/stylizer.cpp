@@ -17,18 +17,28 @@ namespace styleerd {
 
 // ------------------------------------------------------------------------- controls, curves
 
-std::vector<float> StyleControl::weights(int num_styles, int input_style) const {
+std::vector<float> StyleControl::weights(int num_styles, int input_style, int neutral_style) const {
   std::vector<float> w(num_styles, 0.0f);
-  fill_weights(input_style, w);
+  fill_weights(input_style, neutral_style, w);
   return w;
 }
 
-void StyleControl::fill_weights(int input_style, std::span<float> w) const {
+void StyleControl::fill_weights(int input_style, int neutral_style, std::span<float> w) const {
   std::fill(w.begin(), w.end(), 0.0f);
-  const float b_share = style_b >= 0 ? mix : 0.0f;
   w[input_style] += 1.0f - alpha;
-  w[style_a] += alpha * (1.0f - b_share);
-  if (style_b >= 0) w[style_b] += alpha * b_share;
+  if (style_b < 0 || style_b == style_a) {
+    w[style_a] += alpha;
+    return;
+  }
+  float a_share = 1.0f - mix, b_share = mix;
+  const auto plain = [&](int s) { return s == neutral_style || s == input_style; };
+  if (!plain(style_a) && !plain(style_b)) {
+    // Two styles proper: each at full strength until the other's share passes one half.
+    a_share = std::min(1.0f, 2.0f * (1.0f - mix));
+    b_share = std::min(1.0f, 2.0f * mix);
+  }
+  w[style_a] += alpha * a_share;
+  w[style_b] += alpha * b_share;
 }
 
 StyleCurve StyleCurve::constant(const StyleControl& control) {
@@ -361,7 +371,7 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
                  std::to_string(frame.size()) + " in and " + std::to_string(out.size()) + " out"};
   }
   if (Status s = m.check_control(control); !s) return s;
-  control.fill_weights(m.stream_style, m.weights);
+  control.fill_weights(m.stream_style, m.model->neutral_style(), m.weights);
   for (int k = 0; k < m.frame_dim; ++k) {
     m.x_norm[k] = (frame[k] - m.file.normalizer.mean[k]) / m.file.normalizer.std[k];
   }
@@ -619,7 +629,7 @@ Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<f
   for (size_t i = 0; i < count; ++i) {
     const StyleControl c = curve.at((first + static_cast<double>(i)) / features.fps);
     if (!std::isfinite(c.alpha)) return Error{"stylizer: the alpha curve is not finite"};
-    c.fill_weights(input_style, std::span(frame_weights).subspan(i * S, S));
+    c.fill_weights(input_style, model->neutral_style(), std::span(frame_weights).subspan(i * S, S));
     // The residual's weight; the reconstruction is decoded where it is not 0.
     residual_weights[i] = residual_weight(c.alpha);
     any_residual = any_residual || residual_weights[i] != 0.0f;

@@ -23,11 +23,16 @@
 // Stylizer is one stream on it (its LSTM states, caches and scratch), so the editor loads the
 // model once and runs any number of streams.
 //
-// Style weights are over the whole style vocabulary and sum to 1 (networks.h):
-//   w = alpha * ((1 - mix) e_A + mix e_B) + (1 - alpha) e_input
+// Style weights are over the whole style vocabulary (networks.h):
+//   w = alpha * (a e_A + b e_B) + (1 - alpha) e_input
 // where e_input is the input's own style, so alpha = 0 gives the input's style (the neutral
 // branch alone for a neutral input: the model's reconstruction of its input, which the input
 // residual brings back to the input itself) and alpha = 1, mix = 0 plain transfer to A.
+// Mixing two styles proper (neither the neutral one nor the input's) holds each at full
+// strength until the other's share passes one half: a = min(1, 2 (1 - mix)), b = min(1, 2 mix),
+// so a 50/50 mix runs both branches whole and the weights sum to 2 (with the linear shares, a
+// 50/50 mix of two styles was read as neutral: docs/RESULTS.md "Mixing two styles"). Mixing
+// with the neutral style or the input's own is intensity, with linear shares a = 1 - mix, b = mix.
 //
 // Threading: a Stylizer is not thread-safe; use one per thread, all on one StylizerModel. No
 // method throws; bad input gives an Error naming the problem.
@@ -59,11 +64,12 @@ struct StyleControl {
   int style_b = -1;    // second style for mixing, -1 for none
   float mix = 0.0f;    // share of style_b in [0, 1]; ignored when style_b < 0
 
-  // The weight vector over num_styles styles (see the header comment). Indices out of range
-  // are the caller's mistake (Stylizer checks them and returns an Error).
-  std::vector<float> weights(int num_styles, int input_style) const;
+  // The weight vector over num_styles styles (see the header comment), for an input of style
+  // input_style on a model whose neutral style is neutral_style. Indices out of range are the
+  // caller's mistake (Stylizer checks them and returns an Error).
+  std::vector<float> weights(int num_styles, int input_style, int neutral_style) const;
   // The same into `out` (num_styles floats), allocating nothing: the one place the rule is.
-  void fill_weights(int input_style, std::span<float> out) const;
+  void fill_weights(int input_style, int neutral_style, std::span<float> out) const;
 };
 
 // The target style without its intensity: what a StyleCurve holds beside its alpha keys.

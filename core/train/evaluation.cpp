@@ -551,7 +551,8 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
           report.mixes.push_back(mr);
         }
       }
-      std::vector<std::array<int64_t, 3>> hits(report.mixes.size(), {0, 0, 0});  // A, B, both
+      // A, B, both probable, content kept.
+      std::vector<std::array<int64_t, 4>> hits(report.mixes.size(), {0, 0, 0, 0});
       // Per pair, windows read as each of the motion judges' styles.
       std::vector<std::vector<int64_t>> read(report.mixes.size(),
                                              std::vector<int64_t>(motion->styles().size(), 0));
@@ -560,6 +561,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         for (size_t k = 0; k < report.mixes.size(); ++k) {
           MixResult& mr = report.mixes[k];
           const int ia = motion_style(mr.style_a), ib = motion_style(mr.style_b);
+          const int content = motion_content(input.content);
           auto out = options.mix_transfer(input, mr.style_a, mr.style_b, mr.share);
           const std::string what = input.path + " -> " + mr.style_a + "+" + mr.style_b;
           if (!out) return Error{what + ": " + out.error()};
@@ -576,6 +578,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
                                   p[static_cast<size_t>(ib)] >= 0.2f
                               ? 1
                               : 0;
+            hits[k][3] += w < judged->contents.size() && judged->contents[w] == content ? 1 : 0;
             if (const int r = judged->styles[w]; r >= 0 && r < static_cast<int>(read[k].size()))
               ++read[k][static_cast<size_t>(r)];
             ++mr.windows;
@@ -590,6 +593,7 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         mr.read_b = hits[k][1] / n;
         mr.read_either = (hits[k][0] + hits[k][1]) / n;
         mr.both_probable = hits[k][2] / n;
+        mr.content_kept = hits[k][3] / n;
         const int ia = motion_style(mr.style_a), ib = motion_style(mr.style_b);
         int64_t most = 0;
         for (size_t c = 0; c < read[k].size(); ++c) {
@@ -925,14 +929,17 @@ std::string format_markdown(const EvalReport& report) {
        << ", neutral inputs, motion judges)\n\n"
        << "Windows whose most probable style is A, B, either, and windows where both A and B have "
           "probability at least 0.2 (goal for a 50/50 mix: either in at least 90% of windows, "
-          "each with probability at least 0.2).\n\n"
-       << "| A + B | inputs | windows | read A | read B | read A or B | both at least 0.2 | read "
-          "most as another style |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
-    double sums[4] = {0, 0, 0, 0};
+          "each with probability at least 0.2), and windows that keep the input's content. Two "
+          "styles are mixed at full strength (stylizer.h).\n\n"
+       << "| A + B | inputs | windows | read A | read B | read A or B | both at least 0.2 | "
+          "content kept | read most as another style |\n|---|---:|---:|---:|---:|---:|---:|---:|"
+          "---|\n";
+    double sums[5] = {0, 0, 0, 0, 0};
     for (const MixResult& m : report.mixes) {
       md << "| " << m.style_a << " + " << m.style_b << " | " << m.inputs << " | " << m.windows
          << " | " << percent(m.read_a) << " | " << percent(m.read_b) << " | "
          << percent(m.read_either) << " | " << percent(m.both_probable) << " | "
+         << percent(m.content_kept) << " | "
          << (m.most_read_other.empty()
                  ? std::string("-")
                  : m.most_read_other + " (" + percent(m.most_read_other_share) + ")")
@@ -941,10 +948,12 @@ std::string format_markdown(const EvalReport& report) {
       sums[1] += m.read_b;
       sums[2] += m.read_either;
       sums[3] += m.both_probable;
+      sums[4] += m.content_kept;
     }
     const double n = static_cast<double>(report.mixes.size());
     md << "| **mean** | | | " << percent(sums[0] / n) << " | " << percent(sums[1] / n) << " | "
-       << percent(sums[2] / n) << " | " << percent(sums[3] / n) << " | |\n";
+       << percent(sums[2] / n) << " | " << percent(sums[3] / n) << " | " << percent(sums[4] / n)
+       << " | |\n";
   }
   if (report.has_transfer && !report.styles.empty() && !report.styles.front().alphas.empty()) {
     md << "\n### Transfers judged under noise and blur (alpha "

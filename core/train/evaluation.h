@@ -43,7 +43,8 @@ struct EvalOptions {
   // the motion judges' own window length.
   const MotionJudges* motion_judges = nullptr;
   // Mixing (issue 14 item 3), with motion judges: every pair of the styles other than the
-  // neutral one, mixed at `mix_share` on every neutral input. Empty: not measured.
+  // neutral one, mixed at `mix_share` (the share of the second style of each pair, in (0, 1))
+  // on every neutral input. Empty: not measured.
   MixTransferFn mix_transfer;
   float mix_share = 0.5f;
 };
@@ -51,12 +52,14 @@ struct EvalOptions {
 // One pair of styles mixed on the neutral inputs, judged by the motion judges per window: the
 // shares of windows whose most probable style is A, is B, is either; and of windows where both
 // A and B have probability at least 0.2 (issue 14: a 50/50 mix is one of its two styles in at
-// least 90% of windows, each with probability at least 0.2).
+// least 90% of windows, each with probability at least 0.2); and of windows that keep the
+// input's content.
 struct MixResult {
   std::string style_a, style_b;
   float share = 0.5f;  // of style_b
   int inputs = 0, windows = 0;
   double read_a = 0.0, read_b = 0.0, read_either = 0.0, both_probable = 0.0;
+  double content_kept = 0.0;  // windows read as the input's content
   // The style most windows read that is neither A nor B, and its share ("" when none).
   std::string most_read_other;
   double most_read_other_share = 0.0;

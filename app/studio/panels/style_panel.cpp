@@ -133,7 +133,9 @@ void draw_style_panel(EditorState& state) {
   ImGui::BeginDisabled(s.style_b < 0);
   if (ImGui::SliderFloat("Mix A-B", &s.mix, 0.0f, 1.0f, "%.2f")) state.requests.restylize = true;
   ImGui::EndDisabled();
-  tooltip("Share of style B in the mix: 0 is all A, 1 all B.");
+  tooltip(
+      "Share of style B in the mix: 0 is all A, 1 all B. Each style stays at full strength\n"
+      "until the other passes one half, so 0.5 is both styles whole.");
   if (ImGui::Checkbox("Foot lock", &s.foot_lock)) state.requests.reprepare = true;
   tooltip("Pin feet that touch the floor so they do not slide.");
   if (ImGui::Checkbox("Pace from the stride", &s.follow_stride)) state.requests.reprepare = true;

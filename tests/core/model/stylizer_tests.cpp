@@ -83,17 +83,48 @@ TEST_CASE("Alpha keyframes: parse errors name the file and line") {
   CHECK_FALSE(StyleCurve::load_keys("/nonexistent/curve.txt").ok());
 }
 
-TEST_CASE("Style weights and alpha curves") {
-  StyleControl c;
-  c.style_a = 0;
-  c.alpha = 0.8f;
-  c.style_b = 2;
-  c.mix = 0.3f;
-  const std::vector<float> w = c.weights(3, 1);
-  CHECK(w[0] == Approx(0.56f).margin(1e-6));
-  CHECK(w[1] == Approx(0.2f).margin(1e-6));
-  CHECK(w[2] == Approx(0.24f).margin(1e-6));
+namespace {
+// Weights over four styles for an input of style 1 on a model whose neutral style is 3.
+std::vector<float> weights4(int a, float alpha, int b, float mix, int input = 1, int neutral = 3) {
+  return StyleControl{a, alpha, b, mix}.weights(4, input, neutral);
+}
+void check_weights(const std::vector<float>& w, std::vector<float> expected) {
+  REQUIRE(w.size() == expected.size());
+  for (size_t s = 0; s < w.size(); ++s) {
+    INFO("style " << s);
+    CHECK(w[s] == Approx(expected[s]).margin(1e-6));
+  }
+}
+}  // namespace
 
+TEST_CASE("Style weights: intensity, and two styles mixed at full strength") {
+  // One style: alpha on it, the rest on the input's own style.
+  check_weights(weights4(0, 0.8f, -1, 0.0f), {0.8f, 0.2f, 0.0f, 0.0f});
+  check_weights(weights4(0, 0.0f, -1, 0.0f), {0.0f, 1.0f, 0.0f, 0.0f});
+  // Two styles proper: each whole until the other's share passes one half.
+  check_weights(weights4(0, 1.0f, 2, 0.5f), {1.0f, 0.0f, 1.0f, 0.0f});
+  check_weights(weights4(0, 1.0f, 2, 0.25f), {1.0f, 0.0f, 0.5f, 0.0f});
+  check_weights(weights4(0, 1.0f, 2, 0.75f), {0.5f, 0.0f, 1.0f, 0.0f});
+  check_weights(weights4(0, 0.8f, 2, 0.3f), {0.8f, 0.2f, 0.48f, 0.0f});
+  // The ends are the plain transfers, and the shares never fall as the mix moves toward them.
+  check_weights(weights4(0, 1.0f, 2, 0.0f), {1.0f, 0.0f, 0.0f, 0.0f});
+  check_weights(weights4(0, 1.0f, 2, 1.0f), {0.0f, 0.0f, 1.0f, 0.0f});
+  float last_b = 0.0f;
+  for (int k = 0; k <= 20; ++k) {
+    const std::vector<float> w = weights4(0, 1.0f, 2, k / 20.0f);
+    CHECK(w[2] >= last_b);
+    CHECK(w[0] + w[2] >= 1.0f - 1e-6f);
+    last_b = w[2];
+  }
+  // The same style twice is that style.
+  check_weights(weights4(2, 1.0f, 2, 0.5f), {0.0f, 0.0f, 1.0f, 0.0f});
+  // With the neutral style or the input's own, a mix is intensity: linear shares.
+  check_weights(weights4(0, 0.8f, 3, 0.3f), {0.56f, 0.2f, 0.0f, 0.24f});
+  check_weights(weights4(0, 1.0f, 1, 0.5f), {0.5f, 0.5f, 0.0f, 0.0f});
+  check_weights(weights4(1, 1.0f, 2, 0.25f), {0.0f, 0.75f, 0.25f, 0.0f});
+}
+
+TEST_CASE("Alpha curves") {
   Result<std::vector<AlphaKey>> keys =
       StyleCurve::parse_keys("# t alpha\n0.5 0.0\n1.5 1.0  # ramp\n2.0 0.25\n", "k");
   REQUIRE(keys.ok());

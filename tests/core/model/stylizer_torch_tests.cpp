@@ -135,8 +135,8 @@ TEST_CASE("Online, whole-clip and the training graph agree (LibTorch within 1e-5
   const StyleCurve curve = StyleCurve::constant({0, 0.7f, 2, 0.4f});
   std::vector<float> whole(raw.size());
   REQUIRE(s->stylize_features(curve, whole).ok());
-  const std::vector<float> graph =
-      training_graph(test::tiny_model_path(), raw, 1, 0, curve.at(0.0).weights(3, 1));
+  const std::vector<float> graph = training_graph(test::tiny_model_path(), raw, 1, 0,
+                                                  curve.at(0.0).weights(3, 1, s->neutral_style()));
   CHECK(max_diff_network_part(whole, graph, s->layout()) < 1e-5f);
   const std::vector<float> online = run_online(*s, raw, 1, 0, curve);
   CHECK(max_diff_network_part(online, graph, s->layout()) < 1e-5f);
