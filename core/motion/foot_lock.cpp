@@ -100,11 +100,29 @@ void shift_planted(std::span<const float> contacts, int side, const std::vector<
   for (int k = last_end + 1; k < frames; ++k) path[k] += last_end < 0 ? shift[k] : last_shift;
 }
 
+// The angle at the knee (pi: a straight leg) of hip a, knee b and ankle c.
+float knee_angle(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+  const glm::vec3 u = a - b, v = c - b;
+  if (glm::length(u) < 1e-6f || glm::length(v) < 1e-6f) return glm::pi<float>();
+  return std::acos(std::clamp(glm::dot(glm::normalize(u), glm::normalize(v)), -1.0f, 1.0f));
+}
+
+// The most the IK may open a knee whose angle is `now`: a bend of min_bend_rad, or the
+// leg's own bend where it is straighter (FootLockOptions::min_knee_bend_deg).
+float widest_knee(float now, float min_bend_rad) {
+  return std::max(now, glm::pi<float>() - min_bend_rad);
+}
+
+// How far from the hip the ankle of a leg with thigh lab and shin lcb is at knee angle k.
+float hip_to_ankle(float lab, float lcb, float k) {
+  return std::sqrt(std::max(0.0f, lab * lab + lcb * lcb - 2.0f * lab * lcb * std::cos(k)));
+}
+
 // Two-bone IK in world space: rotates the hip and knee so that the ankle reaches `target`
-// (or gets as near as the leg allows). `bend_axis` carries the last good knee axis.
-// Returns where the ankle ends up.
-glm::vec3 solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm::quat& hip_world,
-                    glm::quat& knee_world, glm::vec3& bend_axis) {
+// (or gets as near as the leg allows without opening the knee beyond widest_knee).
+// `bend_axis` carries the last good knee axis. Returns where the ankle ends up.
+glm::vec3 solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, float min_bend_rad,
+                    glm::quat& hip_world, glm::quat& knee_world, glm::vec3& bend_axis) {
   const float lab = glm::length(b - a), lcb = glm::length(c - b);
   if (lab < 1e-6f || lcb < 1e-6f) return c;
   const float lat =
@@ -116,12 +134,10 @@ glm::vec3 solve_leg(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 target, glm
   } else {
     n = bend_axis;
   }
-  auto angle = [](glm::vec3 u, glm::vec3 v) {
-    return std::acos(std::clamp(glm::dot(glm::normalize(u), glm::normalize(v)), -1.0f, 1.0f));
-  };
-  const float knee_now = angle(a - b, c - b);
-  const float knee_want =
-      std::acos(std::clamp((lab * lab + lcb * lcb - lat * lat) / (2 * lab * lcb), -1.0f, 1.0f));
+  const float knee_now = knee_angle(a, b, c);
+  const float knee_want = std::min(
+      std::acos(std::clamp((lab * lab + lcb * lcb - lat * lat) / (2 * lab * lcb), -1.0f, 1.0f)),
+      widest_knee(knee_now, min_bend_rad));
   const glm::quat bend = glm::angleAxis(knee_want - knee_now, n);
   knee_world = glm::normalize(bend * knee_world);
   const glm::vec3 c_bent = b + bend * (c - b);
@@ -181,6 +197,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   }
   if (frames == 0) return Status::Ok();
   const int ramp = std::max(0, static_cast<int>(std::lround(options.blend_seconds * clip.fps)));
+  const float min_bend_rad = glm::radians(std::clamp(options.min_knee_bend_deg, 0.0f, 180.0f));
   const glm::vec3 up =
       glm::length(options.up) > 1e-6f ? glm::normalize(options.up) : glm::vec3(0.0f, 1.0f, 0.0f);
   // The toe's position, or the ankle's for a leg without a toe.
@@ -303,11 +320,15 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
         const LegJoints& leg = legs[side];
         const float w = std::max(heel[side].weight[f], toe[side].weight[f]);
         if (w <= 0.0f) continue;
-        const float length =
-            glm::length(pos[leg.knee] - pos[leg.hip]) + glm::length(pos[leg.ankle] - pos[leg.knee]);
+        const float thigh = glm::length(pos[leg.knee] - pos[leg.hip]);
+        const float shin = glm::length(pos[leg.ankle] - pos[leg.knee]);
+        // As far as the leg reaches with its knee opened no further than the IK may.
+        const float widest =
+            widest_knee(knee_angle(pos[leg.hip], pos[leg.knee], pos[leg.ankle]), min_bend_rad);
+        const float reach = std::min(0.998f * (thigh + shin), hip_to_ankle(thigh, shin, widest));
         const glm::vec3 target = ankle_target(side, f, pos[leg.ankle], pos[toe_of(leg)]);
         drop[f] = std::max(
-            drop[f], w * drop_to_reach(pos[leg.hip], target, 0.998f * length, up, 0.1f * length));
+            drop[f], w * drop_to_reach(pos[leg.hip], target, reach, up, 0.1f * (thigh + shin)));
       }
     }
     std::vector<float> eased(frames, 0.0f);
@@ -341,8 +362,8 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       const glm::quat parent_world = rot[clip.skeleton.parents[leg.hip]];
       glm::quat hip_world = rot[leg.hip], knee_world = rot[leg.knee];
       glm::quat ankle_world = rot[leg.ankle];
-      const glm::vec3 reached = solve_leg(pos[leg.hip], pos[leg.knee], ankle, target, hip_world,
-                                          knee_world, bend_axis[side]);
+      const glm::vec3 reached = solve_leg(pos[leg.hip], pos[leg.knee], ankle, target, min_bend_rad,
+                                          hip_world, knee_world, bend_axis[side]);
       // Heel and toe both planted: also turn the foot so the toe points at its target.
       const glm::vec3 toe_dir = toe_pos - ankle, toe_want = toe[side].target[f] - reached;
       if (ref && (wh > 0.0f || wt > 0.0f)) {

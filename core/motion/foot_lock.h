@@ -14,9 +14,15 @@
 //   bending plane); the foot keeps its world orientation, except where heel and toe are both
 //   planted: then it turns so the toe points at its target too. The rest of the body is
 //   untouched.
+//   The IK bends a knee as far as a target needs, but opens it only down to a bend of
+//   min_knee_bend_deg (30 degrees by default), or to the clip's own bend where the clip's
+//   knee is straighter: reaching held feet with legs straightened to 0-5 degrees gave knees
+//   straighter than any real take's and cost most of the style the judges read
+//   (docs/RESULTS.md, "The foot lock straightened the knees").
 //   Unreachable targets are approached as far as the leg reaches; with lower_hips_to_reach the
 //   whole body is first lowered (the root's translation, along `up`, eased in and out over
-//   blend_seconds) by as much as the held legs lack, up to a tenth of the leg's length.
+//   blend_seconds) by as much as the held legs lack at that widest knee, up to a tenth of the
+//   leg's length.
 // - A leg is hip -> knee -> ankle -> toe where each joint is an ancestor of the next (rigs
 //   with thigh or shin segments, Rigify's ".001" bones, have joints between), and may have no
 //   toe (toe = -1: a toe contact then holds the ankle, and no toe is lifted off the floor).
@@ -66,6 +72,10 @@ struct FootLockOptions {
   // faster; between stretches the shift goes linearly from one stretch's to the next. -1: no
   // shift (the feet are where the reference's are).
   int shift_with_body = -1;
+  // The IK opens a knee no further than this bend (degrees; 0 is a straight leg), or than the
+  // clip's own bend in that frame where that is straighter (see the contract). 0: as straight
+  // as a held foot needs; 180: never straighter than the clip's own knee.
+  float min_knee_bend_deg = 30.0f;
   // Lower the body where a held foot is out of the leg's reach (see the contract).
   bool lower_hips_to_reach = false;
   glm::vec3 up{0.0f, 1.0f, 0.0f};  // unit length

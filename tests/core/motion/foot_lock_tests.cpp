@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/motion/forward_kinematics.h"
@@ -103,7 +105,8 @@ TEST_CASE("A sliding planted foot is held in place, and a free foot is unchanged
   CHECK(slide_before == Approx(0.3f).epsilon(0.01));  // 1 cm per frame at 30 fps
 
   FootLockOptions options;
-  options.blend_seconds = 0.1f;  // 3 frames
+  options.blend_seconds = 0.1f;      // 3 frames
+  options.min_knee_bend_deg = 0.0f;  // the body outruns a foot the leg reaches only straight
   REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts, options).ok());
   REQUIRE(clip.validate().empty());
 
@@ -147,7 +150,9 @@ TEST_CASE("A planted toe is held while the heel lifts") {
   const Legs legs = legs_of(clip.skeleton);
   std::vector<float> contacts(static_cast<size_t>(clip.num_frames()) * 4, 0.0f);
   for (int f = 10; f < 16; ++f) contacts[static_cast<size_t>(f) * 4 + 3] = 1.0f;  // right toe
-  REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts).ok());
+  FootLockOptions options;
+  options.min_knee_bend_deg = 0.0f;  // the fixture's knees are bent 29 degrees
+  REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts, options).ok());
   const glm::vec3 held = joint_at(before, 10, legs.right.toe);
   for (int f = 10; f < 16; ++f) {
     INFO("frame " << f);
@@ -168,7 +173,9 @@ TEST_CASE("With heel and toe planted the whole foot is held, even when the outpu
     contacts[static_cast<size_t>(f) * 4 + 1] = 1.0f;
   }
   CHECK(mean_contact_slide_m_s(before, legs.left, legs.right, contacts) > 0.2f);
-  REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts).ok());
+  FootLockOptions options;
+  options.min_knee_bend_deg = 0.0f;  // as above: the leg reaches the held foot only straight
+  REQUIRE(apply_foot_lock(clip, legs.left, legs.right, contacts, options).ok());
   const glm::vec3 ankle = joint_at(before, 8, legs.left.ankle);
   const glm::vec3 toe = joint_at(before, 8, legs.left.toe);
   for (int f = 8; f < 20; ++f) {
@@ -330,7 +337,8 @@ TEST_CASE("A held foot out of the leg's reach lowers the body just enough, eased
   for (int f = 10; f < frames; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;
   const glm::vec3 held = joint_at(clip, 10, legs.left.ankle);
   FootLockOptions options;
-  options.blend_seconds = 0.1f;  // 3 frames
+  options.blend_seconds = 0.1f;      // 3 frames
+  options.min_knee_bend_deg = 0.0f;  // the bent legs' 3 cm are theirs to give
   Clip stiff = clip;
   REQUIRE(apply_foot_lock(stiff, legs.left, legs.right, contacts, options).ok());
   CHECK(glm::length(joint_at(stiff, frames - 1, legs.left.ankle) - held) > 0.01f);  // trails
@@ -361,6 +369,74 @@ TEST_CASE("A held foot out of the leg's reach lowers the body just enough, eased
   CHECK(most > 0.005f);
   CHECK(most <= 0.1f * leg + 1e-5f);
   CHECK(steepest < 0.02f);  // no drop from one frame to the next
+}
+
+namespace {
+// The bend of a leg's knee in degrees (0: straight) in frame f.
+float knee_bend_deg(const Clip& clip, int f, const LegJoints& leg) {
+  const glm::vec3 a = joint_at(clip, f, leg.hip), b = joint_at(clip, f, leg.knee);
+  const glm::vec3 c = joint_at(clip, f, leg.ankle);
+  return 180.0f - glm::degrees(std::acos(std::clamp(
+                      glm::dot(glm::normalize(a - b), glm::normalize(c - b)), -1.0f, 1.0f)));
+}
+}  // namespace
+
+TEST_CASE("The IK opens a knee down to min_knee_bend_deg, never past the clip's own bend") {
+  // The body glides away from a held left heel (3 cm a frame for 20 frames) on legs bent 57
+  // degrees: the leg reaches the heel only by opening its knee further and further, and at
+  // the end not even straight.
+  Clip clip = sliding_clip();
+  const Legs legs = legs_of(clip.skeleton);
+  const int frames = clip.num_frames();
+  for (int f = 0; f < frames; ++f) {
+    for (const LegJoints& leg : {legs.left, legs.right}) {
+      clip.rotations(f)[leg.hip] = glm::angleAxis(0.5f, glm::vec3(0, 0, 1));
+      clip.rotations(f)[leg.knee] = glm::angleAxis(-1.0f, glm::vec3(0, 0, 1));
+    }
+    clip.root_translations[f] = glm::vec3(0.03f * f, 0.85f, 0.0f);
+  }
+  std::vector<float> contacts(static_cast<size_t>(frames) * 4, 0.0f);
+  for (int f = 5; f < 25; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;
+  const glm::vec3 held = joint_at(clip, 5, legs.left.ankle);
+  CHECK(knee_bend_deg(clip, 12, legs.left) == Approx(57.3f).margin(0.1f));
+  FootLockOptions options;
+  options.blend_seconds = 0.1f;
+
+  // By default (30 degrees) the knee opens as far as the heel needs, then no further: the
+  // foot is held while the knee has bend to give and trails once it has none.
+  Clip held_30 = clip;
+  REQUIRE(apply_foot_lock(held_30, legs.left, legs.right, contacts, options).ok());
+  float least = 180.0f;
+  for (int f = 0; f < frames; ++f) least = std::min(least, knee_bend_deg(held_30, f, legs.left));
+  CHECK(least >= 30.0f - 0.05f);
+  CHECK(least < 31.0f);  // it did open to the limit
+  CHECK(glm::length(joint_at(held_30, 8, legs.left.ankle) - held) < 1e-4f);
+  CHECK(glm::length(joint_at(held_30, 24, legs.left.ankle) - held) > 0.01f);
+
+  // 0: the old lock, straight legs where it must.
+  Clip straight = clip;
+  options.min_knee_bend_deg = 0.0f;
+  REQUIRE(apply_foot_lock(straight, legs.left, legs.right, contacts, options).ok());
+  float least_0 = 180.0f;
+  for (int f = 0; f < frames; ++f)
+    least_0 = std::min(least_0, knee_bend_deg(straight, f, legs.left));
+  CHECK(least_0 < 25.0f);
+  CHECK(glm::length(joint_at(straight, 8, legs.left.ankle) - held) < 1e-4f);
+
+  // 180: never straighter than the clip's own knee; the foot trails at once but the knee may
+  // still bend to shorten the leg (a heel held above where the foot would be).
+  Clip own = clip;
+  options.min_knee_bend_deg = 180.0f;
+  REQUIRE(apply_foot_lock(own, legs.left, legs.right, contacts, options).ok());
+  for (int f = 0; f < frames; ++f) {
+    INFO("frame " << f);
+    CHECK(knee_bend_deg(own, f, legs.left) >= knee_bend_deg(clip, f, legs.left) - 0.05f);
+  }
+  CHECK(glm::length(joint_at(own, 12, legs.left.ankle) - held) > 0.01f);
+  // The free right leg is untouched whatever the limit.
+  for (int f = 0; f < frames; ++f) {
+    CHECK(held_30.rotations(f)[legs.right.knee] == clip.rotations(f)[legs.right.knee]);
+  }
 }
 
 TEST_CASE("Following a reference between two heel runs, the foot never jumps") {
@@ -450,6 +526,7 @@ TEST_CASE("With the body on another path than the reference's, planted feet shif
   FootLockOptions options;
   options.reference = &reference;
   options.shift_with_body = 0;
+  options.min_knee_bend_deg = 0.0f;  // the fixture's knees are bent 29 degrees
   Clip shifted = out;
   REQUIRE(apply_foot_lock(shifted, legs.left, legs.right, contacts, options).ok());
   const glm::vec3 at_start = joint_at(reference, 0, legs.left.ankle);
