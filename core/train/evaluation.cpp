@@ -535,6 +535,46 @@ Result<EvalReport> evaluate(const Judges& judges, const std::vector<LabeledClip>
         log("transferred " + std::to_string(done) + " of " + std::to_string(test.size()) +
             " test clips");
     }
+    // Style to style: every styled input to every other styled target, at the first alpha.
+    if (options.style_to_style) {
+      std::map<std::string, StyleToStyleResult> by_style;
+      std::map<std::string, std::array<Counts, 4>> hits;  // style, content; motion style, content
+      for (const LabeledClip& input : test) {
+        if (input.style == options.neutral_style) continue;
+        StyleToStyleResult& r = by_style[input.style];
+        r.input_style = input.style;
+        ++r.inputs;
+        for (const std::string& target : styles) {
+          if (target == options.neutral_style || target == input.style) continue;
+          const std::string what = input.path + " -> " + target;
+          auto out = transfer(input, target, options.alphas.front());
+          if (!out) return Error{what + ": " + out.error()};
+          auto features = extract_features(*out);
+          if (!features) return Error{what + ": " + features.error()};
+          auto judged = judge_clip(judges, *features, options.stride_frames, false);
+          if (!judged) return Error{what + ": " + judged.error()};
+          auto motion_judged = judge_motion(motion, *features, options.stride_frames);
+          if (!motion_judged) return Error{what + ": " + motion_judged.error()};
+          std::array<Counts, 4>& h = hits[input.style];
+          h[0].add(judged->styles, judges.find_style(target));
+          h[1].add(judged->contents, judges.find_content(input.content));
+          h[2].add(motion_judged->styles, motion_style(target));
+          h[3].add(motion_judged->contents, motion_content(input.content));
+          ++r.transfers;
+        }
+      }
+      for (auto& [style, r] : by_style) {
+        const std::array<Counts, 4>& h = hits[style];
+        r.windows = static_cast<int>(h[0].total);
+        r.motion_windows = static_cast<int>(h[2].total);
+        r.style_accuracy = h[0].share();
+        r.content_accuracy = h[1].share();
+        r.motion_style_accuracy = h[2].share();
+        r.motion_content_accuracy = h[3].share();
+        report.style_to_style.push_back(r);
+      }
+      log("transferred the styled inputs style to style");
+    }
     // Mixing: every pair of styled targets on every neutral input (input by input, so that
     // each is prepared once).
     if (options.mix_transfer && motion) {
@@ -923,6 +963,40 @@ std::string format_markdown(const EvalReport& report) {
                                               : fixed(r.alpha0_joint_distance_cm, 2))
          << " |\n";
     }
+  }
+  if (!report.style_to_style.empty()) {
+    const bool with_motion = report.has_motion;
+    md << "\n### Style to style (alpha " << fixed(report.styles.front().alphas.front().alpha, 1)
+       << ", styled inputs to every other styled target)\n\n"
+       << "Shares of the transferred windows judged the target style and the input's content "
+          "(goal: content kept in at least 90%)"
+       << (with_motion ? "; lowest: the lower content figure of the two families" : "")
+       << ".\n\n| input style | inputs | transfers | style acc | content acc |"
+       << (with_motion ? " motion style | motion content | lowest content |" : "") << "\n|---|"
+       << "---:|---:|---:|---:|" << (with_motion ? "---:|---:|---:|" : "") << "\n";
+    double sums[5] = {0, 0, 0, 0, 0};
+    for (const StyleToStyleResult& r : report.style_to_style) {
+      const double lowest = std::min(r.content_accuracy, r.motion_content_accuracy);
+      md << "| " << r.input_style << " | " << r.inputs << " | " << r.transfers << " | "
+         << percent(r.style_accuracy) << " | " << percent(r.content_accuracy) << " |";
+      if (with_motion) {
+        md << " " << percent(r.motion_style_accuracy) << " | " << percent(r.motion_content_accuracy)
+           << " | " << percent(lowest) << " |";
+      }
+      md << "\n";
+      sums[0] += r.style_accuracy;
+      sums[1] += r.content_accuracy;
+      sums[2] += r.motion_style_accuracy;
+      sums[3] += r.motion_content_accuracy;
+      sums[4] += lowest;
+    }
+    const double n = static_cast<double>(report.style_to_style.size());
+    md << "| **mean** | | | " << percent(sums[0] / n) << " | " << percent(sums[1] / n) << " |";
+    if (with_motion) {
+      md << " " << percent(sums[2] / n) << " | " << percent(sums[3] / n) << " | "
+         << percent(sums[4] / n) << " |";
+    }
+    md << "\n";
   }
   if (!report.mixes.empty()) {
     md << "\n### Mixing two styles (alpha 1, share of B " << fixed(report.mixes.front().share, 2)

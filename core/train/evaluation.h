@@ -47,6 +47,19 @@ struct EvalOptions {
   // on every neutral input. Empty: not measured.
   MixTransferFn mix_transfer;
   float mix_share = 0.5f;
+  // Style to style (issue 14 item 3): every styled input also transferred, at the first
+  // alpha, to every styled target other than its own style, judged for style and content.
+  bool style_to_style = true;
+};
+
+// Styled inputs transferred to every other styled target at the first alpha, per input style
+// (issue 14: style-to-style transfer keeps content at least 90%). Shares of windows, by each
+// family; the motion ones are 0 without motion judges.
+struct StyleToStyleResult {
+  std::string input_style;
+  int inputs = 0, transfers = 0, windows = 0, motion_windows = 0;
+  double style_accuracy = 0.0, content_accuracy = 0.0;
+  double motion_style_accuracy = 0.0, motion_content_accuracy = 0.0;
 };
 
 // One pair of styles mixed on the neutral inputs, judged by the motion judges per window: the
@@ -185,7 +198,9 @@ struct EvalReport {
   std::vector<ContentResult> contents;  // empty without a generator
   std::vector<CellResult> cells;        // target x content; empty without a generator
   std::vector<MixResult> mixes;         // empty without EvalOptions::mix_transfer
-  double real_spike_share = 0.0;        // frames of every real test clip with a spike
+  // Per styled input style; empty without a generator or EvalOptions::style_to_style.
+  std::vector<StyleToStyleResult> style_to_style;
+  double real_spike_share = 0.0;  // frames of every real test clip with a spike
   double seconds = 0.0;
 };
 

@@ -275,6 +275,53 @@ TEST_CASE("Evaluation's intensity: the target's probability over alpha, monotone
   }
 }
 
+TEST_CASE("Evaluation's style to style: every styled input to every other styled target",
+          "[evaluation]") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/val");
+  const CommittedJudges committed = load_committed_judges();
+  std::map<std::string, int> inputs;
+  for (const LabeledClip& c : committed.clips) {
+    if (c.style != "normal") ++inputs[c.style];
+  }
+  // The input itself for every target: its content is kept, the target's style is not made.
+  std::vector<std::pair<std::string, std::string>> asked;
+  TransferFn identity = [&](const LabeledClip& input, const std::string& target,
+                            float) -> Result<Clip> {
+    if (input.style != "normal" && target != "normal") asked.emplace_back(input.style, target);
+    return input.model_clip;
+  };
+  EvalOptions options;
+  options.alphas = {1.0f};
+  options.motion_judges = &committed.motion;
+  auto report = evaluate(*committed.judges, committed.clips, identity, options);
+  REQUIRE(report);
+  REQUIRE(report->style_to_style.size() == inputs.size());  // the six styled input styles
+  for (const auto& [style, target] : asked) CHECK(style != target);
+  for (const StyleToStyleResult& r : report->style_to_style) {
+    INFO(r.input_style);
+    CHECK(r.inputs == inputs[r.input_style]);
+    CHECK(r.transfers == 5 * r.inputs);  // the other five styled targets
+    CHECK(r.windows > 0);
+    CHECK(r.motion_windows > 0);
+    CHECK(r.content_accuracy > 0.7);
+    CHECK(r.motion_content_accuracy > 0.7);
+    CHECK(r.style_accuracy < 0.2);
+    CHECK(r.motion_style_accuracy < 0.2);
+  }
+  CHECK_THAT(format_markdown(*report),
+             Catch::Contains("### Style to style") && Catch::Contains("| lowest content |"));
+  // Switched off, and without a generator, nothing is transferred style to style.
+  options.style_to_style = false;
+  asked.clear();
+  auto off = evaluate(*committed.judges, committed.clips, identity, options);
+  REQUIRE(off);
+  CHECK(off->style_to_style.empty());
+  CHECK(asked.empty());
+  auto judges_only = evaluate(*committed.judges, committed.clips, TransferFn{}, EvalOptions{});
+  REQUIRE(judges_only);
+  CHECK(judges_only->style_to_style.empty());
+}
+
 TEST_CASE("Evaluation's mixing: every pair of styles on every neutral input, by the motion judges",
           "[evaluation]") {
   SKIP_WITHOUT_SHARED_DATA("bandai2/val");
