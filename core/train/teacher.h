@@ -103,7 +103,8 @@ struct TeachOptions {
   uint64_t seed = 1;
   int num_threads = 2;
 
-  double w_rec = 1.0, w_adv = 1.0, w_per = 1.0, w_content = 4.0;
+  double w_rec = 1.0, w_adv = 1.0, w_per = 1.0;
+  double w_content = 32.0;  // chosen on bandai2 val/ (docs/RESULTS.md, "A heavier content term")
   double w_gp = 128.0, w_mismatch = 4.0;
   // The statistics term (see the header comment): weight, and neutral windows per content per
   // step.
