@@ -110,6 +110,11 @@ void declare_flags(CLI::App& app, TrainFlags& flags) {
                     "the same for the jerk beyond each joint's 95th percentile:\n"
                     "against jitter (0: the paper's objective)",
                     weight);
+  flags::add_number(app, "--styled-to-styled", o.styled_to_styled,
+                    "share of the styled windows transferred to another styled\n"
+                    "target instead of the neutral style: trains style-to-style\n"
+                    "transfer (0: the paper's objective)",
+                    flags::Interval{0.0, 1.0});
   auto off = [&app](const char* name, bool& value, const char* help) {
     app.add_flag_callback(
         name, [&value] { value = false; }, help);

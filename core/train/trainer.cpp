@@ -47,13 +47,6 @@ struct GeneratorPass {
   torch::Tensor rec_positions_norm, transfer_positions_norm;  // [B, T, 3J]
 };
 
-// Targets: neutral inputs get a random other style, styled inputs the neutral one.
-torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style) {
-  const torch::Tensor r = torch::randint(0, t.nS - 1, style.sizes(), torch::kInt64);
-  const torch::Tensor other = r + (r >= t.neutral).to(torch::kInt64);
-  return torch::where(style == t.neutral, other, torch::full_like(style, t.neutral));
-}
-
 // For each window a uniformly drawn label in [0, n) other than its own (mismatched pairs).
 torch::Tensor other_labels(const torch::Tensor& label, int n) {
   const torch::Tensor r = torch::randint(1, n, label.sizes(), torch::kInt64);
@@ -61,10 +54,10 @@ torch::Tensor other_labels(const torch::Tensor& label, int n) {
 }
 
 GeneratorPass run_generator(StyleErd& g, const Tensors& t, const Batch& b, bool routed,
-                            bool with_transfer) {
+                            bool with_transfer, double styled_to_styled = 0.0) {
   GeneratorPass pass;
   const int64_t batch = b.style.size(0);
-  pass.target = with_transfer ? transfer_targets(t, b.style) : b.style;
+  pass.target = with_transfer ? transfer_targets(t, b.style, styled_to_styled) : b.style;
   pass.target_onehot = torch::one_hot(pass.target, t.nS).to(torch::kFloat32);
   const torch::Tensor z = g->encoder(b.x_norm, b.style_onehot, b.content_onehot);
   const torch::Tensor r0 = g->neutral_branch(z, g->neutral_branch->initial_state(b.content)).output;
@@ -601,8 +594,8 @@ EpochLog TrainingRun::generator_epoch() {
 
 EpochLog TrainingRun::generator_step(const Batch& b) {
   EpochLog v;
-  const GeneratorPass pass =
-      run_generator(nets_.generator, t_, b, options_.routed, terms_.transfer());
+  const GeneratorPass pass = run_generator(nets_.generator, t_, b, options_.routed,
+                                           terms_.transfer(), options_.styled_to_styled);
   const RecLoss rec = reconstruction_loss(t_, b, pass.rec, pass.rec_positions_norm);
   torch::Tensor loss_g = rec.total;
   torch::Tensor fake;  // the transfer as the critic sees it

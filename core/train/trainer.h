@@ -16,8 +16,9 @@
 //           + w_mismatch_content L_mismatch_content, off by default: real windows scored
 //           under a style, or a content, they do not have, as fakes]
 // Reconstruction targets the input style; the transfer targets a random non-neutral style
-// for neutral inputs and the neutral style for styled inputs. Positions and velocities enter
-// the losses and the discriminator normalized with the training statistics.
+// for neutral inputs and the neutral style for styled inputs (with styled_to_styled > 0, a
+// share of the styled inputs a random other non-neutral style instead). Positions and velocities
+// enter the losses and the discriminator normalized with the training statistics.
 //
 // Each sample runs through the neutral branch once and through at most one style branch
 // (that of its input style, for the reconstruction, or of its target, for the transfer):
@@ -117,6 +118,10 @@ struct TrainOptions {
   // seven times as much as real hands at the median).
   double w_jerk = 0.0;
   double jerk_quantile = 0.95;
+  // The share of styled windows whose transfer targets another styled target (drawn
+  // uniformly among the non-neutral styles other than their own) instead of the neutral
+  // style: style-to-style transfer, which the paper's objective never trains (0: off).
+  double styled_to_styled = 0.0;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv

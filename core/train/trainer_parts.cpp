@@ -50,6 +50,23 @@ Tensors make_tensors(const Dataset& data) {
   return t;
 }
 
+torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style,
+                               double styled_to_styled) {
+  const torch::Tensor r = torch::randint(0, t.nS - 1, style.sizes(), torch::kInt64);
+  const torch::Tensor other = r + (r >= t.neutral).to(torch::kInt64);
+  const torch::Tensor neutral = torch::full_like(style, t.neutral);
+  if (styled_to_styled <= 0.0 || t.nS < 3) return torch::where(style == t.neutral, other, neutral);
+  // Among the nS - 2 styles that are neither neutral nor the input's own: skip the two in
+  // order (for a neutral input `own` is the neutral style itself; its draw is not used).
+  const torch::Tensor r2 = torch::randint(0, t.nS - 2, style.sizes(), torch::kInt64);
+  const torch::Tensor lo = torch::minimum(style, neutral), hi = torch::maximum(style, neutral);
+  torch::Tensor styled = r2 + (r2 >= lo).to(torch::kInt64);
+  styled = styled + (styled >= hi).to(torch::kInt64);
+  const torch::Tensor use =
+      torch::rand(style.sizes(), torch::kFloat32) < static_cast<float>(styled_to_styled);
+  return torch::where(style == t.neutral, other, torch::where(use, styled, neutral));
+}
+
 Batch make_batch(const Tensors& t, const torch::Tensor& window_indices) {
   Batch b;
   const int64_t batch = window_indices.size(0);

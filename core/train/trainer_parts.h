@@ -46,6 +46,14 @@ struct Batch {
 
 Batch make_batch(const Tensors& t, const torch::Tensor& window_indices);
 
+// The transfer's target per window of input style `style` [B]: a uniformly drawn non-neutral
+// style for neutral inputs; the neutral style for styled inputs, except a share
+// `styled_to_styled` of them (each drawn with that probability) that get a uniformly drawn
+// non-neutral style other than their own. Draws from LibTorch's generator; with
+// styled_to_styled 0 it draws exactly what it drew before the option existed.
+torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style,
+                               double styled_to_styled = 0.0);
+
 // Slices of normalized frame vectors [..., F].
 torch::Tensor rotations_part(const Tensors& t, const torch::Tensor& x);
 torch::Tensor positions_part(const Tensors& t, const torch::Tensor& x);

@@ -11,6 +11,7 @@ styleerd_add_test(core_train_tests
     losses_tests.cpp
     taught_eval_tests.cpp
     teacher_tests.cpp
+    trainer_parts_tests.cpp
     trainer_tests.cpp
   LIBS styleerd_train)
 target_precompile_headers(core_train_tests REUSE_FROM styleerd_model_torch)

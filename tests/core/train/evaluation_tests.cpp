@@ -90,7 +90,8 @@ TEST_CASE("Evaluation runs end to end on a handful of shared clips", "[evaluatio
   int neutral = 0;
   for (const LabeledClip& c : *test_clips) neutral += c.style == "normal" ? 1 : 0;
   const int styled = static_cast<int>(test_clips->size()) - neutral;
-  CHECK(calls == 3 * (6 * neutral + styled));  // three alphas: 1, 0.5, 0
+  // Three alphas (1, 0.5, 0), and style to style at the first: five other styled targets.
+  CHECK(calls == 3 * (6 * neutral + styled) + 5 * styled);
   for (const StyleResult& r : report->styles) {
     INFO(r.style);
     REQUIRE(r.alphas.size() == 3);
