@@ -1,5 +1,6 @@
 // styleerd eval: judges, FMD, style and content accuracy, responsiveness and foot slide of a
 // Style-ERD model on a folder of test clips (core/train/evaluation.h).
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -37,6 +38,7 @@ struct EvalFlags {
        quiet = false;
   std::vector<float> smooth;  // empty: off; else min cutoff (Hz), beta
   InputResidual input_residual = StylizeOptions{}.input_residual;
+  float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;
   MotionJudgeOptions motion_options;
   JudgeOptions judge_options;
   double judge_minutes = 5.0;
@@ -123,6 +125,7 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
       "evaluate the stylizer with the input's root speed (not its legs' pace)");
   add_residual_option(app, flags.input_residual,
                       "the input's own detail in the output (fade, full, off: stylizer.h)");
+  add_knee_option(app, flags.min_knee_bend_deg);
   app.add_option("--mix-share", flags.eval_options.mix_share,
                  "the second style's share in the mixing table's pairs")
       ->type_name("S")
@@ -415,6 +418,7 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
     stylizer = std::move(*loaded);
     StylizeOptions options = stylizer->options();
     options.foot_lock = flags.foot_lock;
+    options.min_knee_bend_deg = flags.min_knee_bend_deg;
     options.follow_stride = flags.follow_stride;
     options.input_residual = flags.input_residual;
     if (!flags.smooth.empty()) {
@@ -500,7 +504,11 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
   std::ostringstream md;
   md << "Produced by `" << command_line(argv) << "`";
   if (!flags.model_path.empty()) {
-    md << " (model " << flags.model_path << ", foot lock " << (flags.foot_lock ? "on" : "off")
+    md << " (model " << flags.model_path << ", foot lock "
+       << (flags.foot_lock
+               ? "on, knees bent at least " + std::to_string(std::lround(flags.min_knee_bend_deg)) +
+                     " degrees or their own bend"
+               : std::string("off"))
        << ", pace " << (flags.follow_stride ? "from the stride" : "the input's")
        << ", input residual " << input_residual_name(flags.input_residual) << ")";
   } else {

@@ -103,6 +103,7 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
       "--keep-pace", [&flags] { flags.follow_stride = false; },
       "keep the input's root speed (by default the root moves at the pace\n"
       "the stylized legs step at: an elderly walk is slower)");
+  add_knee_option(app, flags.min_knee_bend_deg);
   add_residual_option(app, flags.input_residual,
                       "what the output keeps of the input's own detail: fade (alpha 0 is\n"
                       "the input, alpha 1 the network's output), full (the style's change\n"
@@ -293,6 +294,7 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
   Result<Clip> result = pipeline.run({.curve = curve,
                                       .online = online,
                                       .foot_lock = flags.foot_lock,
+                                      .min_knee_bend_deg = flags.min_knee_bend_deg,
                                       .follow_stride = flags.follow_stride,
                                       .input_residual = flags.input_residual,
                                       .smooth_output = flags.smooth_output,

@@ -38,6 +38,7 @@ Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& 
   Result<Clip> result = pipeline.run({.curve = flags.curve,
                                       .online = flags.online,
                                       .foot_lock = flags.foot_lock,
+                                      .min_knee_bend_deg = flags.min_knee_bend_deg,
                                       .follow_stride = flags.follow_stride,
                                       .input_residual = flags.input_residual,
                                       .smooth_output = flags.smooth_output});

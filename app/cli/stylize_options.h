@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli/commands.h"
+#include "app/flags/flags.h"
 #include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
 #include "core/motion/retarget.h"
@@ -34,6 +35,7 @@ struct StylizeFlags {
   bool online = false, foot_lock = true, follow_stride = true, smooth_output = false,
        canonical_rest = false, torch = false;
   InputResidual input_residual = StylizeOptions{}.input_residual;  // --residual
+  float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;    // --min-knee-bend
   // Batch form only.
   std::string ext;  // normalized by parse_motion_extension ("" when absent)
   int jobs = 0;     // 0: every hardware thread
@@ -59,6 +61,18 @@ inline CLI::Option* add_residual_option(CLI::App& app, InputResidual& residual,
           },
           help + " (default " + input_residual_name(StylizeOptions{}.input_residual) + ")")
       ->type_name("fade|full|off");
+}
+
+// --min-knee-bend DEG into `degrees` (FootLockOptions::min_knee_bend_deg), in [0, 180].
+inline CLI::Option* add_knee_option(CLI::App& app, float& degrees) {
+  return app
+      .add_option("--min-knee-bend", degrees,
+                  "the foot lock's IK opens a knee no straighter than DEG degrees of\n"
+                  "bend, or the stylized knee's own bend where that is straighter\n"
+                  "(0: as straight as a held foot needs)")
+      ->type_name("DEG")
+      ->check(flags::number_in({0, 180}))
+      ->capture_default_str();
 }
 
 // Declares every flag of `stylize` on `app`, bound to `flags`.

@@ -745,7 +745,10 @@ Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
     }
   }
   if (m.options.foot_lock) {
-    if (Status s = apply_foot_lock(model_clip, m.model->left_leg(), m.model->right_leg(), contacts);
+    FootLockOptions lock;
+    lock.min_knee_bend_deg = m.options.min_knee_bend_deg;
+    if (Status s =
+            apply_foot_lock(model_clip, m.model->left_leg(), m.model->right_leg(), contacts, lock);
         !s) {
       return Error{s.error()};
     }

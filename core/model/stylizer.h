@@ -49,6 +49,7 @@
 #include "core/model/generator_backend.h"
 #include "core/model/stylizer_model.h"
 #include "core/motion/clip.h"
+#include "core/motion/foot_lock.h"
 #include "core/motion/job_progress.h"
 #include "core/motion/one_euro.h"
 #include "core/motion/result.h"
@@ -121,6 +122,8 @@ std::optional<InputResidual> parse_input_residual(std::string_view name);
 
 struct StylizeOptions {
   bool foot_lock = true;  // hold planted input feet in place in the output (foot_lock.h)
+  // How far the foot lock's IK may open a knee: FootLockOptions::min_knee_bend_deg.
+  float min_knee_bend_deg = FootLockOptions{}.min_knee_bend_deg;
   // The input's own detail kept in the output (InputResidual): by default alpha 0 is the input
   // and alpha 1 the network's output. Costs a second decoder pass on each frame where its
   // weight is not 0, online and in the whole clip.

@@ -379,6 +379,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   const bool on_source = source_left_.valid() && source_right_.valid();
   if (settings.foot_lock && !on_source) {
     FootLockOptions lock;
+    lock.min_knee_bend_deg = settings.min_knee_bend_deg;
     lock.progress = lock_part;
     if (Status s = apply_foot_lock(model, p.left_leg, p.right_leg, p.contacts, lock); !s)
       return Error{s.error()};
@@ -398,6 +399,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     lock.reference = p.input.get();
     lock.keep_above_reference_floor = true;
     lock.lower_hips_to_reach = true;
+    lock.min_knee_bend_deg = settings.min_knee_bend_deg;
     // The root at the output's own pace: planted feet stay where its body put them.
     if (settings.follow_stride) lock.shift_with_body = retargeter().source_of(0);
     lock.up = source_up();

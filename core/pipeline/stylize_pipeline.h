@@ -107,6 +107,8 @@ struct PipelineSettings {
   StyleCurve curve;       // styles and mix from curve.target, alpha from curve.keys
   bool online = false;    // frame by frame through reset/step instead of the cached branches
   bool foot_lock = true;  // hold the input's planted feet (foot_lock.h)
+  // How far the foot lock's IK may open a knee (FootLockOptions::min_knee_bend_deg).
+  float min_knee_bend_deg = FootLockOptions{}.min_knee_bend_deg;
   // The root at the pace the output's legs imply (stride_speed.h), on the input's path; the
   // foot lock then holds each planted foot where the output's body put it. Off: the input's
   // root path as it is.

@@ -37,6 +37,8 @@ TEST_CASE("styleerd eval: usage errors exit 2 and name the flag and the value", 
   refused({"eval", "--no-foot-lock=maybe"}, "--no-foot-lock");
   refused({"eval", "--residual", "none"},
           "styleerd eval: --residual: 'none' is not fade, full or off");
+  refused({"eval", "--min-knee-bend", "-5"}, "styleerd eval: --min-knee-bend: -5 not in [0, 180]");
+  refused({"eval", "--mix-share", "1"}, "styleerd eval: --mix-share: 1 not in (0, 1)");
 }
 
 TEST_CASE("styleerd eval --taught: its flags come together and are refused alone", "[cli]") {

@@ -71,6 +71,11 @@ TEST_CASE("styleerd stylize: usage errors exit 2 and say what is wrong") {
   CHECK_THAT(run.output,
              Catch::Contains("styleerd stylize: --residual: '1' is not fade, full or off"));
 
+  run = run_styleerd(
+      {"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--min-knee-bend", "200"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --min-knee-bend: 200 not in [0, 180]"));
+
   run = run_styleerd({"stylize", "in.bvh", "-o"});
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --output needs a value"));

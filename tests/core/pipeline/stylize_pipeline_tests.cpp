@@ -463,6 +463,26 @@ TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its ow
   }
 }
 
+TEST_CASE("StylizePipeline: the knee limit is the foot lock's, on the source skeleton and not") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const test::Rig rig = test::build_rig(test::conventions().front().spec);
+  auto run = [&](bool lock, float knee) {
+    PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+    settings.foot_lock = lock;
+    settings.min_knee_bend_deg = knee;
+    StylizePipeline pipeline(*stylizer);
+    REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), normal_walk(*stylizer)).ok());
+    REQUIRE(pipeline.source_left_leg().valid());
+    Result<Clip> out = pipeline.run(settings);
+    REQUIRE(out.ok());
+    return *out;
+  };
+  // With the lock, letting the knees open fully moves the legs; without it the limit is moot.
+  CHECK(test::max_joint_distance_m(run(true, 0.0f), run(true, 30.0f)) > 1e-4f);
+  CHECK(test::max_joint_distance_m(run(false, 0.0f), run(false, 30.0f)) == 0.0f);
+}
+
 TEST_CASE("StylizePipeline: at alpha 0 every rig convention's walk is its input (input residual)") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
