@@ -27,8 +27,9 @@ namespace styleerd {
 using TransferFn = std::function<Result<Clip>(const LabeledClip& input,
                                               const std::string& target_style, float alpha)>;
 
-// Runs the generator on one input mixing two styles at full intensity: weights
-// (1 - mix) e_A + mix e_B (the stylizer's StyleControl with alpha 1), on the model skeleton.
+// Runs the generator on one input mixing two styles at alpha 1, B with share `mix` (the
+// stylizer's StyleControl: two styles proper each at full strength until the other's share
+// passes one half, stylizer.h), on the model skeleton.
 using MixTransferFn = std::function<Result<Clip>(
     const LabeledClip& input, const std::string& style_a, const std::string& style_b, float mix)>;
 

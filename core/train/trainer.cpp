@@ -177,6 +177,9 @@ Status check_options(const TrainOptions& options) {
   if (!(options.jerk_quantile > 0.5 && options.jerk_quantile <= 1.0)) {
     return Error{"train: the jerk quantile must be in (0.5, 1]"};
   }
+  if (!(options.styled_to_styled >= 0.0 && options.styled_to_styled <= 1.0)) {
+    return Error{"train: the style-to-style share must be in [0, 1]"};
+  }
   if (options.stop_after_generator_batches < 0) {
     return Error{"train: stop_after_generator_batches must not be negative"};
   }

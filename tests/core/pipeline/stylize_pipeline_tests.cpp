@@ -481,6 +481,19 @@ TEST_CASE("StylizePipeline: the knee limit is the foot lock's, on the source ske
   // With the lock, letting the knees open fully moves the legs; without it the limit is moot.
   CHECK(test::max_joint_distance_m(run(true, 0.0f), run(true, 30.0f)) > 1e-4f);
   CHECK(test::max_joint_distance_m(run(false, 0.0f), run(false, 30.0f)) == 0.0f);
+
+  // The stylizer's own lock (Stylizer::stylize, what `eval` runs) takes it from its options.
+  const int normal = stylizer->find_style("normal"), walk = stylizer->find_content("walk");
+  REQUIRE(stylizer->prepare(test::walk_clip(rig, 45), normal, walk).ok());
+  const StyleControl elderly{stylizer->find_style("elderly"), 1.0f, -1, 0.0f};
+  auto model_clip = [&](float knee) {
+    StylizeOptions options = stylizer->options();
+    options.min_knee_bend_deg = knee;
+    stylizer->set_options(options);
+    REQUIRE(stylizer->stylize(elderly).ok());
+    return stylizer->last_model_clip();
+  };
+  CHECK(test::max_joint_distance_m(model_clip(0.0f), model_clip(30.0f)) > 1e-4f);
 }
 
 TEST_CASE("StylizePipeline: at alpha 0 every rig convention's walk is its input (input residual)") {

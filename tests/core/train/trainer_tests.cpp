@@ -698,6 +698,32 @@ TEST_CASE("Trainer: two runs with the same seed write the same model, checkpoint
   CHECK(log != log_without_timing(reseeded / "m.model.csv"));
 }
 
+TEST_CASE("Trainer: styled-to-styled targets change the training, and only with a share") {
+  const fs::path data_dir = test::temp_dir("trainer-s2s-data");
+  const Dataset data = fixture_dataset(data_dir);  // normal, proud and angry takes
+  auto run_in = [&](const std::string& name, double share) {
+    const fs::path dir = test::temp_dir(name);
+    TrainOptions options = quick_options(dir / "m.model", 2);
+    options.num_threads = 1;
+    options.styled_to_styled = share;
+    REQUIRE(train_model(options, &data).ok());
+    return test::file_bytes(dir / "m.model");
+  };
+  const std::string plain = run_in("trainer-s2s-plain", 0.0);
+  // A styled window's transfer now goes to the other styled target: other weights.
+  CHECK(run_in("trainer-s2s-all", 1.0) != plain);
+  // A share of 0 is the default objective to the byte.
+  TrainOptions defaults;
+  CHECK(defaults.styled_to_styled == 0.0);
+  CHECK(run_in("trainer-s2s-zero", 0.0) == plain);
+
+  TrainOptions bad = quick_options(test::temp_dir("trainer-s2s-bad") / "m.model", 1);
+  bad.styled_to_styled = 1.5;
+  check_refused(bad, data, "style-to-style share must be in [0, 1]");
+  bad.styled_to_styled = -0.1;
+  check_refused(bad, data, "style-to-style share must be in [0, 1]");
+}
+
 TEST_CASE("Trainer: a resumed run keeps the normalization of the run it continues") {
   const fs::path first_dir = test::temp_dir("trainer-norm-first");
   const Dataset first_data = fixture_dataset(first_dir);
