@@ -38,8 +38,8 @@ void declare_flags(CLI::App& app, BenchFlags& flags) {
       "LibTorch with --torch), whole-clip time for 60, 90, 120 and 300 frames (prepare =\n"
       "retarget, features, encoder and every branch; stylize = weighted sum, decoder, clip\n"
       "rebuild, foot lock, retarget back), the time to re-stylize a cached 300-frame clip after\n"
-      "a slider change, with --torch the largest difference between the two backends, and\n"
-      "peak memory.\n"
+      "a slider change, with --torch the largest difference between the two backends, style\n"
+      "to style through the neutral style (online, and a slider change), and peak memory.\n"
       "Times are wall-clock medians over the repeats (the minimum in brackets), and the\n"
       "thread's CPU time (what one free core would take on a loaded machine).");
   add_model_flag(app, flags.model_path);
@@ -319,6 +319,80 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
         "  %-9s stylize() with clip rebuild, foot lock, retarget back: %6.2f [%.2f]   "
         "cpu %6.2f [%.2f]\n",
         name, b.median, b.min, bc.median, bc.min);
+  }
+
+  // Style to style (StylizeOptions::via_neutral): a styled input to another style goes through
+  // the neutral style, two passes of the model. Fast path.
+  const int num_styles = static_cast<int>(s.styles().size());
+  int styled = -1, other = -1;
+  for (int k = 0; k < num_styles; ++k) {
+    if (k == input_style) continue;
+    if (styled < 0) {
+      styled = k;
+    } else if (other < 0) {
+      other = k;
+    }
+  }
+  if (other >= 0) {
+    if (!use_backend(true)) return 1;
+    std::printf("\nstyle to style through neutral (%s input to %s, fast path):\n",
+                s.styles()[styled].c_str(), s.styles()[other].c_str());
+    const StyleControl to_other{other, 1.0f, -1, 0.0f};
+    if (Status st = s.prepare(base, styled, content); !st) return 1;
+    for (const bool active_only : {false, true}) {
+      s.set_options({.foot_lock = true, .online_active_branches_only = active_only});
+      std::vector<double> per_frame_us, per_frame_cpu_us;
+      for (int r = 0; r < repeats + 1; ++r) {
+        if (Status st = s.reset(styled, content); !st) return 1;
+        const auto t0 = Clock::now();
+        const double c0 = thread_cpu_seconds();
+        for (int f = 0; f < T; ++f) {
+          if (Status st = s.step(std::span(frames).subspan(static_cast<size_t>(f) * F, F), to_other,
+                                 std::span(scratch).subspan(static_cast<size_t>(f) * F, F));
+              !st) {
+            std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
+            return 1;
+          }
+        }
+        if (r > 0) {
+          per_frame_us.push_back(seconds_since(t0) * 1e6 / T);
+          per_frame_cpu_us.push_back((thread_cpu_seconds() - c0) * 1e6 / T);
+        }
+      }
+      const Stat st = stat_of(per_frame_us), cpu = stat_of(per_frame_cpu_us);
+      std::printf("  online, %-20s %9.1f us/frame [%.1f]   cpu %9.1f us/frame [%.1f]\n",
+                  active_only ? "active branches only" : "all branches", st.median, st.min,
+                  cpu.median, cpu.min);
+    }
+    s.set_options({});
+    // On the cached 300-frame clip: a new alpha makes the first stage again (its decoder, the
+    // second pass's encoder and branches); a new style at the same alpha decodes the second
+    // pass only.
+    std::vector<float> buffer(static_cast<size_t>(s.prepared_num_frames()) * F);
+    std::vector<double> new_alpha, new_style;
+    for (int r = 0; r < repeats; ++r) {
+      const float alpha = 0.5f + 0.05f * r;
+      auto t0 = Clock::now();
+      if (Status e = s.stylize_features(StyleCurve::constant({other, alpha, -1, 0.0f}), buffer); !e)
+        return 1;
+      new_alpha.push_back(seconds_since(t0) * 1e3);
+      int third = -1;
+      for (int k = 0; k < num_styles && third < 0; ++k) {
+        if (k != input_style && k != styled && k != other) third = k;
+      }
+      if (third < 0) continue;
+      t0 = Clock::now();
+      if (Status e = s.stylize_features(StyleCurve::constant({third, alpha, -1, 0.0f}), buffer); !e)
+        return 1;
+      new_style.push_back(seconds_since(t0) * 1e3);
+    }
+    const Stat a = stat_of(new_alpha);
+    std::printf("  slider change on the cached 300-frame clip, new alpha: %6.2f ms [%.2f]\n",
+                a.median, a.min);
+    if (!new_style.empty()) {
+      const Stat b = stat_of(new_style);
+      std::printf("  the same, new style at that alpha: %6.2f ms [%.2f]\n", b.median, b.min);
+    }
   }
 
   rusage usage{};

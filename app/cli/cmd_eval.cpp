@@ -39,6 +39,7 @@ struct EvalFlags {
   std::vector<float> smooth;  // empty: off; else min cutoff (Hz), beta
   InputResidual input_residual = StylizeOptions{}.input_residual;
   float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;
+  bool via_neutral = StylizeOptions{}.via_neutral;
   MotionJudgeOptions motion_options;
   JudgeOptions judge_options;
   double judge_minutes = 5.0;
@@ -126,6 +127,7 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
   add_residual_option(app, flags.input_residual,
                       "the input's own detail in the output (fade, full, off: stylizer.h)");
   add_knee_option(app, flags.min_knee_bend_deg);
+  add_direct_option(app, flags.via_neutral);
   app.add_option("--mix-share", flags.eval_options.mix_share,
                  "the second style's share in the mixing table's pairs")
       ->type_name("S")
@@ -420,6 +422,7 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
     options.foot_lock = flags.foot_lock;
     options.min_knee_bend_deg = flags.min_knee_bend_deg;
     options.follow_stride = flags.follow_stride;
+    options.via_neutral = flags.via_neutral;
     options.input_residual = flags.input_residual;
     if (!flags.smooth.empty()) {
       options.smooth_output = true;
@@ -510,7 +513,8 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
                      " degrees or their own bend"
                : std::string("off"))
        << ", pace " << (flags.follow_stride ? "from the stride" : "the input's")
-       << ", input residual " << input_residual_name(flags.input_residual) << ")";
+       << ", input residual " << input_residual_name(flags.input_residual) << ", style to style "
+       << (flags.via_neutral ? "through neutral" : "direct") << ")";
   } else {
     md << " (no model: judges and floors only)";
   }

@@ -104,6 +104,7 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
       "keep the input's root speed (by default the root moves at the pace\n"
       "the stylized legs step at: an elderly walk is slower)");
   add_knee_option(app, flags.min_knee_bend_deg);
+  add_direct_option(app, flags.via_neutral);
   add_residual_option(app, flags.input_residual,
                       "what the output keeps of the input's own detail: fade (alpha 0 is\n"
                       "the input, alpha 1 the network's output), full (the style's change\n"
@@ -297,6 +298,7 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
                                       .min_knee_bend_deg = flags.min_knee_bend_deg,
                                       .follow_stride = flags.follow_stride,
                                       .input_residual = flags.input_residual,
+                                      .via_neutral = flags.via_neutral,
                                       .smooth_output = flags.smooth_output,
                                       .last_run = true});
   if (!result) {

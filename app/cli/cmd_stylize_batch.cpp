@@ -41,6 +41,7 @@ Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& 
                                       .min_knee_bend_deg = flags.min_knee_bend_deg,
                                       .follow_stride = flags.follow_stride,
                                       .input_residual = flags.input_residual,
+                                      .via_neutral = flags.via_neutral,
                                       .smooth_output = flags.smooth_output});
   pipeline.release();
   *input = Clip{};

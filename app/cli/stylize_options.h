@@ -36,6 +36,7 @@ struct StylizeFlags {
        canonical_rest = false, torch = false;
   InputResidual input_residual = StylizeOptions{}.input_residual;  // --residual
   float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;    // --min-knee-bend
+  bool via_neutral = StylizeOptions{}.via_neutral;                 // --direct-style-to-style
   // Batch form only.
   std::string ext;  // normalized by parse_motion_extension ("" when absent)
   int jobs = 0;     // 0: every hardware thread
@@ -73,6 +74,15 @@ inline CLI::Option* add_knee_option(CLI::App& app, float& degrees) {
       ->type_name("DEG")
       ->check(flags::number_in({0, 180}))
       ->capture_default_str();
+}
+
+// --direct-style-to-style: clears `via_neutral` (StylizeOptions::via_neutral).
+inline CLI::Option* add_direct_option(CLI::App& app, bool& via_neutral) {
+  return app.add_flag_callback(
+      "--direct-style-to-style", [&via_neutral] { via_neutral = false; },
+      "a styled input to another style in one pass of the model (by\n"
+      "default it goes through the neutral style: to neutral, then from\n"
+      "neutral to the target)");
 }
 
 // Declares every flag of `stylize` on `app`, bound to `flags`.

@@ -170,6 +170,9 @@ void Editor::step_script() {
   } else if (c.verb == "smooth") {
     s.smooth_output = on;
     state_.requests.reprepare = true;
+  } else if (c.verb == "via-neutral") {
+    s.via_neutral = on;
+    state_.requests.restylize = true;
   } else if (c.verb == "input-detail") {
     const std::optional<InputResidual> residual = parse_input_residual(arg);
     if (!residual) {
@@ -332,6 +335,7 @@ void Editor::write_status_file() const {
   j["pace_from_stride"] = labels.follow_stride;
   j["smooth"] = labels.smooth_output;
   j["input_detail"] = input_residual_name(labels.input_residual);
+  j["via_neutral"] = labels.via_neutral;
   j["detected_style"] = labels.detected.style;
   j["detected_content"] = labels.detected.content;
   j["detected_style_uncertain"] = labels.detected.style_uncertain;

@@ -39,6 +39,7 @@ const std::map<std::string, Args>& verbs() {
       {"foot-lock", Args::kOnOff},
       {"pace", Args::kOnOff},
       {"smooth", Args::kOnOff},
+      {"via-neutral", Args::kOnOff},
       {"input-detail", Args::kWord},
       {"display", Args::kWord},
       {"overlay", Args::kOnOff},

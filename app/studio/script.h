@@ -14,6 +14,8 @@
 //   pace on|off             the root at the stylized legs' pace ("Pace from the stride")
 //   smooth on|off           the 1-euro filter on the output ("Smooth")
 //   input-detail full|fade|off  what the output keeps of the input's own detail ("Input detail")
+//   via-neutral on|off      a styled input to another style through neutral ("Style to style
+//                           through neutral")
 //   overlay on|off          follow on|off               loop on|off     speed X
 //   display mesh|mesh+bones|bones   how characters are drawn (a mesh where the file has one)
 //   reference-folder PATH   reference PATH (a clip for the Reference viewport)

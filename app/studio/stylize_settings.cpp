@@ -21,6 +21,7 @@ PipelineSettings pipeline_settings(const StyleSettings& s) {
   settings.follow_stride = s.follow_stride;
   settings.smooth_output = s.smooth_output;
   settings.input_residual = s.input_residual;
+  settings.via_neutral = s.via_neutral;
   return settings;
 }
 

@@ -30,6 +30,8 @@ struct TakeEdits {
   bool smooth_output = false;  // the 1-euro filter on the output's rotations
   // What the output keeps of the input's own detail ("Input detail", stylizer.h).
   InputResidual input_residual = StylizeOptions{}.input_residual;
+  // A styled input to other styles through the neutral style (StylizeOptions::via_neutral).
+  bool via_neutral = StylizeOptions{}.via_neutral;
 };
 
 // Where a take's input labels came from: its file name, or the label detector's reading

@@ -308,8 +308,73 @@ struct Stylizer::Impl {
     std::copy_n(input_raw + contact_offset, FeatureLayout::kNumContacts, out + contact_offset);
   }
 
-  // Frames [first, first + out.size() / frame_dim) of the prepared clip into `out`.
+  // The encoder and every branch over `frames`, kept in neutral_out and branches_out.
+  Status run_cached_branches(ProgressPart branches_part);
+
+  // Frames [first, first + out.size() / frame_dim) of the prepared clip into `out`: through
+  // the neutral style when the curve's target asks for it (goes_via_neutral), else direct.
   Status run_stylize_features(const StyleCurve& curve, std::span<float> out, int first);
+  // The same by the model alone, for any target.
+  Status run_direct(const StyleCurve& curve, std::span<float> out, int first);
+
+  // Online: reset() and step() of this stream, the latter for any target.
+  void reset_stream(int input_style, int content);
+  void step_direct(std::span<const float> frame, const StyleControl& control, std::span<float> out);
+
+  // Style to style through the neutral style (StylizeOptions::via_neutral): for a styled
+  // input and a target of other styles, this stream's transfer to the neutral style (at the
+  // control's alpha) is the neutral input of a second stream on the same model, `pivot`,
+  // which transfers it to the target. Made on first use; it runs on the fast path.
+  bool goes_via_neutral(const StyleTarget& target, int input) const {
+    const int neutral = model->neutral_style();
+    const auto proper = [&](int s) { return s != input && s != neutral; };
+    if (!options.via_neutral || input == neutral || !proper(target.style_a)) return false;
+    return target.style_b < 0 || target.style_b == target.style_a || target.mix == 0.0f ||
+           proper(target.style_b);
+  }
+  Impl& pivot_impl() {
+    if (!pivot) pivot = std::make_unique<Impl>(model);
+    pivot->options = options;
+    return *pivot;
+  }
+  // Whole clip: forgets the pivot's frames (a new clip, options or generator).
+  void drop_pivot_frames() {
+    pivot_filled = 0;
+    pivot_keys.clear();
+    if (pivot) pivot->release_frames();
+  }
+  // The first stage's frame as the second stage's input: the decoder's velocities replaced by
+  // the input's world velocities plus the change of the first stage's root-relative positions
+  // against the input's (backward differences, as extract_features makes an input's; the
+  // turning of the heading frame between the two frames is left out). `prev_*` are frame f-1
+  // (nullptr at a stream's first frame: the input's velocities).
+  void first_stage_velocities(const float* in, const float* prev_in, const float* prev_stage,
+                              float* stage) const {
+    const int J = file.layout.num_joints;
+    const int pos = file.layout.position_offset();
+    const float fps = static_cast<float>(file.fps);
+    for (int k = 0; k < 3 * J; ++k) {
+      float v = in[vel_offset + k];
+      if (prev_in != nullptr && prev_stage != nullptr) {
+        v += ((stage[pos + k] - in[pos + k]) - (prev_stage[pos + k] - prev_in[pos + k])) * fps;
+      }
+      stage[vel_offset + k] = v;
+    }
+  }
+  // The pivot's frames [0, need) made for `curve`'s first stage (the pivot set up for it first
+  // when it holds another's): fill_first_stage() from what it holds.
+  Status first_stage(const StyleCurve& curve, int need);
+  Status fill_first_stage(const StyleCurve& curve, int need);
+  // Stylizer::lock_contacts.
+  Status lock_contacts(const StyleCurve& curve, std::vector<float>& out);
+  // Frees what release_prepared_frames() frees.
+  void release_frames();
+  std::unique_ptr<Impl> pivot;
+  std::vector<AlphaKey> pivot_keys;  // the first stage's alpha keys, whose frames pivot holds
+  int pivot_filled = 0;              // of them, frames [0, pivot_filled) are made
+  bool pivot_streaming = false;      // online: the pivot's stream runs since its reset
+  std::vector<float> pivot_frame;    // online: the first stage's output frame
+  std::vector<float> pivot_prev_in, pivot_prev_frame;  // online: both of the frame before
   // `stylized` frames -> clip on the model skeleton (trajectory of the input), foot lock,
   // back onto the source skeleton.
   Result<Clip> finish_clip(const StyleCurve& curve);
@@ -341,9 +406,15 @@ void Stylizer::set_generator(std::unique_ptr<GeneratorBackend> generator) {
   m.generator = m.custom ? m.custom.get() : &m.fast;
   m.stream_ready = false;
   m.prepared = false;
+  m.drop_pivot_frames();
 }
 bool Stylizer::uses_fast_path() const { return impl_->generator == &impl_->fast; }
-void Stylizer::set_options(const StylizeOptions& options) { impl_->options = options; }
+void Stylizer::set_options(const StylizeOptions& options) {
+  Impl& m = *impl_;
+  // The pivot's prepared input is the first stage's output, which the residual shapes.
+  if (options.input_residual != m.options.input_residual) m.drop_pivot_frames();
+  m.options = options;
+}
 const StylizeOptions& Stylizer::options() const { return impl_->options; }
 
 // ------------------------------------------------------------------------------- online
@@ -351,14 +422,27 @@ const StylizeOptions& Stylizer::options() const { return impl_->options; }
 Status Stylizer::reset(int input_style, int content) {
   Impl& m = *impl_;
   if (Status s = m.check_labels(input_style, content); !s) return s;
-  m.stream_style = input_style;
-  m.stream_content = content;
-  m.generator->set_labels(input_style, content);
-  m.generator->init_state(-1, content, m.states[0]);
-  m.branch_running.assign(m.num_branches, 1);
-  for (int b = 0; b < m.num_branches; ++b) m.generator->init_state(b, 0, m.states[1 + b]);
-  m.stream_ready = true;
+  m.reset_stream(input_style, content);
+  // A styled stream may go through the neutral style (step()): its second stream and buffers
+  // made here, so that step() allocates nothing.
+  if (m.options.via_neutral && input_style != m.model->neutral_style()) {
+    m.pivot_impl().reset_stream(m.model->neutral_style(), content);  // sizes its states
+    m.pivot_frame.resize(static_cast<size_t>(m.frame_dim));
+    m.pivot_prev_in.resize(static_cast<size_t>(m.frame_dim));
+    m.pivot_prev_frame.resize(static_cast<size_t>(m.frame_dim));
+  }
   return Status::Ok();
+}
+
+void Stylizer::Impl::reset_stream(int input_style, int content) {
+  stream_style = input_style;
+  stream_content = content;
+  generator->set_labels(input_style, content);
+  generator->init_state(-1, content, states[0]);
+  branch_running.assign(num_branches, 1);
+  for (int b = 0; b < num_branches; ++b) generator->init_state(b, 0, states[1 + b]);
+  stream_ready = true;
+  pivot_streaming = false;
 }
 
 Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
@@ -371,6 +455,31 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
                  std::to_string(frame.size()) + " in and " + std::to_string(out.size()) + " out"};
   }
   if (Status s = m.check_control(control); !s) return s;
+  const StyleTarget target{control.style_a, control.style_b, control.mix};
+  if (!m.goes_via_neutral(target, m.stream_style)) {
+    m.pivot_streaming = false;
+    m.step_direct(frame, control, out);
+    return Status::Ok();
+  }
+  // To the neutral style here, from it to the target in the pivot's stream, which starts
+  // from its learned initial states whenever it was not running on the frame before.
+  Impl& p = m.pivot_impl();
+  const bool first = !m.pivot_streaming;
+  if (first) p.reset_stream(m.model->neutral_style(), m.stream_content);
+  m.pivot_streaming = true;
+  m.pivot_frame.resize(static_cast<size_t>(m.frame_dim));
+  m.step_direct(frame, StyleControl{m.model->neutral_style(), control.alpha}, m.pivot_frame);
+  m.first_stage_velocities(frame.data(), first ? nullptr : m.pivot_prev_in.data(),
+                           first ? nullptr : m.pivot_prev_frame.data(), m.pivot_frame.data());
+  p.step_direct(m.pivot_frame, control, out);
+  m.pivot_prev_in.assign(frame.begin(), frame.end());
+  m.pivot_prev_frame.assign(m.pivot_frame.begin(), m.pivot_frame.end());
+  return Status::Ok();
+}
+
+void Stylizer::Impl::step_direct(std::span<const float> frame, const StyleControl& control,
+                                 std::span<float> out) {
+  Impl& m = *this;
   control.fill_weights(m.stream_style, m.model->neutral_style(), m.weights);
   for (int k = 0; k < m.frame_dim; ++k) {
     m.x_norm[k] = (frame[k] - m.file.normalizer.mean[k]) / m.file.normalizer.std[k];
@@ -410,7 +519,6 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
                      m.rotations.data(), m.velocities.data());
   }
   m.assemble(m.rotations.data(), m.velocities.data(), frame.data(), out.data());
-  return Status::Ok();
 }
 
 // ---------------------------------------------------------------------------- whole clip
@@ -424,6 +532,7 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
                          const JointMap* map, ProgressPart progress) {
   Impl& m = *impl_;
   m.prepared = false;
+  m.drop_pivot_frames();
   const Clip& input = *shared_input;
   const std::string where = input.source.path.empty() ? input.name : input.source.path;
   if (Status s = m.check_labels(input_style, content); !s) return s;
@@ -467,46 +576,53 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
     m.prepared = true;
     return Status::Ok();
   }
-  const int T = m.features.num_frames, F = m.frame_dim, L = m.latent;
-  const std::vector<float>& raw = *m.frames;
-  m.neutral_out.assign(static_cast<size_t>(T) * L, 0.0f);
-  m.branches_out.assign(static_cast<size_t>(m.num_branches) * T * L, 0.0f);
-  GeneratorBackend& g = *m.generator;
+  if (Status s = m.run_cached_branches(branches_part); !s) return s;
+  m.prepared = true;
+  return Status::Ok();
+}
+
+// The encoder, the neutral branch and every style branch over the prepared frames, once; their
+// outputs kept for stylize().
+Status Stylizer::Impl::run_cached_branches(ProgressPart branches_part) {
+  const int T = features.num_frames, F = frame_dim, L = latent;
+  const std::vector<float>& raw = *frames;
+  neutral_out.assign(static_cast<size_t>(T) * L, 0.0f);
+  branches_out.assign(static_cast<size_t>(num_branches) * T * L, 0.0f);
+  GeneratorBackend& g = *generator;
   std::vector<float> z(static_cast<size_t>(T) * L);
   g.set_labels(input_style, content);
   // The encoder, the neutral branch and every style branch: T steps each.
-  ProgressSteps steps(branches_part, static_cast<int64_t>(2 + m.num_branches) * T);
+  ProgressSteps steps(branches_part, static_cast<int64_t>(2 + num_branches) * T);
   int64_t step = 0;
   // False once the job is cancelled (the stream's labels put back first).
   auto go_on = [&] {
     if (steps.step(step++)) return true;
-    if (m.stream_ready) g.set_labels(m.stream_style, m.stream_content);
+    if (stream_ready) g.set_labels(stream_style, stream_content);
     return false;
   };
   // Normalized a frame at a time into the stream's buffer (no second copy of the clip).
   for (int f = 0; f < T; ++f) {
-    std::copy_n(&raw[static_cast<size_t>(f) * F], F, m.x_norm.begin());
-    m.file.normalizer.normalize(m.x_norm);
-    g.encode(m.x_norm.data(), &z[static_cast<size_t>(f) * L]);
+    std::copy_n(&raw[static_cast<size_t>(f) * F], F, x_norm.begin());
+    file.normalizer.normalize(x_norm);
+    g.encode(x_norm.data(), &z[static_cast<size_t>(f) * L]);
     if (!go_on()) return cancelled_error();
   }
   BranchState state;
   g.init_state(-1, content, state);
   for (int f = 0; f < T; ++f) {
-    g.branch_step(-1, &z[f * L], state, &m.neutral_out[static_cast<size_t>(f) * L]);
+    g.branch_step(-1, &z[f * L], state, &neutral_out[static_cast<size_t>(f) * L]);
     if (!go_on()) return cancelled_error();
   }
-  for (int b = 0; b < m.num_branches; ++b) {
+  for (int b = 0; b < num_branches; ++b) {
     g.init_state(b, 0, state);
-    float* out = &m.branches_out[static_cast<size_t>(b) * T * L];
+    float* out = &branches_out[static_cast<size_t>(b) * T * L];
     for (int f = 0; f < T; ++f) {
       g.branch_step(b, &z[f * L], state, out + f * L);
       if (!go_on()) return cancelled_error();
     }
   }
   // The encoder's labels belong to the stream, if one runs.
-  if (m.stream_ready) g.set_labels(m.stream_style, m.stream_content);
-  m.prepared = true;
+  if (stream_ready) g.set_labels(stream_style, stream_content);
   return Status::Ok();
 }
 
@@ -594,8 +710,11 @@ void Stylizer::release_prepared() {
   m.retargeter.reset();
 }
 
-void Stylizer::release_prepared_frames() {
-  Impl& m = *impl_;
+void Stylizer::release_prepared_frames() { impl_->release_frames(); }
+
+void Stylizer::Impl::release_frames() {
+  Impl& m = *this;
+  m.drop_pivot_frames();
   m.prepared = false;
   m.resampled_input = Clip{};
   m.model_clip.reset();
@@ -612,6 +731,71 @@ void Stylizer::release_prepared_frames() {
 
 Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<float> out,
                                             int first) {
+  if (!prepared) return Error{"stylizer: stylize() before prepare()"};
+  if (!goes_via_neutral(curve.target, input_style)) return run_direct(curve, out, first);
+  if (curve.keys.empty()) return Error{"stylizer: the alpha curve has no keys"};
+  if (Status s = check_control(curve.at(0.0)); !s) return s;
+  const int T = features.num_frames, F = frame_dim;
+  const size_t count = out.size() / F;
+  if (out.size() % F != 0 || first < 0 || first + count > static_cast<size_t>(T)) {
+    return Error{"stylizer: output buffer of " + std::to_string(out.size()) +
+                 " floats from frame " + std::to_string(first) + ", the clip has " +
+                 std::to_string(T) + " frames of " + std::to_string(F)};
+  }
+  if (Status s = first_stage(curve, branches_cached ? T : first + static_cast<int>(count)); !s)
+    return s;
+  return pivot->run_direct(curve, out, first);
+}
+
+Status Stylizer::Impl::first_stage(const StyleCurve& curve, int need) {
+  const int T = features.num_frames, F = frame_dim;
+  // The first stage, the transfer to the neutral style at the curve's alpha, is the pivot's
+  // prepared input: all of it at once with cached branches, else as far as this piece needs
+  // (pieces in order continue it; the pivot's branches restart where a piece goes back).
+  const auto same_keys = [](const std::vector<AlphaKey>& x, const std::vector<AlphaKey>& y) {
+    return x.size() == y.size() &&
+           std::equal(x.begin(), x.end(), y.begin(), [](const AlphaKey& a, const AlphaKey& b) {
+             return a.time_seconds == b.time_seconds && a.alpha == b.alpha;
+           });
+  };
+  Impl& p = pivot_impl();
+  if (!p.prepared || !same_keys(pivot_keys, curve.keys)) {
+    p.features = features;  // its metadata: the frames live in p.frames
+    p.frames = std::make_shared<std::vector<float>>(static_cast<size_t>(T) * F, 0.0f);
+    p.input_style = model->neutral_style();
+    p.content = content;
+    p.reconstruction.clear();
+    p.branches_cached = branches_cached;
+    p.uncached_next = -1;
+    p.prepared = true;
+    pivot_keys = curve.keys;
+    pivot_filled = 0;
+  }
+  return fill_first_stage(curve, need);
+}
+
+Status Stylizer::Impl::fill_first_stage(const StyleCurve& curve, int need) {
+  if (pivot_filled >= need) return Status::Ok();
+  Impl& p = *pivot;
+  const int F = frame_dim;
+  StyleCurve to_neutral;
+  to_neutral.target = StyleTarget{model->neutral_style()};
+  to_neutral.keys = curve.keys;
+  const size_t from = static_cast<size_t>(pivot_filled) * F;
+  std::vector<float>& stage = *p.frames;
+  const std::span<float> part(stage.data() + from, static_cast<size_t>(need) * F - from);
+  if (Status s = run_direct(to_neutral, part, pivot_filled); !s) return s;
+  for (int f = pivot_filled; f < need; ++f) {
+    const size_t at = static_cast<size_t>(f) * F;
+    first_stage_velocities(&(*frames)[at], f > 0 ? &(*frames)[at - F] : nullptr,
+                           f > 0 ? &stage[at - F] : nullptr, &stage[at]);
+  }
+  pivot_filled = need;
+  if (branches_cached) return p.run_cached_branches({});
+  return Status::Ok();
+}
+
+Status Stylizer::Impl::run_direct(const StyleCurve& curve, std::span<float> out, int first) {
   if (!prepared) return Error{"stylizer: stylize() before prepare()"};
   if (curve.keys.empty()) return Error{"stylizer: the alpha curve has no keys"};
   if (Status s = check_control(curve.at(0.0)); !s) return s;
@@ -715,6 +899,43 @@ Result<Clip> Stylizer::stylize_online(const StyleCurve& curve) {
   return m.finish_clip(curve);
 }
 
+Status Stylizer::Impl::lock_contacts(const StyleCurve& curve, std::vector<float>& out) {
+  if (!prepared) return Error{"stylizer: lock_contacts() before prepare()"};
+  const int T = features.num_frames, F = frame_dim;
+  constexpr int C = FeatureLayout::kNumContacts;
+  out.resize(static_cast<size_t>(T) * C);
+  const std::vector<float>* from = frames.get();
+  if (goes_via_neutral(curve.target, input_style)) {
+    // The first stage's steps, found as an input's are (extract_features) on it with the
+    // input's root path.
+    if (Status s = first_stage(curve, T); !s) return s;
+    ClipFeatures stage = features;
+    stage.frames = *pivot->frames;
+    Result<ClipFeatures> again = extract_features(features_to_clip(stage, file.skeleton));
+    if (!again) return Error{again.error()};
+    for (int f = 0; f < T; ++f) {
+      std::copy_n(&again->frames[static_cast<size_t>(f) * F + contact_offset], C,
+                  &out[static_cast<size_t>(f) * C]);
+    }
+    return Status::Ok();
+  }
+  for (int f = 0; f < T; ++f) {
+    std::copy_n(&(*from)[static_cast<size_t>(f) * F + contact_offset], C,
+                &out[static_cast<size_t>(f) * C]);
+  }
+  return Status::Ok();
+}
+
+bool Stylizer::goes_via_neutral(const StyleTarget& target) const {
+  return impl_->prepared && impl_->goes_via_neutral(target, impl_->input_style);
+}
+
+Result<std::vector<float>> Stylizer::lock_contacts(const StyleCurve& curve) {
+  std::vector<float> out;
+  if (Status s = impl_->lock_contacts(curve, out); !s) return Error{s.error()};
+  return out;
+}
+
 Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
   Impl& m = *this;
   if (m.options.smooth_output) {
@@ -730,11 +951,8 @@ Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
   Clip model_clip = features_to_clip(out, m.file.skeleton);
   model_clip.name = m.input->name;
   const int T = m.features.num_frames;
-  std::vector<float> contacts(static_cast<size_t>(T) * FeatureLayout::kNumContacts);
-  for (int f = 0; f < T; ++f) {
-    std::copy_n(&(*m.frames)[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
-                FeatureLayout::kNumContacts, &contacts[static_cast<size_t>(f) * 4]);
-  }
+  std::vector<float> contacts;
+  if (Status s = m.lock_contacts(curve, contacts); !s) return Error{s.error()};
   if (m.options.follow_stride && m.model_clip) {
     std::vector<float> alpha(static_cast<size_t>(T));
     for (int f = 0; f < T; ++f) alpha[f] = curve.at(f / m.features.fps).alpha;

@@ -148,6 +148,16 @@ struct StylizeOptions {
   // last one restarts them from the first frame); the result is the same to the bit. Read
   // by prepare().
   bool cache_branches = true;
+  // Style to style: a styled input (not the neutral style) whose target is other styles
+  // (neither the input's own nor the neutral one) goes through the neutral style, in two
+  // passes of the model: the transfer to neutral at the control's alpha, then that as a
+  // neutral input to the target (the model was trained to neutral from every style and from
+  // neutral to every style, never from one style to another: docs/RESULTS.md "Style to
+  // style"). Alpha 0 is still the input. About twice the work for those transfers: online a
+  // second stream (started from its learned initial states when such a target begins), whole
+  // clip a second encoder and branch pass, made again when the alpha curve changes. Off:
+  // one pass, the input's style in the encoder's labels.
+  bool via_neutral = true;
 };
 
 // The model a command or the editor loads when given none: $STYLEERD_MODEL when set, else
@@ -236,6 +246,17 @@ class Stylizer {
   // The same for frames [first_frame, first_frame + out.size() / frame_dim) only, so a long
   // clip can be decoded in pieces (the alpha curve is evaluated at each frame's own time).
   Status stylize_features(const StyleCurve& curve, std::span<float> out, int first_frame);
+
+  // Whether stylizing the prepared input to `target` goes through the neutral style
+  // (StylizeOptions::via_neutral: a styled input, a target of other styles).
+  bool goes_via_neutral(const StyleTarget& target) const;
+  // The foot contacts the foot lock holds for `curve` (kNumContacts per frame at fps(), 0 or
+  // 1): the prepared input's, or for a curve that goes through the neutral style those of
+  // the first stage, its transfer to neutral, found as an input's are (extract_features on
+  // it with the input's root path): the second stage's input is that transfer, and its steps
+  // are the ones to hold, not the styled input's. Runs the first stage where stylizing has
+  // not made all of it yet.
+  Result<std::vector<float>> lock_contacts(const StyleCurve& curve);
 
   // The prepared input's features (raw), prepared_num_frames() * frame_dim floats; the same
   // buffer shared (read-only) by whoever keeps the prepared input beyond the next prepare().

@@ -14,6 +14,26 @@ namespace styleerd {
 
 namespace {
 
+// Contacts of model frames at the input's rate: each input frame takes the nearest model
+// frame's.
+std::vector<float> at_input_rate(std::span<const float> model_contacts, const Clip& input,
+                                 double model_fps) {
+  constexpr int C = FeatureLayout::kNumContacts;
+  const int frames = static_cast<int>(model_contacts.size() / C);
+  const int input_frames = input.num_frames();
+  std::vector<float> out(static_cast<size_t>(input_frames) * C, 0.0f);
+  for (int k = 0; k < input_frames && frames > 0; ++k) {
+    const double at = k / input.fps * model_fps;
+    const int m = std::clamp(static_cast<int>(std::lround(at)), 0, frames - 1);
+    std::copy_n(&model_contacts[static_cast<size_t>(m) * C], C, &out[static_cast<size_t>(k) * C]);
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
 glm::quat yaw(float radians) { return glm::angleAxis(radians, glm::vec3(0, 1, 0)); }
 
 std::string detected_text(double share, int windows) {
@@ -342,16 +362,7 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
   const Retargeter& r = retargeter();
   source_left_ = source_leg(r, input.skeleton, p->left_leg);
   source_right_ = source_leg(r, input.skeleton, p->right_leg);
-  // The model's contacts at the input's rate: each input frame takes the nearest model frame's.
-  const int input_frames = input.num_frames();
-  source_contacts_.assign(static_cast<size_t>(input_frames) * FeatureLayout::kNumContacts, 0.0f);
-  for (int k = 0; k < input_frames && frames > 0; ++k) {
-    const double at = k / input.fps * p->model_fps();
-    const int m = std::clamp(static_cast<int>(std::lround(at)), 0, frames - 1);
-    std::copy_n(&p->contacts[static_cast<size_t>(m) * FeatureLayout::kNumContacts],
-                FeatureLayout::kNumContacts,
-                &source_contacts_[static_cast<size_t>(k) * FeatureLayout::kNumContacts]);
-  }
+  source_contacts_ = at_input_rate(p->contacts, input, p->model_fps());
   prepared_ = std::move(p);
   return Status::Ok();
 }
@@ -365,6 +376,16 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   ProgressSteps retarget_back(ProgressPart{progress, frames}, 1);
   Clip model;
   if (Status s = decode(settings, model, decode_part); !s) return Error{s.error()};
+  // The steps the lock holds: the input's, or for a transfer through the neutral style those
+  // of its first stage (Stylizer::lock_contacts), on the model's frames and the input's.
+  std::vector<float> via_contacts, via_source_contacts;
+  const bool via = stylizer_.goes_via_neutral(settings.curve.target);
+  if (via) {
+    Result<std::vector<float>> c = stylizer_.lock_contacts(settings.curve);
+    if (!c) return Error{c.error()};
+    via_contacts = std::move(c).value();
+    via_source_contacts = at_input_rate(via_contacts, *prepared_->input, prepared_->model_fps());
+  }
   if (settings.last_run) {
     // The rest of the run needs the input, the contacts and the legs, not the frame vectors or
     // the input on the model skeleton.
@@ -376,12 +397,15 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     stylizer_.release_prepared_frames();
   }
   const PreparedInput& p = *prepared_;
+  const std::vector<float>& held_source = via ? via_source_contacts : source_contacts_;
   const bool on_source = source_left_.valid() && source_right_.valid();
   if (settings.foot_lock && !on_source) {
     FootLockOptions lock;
     lock.min_knee_bend_deg = settings.min_knee_bend_deg;
     lock.progress = lock_part;
-    if (Status s = apply_foot_lock(model, p.left_leg, p.right_leg, p.contacts, lock); !s)
+    if (Status s =
+            apply_foot_lock(model, p.left_leg, p.right_leg, via ? via_contacts : p.contacts, lock);
+        !s)
       return Error{s.error()};
   }
   if (!lock_skipped.finish()) return cancelled_error();
@@ -404,13 +428,13 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     if (settings.follow_stride) lock.shift_with_body = retargeter().source_of(0);
     lock.up = source_up();
     lock.progress = lock_part;
-    if (Status s = apply_foot_lock(out, source_left_, source_right_, source_contacts_, lock); !s)
+    if (Status s = apply_foot_lock(out, source_left_, source_right_, held_source, lock); !s)
       return Error{s.error()};
   }
   if (progress && progress->cancelled()) return cancelled_error();
   model_result_ = std::move(model);
   if (on_source) {
-    feet_ = measure_feet(*p.input, out, source_left_, source_right_, source_contacts_, 0, -1,
+    feet_ = measure_feet(*p.input, out, source_left_, source_right_, held_source, 0, -1,
                          source_up(), retargeter().source_of(0));
   } else {
     feet_ = FeetReport{};
@@ -436,6 +460,7 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
   ProgressSteps steps(progress, frames);
   StylizeOptions options = stylizer_.options();
   options.input_residual = settings.input_residual;
+  options.via_neutral = settings.via_neutral;
   stylizer_.set_options(options);
   if (settings.online) {
     StylizeStream stream(stylizer_, prepared_, settings.follow_stride,

@@ -116,6 +116,9 @@ struct PipelineSettings {
   // What the output keeps of the input's own detail (stylizer.h, InputResidual): run() sets it
   // on the stylizer's options.
   InputResidual input_residual = StylizeOptions{}.input_residual;
+  // A styled input to other styles through the neutral style (StylizeOptions::via_neutral);
+  // the foot lock then holds the steps of the transfer to neutral (Stylizer::lock_contacts).
+  bool via_neutral = StylizeOptions{}.via_neutral;
   // The output's rotations through the 1-euro filter (one_euro.h) before they are posed.
   bool smooth_output = false;
   OneEuroOptions smoothing{};

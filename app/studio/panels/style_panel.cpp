@@ -142,6 +142,12 @@ void draw_style_panel(EditorState& state) {
   tooltip(
       "Move the character at the pace its stylized legs step at (an elderly walk is slower). "
       "Off: the input's root path and speed exactly.");
+  if (ImGui::Checkbox("Style to style through neutral", &s.via_neutral))
+    state.requests.restylize = true;
+  tooltip(
+      "A styled input (its style is not the neutral one) to another style: first to neutral,\n"
+      "then from neutral to the target, two passes of the model that keep more of the\n"
+      "input's content. Off: one pass.");
   if (ImGui::Checkbox("Smooth", &s.smooth_output)) state.requests.reprepare = true;
   tooltip(
       "Filter the stylized rotations (1-euro filter, no look-ahead): less jitter and fewer "

@@ -99,6 +99,10 @@ TEST_CASE("UndoHistory drops the redo steps when a new edit is made", "[undo]") 
   e.input_residual = styleerd::InputResidual::kFull;
   REQUIRE(h.observe(e, false, kStyles, kContents));
   CHECK(h.undo_label() == "input detail full");
+  EditSnapshot f = e;
+  f.via_neutral = false;
+  REQUIRE(h.observe(f, false, kStyles, kContents));
+  CHECK(h.undo_label() == "style to style direct");
 }
 
 TEST_CASE("UndoHistory takes in the editor's own changes without a step", "[undo]") {

@@ -3,7 +3,9 @@
 // walking-like clip on it.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <glm/gtc/constants.hpp>
 
@@ -63,6 +65,21 @@ inline Clip walking_fixture(int frames = 48, float turn_rad_per_s = 0.5f) {
         glm::angleAxis(0.3f + 0.3f * std::cos(t * 6), glm::vec3(1, 0, 0));
     q[clip.skeleton.find("UpperArm_L")] = glm::angleAxis(-swing, glm::vec3(1, 0, 0));
     q[clip.skeleton.find("Spine")] = glm::angleAxis(0.1f * swing, glm::vec3(0, 1, 0));
+  }
+  return clip;
+}
+
+// Standing for a second (the feet planted), then the walking fixture's legs on the spot (the
+// root still): a clip whose contacts are not all zero, as the walking fixture's are.
+inline Clip standing_then_stepping_fixture(int frames = 60) {
+  Clip clip = walking_fixture(frames, 0.0f);
+  const std::vector<glm::quat> first(clip.rotations(0).begin(), clip.rotations(0).end());
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    if (f < 30) {
+      std::copy(first.begin(), first.end(), clip.rotations(f).begin());
+      clip.root_translations[f] = clip.root_translations[0];
+    }
+    clip.root_translations[f] = {0.5f, clip.root_translations[f].y, -1.0f};
   }
   return clip;
 }

@@ -79,6 +79,32 @@ TEST_CASE("Stylizer::step allocates nothing, with every branch or the active one
   }
 }
 
+TEST_CASE("Stylizer::step allocates nothing through the neutral style either") {
+  Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(test::tiny_model_path());
+  REQUIRE(loaded.ok());
+  Stylizer& s = **loaded;  // elderly 0, normal 1 (neutral), proud 2
+  REQUIRE(s.prepare(test::walking_fixture(40), 0, 0).ok());
+  const std::vector<float> raw(s.prepared_features().begin(), s.prepared_features().end());
+  const int F = s.layout().frame_dim();
+  const int T = static_cast<int>(raw.size()) / F;
+  std::vector<float> out(raw.size());
+  REQUIRE(s.reset(0, 0).ok());
+  // An elderly stream to proud (through neutral), to neutral (one pass), to proud again (the
+  // second stream restarts).
+  const long before = g_allocations.load();
+  bool all_ok = true;
+  for (int f = 0; f < T; ++f) {
+    const StyleControl control{f < T / 3 || f > 2 * T / 3 ? 2 : 1, 0.8f, -1, 0.0f};
+    all_ok = all_ok && s.step(std::span(raw).subspan(static_cast<size_t>(f) * F, F), control,
+                              std::span(out).subspan(static_cast<size_t>(f) * F, F))
+                           .ok();
+  }
+  const long allocations = g_allocations.load() - before;
+  CHECK(all_ok);
+  CHECK(s.goes_via_neutral({2}));
+  CHECK(allocations == 0);
+}
+
 TEST_CASE("Without the branch cache, prepare allocates no per-branch buffer of the clip") {
   Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(test::tiny_model_path());
   REQUIRE(loaded.ok());

@@ -507,3 +507,198 @@ TEST_CASE("The whole clip at alpha 0 is the prepared input: its rotations, path 
   CHECK(worst < 1e-4f);
   CHECK(out.root_translations == in.root_translations);
 }
+
+namespace {
+
+// `stage` (the first stage's frames) with the velocities the second stage sees: the input's
+// plus the change of the stage's root-relative positions against the input's.
+std::vector<float> with_stage_velocities(std::vector<float> stage, std::span<const float> in,
+                                         const FeatureLayout& L, double fps) {
+  const int F = L.frame_dim(), J = L.num_joints;
+  const int T = static_cast<int>(in.size()) / F;
+  const std::vector<float> decoded = stage;
+  for (int f = 0; f < T; ++f) {
+    for (int k = 0; k < 3 * J; ++k) {
+      const size_t at = static_cast<size_t>(f) * F;
+      float v = in[at + L.velocity_offset() + k];
+      if (f > 0) {
+        const size_t p = at + L.position_offset() + k;
+        v += static_cast<float>(((decoded[p] - in[p]) - (decoded[p - F] - in[p - F])) * fps);
+      }
+      stage[at + L.velocity_offset() + k] = v;
+    }
+  }
+  return stage;
+}
+
+}  // namespace
+
+TEST_CASE("Which transfers go through the neutral style") {
+  std::unique_ptr<Stylizer> s = load_tiny();  // angry 0, normal 1 (neutral), proud 2
+  REQUIRE(s->neutral_style() == 1);
+  CHECK_FALSE(s->goes_via_neutral({2}));  // nothing prepared
+  REQUIRE(s->prepare(test::walking_fixture(30), 0, 0).ok());
+  CHECK(s->goes_via_neutral({2}));
+  CHECK(s->goes_via_neutral({2, 2, 0.5f}));
+  CHECK(s->goes_via_neutral({2, 0, 0.0f}));        // the input's own style at no share
+  CHECK_FALSE(s->goes_via_neutral({2, 0, 0.5f}));  // mixed with the input's own: intensity
+  CHECK_FALSE(s->goes_via_neutral({2, 1, 0.5f}));  // mixed with neutral
+  CHECK_FALSE(s->goes_via_neutral({1}));           // to neutral: one pass
+  CHECK_FALSE(s->goes_via_neutral({0}));           // to its own style
+  StylizeOptions options = s->options();
+  options.via_neutral = false;
+  s->set_options(options);
+  CHECK_FALSE(s->goes_via_neutral({2}));
+  options.via_neutral = true;
+  s->set_options(options);
+  REQUIRE(s->prepare(test::walking_fixture(30), 1, 0).ok());
+  CHECK_FALSE(s->goes_via_neutral({2}));  // a neutral input
+  CHECK_FALSE(s->goes_via_neutral({0}));
+}
+
+TEST_CASE(
+    "Style to style is the transfer to neutral transferred again as a neutral input, online "
+    "as whole clip, and alpha 0 is still the input") {
+  std::unique_ptr<Stylizer> s = load_tiny();
+  const FeatureLayout& L = s->layout();
+  REQUIRE(s->prepare(test::walking_fixture(40), 0, 1).ok());  // angry, content 1
+  const std::vector<float> raw(s->prepared_features().begin(), s->prepared_features().end());
+  const StyleCurve to_proud = StyleCurve::constant({2, 0.7f, -1, 0.0f});
+  const std::vector<float> via = stylized_with(*s, InputResidual::kFade, to_proud);
+
+  // The same by hand: the transfer to neutral at the same alpha (one pass), its velocities as
+  // an input's, then a stream of a neutral input to proud.
+  std::vector<float> stage(raw.size());
+  REQUIRE(s->stylize_features(StyleCurve::constant({1, 0.7f, -1, 0.0f}), stage).ok());
+  stage = with_stage_velocities(stage, raw, L, s->fps());
+  std::unique_ptr<Stylizer> second = load_tiny();
+  const std::vector<float> by_hand = run_online(*second, stage, 1, 1, to_proud);
+  CHECK(max_abs_diff(via, by_hand) < 1e-5f);
+
+  // Online, frame by frame, the same.
+  CHECK(max_abs_diff(run_online(*s, raw, 0, 1, to_proud), via) < 1e-5f);
+
+  // Off: one pass, the input's style in the encoder, another result.
+  StylizeOptions options = s->options();
+  options.via_neutral = false;
+  s->set_options(options);
+  const std::vector<float> direct = stylized_with(*s, InputResidual::kFade, to_proud);
+  CHECK(max_abs_diff(direct, via) > 1e-3f);
+  CHECK(max_abs_diff(run_online(*s, raw, 0, 1, to_proud), direct) < 1e-5f);
+  options.via_neutral = true;
+  s->set_options(options);
+
+  // Alpha 0: both passes give their input back.
+  const std::vector<float> zero =
+      stylized_with(*s, InputResidual::kFade, StyleCurve::constant({2, 0.0f, -1, 0.0f}));
+  CHECK(rotation_gap(zero, raw, L) < 1e-6f);
+  // Targets that are not style to style are one pass whatever the option.
+  for (const StyleControl c : {StyleControl{1, 0.7f, -1, 0.0f}, StyleControl{0, 1.0f, -1, 0.0f},
+                               StyleControl{2, 0.7f, 1, 0.5f}}) {
+    const std::vector<float> on = stylized_with(*s, InputResidual::kFade, StyleCurve::constant(c));
+    options.via_neutral = false;
+    s->set_options(options);
+    CHECK(stylized_with(*s, InputResidual::kFade, StyleCurve::constant(c)) == on);
+    options.via_neutral = true;
+    s->set_options(options);
+  }
+}
+
+TEST_CASE(
+    "Style to style through neutral: a new alpha curve, residual or clip makes the first "
+    "stage again, and without the branch cache it gives the same bits in pieces in any order") {
+  std::unique_ptr<Stylizer> cached = load_tiny();
+  std::unique_ptr<Stylizer> uncached = load_tiny();
+  StylizeOptions options = uncached->options();
+  options.cache_branches = false;
+  uncached->set_options(options);
+  const Clip input = test::walking_fixture(50);
+  REQUIRE(cached->prepare(input, 0, 0).ok());
+  REQUIRE(uncached->prepare(input, 0, 0).ok());
+  const int F = cached->layout().frame_dim(), T = cached->prepared_num_frames();
+  StyleCurve ramp;
+  ramp.target = {2, -1, 0.0f};
+  ramp.keys = {{0.0, 0.2f}, {1.2, 1.0f}};
+  std::vector<float> expected(static_cast<size_t>(T) * F), whole(expected.size());
+  REQUIRE(cached->stylize_features(ramp, expected).ok());
+  REQUIRE(uncached->stylize_features(ramp, whole).ok());
+  CHECK(whole == expected);
+  auto piece = [&](int first, int count) {
+    std::vector<float> out(static_cast<size_t>(count) * F);
+    REQUIRE(uncached->stylize_features(ramp, out, first).ok());
+    return std::vector<float>(expected.begin() + static_cast<ptrdiff_t>(first) * F,
+                              expected.begin() + static_cast<ptrdiff_t>(first + count) * F) == out;
+  };
+  REQUIRE(uncached->prepare(input, 0, 0).ok());
+  for (int first = 0; first < T; first += 9) CHECK(piece(first, std::min(9, T - first)));
+  CHECK(piece(30, 5));
+  CHECK(piece(10, 3));
+  // A piece of another target between them (one pass) leaves the first stage as it was.
+  std::vector<float> other(static_cast<size_t>(4) * F);
+  REQUIRE(uncached->stylize_features(StyleCurve::constant({1, 1.0f, -1, 0.0f}), other, 20).ok());
+  CHECK(piece(12, 20));
+
+  // Another alpha curve: the first stage is made again (as a fresh stylizer makes it).
+  StyleCurve flat = StyleCurve::constant({2, 0.5f, -1, 0.0f});
+  std::unique_ptr<Stylizer> fresh = load_tiny();
+  REQUIRE(fresh->prepare(input, 0, 0).ok());
+  std::vector<float> a(expected.size()), b(expected.size());
+  REQUIRE(cached->stylize_features(flat, a).ok());
+  REQUIRE(fresh->stylize_features(flat, b).ok());
+  CHECK(a == b);
+  // Another residual changes the first stage too.
+  StylizeOptions full = cached->options();
+  full.input_residual = InputResidual::kFull;
+  cached->set_options(full);
+  std::unique_ptr<Stylizer> fresh_full = load_tiny();
+  fresh_full->set_options(full);
+  REQUIRE(fresh_full->prepare(input, 0, 0).ok());
+  REQUIRE(cached->stylize_features(flat, a).ok());
+  REQUIRE(fresh_full->stylize_features(flat, b).ok());
+  CHECK(a == b);
+  // Another clip.
+  const Clip turning = test::walking_fixture(50, -0.8f);
+  REQUIRE(cached->prepare(turning, 0, 0).ok());
+  std::unique_ptr<Stylizer> other_fresh = load_tiny();
+  other_fresh->set_options(full);
+  REQUIRE(other_fresh->prepare(turning, 0, 0).ok());
+  REQUIRE(cached->stylize_features(flat, a).ok());
+  REQUIRE(other_fresh->stylize_features(flat, b).ok());
+  CHECK(a == b);
+}
+
+TEST_CASE("The foot lock holds the input's steps, or through neutral the first stage's") {
+  std::unique_ptr<Stylizer> s = load_tiny();
+  const Clip input = test::standing_then_stepping_fixture(60);
+  REQUIRE(s->prepare(input, 0, 0).ok());
+  const FeatureLayout& L = s->layout();
+  const int F = L.frame_dim(), T = s->prepared_num_frames();
+  constexpr int C = FeatureLayout::kNumContacts;
+  std::vector<float> own(static_cast<size_t>(T) * C);
+  for (int f = 0; f < T; ++f) {
+    for (int c = 0; c < C; ++c)
+      own[f * C + c] = s->prepared_features()[static_cast<size_t>(f) * F + L.contact_offset() + c];
+  }
+  REQUIRE(std::count(own.begin(), own.end(), 1.0f) > 0);
+  REQUIRE(std::count(own.begin(), own.end(), 0.0f) > 0);
+  Result<std::vector<float>> to_neutral =
+      s->lock_contacts(StyleCurve::constant({1, 1.0f, -1, 0.0f}));
+  REQUIRE(to_neutral.ok());
+  CHECK(*to_neutral == own);
+  // Through neutral: found on the first stage, contacts of 0 and 1, and at alpha 0, where the
+  // first stage is the input, its steps are the input's.
+  Result<std::vector<float>> via = s->lock_contacts(StyleCurve::constant({2, 1.0f, -1, 0.0f}));
+  REQUIRE(via.ok());
+  REQUIRE(via->size() == own.size());
+  CHECK(std::all_of(via->begin(), via->end(), [](float x) { return x == 0.0f || x == 1.0f; }));
+  CHECK(*via != own);  // the random network's first stage does not step as the input does
+  Result<std::vector<float>> at_zero = s->lock_contacts(StyleCurve::constant({2, 0.0f, -1, 0.0f}));
+  REQUIRE(at_zero.ok());
+  int same = 0;
+  for (size_t k = 0; k < own.size(); ++k) same += (*at_zero)[k] == own[k] ? 1 : 0;
+  CHECK(same >= static_cast<int>(own.size()) * 95 / 100);
+  // Before prepare: an error.
+  std::unique_ptr<Stylizer> bare = load_tiny();
+  CHECK_THAT(bare->lock_contacts(StyleCurve::constant({2, 1.0f, -1, 0.0f})).error(),
+             Catch::Contains("prepare"));
+}

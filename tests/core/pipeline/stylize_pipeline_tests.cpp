@@ -13,6 +13,8 @@
 #include "core/motion/forward_kinematics.h"
 #include "core/pipeline/label_detector.h"
 #include "tests/core/io/joint_distance.h"
+#include "tests/core/model/model_skeleton_fixture.h"
+#include "tests/core/model/network_fixture.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
@@ -494,6 +496,54 @@ TEST_CASE("StylizePipeline: the knee limit is the foot lock's, on the source ske
     return stylizer->last_model_clip();
   };
   CHECK(test::max_joint_distance_m(model_clip(0.0f), model_clip(30.0f)) > 1e-4f);
+}
+
+TEST_CASE(
+    "StylizePipeline: style to style goes through neutral, and the lock holds the first "
+    "stage's steps") {
+  // The tiny random model (network_fixture.h): its transfer to neutral steps otherwise than
+  // its input, so the steps held tell which the lock was given.
+  Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(test::tiny_model_path());
+  REQUIRE(loaded.ok());
+  Stylizer& stylizer = **loaded;  // elderly, normal (neutral), proud
+  // Standing for a second (the feet planted), then walking on the spot.
+  const Clip input = test::standing_then_stepping_fixture(60);
+  LabelRequest elderly;
+  elderly.style = stylizer.find_style("elderly");
+  REQUIRE(elderly.style >= 0);
+  elderly.content = 0;
+  PipelineSettings settings = settings_for(stylizer, "proud", 1.0f);
+  auto run = [&](bool via, FeetReport& feet) {
+    settings.via_neutral = via;
+    StylizePipeline pipeline(stylizer);
+    REQUIRE(pipeline.prepare(input, elderly).ok());
+    REQUIRE(pipeline.source_left_leg().valid());
+    Result<Clip> out = pipeline.run(settings);
+    REQUIRE(out.ok());
+    CHECK(stylizer.goes_via_neutral(settings.curve.target) == via);
+    feet = pipeline.feet_report();
+    return *out;
+  };
+  FeetReport via_feet, direct_feet;
+  const Clip via = run(true, via_feet);
+  const Clip direct = run(false, direct_feet);
+  CHECK(test::max_joint_distance_m(via, direct) > 1e-3f);
+  // The lock makes planted feet move as the input's feet do on the same frames; the report
+  // measures both on the steps the lock was given: through neutral the first stage's.
+  CHECK(via_feet.slide_output_cm_s == Approx(via_feet.slide_input_cm_s).margin(0.05));
+  CHECK(direct_feet.slide_output_cm_s == Approx(direct_feet.slide_input_cm_s).margin(0.05));
+  // Those are not the input's steps here, so the two checks differ.
+  CHECK(std::abs(via_feet.slide_input_cm_s - direct_feet.slide_input_cm_s) > 0.1f);
+  StylizeOptions options = stylizer.options();
+  options.via_neutral = true;  // the pipeline's last run set it off
+  stylizer.set_options(options);
+  REQUIRE(stylizer.prepare(input, elderly.style, elderly.content).ok());
+  Result<std::vector<float>> first_stage = stylizer.lock_contacts(settings.curve);
+  Result<std::vector<float>> own =
+      stylizer.lock_contacts(settings_for(stylizer, "normal", 1.0f).curve);
+  REQUIRE(first_stage.ok());
+  REQUIRE(own.ok());
+  CHECK(*first_stage != *own);
 }
 
 TEST_CASE("StylizePipeline: at alpha 0 every rig convention's walk is its input (input residual)") {
