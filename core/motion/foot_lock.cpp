@@ -161,6 +161,9 @@ float drop_to_reach(glm::vec3 hip, glm::vec3 target, float reach, glm::vec3 up, 
   return std::clamp(d, 0.0f, most);
 }
 
+// plan_lock's `follow` for a lock that holds each run's first position.
+const std::vector<glm::vec3> kHold;
+
 }  // namespace
 
 bool is_leg_chain(const Skeleton& s, const LegJoints& leg) {
@@ -190,7 +193,9 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     return Error{"foot lock: the reference clip '" + ref->name + "' is not on the skeleton of '" +
                  clip.name + "' with " + std::to_string(frames) + " frames"};
   }
-  const int body = ref ? options.shift_with_body : -1;
+  // Following the reference's feet, or only keeping above its floor.
+  const bool follow = ref && options.follow_reference;
+  const int body = follow ? options.shift_with_body : -1;
   if (body >= n) {
     return Error{"foot lock: shift_with_body " + std::to_string(body) + " is not a joint of '" +
                  clip.name + "'"};
@@ -279,16 +284,17 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     std::vector<glm::vec3>().swap(body_shift);
   }
   for (int side = 0; side < 2; ++side) {
-    heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path[side], ref_ankle[side]);
+    const std::vector<glm::vec3>& followed = follow ? ref_ankle[side] : kHold;
+    heel[side] = plan_lock(contacts, 2 * side, frames, ramp, ankle_path[side], followed);
     // A toe run that starts while the heel is held takes its target where the held foot
     // puts the toe, so the two locks agree (a followed reference agrees with itself).
-    if (!ref) {
+    if (!follow) {
       for (int f = 0; f < frames; ++f) {
         toe_path[side][f] += heel[side].weight[f] * (heel[side].target[f] - ankle_path[side][f]);
       }
     }
     // Following a reference, a planted toe puts the ankle where the reference's is.
-    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path[side], ref_ankle[side]);
+    toe[side] = plan_lock(contacts, 2 * side + 1, frames, ramp, toe_path[side], followed);
     // Freed as soon as planned (a long clip's paths are four points a frame each).
     std::vector<glm::vec3>().swap(ankle_path[side]);
     std::vector<glm::vec3>().swap(toe_path[side]);
@@ -298,7 +304,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   // Where the held feet would be: the ankle moved by the locks, kept above the floor.
   auto ankle_target = [&](int side, int f, glm::vec3 ankle, glm::vec3 toe_pos) {
     const float wh = heel[side].weight[f], wt = toe[side].weight[f];
-    const glm::vec3 toe_point = ref ? ankle : toe_pos;  // what the toe lock's target is for
+    const glm::vec3 toe_point = follow ? ankle : toe_pos;  // what the toe lock's target is for
     glm::vec3 shift =
         wh * (heel[side].target[f] - ankle) + (1.0f - wh) * wt * (toe[side].target[f] - toe_point);
     shift += up * std::max(0.0f, floor_ankle[side] - height(ankle + shift, up));
@@ -366,7 +372,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
                                           hip_world, knee_world, bend_axis[side]);
       // Heel and toe both planted: also turn the foot so the toe points at its target.
       const glm::vec3 toe_dir = toe_pos - ankle, toe_want = toe[side].target[f] - reached;
-      if (ref && (wh > 0.0f || wt > 0.0f)) {
+      if (follow && (wh > 0.0f || wt > 0.0f)) {
         const int at = wh >= wt ? heel[side].frame[f] : toe[side].frame[f];
         ankle_world = glm::normalize(glm::slerp(ankle_world, ref_foot[side][at], std::max(wh, wt)));
       } else if (wh > 0.0f && wt > 0.0f && glm::length(toe_dir) > 1e-6f &&

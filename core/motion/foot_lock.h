@@ -59,6 +59,12 @@ struct FootLockOptions {
   // weight: a foot passing from one run's ramp to the next never jumps (held run frames' targets
   // would differ where the reference's foot rolls between runs).
   const Clip* reference = nullptr;
+  // With a reference, false: planted feet hold their own positions from each run's first
+  // frame, as without one, and the reference gives only its floor (keep_above_reference_floor).
+  // For contacts that are not the reference's own steps (a transfer through the neutral style
+  // holds the steps of its first stage, Stylizer::lock_contacts): following the reference's
+  // feet on them would drag planted feet along the reference's swinging ones.
+  bool follow_reference = true;
   // With a reference: in every frame the ankle and each joint below it (toe, toe end) are kept
   // at or above the lowest height the reference's same joint reaches over the clip (the
   // reference's floor), the ankle by the leg IK, the others by turning the foot about the

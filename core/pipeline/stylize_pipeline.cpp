@@ -421,6 +421,9 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   if (settings.foot_lock && on_source) {
     FootLockOptions lock;
     lock.reference = p.input.get();
+    // Through neutral the held steps are the first stage's, not the input's: the feet hold
+    // their own places on them (the input gives the floor).
+    lock.follow_reference = !via;
     lock.keep_above_reference_floor = true;
     lock.lower_hips_to_reach = true;
     lock.min_knee_bend_deg = settings.min_knee_bend_deg;

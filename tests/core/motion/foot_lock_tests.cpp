@@ -249,6 +249,43 @@ TEST_CASE("With a reference, planted feet follow the reference's and stay above 
   CHECK(out.validate().empty());
 }
 
+TEST_CASE("Not following the reference, planted feet hold their own places above its floor") {
+  // As above: the reference stands still; the output glides 0.3 m and sinks 8 cm.
+  Clip reference = sliding_clip();
+  for (int f = 0; f < reference.num_frames(); ++f)
+    reference.root_translations[f] = glm::vec3(0, 0.85f, 0) + glm::vec3(0, 0, 0.02f * f);
+  Clip out = sliding_clip();
+  for (int f = 0; f < out.num_frames(); ++f) out.root_translations[f].y -= 0.08f * f / 29.0f;
+  const Legs legs = legs_of(out.skeleton);
+  std::vector<float> contacts(static_cast<size_t>(out.num_frames()) * 4, 0.0f);
+  for (int f = 0; f < out.num_frames(); ++f) contacts[f * 4] = contacts[f * 4 + 1] = 1.0f;
+
+  // Without the floor it is the lock without a reference, to the bit.
+  Clip held = out, alone = out;
+  FootLockOptions options;
+  options.reference = &reference;
+  options.follow_reference = false;
+  options.shift_with_body = 0;  // moot when not following
+  REQUIRE(apply_foot_lock(held, legs.left, legs.right, contacts, options).ok());
+  REQUIRE(apply_foot_lock(alone, legs.left, legs.right, contacts).ok());
+  CHECK(held.local_rotations == alone.local_rotations);
+  CHECK(held.root_translations == alone.root_translations);
+
+  // With the floor: the planted foot stays where it was at frame 0 (the reference's walks
+  // away), and the free foot is kept above the reference's floor.
+  options.keep_above_reference_floor = true;
+  REQUIRE(apply_foot_lock(out, legs.left, legs.right, contacts, options).ok());
+  const glm::vec3 start = joint_at(out, 0, legs.left.ankle);
+  const float floor_y = joint_at(reference, 0, legs.right.toe).y;
+  for (int f = 0; f < out.num_frames(); ++f) {
+    INFO("frame " << f);
+    CHECK(glm::length(joint_at(out, f, legs.left.ankle) - start) < 2e-3f);
+    CHECK(joint_at(out, f, legs.right.toe).y >= floor_y - 1e-3f);
+  }
+  CHECK(glm::length(joint_at(out, 29, legs.left.ankle) - joint_at(reference, 29, legs.left.ankle)) >
+        0.3f);
+}
+
 TEST_CASE("is_leg_chain takes segmented legs and legs without a toe, nothing else") {
   const Rig rigify = build_rig(rigify_spec());
   const LegJoints segmented = rig_leg(rigify, 0);

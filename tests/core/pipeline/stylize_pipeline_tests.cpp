@@ -528,12 +528,13 @@ TEST_CASE(
   const Clip via = run(true, via_feet);
   const Clip direct = run(false, direct_feet);
   CHECK(test::max_joint_distance_m(via, direct) > 1e-3f);
-  // The lock makes planted feet move as the input's feet do on the same frames; the report
-  // measures both on the steps the lock was given: through neutral the first stage's.
-  CHECK(via_feet.slide_output_cm_s == Approx(via_feet.slide_input_cm_s).margin(0.05));
+  // The report measures the slide on the steps the lock was given. On the input's, planted
+  // feet move as the input's feet do on the same frames; on the first stage's (not the
+  // input's here: the input's feet move on them) they hold their places.
   CHECK(direct_feet.slide_output_cm_s == Approx(direct_feet.slide_input_cm_s).margin(0.05));
-  // Those are not the input's steps here, so the two checks differ.
-  CHECK(std::abs(via_feet.slide_input_cm_s - direct_feet.slide_input_cm_s) > 0.1f);
+  CHECK(std::abs(via_feet.slide_input_cm_s - direct_feet.slide_input_cm_s) > 1.0f);
+  CHECK(via_feet.slide_input_cm_s > 10.0f);
+  CHECK(via_feet.slide_output_cm_s < 0.1f * via_feet.slide_input_cm_s);
   StylizeOptions options = stylizer.options();
   options.via_neutral = true;  // the pipeline's last run set it off
   stylizer.set_options(options);
