@@ -40,6 +40,7 @@ struct EvalFlags {
   InputResidual input_residual = StylizeOptions{}.input_residual;
   float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;
   bool via_neutral = StylizeOptions{}.via_neutral;
+  bool lock_own_stance = StylizeOptions{}.lock_own_stance;
   MotionJudgeOptions motion_options;
   JudgeOptions judge_options;
   double judge_minutes = 5.0;
@@ -128,6 +129,7 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
                       "the input's own detail in the output (fade, full, off: stylizer.h)");
   add_knee_option(app, flags.min_knee_bend_deg);
   add_direct_option(app, flags.via_neutral);
+  add_stance_option(app, flags.lock_own_stance);
   app.add_option("--mix-share", flags.eval_options.mix_share,
                  "the second style's share in the mixing table's pairs")
       ->type_name("S")
@@ -423,6 +425,7 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
     options.min_knee_bend_deg = flags.min_knee_bend_deg;
     options.follow_stride = flags.follow_stride;
     options.via_neutral = flags.via_neutral;
+    options.lock_own_stance = flags.lock_own_stance;
     options.input_residual = flags.input_residual;
     if (!flags.smooth.empty()) {
       options.smooth_output = true;
@@ -510,7 +513,8 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
     md << " (model " << flags.model_path << ", foot lock "
        << (flags.foot_lock
                ? "on, knees bent at least " + std::to_string(std::lround(flags.min_knee_bend_deg)) +
-                     " degrees or their own bend"
+                     " degrees or their own bend" +
+                     (flags.lock_own_stance ? ", let go where the output's stance ends" : "")
                : std::string("off"))
        << ", pace " << (flags.follow_stride ? "from the stride" : "the input's")
        << ", input residual " << input_residual_name(flags.input_residual) << ", style to style "

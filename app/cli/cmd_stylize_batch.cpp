@@ -42,6 +42,7 @@ Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& 
                                       .follow_stride = flags.follow_stride,
                                       .input_residual = flags.input_residual,
                                       .via_neutral = flags.via_neutral,
+                                      .lock_own_stance = flags.lock_own_stance,
                                       .smooth_output = flags.smooth_output});
   pipeline.release();
   *input = Clip{};

@@ -37,6 +37,7 @@ struct StylizeFlags {
   InputResidual input_residual = StylizeOptions{}.input_residual;  // --residual
   float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;    // --min-knee-bend
   bool via_neutral = StylizeOptions{}.via_neutral;                 // --direct-style-to-style
+  bool lock_own_stance = StylizeOptions{}.lock_own_stance;         // --lock-own-stance
   // Batch form only.
   std::string ext;  // normalized by parse_motion_extension ("" when absent)
   int jobs = 0;     // 0: every hardware thread
@@ -83,6 +84,13 @@ inline CLI::Option* add_direct_option(CLI::App& app, bool& via_neutral) {
       "a styled input to another style in one pass of the model (by\n"
       "default it goes through the neutral style: to neutral, then from\n"
       "neutral to the target)");
+}
+
+// --lock-own-stance: sets `on` (StylizeOptions::lock_own_stance).
+inline CLI::Option* add_stance_option(CLI::App& app, bool& on) {
+  return app.add_flag("--lock-own-stance", on,
+                      "the foot lock lets a held foot go where the output's own foot\n"
+                      "lifts (by default it holds it for the input's whole contact)");
 }
 
 // Declares every flag of `stylize` on `app`, bound to `flags`.

@@ -173,6 +173,9 @@ void Editor::step_script() {
   } else if (c.verb == "via-neutral") {
     s.via_neutral = on;
     state_.requests.restylize = true;
+  } else if (c.verb == "own-stance") {
+    s.lock_own_stance = on;
+    state_.requests.restylize = true;
   } else if (c.verb == "input-detail") {
     const std::optional<InputResidual> residual = parse_input_residual(arg);
     if (!residual) {
@@ -336,6 +339,7 @@ void Editor::write_status_file() const {
   j["smooth"] = labels.smooth_output;
   j["input_detail"] = input_residual_name(labels.input_residual);
   j["via_neutral"] = labels.via_neutral;
+  j["lock_own_stance"] = labels.lock_own_stance;
   j["detected_style"] = labels.detected.style;
   j["detected_content"] = labels.detected.content;
   j["detected_style_uncertain"] = labels.detected.style_uncertain;

@@ -40,6 +40,7 @@ const std::map<std::string, Args>& verbs() {
       {"pace", Args::kOnOff},
       {"smooth", Args::kOnOff},
       {"via-neutral", Args::kOnOff},
+      {"own-stance", Args::kOnOff},
       {"input-detail", Args::kWord},
       {"display", Args::kWord},
       {"overlay", Args::kOnOff},

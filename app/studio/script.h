@@ -16,6 +16,8 @@
 //   input-detail full|fade|off  what the output keeps of the input's own detail ("Input detail")
 //   via-neutral on|off      a styled input to another style through neutral ("Style to style
 //                           through neutral")
+//   own-stance on|off       the foot lock lets go where the stylized foot lifts ("Lock to the
+//                           stylized stance")
 //   overlay on|off          follow on|off               loop on|off     speed X
 //   display mesh|mesh+bones|bones   how characters are drawn (a mesh where the file has one)
 //   reference-folder PATH   reference PATH (a clip for the Reference viewport)

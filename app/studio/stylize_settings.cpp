@@ -22,6 +22,7 @@ PipelineSettings pipeline_settings(const StyleSettings& s) {
   settings.smooth_output = s.smooth_output;
   settings.input_residual = s.input_residual;
   settings.via_neutral = s.via_neutral;
+  settings.lock_own_stance = s.lock_own_stance;
   return settings;
 }
 

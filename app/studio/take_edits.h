@@ -32,6 +32,8 @@ struct TakeEdits {
   InputResidual input_residual = StylizeOptions{}.input_residual;
   // A styled input to other styles through the neutral style (StylizeOptions::via_neutral).
   bool via_neutral = StylizeOptions{}.via_neutral;
+  // The foot lock lets go where the stylized foot lifts (StylizeOptions::lock_own_stance).
+  bool lock_own_stance = StylizeOptions{}.lock_own_stance;
 };
 
 // Where a take's input labels came from: its file name, or the label detector's reading

@@ -50,7 +50,8 @@ bool EditSnapshot::operator==(const EditSnapshot& o) const {
          use_curve == o.use_curve && same_keys(curve_keys, o.curve_keys) &&
          foot_lock == o.foot_lock && follow_stride == o.follow_stride &&
          smooth_output == o.smooth_output && input_residual == o.input_residual &&
-         via_neutral == o.via_neutral && joint_map == o.joint_map;
+         via_neutral == o.via_neutral && lock_own_stance == o.lock_own_stance &&
+         joint_map == o.joint_map;
 }
 
 std::string describe_change(const EditSnapshot& before, const EditSnapshot& after,
@@ -88,6 +89,9 @@ std::string describe_change(const EditSnapshot& before, const EditSnapshot& afte
   if (before.via_neutral != after.via_neutral)
     changes.push_back(after.via_neutral ? "style to style through neutral"
                                         : "style to style direct");
+  if (before.lock_own_stance != after.lock_own_stance)
+    changes.push_back(after.lock_own_stance ? "lock to the stylized stance"
+                                            : "lock to the input's contacts");
   if (before.joint_map != after.joint_map) changes.push_back(describe_map_change(before, after));
   if (changes.empty()) return "edit";
   // Adding the first key also turns the curve on: one edit, named by the key.

@@ -962,6 +962,16 @@ Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
       return Error{s.error()};
     }
   }
+  if (m.options.foot_lock && m.options.lock_own_stance) {
+    Result<ClipFeatures> own = extract_features(model_clip);
+    if (!own) return Error{own.error()};
+    std::vector<float> own_contacts(contacts.size());
+    for (int f = 0; f < T; ++f) {
+      std::copy_n(&own->frames[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
+                  FeatureLayout::kNumContacts, &own_contacts[static_cast<size_t>(f) * 4]);
+    }
+    contacts = limit_to_own_stance(contacts, own_contacts, {.fps = m.features.fps});
+  }
   if (m.options.foot_lock) {
     FootLockOptions lock;
     lock.min_knee_bend_deg = m.options.min_knee_bend_deg;

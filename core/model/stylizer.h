@@ -158,6 +158,10 @@ struct StylizeOptions {
   // clip a second encoder and branch pass, made again when the alpha curve changes. Off:
   // one pass, the input's style in the encoder's labels.
   bool via_neutral = true;
+  // The foot lock holds a planted foot for the input's contact only while the output's own
+  // foot is down too (limit_to_own_stance, foot_lock.h): a style that steps shorter or slower
+  // is not dragged through the input's longer stance. Off: the whole of the input's contact.
+  bool lock_own_stance = false;
 };
 
 // The model a command or the editor loads when given none: $STYLEERD_MODEL when set, else

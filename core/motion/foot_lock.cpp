@@ -424,6 +424,48 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   return Status::Ok();
 }
 
+std::vector<float> limit_to_own_stance(std::span<const float> held, std::span<const float> own,
+                                       const StanceLimitOptions& options) {
+  std::vector<float> out(held.begin(), held.end());
+  if (own.size() != held.size() || held.size() % kNumContacts != 0) return out;
+  const int frames = static_cast<int>(held.size() / kNumContacts);
+  const int max_gap = static_cast<int>(std::lround(options.max_gap_seconds * options.fps));
+  const int min_run =
+      std::max(1, static_cast<int>(std::lround(options.min_run_seconds * options.fps)));
+  // Runs of `value` in `v` [from, to) passed to `f`.
+  auto runs = [frames](const std::vector<char>& v, char value, auto&& f) {
+    for (int k = 0; k < frames;) {
+      if (v[k] != value) {
+        ++k;
+        continue;
+      }
+      int end = k;
+      while (end < frames && v[end] == value) ++end;
+      f(k, end);
+      k = end;
+    }
+  };
+  std::vector<char> down(frames), both(frames);
+  for (int c = 0; c < kNumContacts; ++c) {
+    for (int k = 0; k < frames; ++k)
+      down[k] = own[static_cast<size_t>(k) * kNumContacts + c] > 0.5f;
+    runs(down, 0, [&](int from, int to) {  // short gaps between two runs filled
+      if (from > 0 && to < frames && to - from <= max_gap) std::fill(&down[from], &down[to], 1);
+    });
+    runs(down, 1, [&](int from, int to) {
+      if (to - from < min_run) std::fill(&down[from], &down[to], 0);
+    });
+    for (int k = 0; k < frames; ++k) {
+      both[k] = down[k] && held[static_cast<size_t>(k) * kNumContacts + c] > 0.5f;
+    }
+    runs(both, 1, [&](int from, int to) {
+      if (to - from < min_run) std::fill(&both[from], &both[to], 0);
+    });
+    for (int k = 0; k < frames; ++k) out[static_cast<size_t>(k) * kNumContacts + c] = both[k];
+  }
+  return out;
+}
+
 float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJoints& right,
                              std::span<const float> contacts, glm::vec3 up) {
   const int frames = clip.num_frames();

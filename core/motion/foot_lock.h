@@ -97,6 +97,23 @@ struct FootLockOptions {
 Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right,
                        std::span<const float> contacts, const FootLockOptions& options = {});
 
+// How long the output's own stance may flicker (StanceLimit).
+struct StanceLimitOptions {
+  double max_gap_seconds = 0.1;   // gaps in the output's own contact this short are filled
+  double min_run_seconds = 0.13;  // runs shorter than this are dropped (own, and the result)
+  double fps = 30.0;              // of the contacts
+};
+
+// The held contacts (4 per frame, the input's steps) cut to the output's own stance: a contact
+// point is held only where the output's own contact (`own`, as extract_features finds it on
+// the output, its short gaps filled and short runs dropped) has it down too, and runs of the
+// result shorter than min_run_seconds are dropped. A held foot is let go where the output's
+// foot would lift, so a slower or shorter-stepping style is not dragged through the input's
+// longer stance (docs/RESULTS.md, "The lock lets go where the output's stance ends"). Sizes
+// must match (else the held contacts are returned as they are).
+std::vector<float> limit_to_own_stance(std::span<const float> held, std::span<const float> own,
+                                       const StanceLimitOptions& options = {});
+
 // Mean horizontal speed (m/s, across `up`) of the contact points while planted according to
 // `contacts`, over both feet: the foot slide measure of DESIGN.md (a leg without a toe counts
 // its ankle for the toe). 0 when nothing is planted.

@@ -30,6 +30,19 @@ std::vector<float> at_input_rate(std::span<const float> model_contacts, const Cl
   return out;
 }
 
+// The contacts of a clip on the model skeleton, as extract_features finds them.
+Result<std::vector<float>> output_contacts(const Clip& model_clip) {
+  Result<ClipFeatures> f = extract_features(model_clip);
+  if (!f) return Error{f.error()};
+  constexpr int C = FeatureLayout::kNumContacts;
+  const int F = f->layout.frame_dim(), at = f->layout.contact_offset();
+  std::vector<float> out(static_cast<size_t>(f->num_frames) * C);
+  for (int k = 0; k < f->num_frames; ++k) {
+    std::copy_n(&f->frames[static_cast<size_t>(k) * F + at], C, &out[static_cast<size_t>(k) * C]);
+  }
+  return out;
+}
+
 }  // namespace
 
 namespace {
@@ -378,14 +391,26 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   if (Status s = decode(settings, model, decode_part); !s) return Error{s.error()};
   // The steps the lock holds: the input's, or for a transfer through the neutral style those
   // of its first stage (Stylizer::lock_contacts), on the model's frames and the input's.
+  // With lock_own_stance, cut to the output's own stance (limit_to_own_stance).
   std::vector<float> via_contacts, via_source_contacts;
   const bool via = stylizer_.goes_via_neutral(settings.curve.target);
-  if (via) {
-    Result<std::vector<float>> c = stylizer_.lock_contacts(settings.curve);
-    if (!c) return Error{c.error()};
-    via_contacts = std::move(c).value();
+  const bool own_stance = settings.foot_lock && settings.lock_own_stance;
+  if (via || own_stance) {
+    if (via) {
+      Result<std::vector<float>> c = stylizer_.lock_contacts(settings.curve);
+      if (!c) return Error{c.error()};
+      via_contacts = std::move(c).value();
+    } else {
+      via_contacts = prepared_->contacts;
+    }
+    if (own_stance) {
+      Result<std::vector<float>> own = output_contacts(model);
+      if (!own) return Error{own.error()};
+      via_contacts = limit_to_own_stance(via_contacts, *own, {.fps = prepared_->model_fps()});
+    }
     via_source_contacts = at_input_rate(via_contacts, *prepared_->input, prepared_->model_fps());
   }
+  const bool held_other = via || own_stance;  // the held steps are not p.contacts
   if (settings.last_run) {
     // The rest of the run needs the input, the contacts and the legs, not the frame vectors or
     // the input on the model skeleton.
@@ -397,7 +422,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     stylizer_.release_prepared_frames();
   }
   const PreparedInput& p = *prepared_;
-  const std::vector<float>& held_source = via ? via_source_contacts : source_contacts_;
+  const std::vector<float>& held_source = held_other ? via_source_contacts : source_contacts_;
   const bool on_source = source_left_.valid() && source_right_.valid();
   if (settings.foot_lock && !on_source) {
     FootLockOptions lock;
@@ -464,6 +489,7 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
   StylizeOptions options = stylizer_.options();
   options.input_residual = settings.input_residual;
   options.via_neutral = settings.via_neutral;
+  options.lock_own_stance = settings.lock_own_stance;
   stylizer_.set_options(options);
   if (settings.online) {
     StylizeStream stream(stylizer_, prepared_, settings.follow_stride,

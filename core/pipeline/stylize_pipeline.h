@@ -119,6 +119,9 @@ struct PipelineSettings {
   // A styled input to other styles through the neutral style (StylizeOptions::via_neutral);
   // the foot lock then holds the steps of the transfer to neutral (Stylizer::lock_contacts).
   bool via_neutral = StylizeOptions{}.via_neutral;
+  // The lock lets a held foot go where the output's own stance ends
+  // (StylizeOptions::lock_own_stance, limit_to_own_stance).
+  bool lock_own_stance = StylizeOptions{}.lock_own_stance;
   // The output's rotations through the 1-euro filter (one_euro.h) before they are posed.
   bool smooth_output = false;
   OneEuroOptions smoothing{};

@@ -138,6 +138,14 @@ void draw_style_panel(EditorState& state) {
       "until the other passes one half, so 0.5 is both styles whole.");
   if (ImGui::Checkbox("Foot lock", &s.foot_lock)) state.requests.reprepare = true;
   tooltip("Pin feet that touch the floor so they do not slide.");
+  ImGui::BeginDisabled(!s.foot_lock);
+  if (ImGui::Checkbox("Lock to the stylized stance", &s.lock_own_stance))
+    state.requests.restylize = true;
+  ImGui::EndDisabled();
+  tooltip(
+      "Hold a planted foot only while the stylized foot is down too: a slower or\n"
+      "shorter-stepping style keeps more of its gait, and the steps keep less of the\n"
+      "input's timing. Off: held for the input's whole contact.");
   if (ImGui::Checkbox("Pace from the stride", &s.follow_stride)) state.requests.reprepare = true;
   tooltip(
       "Move the character at the pace its stylized legs step at (an elderly walk is slower). "

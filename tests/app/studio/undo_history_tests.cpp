@@ -103,6 +103,10 @@ TEST_CASE("UndoHistory drops the redo steps when a new edit is made", "[undo]") 
   f.via_neutral = false;
   REQUIRE(h.observe(f, false, kStyles, kContents));
   CHECK(h.undo_label() == "style to style direct");
+  EditSnapshot g = f;
+  g.lock_own_stance = true;
+  REQUIRE(h.observe(g, false, kStyles, kContents));
+  CHECK(h.undo_label() == "lock to the stylized stance");
 }
 
 TEST_CASE("UndoHistory takes in the editor's own changes without a step", "[undo]") {

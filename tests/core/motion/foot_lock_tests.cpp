@@ -286,6 +286,56 @@ TEST_CASE("Not following the reference, planted feet hold their own places above
         0.3f);
 }
 
+TEST_CASE("limit_to_own_stance holds a foot only while the output's own foot is down") {
+  constexpr int T = 60;
+  auto channel = [](std::vector<float>& c, int point, int from, int to, float v = 1.0f) {
+    for (int f = from; f < to; ++f) c[static_cast<size_t>(f) * 4 + point] = v;
+  };
+  auto held_frames = [](const std::vector<float>& c, int point) {
+    std::vector<int> out;
+    for (int f = 0; f < T; ++f) {
+      if (c[static_cast<size_t>(f) * 4 + point] > 0.5f) out.push_back(f);
+    }
+    return out;
+  };
+  auto range = [](int from, int to) {
+    std::vector<int> r;
+    for (int f = from; f < to; ++f) r.push_back(f);
+    return r;
+  };
+  std::vector<float> held(T * 4, 0.0f), own(T * 4, 0.0f);
+  // Left heel: the input holds 5-20, the output is down 5-12 with a 2-frame flicker at 8-10.
+  channel(held, 0, 5, 20);
+  channel(own, 0, 5, 8);
+  channel(own, 0, 10, 12);
+  // Left toe: the output is down only 2 frames (too short to count).
+  channel(held, 1, 5, 20);
+  channel(own, 1, 6, 8);
+  // Right heel: both down, but together only 3 frames (too short to hold).
+  channel(held, 2, 30, 33);
+  channel(own, 2, 0, T);
+  // Right toe: the output down where the input is not: never held.
+  channel(own, 3, 40, 50);
+  const std::vector<float> out = limit_to_own_stance(held, own);  // 30 fps: gaps 3, runs 4
+  CHECK(held_frames(out, 0) == range(5, 12));
+  CHECK(held_frames(out, 1).empty());
+  CHECK(held_frames(out, 2).empty());
+  CHECK(held_frames(out, 3).empty());
+  // A gap of 4 frames (more than 0.1 s at 30 fps) is a lift: two held runs. At 120 fps the
+  // same frames are a quarter as long, too short to hold.
+  std::vector<float> own_gap(T * 4, 0.0f);
+  channel(own_gap, 0, 5, 10);
+  channel(own_gap, 0, 14, 20);
+  CHECK(held_frames(limit_to_own_stance(held, own_gap), 0) == [&] {
+    std::vector<int> r = range(5, 10);
+    for (int f : range(14, 20)) r.push_back(f);
+    return r;
+  }());
+  CHECK(held_frames(limit_to_own_stance(held, own_gap, {.fps = 120.0}), 0).empty());
+  // Sizes that do not match: the held contacts as they are.
+  CHECK(limit_to_own_stance(held, std::vector<float>(8, 1.0f)) == held);
+}
+
 TEST_CASE("is_leg_chain takes segmented legs and legs without a toe, nothing else") {
   const Rig rigify = build_rig(rigify_spec());
   const LegJoints segmented = rig_leg(rigify, 0);

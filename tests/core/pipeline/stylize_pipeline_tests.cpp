@@ -465,7 +465,9 @@ TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its ow
   }
 }
 
-TEST_CASE("StylizePipeline: the knee limit is the foot lock's, on the source skeleton and not") {
+TEST_CASE(
+    "StylizePipeline: the knee limit and the own-stance limit are the foot lock's, on the source "
+    "skeleton and not") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
   const test::Rig rig = test::build_rig(test::conventions().front().spec);
@@ -484,7 +486,25 @@ TEST_CASE("StylizePipeline: the knee limit is the foot lock's, on the source ske
   CHECK(test::max_joint_distance_m(run(true, 0.0f), run(true, 30.0f)) > 1e-4f);
   CHECK(test::max_joint_distance_m(run(false, 0.0f), run(false, 30.0f)) == 0.0f);
 
-  // The stylizer's own lock (Stylizer::stylize, what `eval` runs) takes it from its options.
+  // Letting go where the output's own stance ends moves the legs with the lock, not without.
+  auto run_stance = [&](bool lock, bool own_stance) {
+    PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+    settings.foot_lock = lock;
+    settings.lock_own_stance = own_stance;
+    StylizePipeline pipeline(*stylizer);
+    REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), normal_walk(*stylizer)).ok());
+    Result<Clip> out = pipeline.run(settings);
+    REQUIRE(out.ok());
+    return *out;
+  };
+  CHECK(test::max_joint_distance_m(run_stance(true, true), run_stance(true, false)) > 1e-4f);
+  CHECK(test::max_joint_distance_m(run_stance(false, true), run_stance(false, false)) == 0.0f);
+
+  // The stylizer's own lock (Stylizer::stylize, what `eval` runs) takes both from its options
+  // (the pipeline's runs above left the last one's there).
+  StylizeOptions defaults = stylizer->options();
+  defaults.lock_own_stance = false;
+  stylizer->set_options(defaults);
   const int normal = stylizer->find_style("normal"), walk = stylizer->find_content("walk");
   REQUIRE(stylizer->prepare(test::walk_clip(rig, 45), normal, walk).ok());
   const StyleControl elderly{stylizer->find_style("elderly"), 1.0f, -1, 0.0f};
@@ -496,6 +516,13 @@ TEST_CASE("StylizePipeline: the knee limit is the foot lock's, on the source ske
     return stylizer->last_model_clip();
   };
   CHECK(test::max_joint_distance_m(model_clip(0.0f), model_clip(30.0f)) > 1e-4f);
+  StylizeOptions options = stylizer->options();
+  options.lock_own_stance = true;
+  stylizer->set_options(options);
+  const Clip let_go = model_clip(30.0f);
+  options.lock_own_stance = false;
+  stylizer->set_options(options);
+  CHECK(test::max_joint_distance_m(let_go, model_clip(30.0f)) > 1e-4f);
 }
 
 TEST_CASE(
