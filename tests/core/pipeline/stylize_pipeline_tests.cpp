@@ -471,10 +471,11 @@ TEST_CASE(
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
   const test::Rig rig = test::build_rig(test::conventions().front().spec);
-  auto run = [&](bool lock, float knee) {
+  auto run = [&](bool lock, float knee, bool own_stance = false) {
     PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
     settings.foot_lock = lock;
     settings.min_knee_bend_deg = knee;
+    settings.lock_own_stance = own_stance;
     StylizePipeline pipeline(*stylizer);
     REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), normal_walk(*stylizer)).ok());
     REQUIRE(pipeline.source_left_leg().valid());
@@ -485,20 +486,9 @@ TEST_CASE(
   // With the lock, letting the knees open fully moves the legs; without it the limit is moot.
   CHECK(test::max_joint_distance_m(run(true, 0.0f), run(true, 30.0f)) > 1e-4f);
   CHECK(test::max_joint_distance_m(run(false, 0.0f), run(false, 30.0f)) == 0.0f);
-
   // Letting go where the output's own stance ends moves the legs with the lock, not without.
-  auto run_stance = [&](bool lock, bool own_stance) {
-    PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
-    settings.foot_lock = lock;
-    settings.lock_own_stance = own_stance;
-    StylizePipeline pipeline(*stylizer);
-    REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), normal_walk(*stylizer)).ok());
-    Result<Clip> out = pipeline.run(settings);
-    REQUIRE(out.ok());
-    return *out;
-  };
-  CHECK(test::max_joint_distance_m(run_stance(true, true), run_stance(true, false)) > 1e-4f);
-  CHECK(test::max_joint_distance_m(run_stance(false, true), run_stance(false, false)) == 0.0f);
+  CHECK(test::max_joint_distance_m(run(true, 30.0f, true), run(true, 30.0f)) > 1e-4f);
+  CHECK(test::max_joint_distance_m(run(false, 30.0f, true), run(false, 30.0f)) == 0.0f);
 
   // The stylizer's own lock (Stylizer::stylize, what `eval` runs) takes both from its options
   // (the pipeline's runs above left the last one's there).
