@@ -309,6 +309,7 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
   }
   // What is printed below, kept; then the caches of a long clip are freed before the output
   // is written (the writer holds the file's text beside the clip).
+  const bool via_neutral = pipeline.went_via_neutral();
   const InputLabels chosen_labels = chosen;
   const FeetReport feet = pipeline.feet_report();
   pipeline.release();
@@ -320,9 +321,10 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
 
   const std::vector<std::string>& styles = stylizer.styles();
   std::printf(
-      "%s -> %s: %s from %s (%s), alpha %g%s%s, %d frames at %g fps, %s, %s\n", in_path.c_str(),
+      "%s -> %s: %s from %s (%s)%s, alpha %g%s%s, %d frames at %g fps, %s, %s\n", in_path.c_str(),
       flags.output.c_str(), flags.style_name.c_str(), styles[chosen_labels.style].c_str(),
-      stylizer.contents()[chosen_labels.content].c_str(), alpha,
+      stylizer.contents()[chosen_labels.content].c_str(),
+      via_neutral ? " through neutral (two passes; --direct-style-to-style: one)" : "", alpha,
       flags.curve_path.empty() ? "" : " (curve)",
       curve.target.style_b >= 0 ? (" mixed with " + styles[curve.target.style_b]).c_str() : "",
       result->num_frames(), result->fps, online ? "online" : "whole clip",

@@ -394,6 +394,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   // With lock_own_stance, cut to the output's own stance (limit_to_own_stance).
   std::vector<float> via_contacts, via_source_contacts;
   const bool via = stylizer_.goes_via_neutral(settings.curve.target);
+  went_via_neutral_ = via;
   const bool own_stance = settings.foot_lock && settings.lock_own_stance;
   if (via || own_stance) {
     if (via) {
@@ -547,6 +548,7 @@ void StylizePipeline::release() {
   model_result_ = Clip{};
   std::vector<float>().swap(source_contacts_);
   feet_ = FeetReport{};
+  went_via_neutral_ = false;
   stylizer_.release_prepared();
 }
 

@@ -274,6 +274,8 @@ class StylizePipeline {
   const Clip& model_result() const { return model_result_; }
   // The last run's feet against the input's (measure_feet over the whole clip).
   const FeetReport& feet_report() const { return feet_; }
+  // Whether the last run() went through the neutral style (Stylizer::goes_via_neutral).
+  bool went_via_neutral() const { return went_via_neutral_; }
   // The input's legs on its own skeleton (invalid when not a leg, is_leg_chain), and
   // its contacts at its own rate (4 per input frame), valid after prepare().
   const LegJoints& source_left_leg() const { return source_left_; }
@@ -297,6 +299,7 @@ class StylizePipeline {
   LegJoints source_left_, source_right_;
   std::vector<float> source_contacts_;
   FeetReport feet_;
+  bool went_via_neutral_ = false;
 };
 
 }  // namespace styleerd

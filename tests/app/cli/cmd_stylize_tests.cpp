@@ -213,6 +213,16 @@ TEST_CASE("styleerd stylize: the input's labels come from the flags, the file na
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.output,
              Catch::Contains("input labels: style masculine (given), content walk (given)"));
+  CHECK_THAT(run.output, !Catch::Contains("through neutral"));  // to neutral: one pass
+  // A styled input to another style goes through neutral, unless told not to.
+  run =
+      run_styleerd({"stylize", named.string(), "-o", out, "--style", "feminine", "--model", model});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("feminine from elderly (run) through neutral"));
+  run = run_styleerd({"stylize", named.string(), "-o", out, "--style", "feminine",
+                      "--direct-style-to-style", "--lock-own-stance", "--model", model});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("feminine from elderly (run), alpha 1"));
   // A name without labels: the label detector beside the model reads them (a label it is
   // uncertain of is shown as a guess, the default kept), or the defaults apply and the command
   // says how to set them.

@@ -538,6 +538,7 @@ TEST_CASE(
     Result<Clip> out = pipeline.run(settings);
     REQUIRE(out.ok());
     CHECK(stylizer.goes_via_neutral(settings.curve.target) == via);
+    CHECK(pipeline.went_via_neutral() == via);
     feet = pipeline.feet_report();
     return *out;
   };
