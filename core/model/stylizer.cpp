@@ -468,7 +468,9 @@ Status Stylizer::step(std::span<const float> frame, const StyleControl& control,
   if (first) p.reset_stream(m.model->neutral_style(), m.stream_content);
   m.pivot_streaming = true;
   m.pivot_frame.resize(static_cast<size_t>(m.frame_dim));
-  m.step_direct(frame, StyleControl{m.model->neutral_style(), control.alpha}, m.pivot_frame);
+  m.step_direct(frame,
+                StyleControl{m.model->neutral_style(), std::clamp(control.alpha, 0.0f, 1.0f)},
+                m.pivot_frame);
   m.first_stage_velocities(frame.data(), first ? nullptr : m.pivot_prev_in.data(),
                            first ? nullptr : m.pivot_prev_frame.data(), m.pivot_frame.data());
   p.step_direct(m.pivot_frame, control, out);
@@ -780,7 +782,9 @@ Status Stylizer::Impl::fill_first_stage(const StyleCurve& curve, int need) {
   const int F = frame_dim;
   StyleCurve to_neutral;
   to_neutral.target = StyleTarget{model->neutral_style()};
+  // No further than neutral: an alpha outside [0, 1] extrapolates in the second stage only.
   to_neutral.keys = curve.keys;
+  for (AlphaKey& k : to_neutral.keys) k.alpha = std::clamp(k.alpha, 0.0f, 1.0f);
   const size_t from = static_cast<size_t>(pivot_filled) * F;
   std::vector<float>& stage = *p.frames;
   const std::span<float> part(stage.data() + from, static_cast<size_t>(need) * F - from);

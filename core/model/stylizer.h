@@ -153,10 +153,11 @@ struct StylizeOptions {
   // passes of the model: the transfer to neutral at the control's alpha, then that as a
   // neutral input to the target (the model was trained to neutral from every style and from
   // neutral to every style, never from one style to another: docs/RESULTS.md "Style to
-  // style"). Alpha 0 is still the input. About twice the work for those transfers: online a
-  // second stream (started from its learned initial states when such a target begins), whole
-  // clip a second encoder and branch pass, made again when the alpha curve changes. Off:
-  // one pass, the input's style in the encoder's labels.
+  // style"). Alpha 0 is still the input; the first stage's alpha is held to [0, 1], so an
+  // alpha outside it extrapolates the second stage only. About twice the work for those transfers:
+  // online a second stream (started from its learned initial states when such a target begins),
+  // whole clip a second encoder and branch pass, made again when the alpha curve changes. Off: one
+  // pass, the input's style in the encoder's labels.
   bool via_neutral = true;
   // The foot lock holds a planted foot for the input's contact only while the output's own
   // foot is down too (limit_to_own_stance, foot_lock.h): a style that steps shorter or slower

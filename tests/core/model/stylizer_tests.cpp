@@ -577,6 +577,15 @@ TEST_CASE(
 
   // Online, frame by frame, the same.
   CHECK(max_abs_diff(run_online(*s, raw, 0, 1, to_proud), via) < 1e-5f);
+  // Beyond alpha 1 the first stage stays at neutral (alpha 1) and the second extrapolates.
+  const StyleCurve past = StyleCurve::constant({2, 1.5f, -1, 0.0f});
+  std::vector<float> full_stage(raw.size());
+  REQUIRE(s->stylize_features(StyleCurve::constant({1, 1.0f, -1, 0.0f}), full_stage).ok());
+  full_stage = with_stage_velocities(full_stage, raw, L, s->fps());
+  CHECK(max_abs_diff(stylized_with(*s, InputResidual::kFade, past),
+                     run_online(*second, full_stage, 1, 1, past)) < 1e-5f);
+  CHECK(max_abs_diff(run_online(*s, raw, 0, 1, past), run_online(*second, full_stage, 1, 1, past)) <
+        1e-5f);
 
   // Off: one pass, the input's style in the encoder, another result.
   StylizeOptions options = s->options();
