@@ -577,7 +577,8 @@ TEST_CASE(
 
   // Online, frame by frame, the same.
   CHECK(max_abs_diff(run_online(*s, raw, 0, 1, to_proud), via) < 1e-5f);
-  // Beyond alpha 1 the first stage stays at neutral (alpha 1) and the second extrapolates.
+  // Outside [0, 1] the first stage is held to it and the second extrapolates: beyond 1 the
+  // first stage is the transfer to neutral at alpha 1, below 0 the input itself (alpha 0).
   const StyleCurve past = StyleCurve::constant({2, 1.5f, -1, 0.0f});
   std::vector<float> full_stage(raw.size());
   REQUIRE(s->stylize_features(StyleCurve::constant({1, 1.0f, -1, 0.0f}), full_stage).ok());
@@ -586,6 +587,11 @@ TEST_CASE(
                      run_online(*second, full_stage, 1, 1, past)) < 1e-5f);
   CHECK(max_abs_diff(run_online(*s, raw, 0, 1, past), run_online(*second, full_stage, 1, 1, past)) <
         1e-5f);
+  const StyleCurve before = StyleCurve::constant({2, -0.5f, -1, 0.0f});
+  const std::vector<float> from_input = run_online(*second, raw, 1, 1, before);
+  // (the first stage is the input to float rounding, which its velocities scale by the rate)
+  CHECK(max_abs_diff(stylized_with(*s, InputResidual::kFade, before), from_input) < 1e-4f);
+  CHECK(max_abs_diff(run_online(*s, raw, 0, 1, before), from_input) < 1e-4f);
 
   // Off: one pass, the input's style in the encoder, another result.
   StylizeOptions options = s->options();
