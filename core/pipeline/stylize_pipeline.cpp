@@ -43,10 +43,6 @@ Result<std::vector<float>> output_contacts(const Clip& model_clip) {
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 glm::quat yaw(float radians) { return glm::angleAxis(radians, glm::vec3(0, 1, 0)); }
 
 std::string detected_text(double share, int windows) {
@@ -392,7 +388,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   // The steps the lock holds: the input's, or for a transfer through the neutral style those
   // of its first stage (Stylizer::lock_contacts), on the model's frames and the input's.
   // With lock_own_stance, cut to the output's own stance (limit_to_own_stance).
-  std::vector<float> via_contacts, via_source_contacts;
+  std::vector<float> held_contacts, held_source_contacts;
   const bool via = stylizer_.goes_via_neutral(settings.curve.target);
   went_via_neutral_ = via;
   const bool own_stance = settings.foot_lock && settings.lock_own_stance;
@@ -400,16 +396,16 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     if (via) {
       Result<std::vector<float>> c = stylizer_.lock_contacts(settings.curve);
       if (!c) return Error{c.error()};
-      via_contacts = std::move(c).value();
+      held_contacts = std::move(c).value();
     } else {
-      via_contacts = prepared_->contacts;
+      held_contacts = prepared_->contacts;
     }
     if (own_stance) {
       Result<std::vector<float>> own = output_contacts(model);
       if (!own) return Error{own.error()};
-      via_contacts = limit_to_own_stance(via_contacts, *own, {.fps = prepared_->model_fps()});
+      held_contacts = limit_to_own_stance(held_contacts, *own, {.fps = prepared_->model_fps()});
     }
-    via_source_contacts = at_input_rate(via_contacts, *prepared_->input, prepared_->model_fps());
+    held_source_contacts = at_input_rate(held_contacts, *prepared_->input, prepared_->model_fps());
   }
   const bool held_other = via || own_stance;  // the held steps are not p.contacts
   if (settings.last_run) {
@@ -423,14 +419,14 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     stylizer_.release_prepared_frames();
   }
   const PreparedInput& p = *prepared_;
-  const std::vector<float>& held_source = held_other ? via_source_contacts : source_contacts_;
+  const std::vector<float>& held_source = held_other ? held_source_contacts : source_contacts_;
   const bool on_source = source_left_.valid() && source_right_.valid();
   if (settings.foot_lock && !on_source) {
     FootLockOptions lock;
     lock.min_knee_bend_deg = settings.min_knee_bend_deg;
     lock.progress = lock_part;
-    if (Status s =
-            apply_foot_lock(model, p.left_leg, p.right_leg, via ? via_contacts : p.contacts, lock);
+    if (Status s = apply_foot_lock(model, p.left_leg, p.right_leg,
+                                   held_other ? held_contacts : p.contacts, lock);
         !s)
       return Error{s.error()};
   }
