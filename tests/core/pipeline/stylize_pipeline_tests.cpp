@@ -11,6 +11,7 @@
 
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/motion/joint_map.h"
 #include "core/pipeline/label_detector.h"
 #include "tests/core/io/joint_distance.h"
 #include "tests/core/model/model_skeleton_fixture.h"
@@ -563,6 +564,42 @@ TEST_CASE(
   REQUIRE(first_stage.ok());
   REQUIRE(own.ok());
   CHECK(*first_stage != *own);
+}
+
+TEST_CASE("StylizePipeline: without legs on the input's skeleton the model-skeleton lock holds") {
+  // The tiny random model; a map that swaps the left knee and ankle, so the input's left leg
+  // is no chain and the lock runs on the model skeleton, with the same held steps as the
+  // source lock: the input's, cut to the output's own stance when asked.
+  Result<std::unique_ptr<Stylizer>> loaded = Stylizer::load(test::tiny_model_path());
+  REQUIRE(loaded.ok());
+  Stylizer& stylizer = **loaded;
+  const Clip input = test::standing_then_stepping_fixture(60);
+  JointMap swapped;
+  swapped.model_to_source["LowerLeg_L"] = "Foot_L";
+  swapped.model_to_source["Foot_L"] = "LowerLeg_L";
+  LabelRequest neutral_walk;
+  neutral_walk.style = stylizer.neutral_style();
+  neutral_walk.content = 0;
+  auto run = [&](bool lock, bool own_stance, FeetReport* feet) {
+    // At alpha 0.5, where the random network's feet lift while the input's stand.
+    PipelineSettings settings = settings_for(stylizer, "proud", 0.5f);
+    settings.foot_lock = lock;
+    settings.lock_own_stance = own_stance;
+    StylizePipeline pipeline(stylizer);
+    const Status prepared = pipeline.prepare(input, neutral_walk, &swapped);
+    INFO(prepared.error());
+    REQUIRE(prepared.ok());
+    CHECK_FALSE(pipeline.source_left_leg().valid());
+    Result<Clip> out = pipeline.run(settings);
+    REQUIRE(out.ok());
+    if (feet) *feet = pipeline.feet_report();
+    return *out;
+  };
+  FeetReport feet;
+  const Clip held = run(true, false, &feet);
+  CHECK_FALSE(feet.on_source_skeleton);
+  CHECK(test::max_joint_distance_m(held, run(false, false, nullptr)) > 1e-4f);
+  CHECK(test::max_joint_distance_m(run(true, true, nullptr), held) > 1e-4f);
 }
 
 TEST_CASE("StylizePipeline: at alpha 0 every rig convention's walk is its input (input residual)") {
