@@ -10,6 +10,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/cli/commands.h"
@@ -212,6 +213,30 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
   std::vector<float> online_out[2];
   std::printf("online, per frame (%d-frame stream):\n", T);
   std::vector<float> scratch(frames.size());
+  // Microseconds per frame (wall, thread CPU) of the whole stream of `frames` labelled
+  // `style`, through reset() and step() at `control`, into `keep`; the first run warms up.
+  auto time_stream = [&](int style, const StyleControl& control,
+                         std::vector<float>& keep) -> std::optional<std::pair<Stat, Stat>> {
+    std::vector<double> per_frame_us, per_frame_cpu_us;
+    for (int r = 0; r < repeats + 1; ++r) {
+      if (Status st = s.reset(style, content); !st) return std::nullopt;
+      const auto t0 = Clock::now();
+      const double c0 = thread_cpu_seconds();
+      for (int f = 0; f < T; ++f) {
+        Status st = s.step(std::span(frames).subspan(static_cast<size_t>(f) * F, F), control,
+                           std::span(keep).subspan(static_cast<size_t>(f) * F, F));
+        if (!st) {
+          std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
+          return std::nullopt;
+        }
+      }
+      if (r > 0) {
+        per_frame_us.push_back(seconds_since(t0) * 1e6 / T);
+        per_frame_cpu_us.push_back((thread_cpu_seconds() - c0) * 1e6 / T);
+      }
+    }
+    return std::pair(stat_of(per_frame_us), stat_of(per_frame_cpu_us));
+  };
   // All branches advancing (exact style switching), the active ones only, then all at alpha
   // 0.5, where the input residual (stylizer.h, fade by default) decodes the reconstruction too.
   const int backends = static_cast<int>(fast_flags.size());
@@ -223,27 +248,11 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
     s.set_options({.foot_lock = true, .online_active_branches_only = active_only});
     StyleControl at = control;
     if (half) at.alpha = 0.5f;
-    std::vector<double> per_frame_us, per_frame_cpu_us;
     std::vector<float>& keep = config < backends ? online_out[fast] : scratch;
     keep.assign(frames.size(), 0.0f);
-    for (int r = 0; r < repeats + 1; ++r) {
-      if (Status st = s.reset(input_style, content); !st) return 1;
-      const auto t0 = Clock::now();
-      const double c0 = thread_cpu_seconds();
-      for (int f = 0; f < T; ++f) {
-        Status st = s.step(std::span(frames).subspan(static_cast<size_t>(f) * F, F), at,
-                           std::span(keep).subspan(static_cast<size_t>(f) * F, F));
-        if (!st) {
-          std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
-          return 1;
-        }
-      }
-      if (r > 0) {  // the first run warms up
-        per_frame_us.push_back(seconds_since(t0) * 1e6 / T);
-        per_frame_cpu_us.push_back((thread_cpu_seconds() - c0) * 1e6 / T);
-      }
-    }
-    const Stat st = stat_of(per_frame_us), cpu = stat_of(per_frame_cpu_us);
+    const std::optional<std::pair<Stat, Stat>> timed = time_stream(input_style, at, keep);
+    if (!timed) return 1;
+    const auto& [st, cpu] = *timed;
     const char* what = half          ? "all, alpha 0.5"
                        : active_only ? "active branches only"
                                      : "all branches";
@@ -341,25 +350,9 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
     if (Status st = s.prepare(base, styled, content); !st) return 1;
     for (const bool active_only : {false, true}) {
       s.set_options({.foot_lock = true, .online_active_branches_only = active_only});
-      std::vector<double> per_frame_us, per_frame_cpu_us;
-      for (int r = 0; r < repeats + 1; ++r) {
-        if (Status st = s.reset(styled, content); !st) return 1;
-        const auto t0 = Clock::now();
-        const double c0 = thread_cpu_seconds();
-        for (int f = 0; f < T; ++f) {
-          if (Status st = s.step(std::span(frames).subspan(static_cast<size_t>(f) * F, F), to_other,
-                                 std::span(scratch).subspan(static_cast<size_t>(f) * F, F));
-              !st) {
-            std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
-            return 1;
-          }
-        }
-        if (r > 0) {
-          per_frame_us.push_back(seconds_since(t0) * 1e6 / T);
-          per_frame_cpu_us.push_back((thread_cpu_seconds() - c0) * 1e6 / T);
-        }
-      }
-      const Stat st = stat_of(per_frame_us), cpu = stat_of(per_frame_cpu_us);
+      const std::optional<std::pair<Stat, Stat>> timed = time_stream(styled, to_other, scratch);
+      if (!timed) return 1;
+      const auto& [st, cpu] = *timed;
       std::printf("  online, %-20s %9.1f us/frame [%.1f]   cpu %9.1f us/frame [%.1f]\n",
                   active_only ? "active branches only" : "all branches", st.median, st.min,
                   cpu.median, cpu.min);

@@ -171,6 +171,17 @@ Result<ClipFeatures> extract_features(const Clip& clip, const ContactOptions& co
   return out;
 }
 
+std::vector<float> frame_contacts(std::span<const float> frames, const FeatureLayout& layout) {
+  constexpr int C = FeatureLayout::kNumContacts;
+  const size_t dim = static_cast<size_t>(layout.frame_dim());
+  const size_t n = frames.size() / dim;
+  std::vector<float> out(n * C);
+  for (size_t k = 0; k < n; ++k) {
+    std::copy_n(&frames[k * dim + layout.contact_offset()], C, &out[k * C]);
+  }
+  return out;
+}
+
 Clip features_to_clip(const ClipFeatures& features, const Skeleton& model_skeleton) {
   Clip clip;
   clip.skeleton = model_skeleton;

@@ -87,6 +87,10 @@ struct ContactOptions {
 // message when the clip has fewer than 2 frames or does not match the layout.
 Result<ClipFeatures> extract_features(const Clip& model_clip, const ContactOptions& contacts = {});
 
+// The contacts of raw frame vectors (`frames`, whole frames of `layout`): kNumContacts per
+// frame, in the frames' order.
+std::vector<float> frame_contacts(std::span<const float> frames, const FeatureLayout& layout);
+
 // The inverse: rotations from the frame vectors (normalized again), root path integrated from
 // the trajectory starting at start_position / start_heading_rad. Positions and velocities in
 // the frames are not used (the skeleton's offsets define the bones).

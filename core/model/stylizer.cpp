@@ -333,8 +333,10 @@ struct Stylizer::Impl {
            proper(target.style_b);
   }
   Impl& pivot_impl() {
-    if (!pivot) pivot = std::make_unique<Impl>(model);
-    pivot->options = options;
+    if (!pivot) {
+      pivot = std::make_unique<Impl>(model);
+      pivot->options = options;  // set_options() keeps them the same
+    }
     return *pivot;
   }
   // Whole clip: forgets the pivot's frames (a new clip, options or generator).
@@ -414,6 +416,7 @@ void Stylizer::set_options(const StylizeOptions& options) {
   // The pivot's prepared input is the first stage's output, which the residual shapes.
   if (options.input_residual != m.options.input_residual) m.drop_pivot_frames();
   m.options = options;
+  if (m.pivot) m.pivot->options = options;
 }
 const StylizeOptions& Stylizer::options() const { return impl_->options; }
 
@@ -905,28 +908,18 @@ Result<Clip> Stylizer::stylize_online(const StyleCurve& curve) {
 
 Status Stylizer::Impl::lock_contacts(const StyleCurve& curve, std::vector<float>& out) {
   if (!prepared) return Error{"stylizer: lock_contacts() before prepare()"};
-  const int T = features.num_frames, F = frame_dim;
-  constexpr int C = FeatureLayout::kNumContacts;
-  out.resize(static_cast<size_t>(T) * C);
-  const std::vector<float>* from = frames.get();
-  if (goes_via_neutral(curve.target, input_style)) {
-    // The first stage's steps, found as an input's are (extract_features) on it with the
-    // input's root path.
-    if (Status s = first_stage(curve, T); !s) return s;
-    ClipFeatures stage = features;
-    stage.frames = *pivot->frames;
-    Result<ClipFeatures> again = extract_features(features_to_clip(stage, file.skeleton));
-    if (!again) return Error{again.error()};
-    for (int f = 0; f < T; ++f) {
-      std::copy_n(&again->frames[static_cast<size_t>(f) * F + contact_offset], C,
-                  &out[static_cast<size_t>(f) * C]);
-    }
+  if (!goes_via_neutral(curve.target, input_style)) {
+    out = frame_contacts(*frames, file.layout);
     return Status::Ok();
   }
-  for (int f = 0; f < T; ++f) {
-    std::copy_n(&(*from)[static_cast<size_t>(f) * F + contact_offset], C,
-                &out[static_cast<size_t>(f) * C]);
-  }
+  // The first stage's steps, found as an input's are (extract_features) on it with the input's
+  // root path.
+  if (Status s = first_stage(curve, features.num_frames); !s) return s;
+  ClipFeatures stage = features;
+  stage.frames = *pivot->frames;
+  Result<ClipFeatures> again = extract_features(features_to_clip(stage, file.skeleton));
+  if (!again) return Error{again.error()};
+  out = frame_contacts(again->frames, file.layout);
   return Status::Ok();
 }
 
@@ -969,11 +962,7 @@ Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
   if (m.options.foot_lock && m.options.lock_own_stance) {
     Result<ClipFeatures> own = extract_features(model_clip);
     if (!own) return Error{own.error()};
-    std::vector<float> own_contacts(contacts.size());
-    for (int f = 0; f < T; ++f) {
-      std::copy_n(&own->frames[static_cast<size_t>(f) * m.frame_dim + m.contact_offset],
-                  FeatureLayout::kNumContacts, &own_contacts[static_cast<size_t>(f) * 4]);
-    }
+    const std::vector<float> own_contacts = frame_contacts(own->frames, m.file.layout);
     contacts = limit_to_own_stance(contacts, own_contacts, {.fps = m.features.fps});
   }
   if (m.options.foot_lock) {

@@ -34,13 +34,7 @@ std::vector<float> at_input_rate(std::span<const float> model_contacts, const Cl
 Result<std::vector<float>> output_contacts(const Clip& model_clip) {
   Result<ClipFeatures> f = extract_features(model_clip);
   if (!f) return Error{f.error()};
-  constexpr int C = FeatureLayout::kNumContacts;
-  const int F = f->layout.frame_dim(), at = f->layout.contact_offset();
-  std::vector<float> out(static_cast<size_t>(f->num_frames) * C);
-  for (int k = 0; k < f->num_frames; ++k) {
-    std::copy_n(&f->frames[static_cast<size_t>(k) * F + at], C, &out[static_cast<size_t>(k) * C]);
-  }
-  return out;
+  return frame_contacts(f->frames, f->layout);
 }
 
 glm::quat yaw(float radians) { return glm::angleAxis(radians, glm::vec3(0, 1, 0)); }
@@ -354,15 +348,7 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
   p->layout = stylizer_.layout();
   p->labels = labels;
   labels_ = labels;
-  const int frames = p->model_clip->num_frames();
-  const int dim = p->layout.frame_dim();
-  p->contacts.resize(static_cast<size_t>(frames) * FeatureLayout::kNumContacts);
-  for (int k = 0; k < frames; ++k) {
-    for (int c = 0; c < FeatureLayout::kNumContacts; ++c) {
-      p->contacts[static_cast<size_t>(k) * FeatureLayout::kNumContacts + c] =
-          (*p->features)[static_cast<size_t>(k) * dim + p->layout.contact_offset() + c];
-    }
-  }
+  p->contacts = frame_contacts(*p->features, p->layout);
   p->heading_rad = clip_headings(*p->model_clip);
   const Skeleton& model_skeleton = p->model_clip->skeleton;
   const FootJoints feet = find_foot_joints(model_skeleton);

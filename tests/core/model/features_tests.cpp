@@ -1,6 +1,8 @@
 #include "core/model/features.h"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <glm/gtc/constants.hpp>
 
 #include "core/io/bvh_reader.h"
@@ -101,6 +103,14 @@ TEST_CASE("Foot contacts follow a planted and a lifted foot", "[features]") {
   CHECK(features->frame(20)[c + 1] == 1.0f);  // left toe planted
   CHECK(features->frame(5)[c + 2] == 1.0f);   // right heel before lifting
   CHECK(features->frame(20)[c + 2] == 0.0f);  // right heel lifted and moving
+  // frame_contacts: the same four values of every frame, in order.
+  const std::vector<float> contacts = frame_contacts(features->frames, features->layout);
+  REQUIRE(contacts.size() == static_cast<size_t>(features->num_frames) * 4);
+  for (int f = 0; f < features->num_frames; ++f) {
+    for (int k = 0; k < 4; ++k) CHECK(contacts[f * 4 + k] == features->frame(f)[c + k]);
+  }
+  CHECK(std::count(contacts.begin(), contacts.end(), 0.0f) > 0);
+  CHECK(std::count(contacts.begin(), contacts.end(), 1.0f) > 0);
 }
 
 TEST_CASE("Normalizer fits mean and std with a floor", "[features]") {

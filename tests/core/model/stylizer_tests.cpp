@@ -23,6 +23,16 @@ using test::max_abs_diff;
 using test::run_online;
 using test::tiny_model_path;
 
+// Frames [first, first + count) of `curve` stylized by `s` as a piece are `expected`'s.
+bool piece_matches(Stylizer& s, const StyleCurve& curve, const std::vector<float>& expected,
+                   int first, int count) {
+  const int F = s.layout().frame_dim();
+  std::vector<float> out(static_cast<size_t>(count) * F);
+  REQUIRE(s.stylize_features(curve, out, first).ok());
+  return std::vector<float>(expected.begin() + static_cast<ptrdiff_t>(first) * F,
+                            expected.begin() + static_cast<ptrdiff_t>(first + count) * F) == out;
+}
+
 }  // namespace
 
 TEST_CASE("Stylizer::load reports missing and broken model files") {
@@ -271,10 +281,7 @@ TEST_CASE("Without the branch cache a clip stylizes to the same bits, in pieces 
   REQUIRE(uncached->stylize_features(curve, whole).ok());
   CHECK(whole == expected);
   auto piece = [&](int first, int count) {
-    std::vector<float> out(static_cast<size_t>(count) * F);
-    REQUIRE(uncached->stylize_features(curve, out, first).ok());
-    return std::vector<float>(expected.begin() + static_cast<ptrdiff_t>(first) * F,
-                              expected.begin() + static_cast<ptrdiff_t>(first + count) * F) == out;
+    return piece_matches(*uncached, curve, expected, first, count);
   };
   for (int first = 0; first < T; first += 7) CHECK(piece(first, std::min(7, T - first)));
   // Out of order: a later piece skips ahead, an earlier one restarts from the first frame.
@@ -639,10 +646,7 @@ TEST_CASE(
   REQUIRE(uncached->stylize_features(ramp, whole).ok());
   CHECK(whole == expected);
   auto piece = [&](int first, int count) {
-    std::vector<float> out(static_cast<size_t>(count) * F);
-    REQUIRE(uncached->stylize_features(ramp, out, first).ok());
-    return std::vector<float>(expected.begin() + static_cast<ptrdiff_t>(first) * F,
-                              expected.begin() + static_cast<ptrdiff_t>(first + count) * F) == out;
+    return piece_matches(*uncached, ramp, expected, first, count);
   };
   REQUIRE(uncached->prepare(input, 0, 0).ok());
   for (int first = 0; first < T; first += 9) CHECK(piece(first, std::min(9, T - first)));
