@@ -442,6 +442,35 @@ TEST_CASE("measure_feet: heights along a Z up, the body below its root, toe ends
   CHECK(every.frames_under_input == input.num_frames());
 }
 
+TEST_CASE(
+    "StylizePipeline: every rig convention's styled walk goes through neutral, feet held above "
+    "the floor") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  LabelRequest elderly_walk;
+  elderly_walk.style = stylizer->find_style("elderly");
+  elderly_walk.content = stylizer->find_content("walk");
+  for (const test::Convention& c : test::conventions()) {
+    INFO(c.name);
+    const test::Rig rig = test::build_rig(c.spec);
+    auto run = [&](bool via) {
+      PipelineSettings settings = settings_for(*stylizer, "feminine", 1.0f);
+      settings.via_neutral = via;
+      StylizePipeline pipeline(*stylizer);
+      REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), elderly_walk).ok());
+      Result<Clip> out = pipeline.run(settings);
+      REQUIRE(out.ok());
+      CHECK(pipeline.went_via_neutral() == via);
+      const FeetReport& feet = pipeline.feet_report();
+      CHECK(feet.on_source_skeleton);
+      CHECK(feet.frames_under_output == 0);
+      CHECK(feet.lowest_heel_output_cm >= feet.floor_cm - 0.5f);
+      return *out;
+    };
+    CHECK(test::max_joint_distance_m(run(true), run(false)) > 1e-3f);
+  }
+}
+
 TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its own skeleton") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
