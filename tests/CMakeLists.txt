@@ -32,6 +32,12 @@ add_subdirectory(app)
 
 # tests/tools/rig_walks: a real walk on every rig convention of the test fixtures, for the
 # measurements in docs/RESULTS.md (not a test; it reads a take from the shared data).
+add_executable(motion_read tools/motion_read.cpp)
+target_link_libraries(motion_read PRIVATE styleerd_warnings styleerd_judge styleerd_pipeline styleerd_model)
+target_include_directories(motion_read PRIVATE ${CMAKE_SOURCE_DIR})
+add_executable(feature_distance tools/feature_distance.cpp)
+target_link_libraries(feature_distance PRIVATE styleerd_warnings styleerd_pipeline styleerd_model)
+target_include_directories(feature_distance PRIVATE ${CMAKE_SOURCE_DIR})
 add_executable(rig_walks tools/rig_walks.cpp)
-target_link_libraries(rig_walks PRIVATE styleerd_warnings styleerd_model)
+target_link_libraries(rig_walks PRIVATE styleerd_warnings styleerd_pipeline styleerd_model)
 target_include_directories(rig_walks PRIVATE ${CMAKE_SOURCE_DIR})

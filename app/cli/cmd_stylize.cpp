@@ -114,10 +114,15 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
   app.add_flag("--smooth", flags.smooth_output,
                "filter the stylized rotations (1-euro filter, no look-ahead): less\n"
                "jitter and fewer one-frame spikes, slightly softer fast motion");
-  app.add_flag("--canonical-rest", flags.canonical_rest,
-               "retarget a foreign skeleton onto the model posed as the training\n"
-               "data stands (experimental: better step timing on Xia and m21\n"
-               "walks, see docs/RESULTS.md)");
+  app.add_flag_callback(
+      "--no-hinges", [&flags] { flags.hinges = false; },
+      "retarget a foreign rig's knees and toes as they turn, not as hinges\n"
+      "about the training data's axes");
+  app.add_flag("--model-rest", flags.model_rest,
+               "retarget a foreign skeleton onto the model's own rest pose instead\n"
+               "of the pose its training data stands in (the build before\n"
+               "2026-12-25: a skinned rig's legs come back twisted, see\n"
+               "docs/RESULTS.md)");
   app.add_flag("--torch", flags.torch,
                "compute with LibTorch instead of the fast path (runs the\n"
                "LibTorch tools, styleerd-train)");
@@ -273,10 +278,11 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
   // input handed over instead of copied.
   StylizeOptions options = stylizer.options();
   options.cache_branches = false;
+  options.hinges = flags.hinges;
   stylizer.set_options(options);
   std::shared_ptr<const Clip> shared_input = std::make_shared<const Clip>(std::move(*input));
   StylizePipeline pipeline(stylizer, detector_beside(flags.model_path));
-  if (flags.canonical_rest) pipeline.set_canonical_pose(canonical_pose(flags.model_path));
+  if (flags.model_rest) pipeline.set_canonical_pose({});
   if (Status s = pipeline.prepare(shared_input, labels, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;

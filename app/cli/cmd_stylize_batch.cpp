@@ -102,8 +102,6 @@ int run_stylize_batch(StylizeFlags flags, const CliContext& context) {
     return 1;
   }
   const LabelDetector detector = detector_beside(flags.model_path);
-  const std::vector<glm::quat> canonical =
-      flags.canonical_rest ? canonical_pose(flags.model_path) : std::vector<glm::quat>{};
   std::vector<std::string> lines(items->size());
 
   const auto start = std::chrono::steady_clock::now();
@@ -114,8 +112,11 @@ int run_stylize_batch(StylizeFlags flags, const CliContext& context) {
     if (!error.empty()) {
       return [error](size_t) -> Status { return Error{error}; };
     }
+    StylizeOptions options = stylizer->options();
+    options.hinges = flags.hinges;
+    stylizer->set_options(options);
     auto pipeline = std::make_shared<StylizePipeline>(*stylizer, detector);
-    if (!canonical.empty()) pipeline->set_canonical_pose(canonical);
+    if (flags.model_rest) pipeline->set_canonical_pose({});
     return [&, stylizer, pipeline](size_t i) -> Status {
       return stylize_item((*items)[i], flags, *stylizer, *pipeline, lines[i]);
     };

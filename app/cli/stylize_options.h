@@ -33,11 +33,12 @@ struct StylizeFlags {
   std::string input_style, content;
   ReadOptions read_options;  // --animation, --unit (warnings: set per file)
   bool online = false, foot_lock = true, follow_stride = true, smooth_output = false,
-       canonical_rest = false, torch = false;
+       model_rest = false, torch = false;
   InputResidual input_residual = StylizeOptions{}.input_residual;  // --residual
   float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;    // --min-knee-bend
   bool via_neutral = StylizeOptions{}.via_neutral;                 // --direct-style-to-style
   bool lock_own_stance = StylizeOptions{}.lock_own_stance;         // --lock-own-stance
+  bool hinges = StylizeOptions{}.hinges;                           // --no-hinges
   // Batch form only.
   std::string ext;  // normalized by parse_motion_extension ("" when absent)
   int jobs = 0;     // 0: every hardware thread

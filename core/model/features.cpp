@@ -287,6 +287,29 @@ Normalizer Normalizer::fit(std::span<const float> rows, int dim) {
   return norm;
 }
 
+std::vector<glm::vec3> hinge_axes(const Normalizer& normalizer, int num_joints) {
+  const FeatureLayout layout{num_joints};
+  if (num_joints <= 0 || normalizer.dim() != layout.frame_dim() ||
+      static_cast<int>(normalizer.std.size()) != layout.frame_dim()) {
+    return {};
+  }
+  std::vector<glm::vec3> axes(static_cast<size_t>(num_joints), glm::vec3(0.0f));
+  for (int j = 1; j < num_joints; ++j) {
+    const float* sd = normalizer.std.data() + layout.rotation_offset() + 4 * j + 1;  // x, y, z
+    const int k = static_cast<int>(std::max_element(sd, sd + 3) - sd);
+    const float others = std::max(sd[(k + 1) % 3], sd[(k + 2) % 3]);
+    if (sd[k] >= 10.0f * others) axes[j][k] = 1.0f;
+  }
+  return axes;
+}
+
+bool on_model_joints(const Skeleton& skeleton, const Skeleton& model) {
+  for (const std::string& name : model.names) {
+    if (skeleton.find(name) < 0) return false;
+  }
+  return true;
+}
+
 void Normalizer::normalize(std::span<float> row) const {
   for (int d = 0; d < dim(); ++d) row[d] = (row[d] - mean[d]) / std[d];
 }

@@ -124,4 +124,13 @@ struct Normalizer {
   void denormalize(std::span<float> row) const;
 };
 
+// The hinge joints of the training data (Retargeter::set_hinge_axes): per joint, the local axis
+// whose rotation feature's standard deviation is at least 10 times each of the other two's
+// (bandai2's knees and toes turn about one axis only), else zero; the root is never a hinge.
+// One entry per joint; empty when the statistics are not of `num_joints` joints' frames.
+std::vector<glm::vec3> hinge_axes(const Normalizer& normalizer, int num_joints);
+// Whether a skeleton has every joint of the model skeleton by name (a bandai2 take): such an
+// input is on the model's own joints and its retarget changes nothing.
+bool on_model_joints(const Skeleton& skeleton, const Skeleton& model);
+
 }  // namespace styleerd

@@ -553,6 +553,9 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   Result<Retargeter> rt =
       Retargeter::create(input.skeleton, m.file.skeleton, matched->map, &m.source_at_fps());
   if (!rt) return Error{where + ": " + rt.error()};
+  if (m.options.hinges && !on_model_joints(input.skeleton, m.file.skeleton)) {
+    rt->set_hinge_axes(hinge_axes(m.file.normalizer, m.file.skeleton.num_joints()));
+  }
   m.retargeter = std::move(rt).value();
   Result<Clip> on_model = m.retargeter->to_model(m.source_at_fps());
   if (!on_model) return Error{where + ": " + on_model.error()};

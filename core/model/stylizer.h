@@ -163,6 +163,13 @@ struct StylizeOptions {
   // foot is down too (limit_to_own_stance, foot_lock.h): a style that steps shorter or slower
   // is not dragged through the input's longer stance. Off: the whole of the input's contact.
   bool lock_own_stance = false;
+  // A foreign skeleton's joints that the training data turns about one axis only (bandai2's
+  // knees and toes: hinge_axes of the model file's statistics) are retargeted as hinges
+  // (Retargeter::set_hinge_axes): a rig's knee turns a little about other axes, the data's
+  // never does, and the network reads that as far off its training data. An input on the
+  // model's own joints (bandai2) is taken as it is. Read by prepare(). Off: the turns as
+  // retargeted.
+  bool hinges = true;
 };
 
 // The model a command or the editor loads when given none: $STYLEERD_MODEL when set, else

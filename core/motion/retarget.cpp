@@ -81,8 +81,13 @@ AimRule aim_rule(int role) {
   }
 }
 
+// The body's axes at rest: up (hips to neck), and left twice, across the hips (from the right
+// thigh to the left) and across the shoulders (from the right upper arm to the left). A
+// standing rig has the two lefts together; the model skeleton at rest has them a quarter turn
+// apart (bandai2's hips and chest frames differ by a turn its data's spine always makes), so
+// the legs and hips twist by the hips' left and the upper body and arms by the shoulders'.
 struct BodyFrame {
-  glm::vec3 up, left;
+  glm::vec3 up, hips_left, shoulders_left;
 };
 
 using RolePositions = std::array<std::optional<glm::vec3>, kNumHumanoidRoles>;
@@ -91,11 +96,36 @@ BodyFrame body_frame(const RolePositions& p) {
   const int top = p[kRoleNeck] ? kRoleNeck : kRoleHead;
   BodyFrame b;
   b.up = glm::normalize(*p[top] - *p[kRoleHips]);
-  glm::vec3 left =
-      (*p[kRoleUpperLegL] - *p[kRoleUpperLegR]) + (*p[kRoleUpperArmL] - *p[kRoleUpperArmR]);
-  left -= glm::dot(left, b.up) * b.up;
-  b.left = glm::normalize(left);
+  auto across = [&](int left, int right) {
+    glm::vec3 v = *p[left] - *p[right];
+    v -= glm::dot(v, b.up) * b.up;
+    return v;
+  };
+  const glm::vec3 hips = across(kRoleUpperLegL, kRoleUpperLegR);
+  const glm::vec3 shoulders = across(kRoleUpperArmL, kRoleUpperArmR);
+  // A degenerate side (both thighs or both arms at one place) takes the other's.
+  const glm::vec3 both = hips + shoulders;
+  b.hips_left = glm::normalize(glm::length(hips) > 1e-4f ? hips : both);
+  b.shoulders_left = glm::normalize(glm::length(shoulders) > 1e-4f ? shoulders : both);
   return b;
+}
+
+// Whether a role twists with the upper body (the shoulders' left) rather than the hips'.
+bool upper_body(int role) {
+  switch (role) {
+    case kRoleHips:
+    case kRoleUpperLegL:
+    case kRoleLowerLegL:
+    case kRoleFootL:
+    case kRoleToesL:
+    case kRoleUpperLegR:
+    case kRoleLowerLegR:
+    case kRoleFootR:
+    case kRoleToesR:
+      return false;
+    default:
+      return true;
+  }
 }
 
 // The share of the way from a to b at which the model has joint m (by bone lengths).
@@ -239,9 +269,9 @@ Result<Retargeter> Retargeter::create(const Skeleton& source, const Skeleton& mo
 
   const BodyFrame sb = body_frame(sp);
   const BodyFrame mb = body_frame(mp);
-  // Model body axes -> source body axes, for offsets the source rig does not have.
+  // Model leg axes -> source leg axes, for toe offsets the source rig does not have.
   const glm::quat model_to_source_body =
-      frame_rotation(sb.up, sb.left) * glm::conjugate(frame_rotation(mb.up, mb.left));
+      frame_rotation(sb.up, sb.hips_left) * glm::conjugate(frame_rotation(mb.up, mb.hips_left));
 
   // Synthesized joints for the optional roles the map leaves out.
   auto synthesize_between = [&](int role, int from_role, int to_role, float turn) {
@@ -287,7 +317,8 @@ Result<Retargeter> Retargeter::create(const Skeleton& source, const Skeleton& mo
     }
     return std::nullopt;
   };
-  const glm::vec3 s_forward = glm::cross(sb.left, sb.up), m_forward = glm::cross(mb.left, mb.up);
+  const glm::vec3 s_forward = glm::cross(sb.shoulders_left, sb.up),
+                  m_forward = glm::cross(mb.shoulders_left, mb.up);
   rt.align_.assign(nm, glm::quat(1, 0, 0, 0));
   for (int role = 0; role < kNumHumanoidRoles; ++role) {
     const int m = mr[role];
@@ -296,8 +327,11 @@ Result<Retargeter> Retargeter::create(const Skeleton& source, const Skeleton& mo
     const std::optional<glm::vec3> ds = bone(sp, role, rule);
     const std::optional<glm::vec3> dm = bone(mp, role, rule);
     if (!ds || !dm) continue;  // no bone to compare: rest orientations taken as they are
-    const glm::quat fs = frame_rotation(*ds, rule.arm ? s_forward : sb.left);
-    const glm::quat fm = frame_rotation(*dm, rule.arm ? m_forward : mb.left);
+    const bool upper = upper_body(role);
+    const glm::vec3 s_side = rule.arm ? s_forward : upper ? sb.shoulders_left : sb.hips_left;
+    const glm::vec3 m_side = rule.arm ? m_forward : upper ? mb.shoulders_left : mb.hips_left;
+    const glm::quat fs = frame_rotation(*ds, s_side);
+    const glm::quat fm = frame_rotation(*dm, m_side);
     rt.align_[m] = glm::normalize(fs * glm::conjugate(fm));
   }
   // Model joints driven by source joints outside the roles (from a map file) align like
@@ -331,6 +365,129 @@ Result<Retargeter> Retargeter::create(const Skeleton& source, const Skeleton& mo
   return rt;
 }
 
+bool Retargeter::set_hinge_axes(std::vector<glm::vec3> axes) {
+  const int nm = model_.num_joints();
+  if (axes.empty()) {
+    hinges_.clear();
+    return true;
+  }
+  if (static_cast<int>(axes.size()) != nm) return false;
+  std::vector<Hinge> hinges;
+  for (int j = 0; j < nm; ++j) {
+    if (glm::length(axes[j]) < 1e-6f) continue;
+    if (model_.parents[j] < 0) return false;
+    Hinge h;
+    h.joint = j;
+    h.parent = model_.parents[j];
+    h.axis = glm::normalize(axes[j]);
+    for (int c = j + 1; c < nm && h.child < 0; ++c) {
+      if (model_.parents[c] == j && glm::length(model_.rest_offsets[c]) > 1e-4f) h.child = c;
+    }
+    hinges.push_back(h);
+  }
+  hinges_ = std::move(hinges);
+  return true;
+}
+
+void Retargeter::straighten_hinges(glm::vec3 root, std::vector<glm::vec3>& pos,
+                                   std::span<glm::quat> world, std::span<glm::quat> local) const {
+  const int nm = model_.num_joints();
+  const std::vector<int>& parents = model_.parents;
+  auto positions = [&] {
+    pos[0] = root;
+    for (int j = 1; j < nm; ++j)
+      pos[j] = pos[parents[j]] + world[parents[j]] * model_.rest_offsets[j];
+  };
+  // Children of a joint keep their world rotations when the joint turns.
+  auto relocal_children = [&](int j) {
+    for (int c = j + 1; c < nm; ++c) {
+      if (parents[c] == j) local[c] = glm::normalize(glm::conjugate(world[j]) * world[c]);
+    }
+  };
+  auto set_local_from_world = [&](int j) {
+    local[j] =
+        parents[j] >= 0 ? glm::normalize(glm::conjugate(world[parents[j]]) * world[j]) : world[j];
+  };
+  bool have_positions = false;
+  for (const Hinge& h : hinges_) {
+    const glm::vec3 a = h.axis;
+    const glm::quat q = local[h.joint];
+    // The turn about the axis the joint has now, in (-pi, pi].
+    const float twist = 2.0f * std::atan2(glm::dot(glm::vec3(q.x, q.y, q.z), a), q.w);
+    auto wrap = [](float x) { return std::remainder(x, 6.2831853f); };
+    if (h.child < 0) {
+      local[h.joint] = glm::angleAxis(wrap(twist), a);
+      world[h.joint] = glm::normalize(world[h.parent] * local[h.joint]);
+      relocal_children(h.joint);
+      continue;
+    }
+    if (!have_positions) positions();
+    have_positions = true;
+    const glm::vec3 hip = pos[h.parent], knee = pos[h.joint], ankle = pos[h.child];
+    const glm::vec3 oh = model_.rest_offsets[h.joint], oc = model_.rest_offsets[h.child];
+    // The bend that keeps the child's distance from the parent: oh . R(theta) oc = target.
+    const glm::vec3 oc_along = glm::dot(oc, a) * a, oc_across = oc - oc_along;
+    const float A = glm::dot(oh, oc_along), B = glm::dot(oh, oc_across),
+                C = glm::dot(oh, glm::cross(a, oc));
+    const float d2 = glm::dot(ankle - hip, ankle - hip);
+    const float target = 0.5f * (d2 - glm::dot(oh, oh) - glm::dot(oc, oc));
+    const float R = std::sqrt(B * B + C * C);
+    float theta = wrap(twist);
+    if (R > 1e-9f) {
+      const float phi = std::atan2(C, B);
+      const float spread = std::acos(std::clamp((target - A) / R, -1.0f, 1.0f));
+      const float t1 = wrap(phi + spread), t2 = wrap(phi - spread);
+      theta = std::abs(wrap(t1 - twist)) <= std::abs(wrap(t2 - twist)) ? t1 : t2;
+    }
+    const glm::quat bend = glm::angleAxis(theta, a);
+    // The hinge axis in the world: the plane of parent, joint and child where the leg bends,
+    // the axis as the turn put it where the leg is straight, eased between 5 and 15 degrees.
+    const glm::vec3 axis_now = world[h.joint] * a;
+    const glm::vec3 upper = knee - hip, lower = ankle - knee;
+    const glm::vec3 normal = glm::cross(upper, lower);
+    const float lengths = glm::length(upper) * glm::length(lower);
+    const float sin_bend = lengths > 1e-12f ? glm::length(normal) / lengths : 0.0f;
+    const float w = std::clamp((sin_bend - 0.0872f) / (0.2588f - 0.0872f), 0.0f, 1.0f);
+    glm::vec3 plane = glm::length(normal) > 1e-12f ? glm::normalize(normal) : axis_now;
+    if (theta < 0) plane = -plane;
+    glm::vec3 s = w * plane + (1.0f - w) * axis_now;
+    if (glm::length(s) < 1e-6f) s = axis_now;
+    const glm::vec3 reach_model = oh + bend * oc, reach = ankle - hip;
+    if (glm::length(reach) < 1e-6f || glm::length(reach_model) < 1e-6f) continue;
+    world[h.parent] =
+        glm::normalize(frame_rotation(reach, s) * glm::conjugate(frame_rotation(reach_model, a)));
+    world[h.joint] = glm::normalize(world[h.parent] * bend);
+    set_local_from_world(h.parent);
+    relocal_children(h.parent);  // the hinge: its bend
+    relocal_children(h.joint);
+    positions();
+  }
+}
+
+void Retargeter::model_pose(const Clip& source_clip, int f, std::vector<glm::vec3>& s_pos,
+                            std::vector<glm::quat>& s_rot, std::vector<glm::vec3>& m_pos,
+                            std::span<glm::quat> m_rot, std::span<glm::quat> local,
+                            glm::vec3& root) const {
+  const int nm = model_.num_joints();
+  const glm::vec3 floor(0, source_floor_y_m_, 0);
+  auto turn = [&](int s) { return up_ * s_rot[s] * glm::conjugate(source_rest_world_[s]); };
+  forward_kinematics(source_clip, f, s_pos, s_rot);
+  for (int m = 0; m < nm; ++m) {
+    const Driver& d = driver_[m];
+    const int p = model_.parents[m];
+    if (d.a >= 0) {
+      const glm::quat delta = d.a == d.b ? turn(d.a) : glm::slerp(turn(d.a), turn(d.b), d.t);
+      m_rot[m] = glm::normalize(delta * align_[m] * model_rest_world_[m]);
+    } else {
+      const glm::quat parent = p >= 0 ? m_rot[p] : glm::quat(1, 0, 0, 0);
+      m_rot[m] = glm::normalize(parent * model_.rest_rotations[m]);
+    }
+    local[m] = p >= 0 ? glm::normalize(glm::conjugate(m_rot[p]) * m_rot[m]) : m_rot[m];
+  }
+  root = scale_ * (up_ * s_pos[source_hips_] - floor);
+  if (!hinges_.empty()) straighten_hinges(root, m_pos, m_rot, local);
+}
+
 Result<Clip> Retargeter::to_model(const Clip& source_clip) const {
   const int ns = source_.num_joints(), nm = model_.num_joints();
   if (source_clip.num_joints() != ns || source_clip.skeleton.names != source_.names) {
@@ -341,26 +498,11 @@ Result<Clip> Retargeter::to_model(const Clip& source_clip) const {
   out.skeleton = model_;
   out.fps = source_clip.fps;
   out.resize(source_clip.num_frames());
-  std::vector<glm::vec3> s_pos(ns);
+  std::vector<glm::vec3> s_pos(ns), m_pos(nm);
   std::vector<glm::quat> s_rot(ns), m_rot(nm);
-  const glm::vec3 floor(0, source_floor_y_m_, 0);
-  auto turn = [&](int s) { return up_ * s_rot[s] * glm::conjugate(source_rest_world_[s]); };
   for (int f = 0; f < source_clip.num_frames(); ++f) {
-    forward_kinematics(source_clip, f, s_pos, s_rot);
-    std::span<glm::quat> local = out.rotations(f);
-    for (int m = 0; m < nm; ++m) {
-      const Driver& d = driver_[m];
-      const int p = model_.parents[m];
-      if (d.a >= 0) {
-        const glm::quat delta = d.a == d.b ? turn(d.a) : glm::slerp(turn(d.a), turn(d.b), d.t);
-        m_rot[m] = glm::normalize(delta * align_[m] * model_rest_world_[m]);
-      } else {
-        const glm::quat parent = p >= 0 ? m_rot[p] : glm::quat(1, 0, 0, 0);
-        m_rot[m] = glm::normalize(parent * model_.rest_rotations[m]);
-      }
-      local[m] = p >= 0 ? glm::normalize(glm::conjugate(m_rot[p]) * m_rot[m]) : m_rot[m];
-    }
-    out.root_translations[f] = scale_ * (up_ * s_pos[source_hips_] - floor);
+    model_pose(source_clip, f, s_pos, s_rot, m_pos, m_rot, out.rotations(f),
+               out.root_translations[f]);
   }
   return out;
 }
@@ -381,17 +523,21 @@ Result<Clip> Retargeter::to_source(const Clip& model_clip, const Clip& source_in
   Clip out = source_input;
   std::vector<glm::vec3> m_pos(nm), s_pos(ns);
   std::vector<glm::quat> m_rot(nm), s_rot(ns);  // s_rot in the Y-up frame
+  // The input's own retarget: its model world rotations and the source's (Y-up frame).
+  std::vector<glm::quat> in_world(nm), in_local(nm), in_source(ns);
+  glm::vec3 in_root;
   const glm::vec3 floor(0, source_floor_y_m_, 0);
   const glm::quat down = glm::conjugate(up_);
   for (int f = 0; f < model_clip.num_frames(); ++f) {
+    model_pose(source_input, f, s_pos, in_source, m_pos, in_world, in_local, in_root);
+    for (glm::quat& q : in_source) q = up_ * q;
     forward_kinematics(model_clip, f, m_pos, m_rot);
     std::span<glm::quat> local = out.rotations(f);
     for (int s = 0; s < ns; ++s) {
       const int p = source_.parents[s];
       const int m = model_of_[s];
       if (m >= 0) {
-        s_rot[s] = glm::normalize(m_rot[m] * glm::conjugate(align_[m] * model_rest_world_[m]) *
-                                  source_rest_world_[s]);
+        s_rot[s] = glm::normalize(m_rot[m] * glm::conjugate(in_world[m]) * in_source[s]);
         local[s] = p >= 0 ? glm::normalize(glm::conjugate(s_rot[p]) * s_rot[s])
                           : glm::normalize(down * s_rot[s]);
       } else {

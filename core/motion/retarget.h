@@ -20,14 +20,19 @@
 // - Size: root positions are scaled by model leg length / source leg length about the
 //   source floor (`Retargeter::source_floor_y_m`, a height in the Y-up frame); world heading
 //   and root path are kept.
-// - to_source() writes a model-skeleton clip back onto the source skeleton: driven source
-//   joints get the model's world rotations (through the same alignment), every other source
+// - Hinges (optional, set_hinge_axes): model joints that the training data turns about one
+//   local axis only (bandai2's knees and toes) are turned about that axis alone, so a foreign
+//   knee's small turns about other axes, which the data never has, do not reach the model.
+// - to_source() writes a model-skeleton clip back onto the source skeleton: each driven source
+//   joint turns from the input's pose by the world rotation its model joint turned from the
+//   input's own retarget (to_model of `source_input`), every other source
 //   joint (fingers, extra spine joints, zero-length helpers) keeps the input's animation,
 //   and the source root is moved so the hips follow the model's root path. Without any
 //   change in between, source -> model -> source reproduces the input (float rounding).
 // - Positions in metres.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -71,6 +76,20 @@ class Retargeter {
   // frames, on the source skeleton) gives the animation of undriven source joints.
   Result<Clip> to_source(const Clip& model_clip, const Clip& source_input) const;
 
+  // Hinge joints: per model joint, the unit axis in its local frame about which the training
+  // data turns it alone, or zero where it is not a hinge (hinge_axes() of core/model/features.h
+  // finds them in a model file's statistics). Then to_model() turns each hinge about its axis
+  // only:
+  // - one with a child joint (a knee) by the angle that keeps the child's distance from the
+  //   hinge's parent (hip to ankle), that parent turned so that it, the hinge and the child
+  //   land where they would have without the hinge (on a straight leg the hinge axis is kept
+  //   where the turn would have put it), the child and every joint below keeping their world
+  //   rotations;
+  // - one without a child (a toe) by its rotation's twist about the axis.
+  // A hinge on the root, or axes of another size than the model's joints, is refused (false,
+  // nothing changed). Empty (the default): no hinges.
+  bool set_hinge_axes(std::vector<glm::vec3> axes);
+
   const JointMap& map() const { return map_; }
   // model leg length / source leg length
   float scale() const { return scale_; }
@@ -93,6 +112,18 @@ class Retargeter {
     float t = 0.0f;
   };
   std::vector<Driver> driver_;
+  struct Hinge {
+    int joint = -1, parent = -1, child = -1;  // child -1: none (a toe)
+    glm::vec3 axis{0};
+  };
+  std::vector<Hinge> hinges_;
+  // One frame of to_model(): the model's world and local rotations and its root translation.
+  // `s_pos`, `s_rot` (source joints) and `m_pos` (model joints) are scratch.
+  void model_pose(const Clip& source_clip, int frame, std::vector<glm::vec3>& s_pos,
+                  std::vector<glm::quat>& s_rot, std::vector<glm::vec3>& m_pos,
+                  std::span<glm::quat> world, std::span<glm::quat> local, glm::vec3& root) const;
+  void straighten_hinges(glm::vec3 root, std::vector<glm::vec3>& m_pos, std::span<glm::quat> world,
+                         std::span<glm::quat> local) const;
   // Synthesized toes: (model joint, foot source joint, toe offset from the foot at rest in
   // the Y-up frame), for the floor.
   struct SynthesizedToe {

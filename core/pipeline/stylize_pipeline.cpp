@@ -7,6 +7,7 @@
 #include "core/model/clip_labels.h"
 #include "core/model/features.h"
 #include "core/model/model_file.h"
+#include "core/model/stylizer_model.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/resample.h"
 
@@ -208,7 +209,10 @@ Status StylizeStream::step(int k, const StyleControl& control, std::span<glm::qu
 // ---------------------------------------------------------------------------- pipeline
 
 StylizePipeline::StylizePipeline(Stylizer& stylizer, LabelDetector detector)
-    : stylizer_(stylizer), detector_(std::move(detector)) {}
+    : stylizer_(stylizer),
+      detector_(std::move(detector)),
+      canonical_pose_(canonical_pose(stylizer.model().file().normalizer.mean,
+                                     stylizer.model_skeleton().num_joints())) {}
 
 void StylizePipeline::set_canonical_pose(std::vector<glm::quat> local_rotations) {
   canonical_pose_ = std::move(local_rotations);
@@ -276,9 +280,7 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
   // sees a clip on its own joints (its retarget is the identity).
   canonical_.reset();
   const Skeleton& model = stylizer_.model_skeleton();
-  bool own_joints = true;
-  for (const std::string& name : model.names)
-    own_joints = own_joints && input.skeleton.find(name) >= 0;
+  const bool own_joints = on_model_joints(input.skeleton, model);
   // What the stylizer prepares: the input itself, or the input on the posed model.
   std::shared_ptr<const Clip> prepared_clip = shared_input;
   const JointMap* prepared_map = map;
@@ -290,6 +292,9 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
     posed.rest_rotations = canonical_pose_;
     Result<Retargeter> r = Retargeter::create(input.skeleton, posed, *matched, &input);
     if (!r) return Error{where + ": " + r.error()};
+    if (stylizer_.options().hinges) {
+      r->set_hinge_axes(hinge_axes(stylizer_.model().file().normalizer, model.num_joints()));
+    }
     Result<Clip> moved = r->to_model(input);
     if (!moved) return Error{where + ": " + moved.error()};
     Clip on_model = std::move(moved).value();
@@ -420,7 +425,17 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   // Every input frame, at the input's rate (the model runs at its own).
   Clip at_input_rate = resample(model, p.input->fps, p.input->num_frames());
   if (settings.last_run) model = Clip{};
-  if (canonical_) at_input_rate.skeleton.rest_rotations = canonical_pose_;
+  if (canonical_) {
+    at_input_rate.skeleton.rest_rotations = canonical_pose_;
+    // The stylizer put the canonically posed clip on the model's floor once more (its own
+    // retarget, identity on the model's joints, takes the clip's lowest foot as the floor):
+    // undo that before the canonical retarget, which brings its own floor back. Without it
+    // the output's hips came back lower than the input's by the model's foot height, and the
+    // foot lock bent the knees to reach the held feet.
+    const Retargeter& own = stylizer_.prepared_retargeter();
+    const glm::vec3 lift(0.0f, own.source_floor_y_m(), 0.0f);
+    for (glm::vec3& root : at_input_rate.root_translations) root = root / own.scale() + lift;
+  }
   Result<Clip> back = retargeter().to_source(at_input_rate, *p.input);
   at_input_rate = Clip{};  // before the foot lock and the report
   if (!back) return Error{back.error()};

@@ -225,14 +225,17 @@ class StylizePipeline {
   // `detector` may be empty (no detector: labels fall back to the defaults).
   explicit StylizePipeline(Stylizer& stylizer, LabelDetector detector = {});
 
-  // The canonical rest pose (issue 14): one local rotation per model joint, the pose the
-  // training data stands in (canonical_pose of the model file). With it, a foreign skeleton
-  // is retargeted onto the model skeleton posed that way instead of the model's own rest
-  // pose (bandai2 lies on its side at rest), so its rest pose maps onto the data's and the
-  // model's local rotations keep the data's conventions (knee hinge axes, spine twist).
-  // Inputs already on the model's joints (bandai2) keep the model's rest. Empty (the
-  // default) or of another size: off. Experimental (docs/RESULTS.md): it restores the step
-  // timing of Xia and m21 walks but not their distance to the input.
+  // The canonical rest pose (issue 14 item 4): one local rotation per model joint, the pose
+  // the training data stands in; by default canonical_pose of the stylizer's model file. A
+  // foreign skeleton is retargeted onto the model skeleton posed that way instead of the
+  // model's own rest pose (bandai2 lies on its side at rest, its thighs turned half a turn
+  // from how its data stands), so the rig's rest pose (a T- or A-pose, standing) maps onto
+  // the data's standing pose: the model's local rotations keep the data's conventions (knee
+  // hinge axes, thigh and arm twists, the spine's turn), and the rig's bones come back
+  // turned about themselves only as the style turns them (docs/RESULTS.md "Foreign skeletons
+  // in the data's conventions": through the model's own rest a skinned leg came back twisted
+  // half a turn). Inputs already on the model's joints (bandai2) keep the model's rest.
+  // Empty, or of another size: the model's own rest pose (`stylize --model-rest`).
   void set_canonical_pose(std::vector<glm::quat> local_rotations);
 
   // Chooses the labels (see the header comment) and prepares the clip. `map` overrides the

@@ -6,7 +6,9 @@
 //
 // WALK.bvh is a take on a humanoid skeleton (a bandai2 walk); it is retargeted onto the model
 // skeleton (MODEL, default the installed default model) as the stylizer does, then onto each
-// convention's made-up body (its names, hierarchy, axes and size) and written as
+// convention's made-up body (its names, hierarchy, axes and size), whose rest pose (standing)
+// is matched to the pose the model's training data stands in (canonical_pose, as
+// `styleerd stylize` retargets a foreign rig), and written as
 // OUT_DIR/<convention>.bvh at the model's rate (30 fps). Nothing of the take is committed: the
 // files are made where they are measured.
 #include <algorithm>
@@ -18,6 +20,7 @@
 #include "core/model/stylizer.h"
 #include "core/motion/lower_case.h"
 #include "core/motion/retarget.h"
+#include "core/pipeline/stylize_pipeline.h"
 #include "tests/core/motion/humanoid_rigs.h"
 
 namespace {
@@ -37,8 +40,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   Result<Clip> input = read_motion(argv[1]);
-  Result<std::unique_ptr<Stylizer>> stylizer =
-      Stylizer::load(argc == 4 ? argv[3] : default_model_path());
+  const std::string model_path = argc == 4 ? argv[3] : default_model_path();
+  Result<std::unique_ptr<Stylizer>> stylizer = Stylizer::load(model_path);
   Status prepared = !input      ? Status{Error{input.error()}}
                     : !stylizer ? Status{Error{stylizer.error()}}
                                 : (*stylizer)->prepare(*input, (*stylizer)->neutral_style(), 0);
@@ -47,6 +50,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   const Clip* take = &(*stylizer)->prepared_model_clip();
+  Skeleton posed = take->skeleton;
+  if (std::vector<glm::quat> pose = canonical_pose(model_path);
+      static_cast<int>(pose.size()) == posed.num_joints()) {
+    posed.rest_rotations = std::move(pose);
+  }
   std::error_code ec;
   std::filesystem::create_directories(argv[2], ec);
   int failed = 0;
@@ -56,7 +64,7 @@ int main(int argc, char** argv) {
     const Clip own = test::walk_clip(rig, take->num_frames(), take->fps);
     Result<JointMap> map = match_joints(rig.skeleton, take->skeleton);
     Result<Retargeter> rt =
-        map ? Retargeter::create(rig.skeleton, take->skeleton, *map, &own) : Error{map.error()};
+        map ? Retargeter::create(rig.skeleton, posed, *map, &own) : Error{map.error()};
     Result<Clip> walk = rt ? rt->to_source(*take, own) : Error{rt.error()};
     const std::string path = (std::filesystem::path(argv[2]) / file_name(c.name)).string();
     Status written = walk ? write_motion(*walk, path) : Status{Error{walk.error()}};

@@ -192,3 +192,47 @@ TEST_CASE("Features of real bandai2 walks round trip and see foot contacts", "[f
     CHECK(planted < features->num_frames);
   }
 }
+
+TEST_CASE("hinge_axes finds the joints whose rotation turns about one local axis", "[features]") {
+  const int joints = 4;
+  const FeatureLayout layout{joints};
+  Normalizer n;
+  n.mean.assign(layout.frame_dim(), 0.0f);
+  n.std.assign(layout.frame_dim(), 0.2f);
+  auto set_std = [&](int joint, float x, float y, float z) {
+    n.std[4 * joint + 1] = x;
+    n.std[4 * joint + 2] = y;
+    n.std[4 * joint + 3] = z;
+  };
+  set_std(0, 0.001f, 0.3f, 0.001f);   // the root: never a hinge
+  set_std(1, 0.003f, 0.13f, 0.001f);  // a knee: about Y
+  set_std(2, 0.1f, 0.25f, 0.1f);      // an elbow: three axes
+  set_std(3, 0.05f, 0.004f, 0.001f);  // about X, 12.5 times the next
+  const std::vector<glm::vec3> axes = hinge_axes(n, joints);
+  REQUIRE(axes.size() == 4);
+  CHECK(axes[0] == glm::vec3(0.0f));
+  CHECK(axes[1] == glm::vec3(0, 1, 0));
+  CHECK(axes[2] == glm::vec3(0.0f));
+  CHECK(axes[3] == glm::vec3(1, 0, 0));
+  set_std(3, 0.05f, 0.006f, 0.001f);  // under 10 times: not a hinge
+  CHECK(hinge_axes(n, joints)[3] == glm::vec3(0.0f));
+  // Statistics of another layout: none.
+  CHECK(hinge_axes(n, 5).empty());
+  CHECK(hinge_axes(Normalizer{}, joints).empty());
+}
+
+TEST_CASE("on_model_joints: every model joint by name, whatever else the skeleton has",
+          "[features]") {
+  Skeleton model;
+  const int hips = model.add_joint("Hips", kNoParent, {0, 1, 0});
+  model.add_joint("Spine", hips, {0, 0.2f, 0});
+  Skeleton more = model;
+  more.add_joint("Extra", 0, {0.1f, 0, 0});
+  Skeleton other;
+  const int root = other.add_joint("Hips", kNoParent, {0, 1, 0});
+  other.add_joint("spine", root, {0, 0.2f, 0});
+  CHECK(on_model_joints(model, model));
+  CHECK(on_model_joints(more, model));
+  CHECK_FALSE(on_model_joints(other, model));
+  CHECK_FALSE(on_model_joints(Skeleton{}, model));
+}

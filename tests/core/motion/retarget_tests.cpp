@@ -27,15 +27,21 @@ float max_joint_distance(const Clip& a, const Clip& b) {
   return worst;
 }
 
-Clip round_trip(const Clip& input, const Skeleton& model) {
+// The retargeter of `input`'s skeleton onto `model`, by the matched map, its floor from `input`.
+Retargeter retargeter_for(const Clip& input, const Skeleton& model) {
   Result<JointMap> map = match_joints(input.skeleton, model);
   REQUIRE(map.ok());
   Result<Retargeter> rt = Retargeter::create(input.skeleton, model, *map, &input);
   REQUIRE(rt.ok());
-  Result<Clip> on_model = rt->to_model(input);
+  return std::move(rt).value();
+}
+
+Clip round_trip(const Clip& input, const Skeleton& model) {
+  const Retargeter rt = retargeter_for(input, model);
+  Result<Clip> on_model = rt.to_model(input);
   REQUIRE(on_model.ok());
   REQUIRE(on_model->validate().empty());
-  Result<Clip> back = rt->to_source(*on_model, input);
+  Result<Clip> back = rt.to_source(*on_model, input);
   REQUIRE(back.ok());
   return *back;
 }
@@ -99,19 +105,16 @@ TEST_CASE("match_joints rejects overrides naming joints that do not exist") {
 TEST_CASE("Retargeter rejects clips on another skeleton and frame count mismatches") {
   const Skeleton model = model_like_skeleton();
   const Clip input = swinging_clip(mixamo_like_skeleton(), 5);
-  Result<JointMap> map = match_joints(input.skeleton, model);
-  REQUIRE(map.ok());
-  Result<Retargeter> rt = Retargeter::create(input.skeleton, model, *map, &input);
-  REQUIRE(rt.ok());
+  Retargeter rt = retargeter_for(input, model);
   const Clip other = swinging_clip(cmu_like_skeleton(), 5);
-  CHECK_FALSE(rt->to_model(other).ok());
-  Result<Clip> on_model = rt->to_model(input);
+  CHECK_FALSE(rt.to_model(other).ok());
+  Result<Clip> on_model = rt.to_model(input);
   REQUIRE(on_model.ok());
   const Clip shorter = swinging_clip(input.skeleton, 4);
-  Result<Clip> back = rt->to_source(*on_model, shorter);
+  Result<Clip> back = rt.to_source(*on_model, shorter);
   REQUIRE_FALSE(back.ok());
   CHECK_THAT(back.error(), Catch::Contains("frames"));
-  CHECK_FALSE(rt->to_source(input, input).ok());
+  CHECK_FALSE(rt.to_source(input, input).ok());
 }
 
 TEST_CASE("match_joints finds Mixamo, CMU and generic names") {
@@ -469,4 +472,166 @@ TEST_CASE("upright_rotation turns a Z-up body to stand along +Y, and nothing els
   CHECK(upright_rotation(rig.skeleton, -1, 3, nullptr) == glm::quat(1, 0, 0, 0));
   CHECK(upright_rotation(rig.skeleton, 0, rig.skeleton.num_joints(), nullptr) ==
         glm::quat(1, 0, 0, 0));
+}
+
+namespace {
+
+// The model-like skeleton's knees and toes as hinges about their local Z (its left at rest).
+std::vector<glm::vec3> model_like_hinges(const Skeleton& model) {
+  std::vector<glm::vec3> axes(model.num_joints(), glm::vec3(0.0f));
+  for (const char* name : {"LowerLeg_L", "LowerLeg_R", "Toes_L", "Toes_R"}) {
+    axes[model.find(name)] = glm::vec3(0, 0, 1);
+  }
+  return axes;
+}
+
+// A rig's walk whose knees also turn a little about the shin and about the forward axis, as a
+// foreign rig's knees do (the data's never do), and whose toes turn about the shin.
+Clip walk_with_loose_knees(const Rig& rig, int frames) {
+  Clip walk = walk_clip(rig, frames);
+  for (int f = 0; f < frames; ++f) {
+    for (int j = 0; j < walk.num_joints(); ++j) {
+      const Part part = rig.part[j];
+      if (part != Part::kCalf && part != Part::kToe) continue;
+      const float t = static_cast<float>(f) / frames;
+      const glm::quat loose =
+          glm::angleAxis(0.09f + 0.05f * std::sin(7.0f * t), glm::vec3(0, 1, 0)) *
+          glm::angleAxis(0.06f, glm::vec3(0, 0, 1));
+      walk.rotations(f)[j] = glm::normalize(walk.rotations(f)[j] * loose);
+    }
+  }
+  return walk;
+}
+
+float bend_deg(const std::vector<glm::vec3>& p, int hip, int knee, int ankle) {
+  const glm::vec3 a = glm::normalize(p[hip] - p[knee]), b = glm::normalize(p[ankle] - p[knee]);
+  return 180.0f - glm::degrees(std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f)));
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Hinge joints turn about their axis only, and hip, knee and ankle land where they would have") {
+  const Skeleton model = model_like_skeleton();
+  const std::vector<glm::vec3> axes = model_like_hinges(model);
+  for (const Convention& c : conventions()) {
+    INFO(c.name);
+    const Rig rig = build_rig(c.spec);
+    const Clip walk = walk_with_loose_knees(rig, 30);
+    const Retargeter loose = retargeter_for(walk, model);
+    Retargeter hinged = loose;
+    REQUIRE(hinged.set_hinge_axes(axes));
+    Result<Clip> as_turned = loose.to_model(walk);
+    Result<Clip> as_hinges = hinged.to_model(walk);
+    REQUIRE(as_turned.ok());
+    REQUIRE(as_hinges.ok());
+    REQUIRE(as_hinges->validate().empty());
+    const int nm = model.num_joints();
+    std::vector<glm::vec3> pa(nm), pb(nm);
+    std::vector<glm::quat> ra(nm), rb(nm);
+    float off_axis_before = 0.0f;
+    int bent_frames = 0;
+    for (int f = 0; f < walk.num_frames(); ++f) {
+      forward_kinematics(*as_turned, f, pa, ra);
+      forward_kinematics(*as_hinges, f, pb, rb);
+      for (const char* side : {"_L", "_R"}) {
+        const int hip = model.find(std::string("UpperLeg") + side);
+        const int knee = model.find(std::string("LowerLeg") + side);
+        const int ankle = model.find(std::string("Foot") + side);
+        const int toes = model.find(std::string("Toes") + side);
+        for (int j : {knee, toes}) {
+          const glm::quat q = as_hinges->rotations(f)[j], before = as_turned->rotations(f)[j];
+          CHECK(std::abs(q.x) < 1e-5f);
+          CHECK(std::abs(q.y) < 1e-5f);
+          off_axis_before = std::max({off_axis_before, std::abs(before.x), std::abs(before.y)});
+        }
+        // The ankle keeps its place and its turn; the knee its place where the leg bends.
+        CHECK(glm::length(pb[ankle] - pa[ankle]) < 1e-4f);
+        CHECK(glm::length(pb[hip] - pa[hip]) < 1e-5f);
+        CHECK(std::abs(glm::dot(rb[ankle], ra[ankle])) > 1.0f - 1e-6f);
+        if (bend_deg(pa, hip, knee, ankle) > 15.0f) {
+          ++bent_frames;
+          CHECK(glm::length(pb[knee] - pa[knee]) < 1e-4f);
+        }
+      }
+    }
+    CHECK(off_axis_before > 0.02f);  // the loose knees and toes did turn off their axes
+    CHECK(bent_frames > 10);
+
+    // The way back: the input itself again, and a change on the model reaches the source.
+    Result<Clip> back = hinged.to_source(*as_hinges, walk);
+    REQUIRE(back.ok());
+    CHECK(max_joint_distance(walk, *back) < 1e-4f);
+    Clip bent = *as_hinges;
+    const int knee_l = model.find("LowerLeg_L");
+    for (int f = 0; f < bent.num_frames(); ++f) {
+      bent.rotations(f)[knee_l] =
+          glm::normalize(bent.rotations(f)[knee_l] * glm::angleAxis(0.35f, glm::vec3(0, 0, 1)));
+    }
+    Result<Clip> bent_back = hinged.to_source(bent, walk);
+    REQUIRE(bent_back.ok());
+    // The source's shin (through a segmented one's undriven half too) turns by the same 20 degrees.
+    const int s_knee = hinged.source_of(knee_l), s_ankle = hinged.source_of(model.find("Foot_L"));
+    REQUIRE(s_knee >= 0);
+    REQUIRE(s_ankle >= 0);
+    std::vector<glm::vec3> ps(walk.num_joints()), pt(walk.num_joints());
+    std::vector<glm::quat> rs(walk.num_joints()), rt(walk.num_joints());
+    forward_kinematics(walk, 5, ps, rs);
+    forward_kinematics(*bent_back, 5, pt, rt);
+    const glm::vec3 shin_in = ps[s_ankle] - ps[s_knee], shin_out = pt[s_ankle] - pt[s_knee];
+    const float turned = glm::degrees(std::acos(
+        std::clamp(glm::dot(glm::normalize(shin_in), glm::normalize(shin_out)), -1.0f, 1.0f)));
+    CHECK(turned == Approx(20.05f).margin(1.0f));
+  }
+}
+
+TEST_CASE("set_hinge_axes refuses the root and a size other than the model's") {
+  const Skeleton model = model_like_skeleton();
+  const Clip input = swinging_clip(mixamo_like_skeleton(), 5);
+  Retargeter rt = retargeter_for(input, model);
+  Result<Clip> before = rt.to_model(input);
+  REQUIRE(before.ok());
+  CHECK_FALSE(rt.set_hinge_axes(std::vector<glm::vec3>(3, glm::vec3(0, 0, 1))));
+  std::vector<glm::vec3> root(model.num_joints(), glm::vec3(0.0f));
+  root[0] = glm::vec3(0, 0, 1);
+  CHECK_FALSE(rt.set_hinge_axes(root));
+  // Refused: nothing changed.
+  Result<Clip> after = rt.to_model(input);
+  REQUIRE(after.ok());
+  CHECK(max_joint_distance(*before, *after) == 0.0f);
+  CHECK(rt.set_hinge_axes({}));
+}
+
+TEST_CASE(
+    "The hips twist by the thighs' left and the chest by the shoulders' when the two differ at "
+    "rest") {
+  // bandai2's model skeleton at rest has its thighs beside the hips along one axis and its
+  // shoulders beside the chest along another, a quarter turn apart (its data's spine always
+  // turns that quarter). This one does the same: thighs along -+Y, shoulders along +-Z.
+  Skeleton model = model_like_skeleton();
+  for (const char* side : {"_L", "_R"}) {
+    const int thigh = model.find(std::string("UpperLeg") + side);
+    const float s = side[1] == 'L' ? 1.0f : -1.0f;
+    model.rest_offsets[thigh] = glm::vec3(-0.05f, -0.09f * s, 0.0f);
+  }
+  const Rig rig = build_rig(conventions()[0].spec);  // Mixamo, T-pose, Y up, facing +Z
+  const Clip walk = walk_clip(rig, 10);
+  Retargeter rt = retargeter_for(walk, model);
+  Result<Clip> on_model = rt.to_model(walk);
+  REQUIRE(on_model.ok());
+  const glm::vec3 left = glm::cross(rig.up, rig.forward);
+  for (int f = 0; f < on_model->num_frames(); f += 3) {
+    INFO("frame " << f);
+    const glm::vec3 hips = world_of(*on_model, f, "Hips");
+    // Each thigh and upper arm sits on its own side, across the body, as in the source.
+    for (const char* joint : {"UpperLeg_L", "UpperArm_L"}) {
+      INFO(joint);
+      glm::vec3 d = world_of(*on_model, f, joint) - hips;
+      d.y = 0.0f;
+      CHECK(glm::dot(glm::normalize(d), left) > 0.97f);
+    }
+    Result<Clip> back = rt.to_source(*on_model, walk);
+    REQUIRE(back.ok());
+    CHECK(max_joint_distance(walk, *back) < 1e-4f);
+  }
 }

@@ -10,6 +10,8 @@
 #include <filesystem>
 
 #include "core/io/motion_file.h"
+#include "core/model/features.h"
+#include "core/model/stylizer_model.h"
 #include "core/motion/forward_kinematics.h"
 #include "core/motion/joint_map.h"
 #include "core/pipeline/label_detector.h"
@@ -243,7 +245,15 @@ TEST_CASE(
   const std::shared_ptr<const PreparedInput> prepared = pipeline.prepared_input();
   CHECK(prepared->features.get() == stylizer->shared_prepared_features().get());
   CHECK(prepared->model_clip.get() == stylizer->shared_prepared_model_clip().get());
-  CHECK(prepared->input.get() == stylizer->shared_prepared_input().get());
+  // The stylizer prepared the input on the canonically posed model skeleton (a foreign rig);
+  // on the model's own rest it prepares the input itself, without a copy.
+  {
+    std::unique_ptr<Stylizer> own = load_model();
+    StylizePipeline own_rest(*own);
+    own_rest.set_canonical_pose({});
+    REQUIRE(own_rest.prepare(input, {}).ok());
+    CHECK(own_rest.prepared_input()->input.get() == own->shared_prepared_input().get());
+  }
   Result<Clip> out = pipeline.run(settings);
   REQUIRE(out.ok());
   CHECK(out->num_frames() == input.num_frames());
@@ -275,7 +285,7 @@ TEST_CASE(
   for (const bool canonical : {false, true}) {
     INFO("canonical rest pose: " << canonical);
     StylizePipeline pipeline(*stylizer);
-    if (canonical) pipeline.set_canonical_pose(canonical_pose(model_for_tests()));
+    if (!canonical) pipeline.set_canonical_pose({});
     REQUIRE(pipeline.prepare(*input, {}).ok());  // a copy, with the cached branches
     CHECK(pipeline.prepared_input()->input.get() != input.get());
     Result<Clip> expected = pipeline.run(settings);
@@ -287,7 +297,7 @@ TEST_CASE(
     options.cache_branches = false;
     lean->set_options(options);
     StylizePipeline cli(*lean);
-    if (canonical) cli.set_canonical_pose(canonical_pose(model_for_tests()));
+    if (!canonical) cli.set_canonical_pose({});
     REQUIRE(cli.prepare(input, {}).ok());
     // The input is kept, not copied, by the pipeline and (on its own joints) the stylizer.
     CHECK(cli.prepared_input()->input.get() == input.get());
@@ -716,15 +726,19 @@ TEST_CASE("StylizePipeline: smoothing changes the output, online equals whole cl
   CHECK(whole->rotations(0)[1] == plain->rotations(0)[1]);
 }
 
-TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, a right one used") {
+TEST_CASE(
+    "StylizePipeline: the data's pose is the default rest of a foreign rig, the model's own rest "
+    "an option") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
   const Clip input = walker(45, 30.0);
-  const PipelineSettings settings = settings_for(*stylizer, "elderly", 0.0f);
-  StylizePipeline plain(*stylizer);
-  REQUIRE(plain.prepare(input, {}).ok());
-  Result<Clip> a = plain.run(settings);
+  const PipelineSettings settings = settings_for(*stylizer, "elderly", 0.8f);
+  StylizePipeline own_rest(*stylizer);
+  own_rest.set_canonical_pose({});
+  REQUIRE(own_rest.prepare(input, {}).ok());
+  Result<Clip> a = own_rest.run(settings);
   REQUIRE(a.ok());
+  // A pose of another size is the model's own rest too.
   StylizePipeline wrong(*stylizer);
   wrong.set_canonical_pose(std::vector<glm::quat>(3, glm::quat(1, 0, 0, 0)));
   REQUIRE(wrong.prepare(input, {}).ok());
@@ -732,15 +746,22 @@ TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, 
   REQUIRE(b.ok());
   CHECK(test::max_joint_distance_m(*a, *b) == 0.0f);
   CHECK(canonical_pose(std::string("/no/such.model")).empty());
+  // The default is the model file's own canonical pose.
   const std::vector<glm::quat> pose = canonical_pose(model_for_tests());
   REQUIRE(static_cast<int>(pose.size()) == stylizer->model_skeleton().num_joints());
+  StylizePipeline by_default(*stylizer);
+  REQUIRE(by_default.prepare(input, {}).ok());
+  Result<Clip> c = by_default.run(settings);
+  REQUIRE(c.ok());
   StylizePipeline posed(*stylizer);
   posed.set_canonical_pose(pose);
   REQUIRE(posed.prepare(input, {}).ok());
-  Result<Clip> c = posed.run(settings);
-  REQUIRE(c.ok());
-  CHECK(c->num_frames() == input.num_frames());
+  Result<Clip> d = posed.run(settings);
+  REQUIRE(d.ok());
   CHECK(c->validate().empty());
+  CHECK(c->num_frames() == input.num_frames());
+  CHECK(c->local_rotations == d->local_rotations);
+  CHECK(c->root_translations == d->root_translations);
   CHECK(test::max_joint_distance_m(*a, *c) > 1e-3f);
   // A clip on the model's own joints keeps the model's rest (nothing to canonicalize). It
   // stands in the data's mean pose: with identity rotations the bandai2 rest lays the legs
@@ -756,12 +777,92 @@ TEST_CASE("StylizePipeline: a canonical rest pose of the wrong size is ignored, 
     for (int j = 0; j < own_joints; ++j)
       own.local_rotations[static_cast<size_t>(f) * own_joints + j] = pose[j];
   }
-  REQUIRE(plain.prepare(own, {}).ok());
-  REQUIRE(posed.prepare(own, {}).ok());
-  Result<Clip> d = plain.run(settings), e = posed.run(settings);
-  REQUIRE(d.ok());
+  REQUIRE(own_rest.prepare(own, {}).ok());
+  REQUIRE(by_default.prepare(own, {}).ok());
+  Result<Clip> e = own_rest.run(settings), g = by_default.run(settings);
   REQUIRE(e.ok());
-  CHECK(test::max_joint_distance_m(*d, *e) == 0.0f);
+  REQUIRE(g.ok());
+  CHECK(test::max_joint_distance_m(*e, *g) == 0.0f);
+}
+
+TEST_CASE(
+    "StylizePipeline: a rig that walks the data's walk is seen in the data's conventions, at its "
+    "own height") {
+  // A walk in the data's conventions (the model's canonical pose, the legs swinging about the
+  // data's hinge axes) put on each rig convention, its standing rest pose matched to the
+  // data's (as a real rig's T-pose stands): the model sees the walk it was made from, to a
+  // fraction of a degree per joint the rig has, and the rig gets back its own walk at alpha 0 (hips
+  // and every joint where they were, not lowered by the model's foot height).
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const Skeleton& model = stylizer->model_skeleton();
+  const std::vector<glm::quat> pose = canonical_pose(model_for_tests());
+  const std::vector<glm::vec3> axes =
+      hinge_axes(stylizer->model().file().normalizer, model.num_joints());
+  REQUIRE(static_cast<int>(pose.size()) == model.num_joints());
+  Skeleton posed = model;
+  posed.rest_rotations = pose;
+  const int frames = 40;
+  Clip data_walk;
+  data_walk.name = "data walk";
+  data_walk.skeleton = model;
+  data_walk.fps = stylizer->fps();
+  data_walk.resize(frames);
+  for (int f = 0; f < frames; ++f) {
+    const float phase = 6.2831853f * static_cast<float>(f) / 30.0f;
+    for (int j = 0; j < model.num_joints(); ++j) {
+      glm::quat q = pose[j];
+      // The knees and toes bend about their hinge axes, the thighs and arms swing a little.
+      if (glm::length(axes[j]) > 0.5f) {
+        q = glm::normalize(q * glm::angleAxis(0.25f * (1.0f + std::sin(phase)), axes[j]));
+      } else if (j > 0) {
+        q = glm::normalize(q * glm::angleAxis(0.15f * std::sin(phase + j), glm::vec3(0, 0, 1)));
+      }
+      data_walk.rotations(f)[j] = q;
+    }
+    data_walk.root_translations[f] = glm::vec3(0.0f, 0.9f, 0.03f * f);
+  }
+  const PipelineSettings still = settings_for(*stylizer, "elderly", 0.0f);
+  for (const test::Convention& c : test::conventions()) {
+    INFO(c.name);
+    const test::Rig rig = test::build_rig(c.spec);
+    const Clip own = test::walk_clip(rig, frames, data_walk.fps);
+    Result<JointMap> map = match_joints(rig.skeleton, model);
+    REQUIRE(map.ok());
+    Result<Retargeter> onto_rig = Retargeter::create(rig.skeleton, posed, *map, &own);
+    REQUIRE(onto_rig.ok());
+    Result<Clip> rig_walk = onto_rig->to_source(data_walk, own);
+    REQUIRE(rig_walk.ok());
+    for (const bool own_rest : {false, true}) {
+      INFO("the model's own rest: " << own_rest);
+      StylizePipeline pipeline(*stylizer);
+      if (own_rest) pipeline.set_canonical_pose({});
+      REQUIRE(pipeline.prepare(*rig_walk, normal_walk(*stylizer)).ok());
+      const Clip& seen = *pipeline.prepared_input()->model_clip;
+      REQUIRE(seen.num_frames() == frames);
+      // Joints the rig has, under a joint it has (not the ones synthesized for it: toes, a
+      // neck, a spine, clavicles, nor those below them, turned relative to them).
+      float worst_deg = 0.0f;
+      for (int f = 0; f < frames; ++f) {
+        for (int j = 1; j < model.num_joints(); ++j) {
+          const Retargeter& r = pipeline.retargeter();
+          if (r.source_of(j) < 0 || r.source_of(model.parents[j]) < 0) continue;
+          const float d = std::abs(glm::dot(seen.rotations(f)[j], data_walk.rotations(f)[j]));
+          worst_deg = std::max(worst_deg, glm::degrees(2.0f * std::acos(std::min(1.0f, d))));
+        }
+      }
+      if (own_rest) {
+        CHECK(worst_deg > 30.0f);  // the model's rest lies on its side: other conventions
+        continue;
+      }
+      CHECK(worst_deg < 1.0f);
+      PipelineSettings settings = still;
+      settings.foot_lock = false;
+      Result<Clip> back = pipeline.run(settings);
+      REQUIRE(back.ok());
+      CHECK(test::max_joint_distance_m(*rig_walk, *back) < 0.005f);
+    }
+  }
 }
 
 TEST_CASE("StylizePipeline with the committed label detector on other tools' neutral walks") {
