@@ -30,14 +30,16 @@ if(STYLEERD_BUILD_STUDIO)
 endif()
 add_subdirectory(app)
 
-# tests/tools/rig_walks: a real walk on every rig convention of the test fixtures, for the
-# measurements in docs/RESULTS.md (not a test; it reads a take from the shared data).
-add_executable(motion_read tools/motion_read.cpp)
-target_link_libraries(motion_read PRIVATE styleerd_warnings styleerd_judge styleerd_pipeline styleerd_model)
-target_include_directories(motion_read PRIVATE ${CMAKE_SOURCE_DIR})
-add_executable(feature_distance tools/feature_distance.cpp)
-target_link_libraries(feature_distance PRIVATE styleerd_warnings styleerd_pipeline styleerd_model)
-target_include_directories(feature_distance PRIVATE ${CMAKE_SOURCE_DIR})
-add_executable(rig_walks tools/rig_walks.cpp)
+# Measuring tools for docs/RESULTS.md (not tests; they read files from the shared data):
+# rig_walks, a real walk on every rig convention of the test fixtures; feature_distance, how far
+# a clip as the model sees it is from the training data; motion_read, the motion judges'
+# reading of motion files; bone_twist, how far a stylized file's bones turned about themselves.
+foreach(tool rig_walks feature_distance motion_read bone_twist)
+  add_executable(${tool} tools/${tool}.cpp)
+  target_include_directories(${tool} PRIVATE ${CMAKE_SOURCE_DIR})
+endforeach()
 target_link_libraries(rig_walks PRIVATE styleerd_warnings styleerd_pipeline styleerd_model)
-target_include_directories(rig_walks PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(feature_distance PRIVATE styleerd_warnings styleerd_pipeline styleerd_model)
+target_link_libraries(motion_read PRIVATE styleerd_warnings styleerd_judge styleerd_pipeline
+                      styleerd_model)
+target_link_libraries(bone_twist PRIVATE styleerd_warnings styleerd_core)

@@ -279,10 +279,10 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
   StylizeOptions options = stylizer.options();
   options.cache_branches = false;
   options.hinges = flags.hinges;
+  options.canonical_rest = !flags.model_rest;
   stylizer.set_options(options);
   std::shared_ptr<const Clip> shared_input = std::make_shared<const Clip>(std::move(*input));
   StylizePipeline pipeline(stylizer, detector_beside(flags.model_path));
-  if (flags.model_rest) pipeline.set_canonical_pose({});
   if (Status s = pipeline.prepare(shared_input, labels, map ? &*map : nullptr); !s) {
     std::fprintf(stderr, "styleerd stylize: %s\n", s.error().c_str());
     return 1;

@@ -114,9 +114,9 @@ int run_stylize_batch(StylizeFlags flags, const CliContext& context) {
     }
     StylizeOptions options = stylizer->options();
     options.hinges = flags.hinges;
+    options.canonical_rest = !flags.model_rest;
     stylizer->set_options(options);
     auto pipeline = std::make_shared<StylizePipeline>(*stylizer, detector);
-    if (flags.model_rest) pipeline->set_canonical_pose({});
     return [&, stylizer, pipeline](size_t i) -> Status {
       return stylize_item((*items)[i], flags, *stylizer, *pipeline, lines[i]);
     };

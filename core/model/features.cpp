@@ -303,6 +303,15 @@ std::vector<glm::vec3> hinge_axes(const Normalizer& normalizer, int num_joints) 
   return axes;
 }
 
+std::vector<glm::quat> canonical_pose(const std::vector<float>& mean, int num_joints) {
+  std::vector<glm::quat> pose(static_cast<size_t>(num_joints), glm::quat(1, 0, 0, 0));
+  for (int j = 0; j < num_joints && 4 * j + 3 < static_cast<int>(mean.size()); ++j) {
+    const glm::quat q(mean[4 * j], mean[4 * j + 1], mean[4 * j + 2], mean[4 * j + 3]);
+    if (glm::length(q) > 1e-3f) pose[j] = glm::normalize(q);
+  }
+  return pose;
+}
+
 bool on_model_joints(const Skeleton& skeleton, const Skeleton& model) {
   for (const std::string& name : model.names) {
     if (skeleton.find(name) < 0) return false;

@@ -129,6 +129,11 @@ struct Normalizer {
 // (bandai2's knees and toes turn about one axis only), else zero; the root is never a hinge.
 // One entry per joint; empty when the statistics are not of `num_joints` joints' frames.
 std::vector<glm::vec3> hinge_axes(const Normalizer& normalizer, int num_joints);
+// The data's mean pose from a model file's normalization statistics (`feature_mean`, a frame's
+// worth): per joint the mean of its rotation features, normalized (identity where they average
+// to nothing). The pose the training data stands in: the rest pose a foreign rig's is matched
+// to (StylizeOptions::canonical_rest).
+std::vector<glm::quat> canonical_pose(const std::vector<float>& feature_mean, int num_joints);
 // Whether a skeleton has every joint of the model skeleton by name (a bandai2 take): such an
 // input is on the model's own joints and its retarget changes nothing.
 bool on_model_joints(const Skeleton& skeleton, const Skeleton& model);

@@ -150,7 +150,8 @@ struct Stylizer::Impl {
   bool resampled = false;  // the input is not at the model's rate: resampled_input holds it
   const Clip& source_at_fps() const { return resampled ? resampled_input : *input; }
   std::optional<Retargeter> retargeter;
-  ClipFeatures features;  // its frames live in `frames` (shared with the pipeline)
+  std::vector<glm::quat> canonical;  // canonical_pose of the model file, per model joint
+  ClipFeatures features;             // its frames live in `frames` (shared with the pipeline)
   std::shared_ptr<std::vector<float>> frames;  // raw frame vectors, T * frame_dim
   std::vector<float> neutral_out;              // T * latent
   std::vector<float> branches_out;             // branch * T * latent
@@ -185,6 +186,7 @@ struct Stylizer::Impl {
     num_branches = model->num_branches();
     vel_offset = file.layout.velocity_offset();
     contact_offset = file.layout.contact_offset();
+    canonical = canonical_pose(file.normalizer.mean, file.skeleton.num_joints());
     x_norm.assign(frame_dim, 0.0f);
     z.assign(latent, 0.0f);
     z_prime.assign(latent, 0.0f);
@@ -550,15 +552,24 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
   m.input = std::move(shared_input);
   m.resampled = std::abs(input.fps - m.file.fps) > 1e-6;
   m.resampled_input = m.resampled ? resample(input, m.file.fps) : Clip{};
+  // A foreign rig goes onto the model skeleton posed as its data stands (canonical_rest), its
+  // knees and toes as the data's hinges; a clip on the model's own joints as it is.
+  const bool foreign = !on_model_joints(input.skeleton, m.file.skeleton);
+  Skeleton target = m.file.skeleton;
+  if (foreign && m.options.canonical_rest &&
+      static_cast<int>(m.canonical.size()) == target.num_joints()) {
+    target.rest_rotations = m.canonical;
+  }
   Result<Retargeter> rt =
-      Retargeter::create(input.skeleton, m.file.skeleton, matched->map, &m.source_at_fps());
+      Retargeter::create(input.skeleton, target, matched->map, &m.source_at_fps());
   if (!rt) return Error{where + ": " + rt.error()};
-  if (m.options.hinges && !on_model_joints(input.skeleton, m.file.skeleton)) {
+  if (foreign && m.options.hinges) {
     rt->set_hinge_axes(hinge_axes(m.file.normalizer, m.file.skeleton.num_joints()));
   }
   m.retargeter = std::move(rt).value();
   Result<Clip> on_model = m.retargeter->to_model(m.source_at_fps());
   if (!on_model) return Error{where + ": " + on_model.error()};
+  on_model->skeleton = m.file.skeleton;  // the local rotations are whole, whatever the rest
   m.model_clip = std::make_shared<const Clip>(std::move(on_model).value());
   Result<ClipFeatures> features = extract_features(*m.model_clip);
   if (!features) return Error{where + ": " + features.error()};

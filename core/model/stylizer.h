@@ -163,6 +163,16 @@ struct StylizeOptions {
   // foot is down too (limit_to_own_stance, foot_lock.h): a style that steps shorter or slower
   // is not dragged through the input's longer stance. Off: the whole of the input's contact.
   bool lock_own_stance = false;
+  // A foreign skeleton (a rig not on the model's own joints) is retargeted onto the model
+  // skeleton posed as its training data stands (canonical_pose of the model file's
+  // statistics) rather than onto the model's own rest pose: the rig's rest pose (standing, a
+  // T- or A-pose) then maps onto the data's standing pose, so the network sees the data's
+  // conventions (knee hinge axes, thigh and arm twists, the spine's turn) and the rig's bones
+  // come back turned about themselves only as the style turns them. bandai2's rest lies on its
+  // side with its thighs half a turn from how its data stands: through it a skinned rig's legs
+  // came back wrung half a turn (docs/RESULTS.md "Foreign rigs in the data's conventions").
+  // Read by prepare(). Off: the model's own rest pose (`stylize --model-rest`).
+  bool canonical_rest = true;
   // A foreign skeleton's joints that the training data turns about one axis only (bandai2's
   // knees and toes: hinge_axes of the model file's statistics) are retargeted as hinges
   // (Retargeter::set_hinge_axes): a rig's knee turns a little about other axes, the data's

@@ -136,15 +136,6 @@ std::string InputLabels::content_source_text() const {
                       "--content");
 }
 
-std::vector<glm::quat> canonical_pose(const std::vector<float>& mean, int num_joints) {
-  std::vector<glm::quat> pose(static_cast<size_t>(num_joints), glm::quat(1, 0, 0, 0));
-  for (int j = 0; j < num_joints && 4 * j + 3 < static_cast<int>(mean.size()); ++j) {
-    const glm::quat q(mean[4 * j], mean[4 * j + 1], mean[4 * j + 2], mean[4 * j + 3]);
-    if (glm::length(q) > 1e-3f) pose[j] = glm::normalize(q);
-  }
-  return pose;
-}
-
 std::vector<glm::quat> canonical_pose(const std::string& model_path) {
   Result<ModelFile> file = read_model_file(model_path);
   if (!file) return {};
@@ -209,14 +200,7 @@ Status StylizeStream::step(int k, const StyleControl& control, std::span<glm::qu
 // ---------------------------------------------------------------------------- pipeline
 
 StylizePipeline::StylizePipeline(Stylizer& stylizer, LabelDetector detector)
-    : stylizer_(stylizer),
-      detector_(std::move(detector)),
-      canonical_pose_(canonical_pose(stylizer.model().file().normalizer.mean,
-                                     stylizer.model_skeleton().num_joints())) {}
-
-void StylizePipeline::set_canonical_pose(std::vector<glm::quat> local_rotations) {
-  canonical_pose_ = std::move(local_rotations);
-}
+    : stylizer_(stylizer), detector_(std::move(detector)) {}
 
 const InputLabels& StylizePipeline::labels() const { return labels_; }
 
@@ -276,44 +260,13 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
   choose(request.content, guessed.content, walk >= 0 ? walk : 0, labels.content,
          labels.content_source);
 
-  // A foreign skeleton goes onto the canonically posed model skeleton first; the stylizer then
-  // sees a clip on its own joints (its retarget is the identity).
-  canonical_.reset();
-  const Skeleton& model = stylizer_.model_skeleton();
-  const bool own_joints = on_model_joints(input.skeleton, model);
-  // What the stylizer prepares: the input itself, or the input on the posed model.
-  std::shared_ptr<const Clip> prepared_clip = shared_input;
-  const JointMap* prepared_map = map;
-  if (!own_joints && static_cast<int>(canonical_pose_.size()) == model.num_joints()) {
-    const std::string where = input.source.path.empty() ? input.name : input.source.path;
-    Result<JointMap> matched = match_joints(input.skeleton, model, map);
-    if (!matched) return Error{where + ": " + matched.error()};
-    Skeleton posed = model;
-    posed.rest_rotations = canonical_pose_;
-    Result<Retargeter> r = Retargeter::create(input.skeleton, posed, *matched, &input);
-    if (!r) return Error{where + ": " + r.error()};
-    if (stylizer_.options().hinges) {
-      r->set_hinge_axes(hinge_axes(stylizer_.model().file().normalizer, model.num_joints()));
-    }
-    Result<Clip> moved = r->to_model(input);
-    if (!moved) return Error{where + ": " + moved.error()};
-    Clip on_model = std::move(moved).value();
-    on_model.skeleton = model;
-    on_model.name = input.name;
-    on_model.source = ClipSource{};
-    canonical_ = std::move(r).value();
-    prepared_clip = std::make_shared<const Clip>(std::move(on_model));
-    prepared_map = nullptr;
-  }
   const bool style_open = labels.style_source == LabelSource::kDefault;
   const bool content_open = labels.content_source == LabelSource::kDefault;
   const bool detect = (style_open || content_open) && detector_;
   const ProgressPart first_part = whole.sub(detect ? whole.units / 2 : whole.units);
   const ProgressPart rest_part = whole.sub(whole.units - first_part.units);
   bool prepared_again = false;
-  if (Status s =
-          stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map, first_part);
-      !s)
+  if (Status s = stylizer_.prepare(shared_input, labels.style, labels.content, map, first_part); !s)
     return s;
   if (detect) {
     Result<LabelReading> read = detector_(stylizer_.prepared_model_clip());
@@ -334,8 +287,8 @@ Status StylizePipeline::choose_labels(const std::shared_ptr<const Clip>& shared_
         labels.content_source = LabelSource::kDetected;
       }
       if (labels.style != before_style || labels.content != before_content) {
-        if (Status s = stylizer_.prepare(prepared_clip, labels.style, labels.content, prepared_map,
-                                         rest_part);
+        if (Status s =
+                stylizer_.prepare(shared_input, labels.style, labels.content, map, rest_part);
             !s)
           return s;
         prepared_again = true;
@@ -425,17 +378,6 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   // Every input frame, at the input's rate (the model runs at its own).
   Clip at_input_rate = resample(model, p.input->fps, p.input->num_frames());
   if (settings.last_run) model = Clip{};
-  if (canonical_) {
-    at_input_rate.skeleton.rest_rotations = canonical_pose_;
-    // The stylizer put the canonically posed clip on the model's floor once more (its own
-    // retarget, identity on the model's joints, takes the clip's lowest foot as the floor):
-    // undo that before the canonical retarget, which brings its own floor back. Without it
-    // the output's hips came back lower than the input's by the model's foot height, and the
-    // foot lock bent the knees to reach the held feet.
-    const Retargeter& own = stylizer_.prepared_retargeter();
-    const glm::vec3 lift(0.0f, own.source_floor_y_m(), 0.0f);
-    for (glm::vec3& root : at_input_rate.root_translations) root = root / own.scale() + lift;
-  }
   Result<Clip> back = retargeter().to_source(at_input_rate, *p.input);
   at_input_rate = Clip{};  // before the foot lock and the report
   if (!back) return Error{back.error()};
@@ -540,7 +482,6 @@ Status StylizePipeline::decode(const PipelineSettings& settings, Clip& model,
 void StylizePipeline::release() {
   prepared_.reset();
   labels_ = InputLabels{};
-  canonical_.reset();
   std::vector<float>().swap(out_features_);
   model_result_ = Clip{};
   std::vector<float>().swap(source_contacts_);

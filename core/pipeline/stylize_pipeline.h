@@ -133,11 +133,8 @@ struct PipelineSettings {
   bool last_run = false;
 };
 
-// The data's mean pose from a model file's normalization statistics: per joint the mean of
-// its rotation features, normalized (identity where they average to nothing).
-std::vector<glm::quat> canonical_pose(const std::vector<float>& feature_mean, int num_joints);
-// The same from the model file at `model_path` (what the CLI and the editor set); empty when
-// the file cannot be read.
+// canonical_pose (core/model/features.h) of the model file at `model_path`; empty when the
+// file cannot be read.
 std::vector<glm::quat> canonical_pose(const std::string& model_path);
 
 // The input as the model sees it, fixed once prepared.
@@ -225,19 +222,6 @@ class StylizePipeline {
   // `detector` may be empty (no detector: labels fall back to the defaults).
   explicit StylizePipeline(Stylizer& stylizer, LabelDetector detector = {});
 
-  // The canonical rest pose (issue 14 item 4): one local rotation per model joint, the pose
-  // the training data stands in; by default canonical_pose of the stylizer's model file. A
-  // foreign skeleton is retargeted onto the model skeleton posed that way instead of the
-  // model's own rest pose (bandai2 lies on its side at rest, its thighs turned half a turn
-  // from how its data stands), so the rig's rest pose (a T- or A-pose, standing) maps onto
-  // the data's standing pose: the model's local rotations keep the data's conventions (knee
-  // hinge axes, thigh and arm twists, the spine's turn), and the rig's bones come back
-  // turned about themselves only as the style turns them (docs/RESULTS.md "Foreign skeletons
-  // in the data's conventions": through the model's own rest a skinned leg came back twisted
-  // half a turn). Inputs already on the model's joints (bandai2) keep the model's rest.
-  // Empty, or of another size: the model's own rest pose (`stylize --model-rest`).
-  void set_canonical_pose(std::vector<glm::quat> local_rotations);
-
   // Chooses the labels (see the header comment) and prepares the clip. `map` overrides the
   // joint matching. Errors name the input.
   // `progress` gets prepare_units() (see the header comment).
@@ -253,9 +237,7 @@ class StylizePipeline {
   const InputLabels& labels() const;
   // The input's world up (Y, or Z for a Z-up rig), from the retargeter.
   glm::vec3 source_up() const;
-  const Retargeter& retargeter() const {
-    return canonical_ ? *canonical_ : stylizer_.prepared_retargeter();
-  }
+  const Retargeter& retargeter() const { return stylizer_.prepared_retargeter(); }
 
   // The stylized clip on the input's skeleton, with the input's frame count at its frame rate.
   // `progress` gets run_units() (see the header comment); a cancelled run changes neither
@@ -293,8 +275,6 @@ class StylizePipeline {
 
   Stylizer& stylizer_;
   LabelDetector detector_;
-  std::vector<glm::quat> canonical_pose_;
-  std::optional<Retargeter> canonical_;  // input -> canonically posed model, when used
   std::shared_ptr<const PreparedInput> prepared_;
   InputLabels labels_;  // prepared_'s, kept here so that labels() outlives a last run
   std::vector<float> out_features_;

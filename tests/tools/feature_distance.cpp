@@ -41,9 +41,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   StylizePipeline pipeline(**stylizer);
-  if (model_rest) pipeline.set_canonical_pose({});
   StylizeOptions options = (*stylizer)->options();
   options.hinges = hinges;
+  options.canonical_rest = !model_rest;
   (*stylizer)->set_options(options);
   LabelRequest labels;
   labels.style = (*stylizer)->neutral_style();

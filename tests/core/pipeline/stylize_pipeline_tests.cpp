@@ -18,6 +18,7 @@
 #include "tests/core/io/joint_distance.h"
 #include "tests/core/model/model_skeleton_fixture.h"
 #include "tests/core/model/network_fixture.h"
+#include "tests/core/motion/bone_twist.h"
 #include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
@@ -245,15 +246,7 @@ TEST_CASE(
   const std::shared_ptr<const PreparedInput> prepared = pipeline.prepared_input();
   CHECK(prepared->features.get() == stylizer->shared_prepared_features().get());
   CHECK(prepared->model_clip.get() == stylizer->shared_prepared_model_clip().get());
-  // The stylizer prepared the input on the canonically posed model skeleton (a foreign rig);
-  // on the model's own rest it prepares the input itself, without a copy.
-  {
-    std::unique_ptr<Stylizer> own = load_model();
-    StylizePipeline own_rest(*own);
-    own_rest.set_canonical_pose({});
-    REQUIRE(own_rest.prepare(input, {}).ok());
-    CHECK(own_rest.prepared_input()->input.get() == own->shared_prepared_input().get());
-  }
+  CHECK(prepared->input.get() == stylizer->shared_prepared_input().get());
   Result<Clip> out = pipeline.run(settings);
   REQUIRE(out.ok());
   CHECK(out->num_frames() == input.num_frames());
@@ -284,8 +277,10 @@ TEST_CASE(
   settings.curve.keys = {{0.0, 0.2f}, {1.5, 1.0f}};
   for (const bool canonical : {false, true}) {
     INFO("canonical rest pose: " << canonical);
+    StylizeOptions own_options = stylizer->options();
+    own_options.canonical_rest = canonical;
+    stylizer->set_options(own_options);
     StylizePipeline pipeline(*stylizer);
-    if (!canonical) pipeline.set_canonical_pose({});
     REQUIRE(pipeline.prepare(*input, {}).ok());  // a copy, with the cached branches
     CHECK(pipeline.prepared_input()->input.get() != input.get());
     Result<Clip> expected = pipeline.run(settings);
@@ -295,13 +290,13 @@ TEST_CASE(
     std::unique_ptr<Stylizer> lean = load_model();
     StylizeOptions options = lean->options();
     options.cache_branches = false;
+    options.canonical_rest = canonical;
     lean->set_options(options);
     StylizePipeline cli(*lean);
-    if (!canonical) cli.set_canonical_pose({});
     REQUIRE(cli.prepare(input, {}).ok());
-    // The input is kept, not copied, by the pipeline and (on its own joints) the stylizer.
+    // The input is kept, not copied, by the pipeline and the stylizer.
     CHECK(cli.prepared_input()->input.get() == input.get());
-    CHECK((lean->shared_prepared_input().get() == input.get()) == !canonical);
+    CHECK(lean->shared_prepared_input().get() == input.get());
     PipelineSettings lean_settings = settings;
     lean_settings.last_run = true;
     const InputLabels& labels = cli.labels();  // the CLI holds it across the run
@@ -481,15 +476,21 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its own skeleton") {
+TEST_CASE(
+    "StylizePipeline: every rig convention's walk is foot-locked on its own skeleton, its bones "
+    "turned about themselves only as the style turns them") {
   SKIP_WITHOUT_MODEL();
-  std::unique_ptr<Stylizer> stylizer = load_model();
+  std::unique_ptr<Stylizer> stylizer = load_model(), own_rest = load_model();
+  StylizeOptions options = own_rest->options();
+  options.canonical_rest = false;
+  own_rest->set_options(options);
   const PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
   for (const test::Convention& c : test::conventions()) {
     INFO(c.name);
     const test::Rig rig = test::build_rig(c.spec);
+    const Clip walk = test::walk_clip(rig, 45);
     StylizePipeline pipeline(*stylizer);
-    REQUIRE(pipeline.prepare(test::walk_clip(rig, 45), normal_walk(*stylizer)).ok());
+    REQUIRE(pipeline.prepare(walk, normal_walk(*stylizer)).ok());
     // Segmented thighs (Rigify), no toes (cgspeed, Perception Neuron), Z up (Reallusion,
     // Unreal): the legs are found on the rig itself.
     REQUIRE(pipeline.source_left_leg().valid());
@@ -502,6 +503,17 @@ TEST_CASE("StylizePipeline: every rig convention's walk is foot-locked on its ow
     CHECK(feet.frames_under_output == 0);
     CHECK(feet.slide_output_cm_s <= feet.slide_input_cm_s + 0.5f);
     CHECK(feet.lowest_heel_output_cm >= feet.floor_cm - 0.5f);
+    // Through the model's own rest pose (bandai2's thighs lie half a turn from how its data
+    // stands) the rig's thighs and shins came back turned about themselves by nearly half a
+    // turn, its arms by a quarter: no joint moves, a skinned leg is wrung.
+    const double twist = test::mean_bone_twist_deg(walk, *out);
+    CHECK(twist >= 0.0);
+    CHECK(twist < 20.0);
+    StylizePipeline through_own_rest(*own_rest);
+    REQUIRE(through_own_rest.prepare(walk, normal_walk(*own_rest)).ok());
+    Result<Clip> wrung = through_own_rest.run(settings);
+    REQUIRE(wrung.ok());
+    CHECK(test::mean_bone_twist_deg(walk, *wrung) > twist + 20.0);
   }
 }
 
@@ -730,45 +742,31 @@ TEST_CASE(
     "StylizePipeline: the data's pose is the default rest of a foreign rig, the model's own rest "
     "an option") {
   SKIP_WITHOUT_MODEL();
-  std::unique_ptr<Stylizer> stylizer = load_model();
+  std::unique_ptr<Stylizer> by_default = load_model(), own_rest = load_model();
+  REQUIRE(by_default->options().canonical_rest);
+  StylizeOptions options = own_rest->options();
+  options.canonical_rest = false;
+  own_rest->set_options(options);
   const Clip input = walker(45, 30.0);
-  const PipelineSettings settings = settings_for(*stylizer, "elderly", 0.8f);
-  StylizePipeline own_rest(*stylizer);
-  own_rest.set_canonical_pose({});
-  REQUIRE(own_rest.prepare(input, {}).ok());
-  Result<Clip> a = own_rest.run(settings);
+  const PipelineSettings settings = settings_for(*by_default, "elderly", 0.8f);
+  StylizePipeline a_pipeline(*own_rest), c_pipeline(*by_default);
+  REQUIRE(a_pipeline.prepare(input, {}).ok());
+  REQUIRE(c_pipeline.prepare(input, {}).ok());
+  Result<Clip> a = a_pipeline.run(settings), c = c_pipeline.run(settings);
   REQUIRE(a.ok());
-  // A pose of another size is the model's own rest too.
-  StylizePipeline wrong(*stylizer);
-  wrong.set_canonical_pose(std::vector<glm::quat>(3, glm::quat(1, 0, 0, 0)));
-  REQUIRE(wrong.prepare(input, {}).ok());
-  Result<Clip> b = wrong.run(settings);
-  REQUIRE(b.ok());
-  CHECK(test::max_joint_distance_m(*a, *b) == 0.0f);
-  CHECK(canonical_pose(std::string("/no/such.model")).empty());
-  // The default is the model file's own canonical pose.
-  const std::vector<glm::quat> pose = canonical_pose(model_for_tests());
-  REQUIRE(static_cast<int>(pose.size()) == stylizer->model_skeleton().num_joints());
-  StylizePipeline by_default(*stylizer);
-  REQUIRE(by_default.prepare(input, {}).ok());
-  Result<Clip> c = by_default.run(settings);
   REQUIRE(c.ok());
-  StylizePipeline posed(*stylizer);
-  posed.set_canonical_pose(pose);
-  REQUIRE(posed.prepare(input, {}).ok());
-  Result<Clip> d = posed.run(settings);
-  REQUIRE(d.ok());
   CHECK(c->validate().empty());
   CHECK(c->num_frames() == input.num_frames());
-  CHECK(c->local_rotations == d->local_rotations);
-  CHECK(c->root_translations == d->root_translations);
   CHECK(test::max_joint_distance_m(*a, *c) > 1e-3f);
+  CHECK(canonical_pose(std::string("/no/such.model")).empty());
+  const std::vector<glm::quat> pose = canonical_pose(model_for_tests());
+  REQUIRE(static_cast<int>(pose.size()) == by_default->model_skeleton().num_joints());
   // A clip on the model's own joints keeps the model's rest (nothing to canonicalize). It
   // stands in the data's mean pose: with identity rotations the bandai2 rest lays the legs
   // along X, which the humanoid check rightly refuses.
   Clip own;
   own.name = "own";
-  own.skeleton = stylizer->model_skeleton();
+  own.skeleton = by_default->model_skeleton();
   own.fps = 30.0;
   own.resize(40);
   const int own_joints = own.num_joints();
@@ -777,12 +775,12 @@ TEST_CASE(
     for (int j = 0; j < own_joints; ++j)
       own.local_rotations[static_cast<size_t>(f) * own_joints + j] = pose[j];
   }
-  REQUIRE(own_rest.prepare(own, {}).ok());
-  REQUIRE(by_default.prepare(own, {}).ok());
-  Result<Clip> e = own_rest.run(settings), g = by_default.run(settings);
+  REQUIRE(a_pipeline.prepare(own, {}).ok());
+  REQUIRE(c_pipeline.prepare(own, {}).ok());
+  Result<Clip> d = a_pipeline.run(settings), e = c_pipeline.run(settings);
+  REQUIRE(d.ok());
   REQUIRE(e.ok());
-  REQUIRE(g.ok());
-  CHECK(test::max_joint_distance_m(*e, *g) == 0.0f);
+  CHECK(test::max_joint_distance_m(*d, *e) == 0.0f);
 }
 
 TEST_CASE(
@@ -835,8 +833,10 @@ TEST_CASE(
     REQUIRE(rig_walk.ok());
     for (const bool own_rest : {false, true}) {
       INFO("the model's own rest: " << own_rest);
+      StylizeOptions options = stylizer->options();
+      options.canonical_rest = !own_rest;
+      stylizer->set_options(options);
       StylizePipeline pipeline(*stylizer);
-      if (own_rest) pipeline.set_canonical_pose({});
       REQUIRE(pipeline.prepare(*rig_walk, normal_walk(*stylizer)).ok());
       const Clip& seen = *pipeline.prepared_input()->model_clip;
       REQUIRE(seen.num_frames() == frames);
