@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
@@ -190,6 +192,34 @@ TEST_CASE("styleerd stylize writes the result on the input skeleton, and online 
   Result<Clip> c = read_motion(again);
   REQUIRE(c.ok());
   CHECK(test::max_joint_distance_m(*a, *c) < 1e-6f);
+}
+
+TEST_CASE("styleerd stylize: --model-rest and --no-hinges give the old mapping of a foreign rig") {
+  SKIP_WITHOUT_MODEL();
+  const auto dir = temp_dir("cli-stylize-mapping");
+  const std::string in = write_input(dir);  // a CMU-like rig: not on the model's joints
+  const std::string model = model_for_tests();
+  auto stylize = [&](const std::string& name, std::vector<std::string> flags) {
+    const std::string out = (dir / name).string();
+    std::vector<std::string> args = {"stylize",       in,        "-o",        out,
+                                     "--style",       "elderly", "--model",   model,
+                                     "--input-style", "normal",  "--content", "walk"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto run = run_styleerd(args);
+    INFO(run.output);
+    REQUIRE(run.exit_code == 0);
+    Result<Clip> clip = read_motion(out);
+    REQUIRE(clip.ok());
+    return *clip;
+  };
+  const Clip by_default = stylize("default.bvh", {});
+  const Clip model_rest = stylize("model_rest.bvh", {"--model-rest"});
+  const Clip no_hinges = stylize("no_hinges.bvh", {"--no-hinges"});
+  const Clip again = stylize("again.bvh", {});
+  CHECK(test::max_joint_distance_m(by_default, again) < 1e-6f);
+  CHECK(test::max_joint_distance_m(by_default, model_rest) > 1e-3f);
+  CHECK(test::max_joint_distance_m(by_default, no_hinges) > 1e-4f);
+  CHECK(run_styleerd({"stylize", "--help"}).output.find("--model-rest") != std::string::npos);
 }
 
 TEST_CASE("styleerd stylize: the input's labels come from the flags, the file name or the judges") {
