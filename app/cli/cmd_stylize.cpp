@@ -23,6 +23,28 @@ namespace styleerd::cli {
 
 namespace {
 
+// Rotations farther than this from the training data, on the mean, are a mapping to check: a
+// bandai2 take is about 0.6, other tools' walks 1.1-2.0, a rig mapped against the data's
+// conventions was 7-17 (docs/RESULTS.md "Foreign rigs in the data's conventions").
+constexpr double kFarFromTrainingData = 3.0;
+
+// The line of how far the input is from the training data as the model sees it, and a
+// warning when it is far.
+void print_feature_distance(const FeatureDistance& d, const Skeleton& model) {
+  if (d.worst_joint < 0) return;
+  std::printf(
+      "on the model: %.2f standard deviations from the training data in rotations, %.2f in "
+      "positions (its own takes: about 0.6); farthest joint %s (%.1f)\n",
+      d.rotations, d.positions, model.names[d.worst_joint].c_str(), d.worst_joint_rotation);
+  if (d.rotations > kFarFromTrainingData) {
+    std::fprintf(stderr,
+                 "styleerd stylize: warning: the input is far from the training data as the model "
+                 "sees it (%s %.1f standard deviations): check the joint map (styleerd map IN; "
+                 "--map) and the rig's rest pose (a standing T- or A-pose)\n",
+                 model.names[d.worst_joint].c_str(), d.worst_joint_rotation);
+  }
+}
+
 std::string vocabulary(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -298,6 +320,12 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
       return 1;
     }
   }
+  // How far the mapped clip is from the training data, before the run frees the frame vectors.
+  const FeatureDistance distance = [&] {
+    const std::shared_ptr<const PreparedInput> prepared = pipeline.prepared_input();
+    return feature_distance(*prepared->features, prepared->layout,
+                            stylizer.model().file().normalizer);
+  }();
   const bool online = flags.online;
   Result<Clip> result = pipeline.run({.curve = curve,
                                       .online = online,
@@ -339,6 +367,7 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
               chosen_labels.style_source_text().c_str(),
               stylizer.contents()[chosen_labels.content].c_str(),
               chosen_labels.content_source_text().c_str());
+  print_feature_distance(distance, stylizer.model_skeleton());
   if (feet.on_source_skeleton) {
     std::printf("foot slide while planted (cm/s): input %.2f, output %.2f%s\n",
                 feet.slide_input_cm_s, feet.slide_output_cm_s,

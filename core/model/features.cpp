@@ -312,6 +312,41 @@ std::vector<glm::quat> canonical_pose(const std::vector<float>& mean, int num_jo
   return pose;
 }
 
+FeatureDistance feature_distance(std::span<const float> frames, const FeatureLayout& layout,
+                                 const Normalizer& normalizer) {
+  FeatureDistance out;
+  const int dim = layout.frame_dim();
+  if (dim <= 0 || normalizer.dim() != dim || static_cast<int>(normalizer.std.size()) != dim ||
+      frames.size() < static_cast<size_t>(dim)) {
+    return out;
+  }
+  const size_t count = frames.size() / static_cast<size_t>(dim);
+  std::vector<double> z(static_cast<size_t>(dim), 0.0);
+  for (size_t k = 0; k < count; ++k) {
+    const float* row = frames.data() + k * static_cast<size_t>(dim);
+    for (int d = 0; d < dim; ++d) {
+      z[d] += std::abs((row[d] - normalizer.mean[d]) / normalizer.std[d]);
+    }
+  }
+  auto mean_of = [&](int first, int n) {
+    double total = 0.0;
+    for (int d = first; d < first + n; ++d) total += z[d];
+    return total / (static_cast<double>(n) * static_cast<double>(count));
+  };
+  const int joints = layout.num_joints;
+  out.rotations = mean_of(layout.rotation_offset(), 4 * joints);
+  out.positions = mean_of(layout.position_offset(), 3 * joints);
+  out.velocities = mean_of(layout.velocity_offset(), 3 * joints);
+  for (int j = 0; j < joints; ++j) {
+    const double joint = mean_of(layout.rotation_offset() + 4 * j, 4);
+    if (joint > out.worst_joint_rotation) {
+      out.worst_joint_rotation = joint;
+      out.worst_joint = j;
+    }
+  }
+  return out;
+}
+
 bool on_model_joints(const Skeleton& skeleton, const Skeleton& model) {
   for (const std::string& name : model.names) {
     if (skeleton.find(name) < 0) return false;

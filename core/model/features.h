@@ -134,6 +134,18 @@ std::vector<glm::vec3> hinge_axes(const Normalizer& normalizer, int num_joints);
 // to nothing). The pose the training data stands in: the rest pose a foreign rig's is matched
 // to (StylizeOptions::canonical_rest).
 std::vector<glm::quat> canonical_pose(const std::vector<float>& feature_mean, int num_joints);
+// How far frame vectors (raw, `layout`) are from the training data whose statistics
+// `normalizer` holds: the mean |z| of each group over every frame, and the joint whose rotation
+// is farthest. A bandai2 take is about 0.6 for rotations and positions; a rig mapped against
+// the data's conventions was 10 and more (docs/RESULTS.md "Foreign rigs in the data's
+// conventions"). All zero (worst_joint -1) for no frames or statistics of another layout.
+struct FeatureDistance {
+  double rotations = 0.0, positions = 0.0, velocities = 0.0;
+  int worst_joint = -1;
+  double worst_joint_rotation = 0.0;
+};
+FeatureDistance feature_distance(std::span<const float> frames, const FeatureLayout& layout,
+                                 const Normalizer& normalizer);
 // Whether a skeleton has every joint of the model skeleton by name (a bandai2 take): such an
 // input is on the model's own joints and its retarget changes nothing.
 bool on_model_joints(const Skeleton& skeleton, const Skeleton& model);

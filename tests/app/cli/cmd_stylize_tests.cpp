@@ -222,6 +222,44 @@ TEST_CASE("styleerd stylize: --model-rest and --no-hinges give the old mapping o
   CHECK(run_styleerd({"stylize", "--help"}).output.find("--model-rest") != std::string::npos);
 }
 
+TEST_CASE(
+    "styleerd stylize: says how far the input is from the training data, and warns when far") {
+  SKIP_WITHOUT_MODEL();
+  const auto dir = temp_dir("cli-stylize-distance");
+  const std::string in = write_input(dir);
+  const std::string model = model_for_tests();
+  const std::string out = (dir / "out.bvh").string();
+  const std::string map = (dir / "map.json").string();
+  auto run = run_styleerd(
+      {"stylize", in, "-o", out, "--style", "elderly", "--save-map", map, "--model", model});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("standard deviations from the training data in "
+                                         "rotations") &&
+                             Catch::Contains("farthest joint "));
+  CHECK_THAT(run.output, !Catch::Contains("far from the training data as the model sees it"));
+  // The legs' sides swapped in the map: the hips turn half a turn against the chest.
+  std::ifstream file(map);
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  file.close();
+  for (const char* part : {"UpperLeg", "LowerLeg", "Foot", "Toes"}) {
+    const std::string left = std::string("\"") + part + "_L\"",
+                      right = std::string("\"") + part + "_R\"";
+    const size_t l = text.find(left), r = text.find(right);
+    REQUIRE(l != std::string::npos);
+    REQUIRE(r != std::string::npos);
+    text.replace(r, right.size(), left);
+    text.replace(l, left.size(), right);
+  }
+  const std::string swapped = (dir / "swapped.json").string();
+  std::ofstream(swapped) << text;
+  run = run_styleerd(
+      {"stylize", in, "-o", out, "--style", "elderly", "--map", swapped, "--model", model});
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("warning: the input is far from the training data as "
+                                         "the model sees it") &&
+                             Catch::Contains("check the joint map"));
+}
+
 TEST_CASE("styleerd stylize: the input's labels come from the flags, the file name or the judges") {
   SKIP_WITHOUT_MODEL();
   namespace fs = std::filesystem;

@@ -236,3 +236,34 @@ TEST_CASE("on_model_joints: every model joint by name, whatever else the skeleto
   CHECK_FALSE(on_model_joints(other, model));
   CHECK_FALSE(on_model_joints(Skeleton{}, model));
 }
+
+TEST_CASE("feature_distance: the mean |z| of each group and the farthest joint's rotation",
+          "[features]") {
+  const FeatureLayout layout{3};
+  const int dim = layout.frame_dim();
+  Normalizer n;
+  n.mean.assign(dim, 0.5f);
+  n.std.assign(dim, 0.25f);
+  std::vector<float> frames(static_cast<size_t>(2 * dim), 0.5f);  // two frames at the mean
+  FeatureDistance at_mean = feature_distance(frames, layout, n);
+  CHECK(at_mean.rotations == Approx(0.0));
+  CHECK(at_mean.positions == Approx(0.0));
+  CHECK(at_mean.worst_joint == -1);
+  // Joint 1's rotation 2 standard deviations off in one frame of two: 1 on the mean for that
+  // joint, a third of that over the three joints' rotations; positions 1 off in every frame.
+  for (int c = 0; c < 4; ++c) frames[layout.rotation_offset() + 4 + c] = 1.0f;
+  for (int k = 0; k < 2; ++k) {
+    for (int d = 0; d < 3 * layout.num_joints; ++d) {
+      frames[static_cast<size_t>(k * dim + layout.position_offset() + d)] = 0.75f;
+    }
+  }
+  const FeatureDistance off = feature_distance(frames, layout, n);
+  CHECK(off.rotations == Approx(1.0 / 3.0));
+  CHECK(off.positions == Approx(1.0));
+  CHECK(off.velocities == Approx(0.0));
+  CHECK(off.worst_joint == 1);
+  CHECK(off.worst_joint_rotation == Approx(1.0));
+  // Statistics of another layout, or no whole frame: nothing measured.
+  CHECK(feature_distance(frames, FeatureLayout{4}, n).worst_joint == -1);
+  CHECK(feature_distance(std::span<const float>(frames.data(), 5), layout, n).worst_joint == -1);
+}
