@@ -23,11 +23,6 @@ namespace styleerd::cli {
 
 namespace {
 
-// Rotations farther than this from the training data, on the mean, are a mapping to check: a
-// bandai2 take is about 0.6, other tools' walks 1.1-2.0, a rig mapped against the data's
-// conventions was 7-17 (docs/RESULTS.md "Foreign rigs in the data's conventions").
-constexpr double kFarFromTrainingData = 3.0;
-
 // The line of how far the input is from the training data as the model sees it, and a
 // warning when it is far.
 void print_feature_distance(const FeatureDistance& d, const Skeleton& model) {

@@ -102,7 +102,10 @@ class Editor {
   void guess_input_labels();  // a new input: the file name's labels until prepared
   std::string label_file_name() const;
   void show_labels(const InputLabels& labels);  // the pipeline's choice, into the panel
-  bool apply_detected_labels();                 // "Use": true when they changed the input labels
+  // How far the prepared input is from the training data, into the panel; a message the first
+  // time it is far (kFarFromTrainingData).
+  void show_distance(const FeatureDistance& distance);
+  bool apply_detected_labels();  // "Use": true when they changed the input labels
   void request_prepare();
   void request_stylize();
   // The progress of the worker's next prepare or stylize pass (state_.model.fraction); the

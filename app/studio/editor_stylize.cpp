@@ -243,9 +243,12 @@ void Editor::request_prepare() {
     std::shared_ptr<const PreparedInput> prepared;
     Character result;
     double stylize_ms = 0.0;
+    FeatureDistance distance;
     std::string error = status ? "" : status.error();
     if (status) {
       prepared = worker_pipeline_->prepared_input();
+      distance = feature_distance(*prepared->features, prepared->layout,
+                                  worker_stylizer_->model().file().normalizer);
       const auto t = Clock::now();
       Result<Clip> out = worker_pipeline_->run(settings, job.get());
       stylize_ms = ms_since(t);
@@ -255,7 +258,7 @@ void Editor::request_prepare() {
         error = out.error();
       }
     }
-    jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared,
+    jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared, distance,
                 result = std::move(result)]() mutable {
       if (generation != prepare_generation_.load()) return;
       state_.model.preparing = false;
@@ -270,6 +273,7 @@ void Editor::request_prepare() {
       state_.model.last_stylize_ms = stylize_ms;
       prepared_ = prepared;
       show_labels(prepared_->labels);
+      show_distance(distance);
       state_.stylized = std::move(result);
       reset_online();
       if (restylize_after_prepare_) {
@@ -303,6 +307,24 @@ void Editor::show_labels(const InputLabels& labels) {
     state_.info(line);
   }
   if (content_changed) rescan_references();
+}
+
+void Editor::show_distance(const FeatureDistance& distance) {
+  StyleSettings& s = state_.style;
+  const bool was_far = s.on_model.rotations > kFarFromTrainingData;
+  s.on_model = distance;
+  s.farthest_joint =
+      distance.worst_joint >= 0 && distance.worst_joint < model_skeleton_.num_joints()
+          ? model_skeleton_.names[static_cast<size_t>(distance.worst_joint)]
+          : "";
+  if (distance.rotations > kFarFromTrainingData && !was_far) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "The input is far from the training data as the model sees it (%s %.1f "
+                  "standard deviations): check the Mapping panel and the rig's rest pose",
+                  s.farthest_joint.c_str(), distance.worst_joint_rotation);
+    state_.warn(line);
+  }
 }
 
 bool Editor::apply_detected_labels() {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/model/features.h"
 #include "core/model/stylizer.h"
 #include "core/pipeline/stylize_pipeline.h"
 
@@ -43,6 +44,10 @@ struct TakeEdits {
 struct LabelOrigin {
   bool labels_from_file_name = false;  // input_style / content came from the file name
   LabelReading detected;
+  // How far the prepared input is from the training data as the model sees it
+  // (feature_distance), and the name of its farthest joint ("" before a preparation).
+  FeatureDistance on_model;
+  std::string farthest_joint;
 };
 
 }  // namespace styleerd::studio

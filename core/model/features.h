@@ -146,6 +146,10 @@ struct FeatureDistance {
 };
 FeatureDistance feature_distance(std::span<const float> frames, const FeatureLayout& layout,
                                  const Normalizer& normalizer);
+// Rotations farther than this from the training data, on the mean, are a mapping to check (the
+// CLI warns, the editor says so): a bandai2 take is about 0.6, other tools' walks 1.1-2.0, a rig
+// mapped against the data's conventions was 7-17, one with its legs' sides swapped 4.2.
+inline constexpr double kFarFromTrainingData = 3.0;
 // Whether a skeleton has every joint of the model skeleton by name (a bandai2 take): such an
 // input is on the model's own joints and its retarget changes nothing.
 bool on_model_joints(const Skeleton& skeleton, const Skeleton& model);

@@ -80,6 +80,25 @@ void draw_style_panel(EditorState& state) {
       "reference clips.");
   ImGui::TextDisabled(s.labels_from_file_name ? "(read from the file name)"
                                               : "(not in the file name: detected or guessed)");
+  if (!s.farthest_joint.empty()) {
+    const bool far = s.on_model.rotations > kFarFromTrainingData;
+    char line[200];
+    std::snprintf(line, sizeof line, "On the model: %.1f SD from the training data%s (%s %.1f)",
+                  s.on_model.rotations, far ? ": check the mapping" : "", s.farthest_joint.c_str(),
+                  s.on_model.worst_joint_rotation);
+    ImGui::PushTextWrapPos();
+    if (far) {
+      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%s", line);
+    } else {
+      ImGui::TextDisabled("%s", line);
+    }
+    ImGui::PopTextWrapPos();
+    tooltip(
+        "How far the input is from the model's training data as the model sees it: the mean "
+        "number of standard deviations of its joint rotations (a take of the training data: "
+        "about 0.6; other tools' walks: 1 to 2), and the farthest joint. Above 3, a joint is "
+        "likely mapped to the wrong bone (Mapping...) or the rig's rest pose is not standing.");
+  }
   if (!s.detected.style.empty()) {
     const bool guess = s.detected.style_uncertain || s.detected.content_uncertain;
     char line[200];
