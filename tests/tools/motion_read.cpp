@@ -2,11 +2,16 @@
 // rig's rotation conventions do not enter) of motion files, each retargeted onto the model
 // skeleton as `styleerd stylize` does. For measuring stylized files of other tools' rigs.
 //
-//   motion_read MODEL JUDGES FILE...
+//   motion_read MODEL JUDGES [--style S] FILE...
+//
+// With --style S each line also gives the judges' mean probability of S over the windows.
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "core/io/motion_file.h"
+#include "core/judge/motion_features.h"
 #include "core/judge/motion_judges.h"
 #include "core/model/stylizer.h"
 #include "core/pipeline/stylize_pipeline.h"
@@ -14,7 +19,7 @@
 int main(int argc, char** argv) {
   using namespace styleerd;
   if (argc < 4) {
-    std::fprintf(stderr, "usage: motion_read MODEL JUDGES FILE...\n");
+    std::fprintf(stderr, "usage: motion_read MODEL JUDGES [--style S] FILE...\n");
     return 2;
   }
   Result<std::unique_ptr<Stylizer>> stylizer = Stylizer::load(argv[1]);
@@ -24,8 +29,17 @@ int main(int argc, char** argv) {
                  !stylizer ? stylizer.error().c_str() : judges.error().c_str());
     return 1;
   }
+  int first = 3, style = -1;
+  if (argc > 4 && std::strcmp(argv[3], "--style") == 0) {
+    style = judges->find_style(argv[4]);
+    if (style < 0) {
+      std::fprintf(stderr, "motion_read: the judges know no style '%s'\n", argv[4]);
+      return 2;
+    }
+    first = 5;
+  }
   int failed = 0;
-  for (int i = 3; i < argc; ++i) {
+  for (int i = first; i < argc; ++i) {
     Result<Clip> clip = read_motion(argv[i]);
     StylizePipeline pipeline(**stylizer);
     LabelRequest labels;
@@ -40,11 +54,28 @@ int main(int argc, char** argv) {
       ++failed;
       continue;
     }
-    std::printf("%s: style %s %.0f%%%s, content %s %.0f%%, %d windows%s\n", argv[i],
+    std::string probability;
+    if (style >= 0) {
+      // The judges' own windows, as read_clip takes them.
+      Result<ClipFeatures> features = extract_features(*pipeline.prepared_input()->model_clip);
+      if (features) {
+        const int length = motion_window_length(features->num_frames, judges->window_frames());
+        const std::vector<int> starts = motion_window_starts(features->num_frames, length, 15);
+        Result<std::vector<WindowReading>> windows =
+            judges->read_windows(*features, starts, length);
+        if (windows && !windows->empty()) {
+          double sum = 0.0;
+          for (const WindowReading& w : *windows) sum += w.style[static_cast<size_t>(style)];
+          probability = ", P(" + std::string(argv[4]) + ") " +
+                        std::to_string(sum / static_cast<double>(windows->size())).substr(0, 5);
+        }
+      }
+    }
+    std::printf("%s: style %s %.0f%%%s, content %s %.0f%%, %d windows%s%s\n", argv[i],
                 reading->style.c_str(), 100 * reading->style_confidence,
                 reading->style_uncertain ? " (uncertain)" : "", reading->content.c_str(),
                 100 * reading->content_confidence, reading->windows,
-                reading->out_of_distribution ? ", out of distribution" : "");
+                reading->out_of_distribution ? ", out of distribution" : "", probability.c_str());
   }
   return failed == 0 ? 0 : 1;
 }
