@@ -72,8 +72,10 @@ class Retargeter {
   // The whole clip on the model skeleton (same frames and fps). The clip must be on the
   // source skeleton given to create().
   Result<Clip> to_model(const Clip& source_clip) const;
-  // A model-skeleton clip back onto the source skeleton; `source_input` (same number of
-  // frames, on the source skeleton) gives the animation of undriven source joints.
+  // A model-skeleton clip back onto the source skeleton. `source_input` (same number of
+  // frames, on the source skeleton) is what `model_clip` was made from: each driven source
+  // joint turns from it by the world rotation its model joint turned from to_model of it
+  // (retargeted again here, frame by frame), and undriven source joints keep its animation.
   Result<Clip> to_source(const Clip& model_clip, const Clip& source_input) const;
 
   // Hinge joints: per model joint, the unit axis in its local frame about which the training
