@@ -408,13 +408,15 @@ void Retargeter::straighten_hinges(glm::vec3 root, std::vector<glm::vec3>& pos,
     local[j] =
         parents[j] >= 0 ? glm::normalize(glm::conjugate(world[parents[j]]) * world[j]) : world[j];
   };
+  auto wrap = [](float x) { return std::remainder(x, 6.2831853f); };  // into [-pi, pi]
+  // World positions, made before the first hinge with a child and again after each one moves
+  // the joints below it (a hinge without a child moves none that another hinge reads).
   bool have_positions = false;
   for (const Hinge& h : hinges_) {
     const glm::vec3 a = h.axis;
     const glm::quat q = local[h.joint];
-    // The turn about the axis the joint has now, in (-pi, pi].
+    // The turn about the axis the joint has now.
     const float twist = 2.0f * std::atan2(glm::dot(glm::vec3(q.x, q.y, q.z), a), q.w);
-    auto wrap = [](float x) { return std::remainder(x, 6.2831853f); };
     if (h.child < 0) {
       local[h.joint] = glm::angleAxis(wrap(twist), a);
       world[h.joint] = glm::normalize(world[h.parent] * local[h.joint]);
