@@ -33,7 +33,8 @@ add_subdirectory(app)
 # Measuring tools for docs/RESULTS.md (not tests; they read files from the shared data):
 # rig_walks, a real walk on every rig convention of the test fixtures; feature_distance, how far
 # a clip as the model sees it is from the training data; motion_read, the motion judges'
-# reading of motion files; bone_twist, how far a stylized file's bones turned about themselves.
+# reading of motion files; bone_twist, how far a stylized file's bones turned about themselves;
+# conv_read (below), the other judge family's reading.
 foreach(tool rig_walks feature_distance motion_read bone_twist)
   add_executable(${tool} tools/${tool}.cpp)
   target_include_directories(${tool} PRIVATE ${CMAKE_SOURCE_DIR})
@@ -43,3 +44,7 @@ target_link_libraries(feature_distance PRIVATE styleerd_warnings styleerd_pipeli
 target_link_libraries(motion_read PRIVATE styleerd_warnings styleerd_judge styleerd_pipeline
                       styleerd_model)
 target_link_libraries(bone_twist PRIVATE styleerd_warnings styleerd_core)
+# conv_read, the conv judges' reading of motion files: an offline tool (LibTorch).
+add_executable(conv_read tools/conv_read.cpp)
+target_include_directories(conv_read PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(conv_read PRIVATE styleerd_warnings styleerd_train styleerd_pipeline)
