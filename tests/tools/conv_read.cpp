@@ -12,10 +12,9 @@
 #include <map>
 #include <string>
 
-#include "core/io/motion_file.h"
 #include "core/model/stylizer.h"
-#include "core/pipeline/stylize_pipeline.h"
 #include "core/train/judges.h"
+#include "tests/tools/on_model.h"
 
 int main(int argc, char** argv) {
   using namespace styleerd;
@@ -37,15 +36,10 @@ int main(int argc, char** argv) {
   }
   int failed = 0;
   for (int i = 4; i < argc; ++i) {
-    Result<Clip> clip = read_motion(argv[i]);
-    StylizePipeline pipeline(**stylizer);
-    LabelRequest labels;
-    labels.style = (*stylizer)->neutral_style();
-    labels.content = 0;
-    Status prepared = clip ? pipeline.prepare(*clip, labels) : Status{Error{clip.error()}};
-    Result<ClipFeatures> features = prepared
-                                        ? extract_features(*pipeline.prepared_input()->model_clip)
-                                        : Result<ClipFeatures>{Error{prepared.error()}};
+    Result<std::shared_ptr<const PreparedInput>> prepared =
+        tools::prepare_on_model(**stylizer, argv[i]);
+    Result<ClipFeatures> features = prepared ? extract_features(*(*prepared)->model_clip)
+                                             : Result<ClipFeatures>{Error{prepared.error()}};
     Result<std::vector<int>> read = Error{features ? "" : features.error()};
     if (features) {
       const int length = window_length(features->num_frames, (*judges)->window_frames());

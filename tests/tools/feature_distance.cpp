@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "core/io/motion_file.h"
 #include "core/model/model_file.h"
 #include "core/model/stylizer.h"
-#include "core/pipeline/stylize_pipeline.h"
+#include "core/model/stylizer_model.h"
+#include "tests/tools/on_model.h"
 
 int main(int argc, char** argv) {
   using namespace styleerd;
@@ -30,29 +30,23 @@ int main(int argc, char** argv) {
     model_rest |= std::strcmp(argv[i], "--model-rest") == 0;
     hinges &= std::strcmp(argv[i], "--no-hinges") != 0;
   }
-  Result<ModelFile> file = read_model_file(argv[1]);
-  Result<Clip> input = read_motion(argv[2]);
   Result<std::unique_ptr<Stylizer>> stylizer = Stylizer::load(argv[1]);
-  if (!file || !input || !stylizer) {
-    std::fprintf(stderr, "feature_distance: %s\n",
-                 !file    ? file.error().c_str()
-                 : !input ? input.error().c_str()
-                          : stylizer.error().c_str());
+  if (!stylizer) {
+    std::fprintf(stderr, "feature_distance: %s\n", stylizer.error().c_str());
     return 1;
   }
-  StylizePipeline pipeline(**stylizer);
   StylizeOptions options = (*stylizer)->options();
   options.hinges = hinges;
   options.canonical_rest = !model_rest;
   (*stylizer)->set_options(options);
-  LabelRequest labels;
-  labels.style = (*stylizer)->neutral_style();
-  labels.content = 0;
-  if (Status s = pipeline.prepare(*input, labels); !s) {
-    std::fprintf(stderr, "feature_distance: %s\n", s.error().c_str());
+  Result<std::shared_ptr<const PreparedInput>> prepared =
+      tools::prepare_on_model(**stylizer, argv[2]);
+  if (!prepared) {
+    std::fprintf(stderr, "feature_distance: %s\n", prepared.error().c_str());
     return 1;
   }
-  const PreparedInput& p = *pipeline.prepared_input();
+  const ModelFile* file = &(*stylizer)->model().file();
+  const PreparedInput& p = **prepared;
   const FeatureLayout& l = p.layout;
   const int dim = l.frame_dim(), frames = p.num_model_frames();
   std::vector<double> z(static_cast<size_t>(dim), 0.0);

@@ -10,11 +10,10 @@
 #include <cstring>
 #include <string>
 
-#include "core/io/motion_file.h"
 #include "core/judge/motion_features.h"
 #include "core/judge/motion_judges.h"
 #include "core/model/stylizer.h"
-#include "core/pipeline/stylize_pipeline.h"
+#include "tests/tools/on_model.h"
 
 int main(int argc, char** argv) {
   using namespace styleerd;
@@ -40,15 +39,10 @@ int main(int argc, char** argv) {
   }
   int failed = 0;
   for (int i = first; i < argc; ++i) {
-    Result<Clip> clip = read_motion(argv[i]);
-    StylizePipeline pipeline(**stylizer);
-    LabelRequest labels;
-    labels.style = (*stylizer)->neutral_style();
-    labels.content = 0;
-    Status prepared = clip ? pipeline.prepare(*clip, labels) : Status{Error{clip.error()}};
-    Result<MotionReading> reading = prepared
-                                        ? judges->read_clip(*pipeline.prepared_input()->model_clip)
-                                        : Result<MotionReading>{Error{prepared.error()}};
+    Result<std::shared_ptr<const PreparedInput>> prepared =
+        tools::prepare_on_model(**stylizer, argv[i]);
+    Result<MotionReading> reading = prepared ? judges->read_clip(*(*prepared)->model_clip)
+                                             : Result<MotionReading>{Error{prepared.error()}};
     if (!reading) {
       std::fprintf(stderr, "motion_read: %s: %s\n", argv[i], reading.error().c_str());
       ++failed;
@@ -57,7 +51,7 @@ int main(int argc, char** argv) {
     std::string probability;
     if (style >= 0) {
       // The judges' own windows, as read_clip takes them.
-      Result<ClipFeatures> features = extract_features(*pipeline.prepared_input()->model_clip);
+      Result<ClipFeatures> features = extract_features(*(*prepared)->model_clip);
       if (features) {
         const int length = motion_window_length(features->num_frames, judges->window_frames());
         const std::vector<int> starts = motion_window_starts(features->num_frames, length, 15);
