@@ -16,6 +16,7 @@
 #include "core/judge/motion_judges.h"
 #include "core/model/stylizer.h"
 #include "core/model/torch_util.h"
+#include "core/pipeline/stylize_pipeline.h"
 #include "core/train/evaluation.h"
 #include "core/train/taught_eval.h"
 
@@ -41,6 +42,8 @@ struct EvalFlags {
   float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;
   bool via_neutral = StylizeOptions{}.via_neutral;
   bool lock_own_stance = StylizeOptions{}.lock_own_stance;
+  bool stylizer_path = false;  // the stylizer's own whole-clip path, not the pipeline's
+  bool feet_follow_input = PipelineSettings{}.feet_follow_input;
   MotionJudgeOptions motion_options;
   JudgeOptions judge_options;
   double judge_minutes = 5.0;
@@ -130,6 +133,12 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
   add_knee_option(app, flags.min_knee_bend_deg);
   add_direct_option(app, flags.via_neutral);
   add_stance_option(app, flags.lock_own_stance);
+  add_follow_option(app, flags.feet_follow_input);
+  app.add_flag("--stylizer-path", flags.stylizer_path,
+               "make the transfers by the stylizer's own whole-clip path (its foot lock holds\n"
+               "each planted foot where it lands, on the model skeleton) instead of the path of\n"
+               "`styleerd stylize` and the editor (the lock on the input's skeleton, planted feet\n"
+               "following the input's)");
   app.add_option("--mix-share", flags.eval_options.mix_share,
                  "the second style's share in the mixing table's pairs")
       ->type_name("S")
@@ -246,12 +255,24 @@ std::string command_line(const std::vector<std::string>& argv) {
   return line;
 }
 
+// How the transfers are made: by default as `styleerd stylize` and the editor make them
+// (StylizePipeline: the pace and the foot lock on the input's own skeleton, planted feet
+// following the input's), else (--stylizer-path) by the stylizer's own whole-clip path, whose
+// foot lock holds each planted foot where it lands on the model skeleton.
+struct EvalStylizer {
+  Stylizer* stylizer = nullptr;
+  std::unique_ptr<StylizePipeline> pipeline;  // null: the stylizer's own path
+  PipelineSettings settings;                  // all but the curve
+  std::string prepared;                       // the input the stylizer (or pipeline) holds
+};
+
 // Whole-clip mode: prepare each input once, then stylize for every target and alpha. Empty
 // without a stylizer. `prepared` names the input the stylizer holds; transfer functions on the
 // same stylizer share it.
-Result<Clip> stylize_input(Stylizer& stylizer, std::string& prepared, const LabeledClip& input,
-                           const std::string& target, const std::string& mix_with, float alpha,
-                           float mix) {
+Result<Clip> stylize_input(EvalStylizer& run, const LabeledClip& input, const std::string& target,
+                           const std::string& mix_with, float alpha, float mix) {
+  Stylizer& stylizer = *run.stylizer;
+  std::string& prepared = run.prepared;
   const int input_style = stylizer.find_style(input.style);
   const int content = stylizer.find_content(input.content);
   const int target_style = stylizer.find_style(target);
@@ -262,8 +283,13 @@ Result<Clip> stylize_input(Stylizer& stylizer, std::string& prepared, const Labe
                  "'"};
   }
   if (prepared != input.path) {
-    if (Status s = stylizer.prepare(input.model_clip, input_style, content); !s) {
-      prepared.clear();
+    prepared.clear();
+    if (run.pipeline) {
+      LabelRequest labels;
+      labels.style = input_style;
+      labels.content = content;
+      if (Status s = run.pipeline->prepare(input.model_clip, labels); !s) return Error{s.error()};
+    } else if (Status s = stylizer.prepare(input.model_clip, input_style, content); !s) {
       return Error{s.error()};
     }
     prepared = input.path;
@@ -273,25 +299,51 @@ Result<Clip> stylize_input(Stylizer& stylizer, std::string& prepared, const Labe
   control.alpha = alpha;
   control.style_b = style_b;
   control.mix = style_b < 0 ? 0.0f : mix;
+  if (run.pipeline) {
+    // The input is on the model skeleton, so the result is too, at the input's rate.
+    PipelineSettings settings = run.settings;
+    settings.curve = StyleCurve::constant(control);
+    return run.pipeline->run(settings);
+  }
   auto out = stylizer.stylize(control);
   if (!out) return Error{out.error()};
   return stylizer.last_model_clip();
 }
 
-TransferFn transfer_with(Stylizer* stylizer,
-                         std::shared_ptr<std::string> prepared = std::make_shared<std::string>()) {
-  if (stylizer == nullptr) return {};
-  return [stylizer, prepared](const LabeledClip& input, const std::string& target,
-                              float alpha) -> Result<Clip> {
-    return stylize_input(*stylizer, *prepared, input, target, "", alpha, 0.0f);
+TransferFn transfer_with(std::shared_ptr<EvalStylizer> run) {
+  if (!run || run->stylizer == nullptr) return {};
+  return [run](const LabeledClip& input, const std::string& target, float alpha) -> Result<Clip> {
+    return stylize_input(*run, input, target, "", alpha, 0.0f);
   };
 }
 
-MixTransferFn mix_transfer_with(Stylizer* stylizer, std::shared_ptr<std::string> prepared) {
-  return [stylizer, prepared](const LabeledClip& input, const std::string& a, const std::string& b,
-                              float mix) -> Result<Clip> {
-    return stylize_input(*stylizer, *prepared, input, a, b, 1.0f, mix);
-  };
+MixTransferFn mix_transfer_with(std::shared_ptr<EvalStylizer> run) {
+  if (!run || run->stylizer == nullptr) return {};
+  return [run](const LabeledClip& input, const std::string& a, const std::string& b,
+               float mix) -> Result<Clip> { return stylize_input(*run, input, a, b, 1.0f, mix); };
+}
+
+// The transfers of `stylizer` as the flags ask (one preparation shared by the transfers and
+// the mixes, which run per input in turn).
+std::shared_ptr<EvalStylizer> eval_stylizer(Stylizer* stylizer, const EvalFlags& flags) {
+  auto run = std::make_shared<EvalStylizer>();
+  run->stylizer = stylizer;
+  if (stylizer == nullptr || flags.stylizer_path) return run;
+  run->pipeline = std::make_unique<StylizePipeline>(*stylizer);
+  PipelineSettings& s = run->settings;
+  s.foot_lock = flags.foot_lock;
+  s.min_knee_bend_deg = flags.min_knee_bend_deg;
+  s.follow_stride = flags.follow_stride;
+  s.input_residual = flags.input_residual;
+  s.via_neutral = flags.via_neutral;
+  s.lock_own_stance = flags.lock_own_stance;
+  s.feet_follow_input = flags.feet_follow_input;
+  if (!flags.smooth.empty()) {
+    s.smooth_output = true;
+    s.smoothing.min_cutoff_hz = flags.smooth[0];
+    s.smoothing.beta = flags.smooth[1];
+  }
+  return run;
 }
 
 // Prints the report's Markdown and, with --out, writes it there too (atomically).
@@ -351,8 +403,8 @@ int run_taught_eval(const EvalFlags& flags, const Judges& judges, Stylizer& styl
     log("motion judges: loaded " + flags.motion_path);
     options.builtin_judges = &*builtin;
   }
-  auto prepared = std::make_shared<std::string>();
-  options.mix_transfer = mix_transfer_with(&stylizer, prepared);
+  const std::shared_ptr<EvalStylizer> run = eval_stylizer(&stylizer, flags);
+  options.mix_transfer = mix_transfer_with(run);
   auto takes = load_labeled_clips(flags.taught_takes, flags.load_options);
   if (!takes) {
     std::fprintf(stderr, "styleerd eval: %s\n", takes.error().c_str());
@@ -378,8 +430,7 @@ int run_taught_eval(const EvalFlags& flags, const Judges& judges, Stylizer& styl
     std::fprintf(stderr, "styleerd eval: %s\n", inputs.error().c_str());
     return 1;
   }
-  auto report =
-      evaluate_taught_style(*takes, *inputs, judges, transfer_with(&stylizer, prepared), options);
+  auto report = evaluate_taught_style(*takes, *inputs, judges, transfer_with(run), options);
   if (!report) {
     std::fprintf(stderr, "styleerd eval: %s\n", report.error().c_str());
     return 1;
@@ -496,12 +547,12 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
   log("evaluating on " + std::to_string(test->size()) + " clips from " + data_dir);
 
   // One preparation shared by the transfers and the mixes (both run per input in turn).
-  auto prepared = std::make_shared<std::string>();
-  const TransferFn transfer = transfer_with(stylizer.get(), prepared);
+  const std::shared_ptr<EvalStylizer> run = eval_stylizer(stylizer.get(), flags);
+  const TransferFn transfer = transfer_with(run);
   EvalOptions eval_options = flags.eval_options;
   eval_options.log = log;
   eval_options.motion_judges = &*motion;
-  if (stylizer) eval_options.mix_transfer = mix_transfer_with(stylizer.get(), prepared);
+  eval_options.mix_transfer = mix_transfer_with(run);
   auto report = evaluate(*judges, *test, transfer, eval_options);
   if (!report) {
     std::fprintf(stderr, "styleerd eval: %s\n", report.error().c_str());
@@ -510,12 +561,18 @@ int run_eval(EvalFlags& flags, const std::vector<std::string>& argv) {
   std::ostringstream md;
   md << "Produced by `" << command_line(argv) << "`";
   if (!flags.model_path.empty()) {
+    const std::string held =
+        flags.stylizer_path ? "held where they land, on the model skeleton (the stylizer's path)"
+        : flags.feet_follow_input
+            ? "following the input's, on its skeleton"
+            : "held where they land, on the input's skeleton (stylize's path)";
     md << " (model " << flags.model_path << ", foot lock "
-       << (flags.foot_lock
-               ? "on, knees bent at least " + std::to_string(std::lround(flags.min_knee_bend_deg)) +
-                     " degrees or their own bend" +
-                     (flags.lock_own_stance ? ", let go where the output's stance ends" : "")
-               : std::string("off"))
+       << (flags.foot_lock ? "on, feet " + held + ", knees bent at least " +
+                                 std::to_string(std::lround(flags.min_knee_bend_deg)) +
+                                 " degrees or their own bend" +
+                                 (flags.lock_own_stance ? ", let go where the output's stance ends"
+                                                        : ", held for the input's whole contact")
+                           : std::string("off"))
        << ", pace " << (flags.follow_stride ? "from the stride" : "the input's")
        << ", input residual " << input_residual_name(flags.input_residual) << ", style to style "
        << (flags.via_neutral ? "through neutral" : "direct") << ")";

@@ -123,6 +123,7 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
   add_knee_option(app, flags.min_knee_bend_deg);
   add_direct_option(app, flags.via_neutral);
   add_stance_option(app, flags.lock_own_stance);
+  add_follow_option(app, flags.feet_follow_input);
   add_residual_option(app, flags.input_residual,
                       "what the output keeps of the input's own detail: fade (alpha 0 is\n"
                       "the input, alpha 1 the network's output), full (the style's change\n"
@@ -330,6 +331,7 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
                                       .input_residual = flags.input_residual,
                                       .via_neutral = flags.via_neutral,
                                       .lock_own_stance = flags.lock_own_stance,
+                                      .feet_follow_input = flags.feet_follow_input,
                                       .smooth_output = flags.smooth_output,
                                       .last_run = true});
   if (!result) {

@@ -43,6 +43,7 @@ Status stylize_item(const BatchItem& item, const StylizeFlags& flags, Stylizer& 
                                       .input_residual = flags.input_residual,
                                       .via_neutral = flags.via_neutral,
                                       .lock_own_stance = flags.lock_own_stance,
+                                      .feet_follow_input = flags.feet_follow_input,
                                       .smooth_output = flags.smooth_output});
   pipeline.release();
   *input = Clip{};

@@ -37,7 +37,8 @@ struct StylizeFlags {
   InputResidual input_residual = StylizeOptions{}.input_residual;  // --residual
   float min_knee_bend_deg = StylizeOptions{}.min_knee_bend_deg;    // --min-knee-bend
   bool via_neutral = StylizeOptions{}.via_neutral;                 // --direct-style-to-style
-  bool lock_own_stance = StylizeOptions{}.lock_own_stance;         // --lock-own-stance
+  bool lock_own_stance = StylizeOptions{}.lock_own_stance;         // --lock-whole-contact
+  bool feet_follow_input = PipelineSettings{}.feet_follow_input;   // --feet-follow-input
   bool hinges = StylizeOptions{}.hinges;                           // --no-hinges
   // Batch form only.
   std::string ext;  // normalized by parse_motion_extension ("" when absent)
@@ -87,11 +88,22 @@ inline CLI::Option* add_direct_option(CLI::App& app, bool& via_neutral) {
       "neutral to the target)");
 }
 
-// --lock-own-stance: sets `on` (StylizeOptions::lock_own_stance).
+// --lock-whole-contact clears `on` (StylizeOptions::lock_own_stance, on by default);
+// --lock-own-stance, the default, sets it.
 inline CLI::Option* add_stance_option(CLI::App& app, bool& on) {
-  return app.add_flag("--lock-own-stance", on,
+  return app.add_flag("--lock-own-stance,!--lock-whole-contact", on,
                       "the foot lock lets a held foot go where the output's own foot\n"
-                      "lifts (by default it holds it for the input's whole contact)");
+                      "lifts (the default); --lock-whole-contact holds it for the input's\n"
+                      "whole contact");
+}
+
+// --feet-follow-input: sets `on` (PipelineSettings::feet_follow_input).
+inline CLI::Option* add_follow_option(CLI::App& app, bool& on) {
+  return app.add_flag("--feet-follow-input", on,
+                      "planted feet follow the input's feet through each contact, so the\n"
+                      "legs step exactly as the input's (its contacts and foot heights, not\n"
+                      "the style's gait); by default a planted foot is held where the\n"
+                      "stylized foot lands");
 }
 
 // Declares every flag of `stylize` on `app`, bound to `flags`.

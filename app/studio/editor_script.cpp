@@ -176,6 +176,9 @@ void Editor::step_script() {
   } else if (c.verb == "own-stance") {
     s.lock_own_stance = on;
     state_.requests.restylize = true;
+  } else if (c.verb == "feet-follow") {
+    s.feet_follow_input = on;
+    state_.requests.restylize = true;
   } else if (c.verb == "input-detail") {
     const std::optional<InputResidual> residual = parse_input_residual(arg);
     if (!residual) {
@@ -340,6 +343,7 @@ void Editor::write_status_file() const {
   j["input_detail"] = input_residual_name(labels.input_residual);
   j["via_neutral"] = labels.via_neutral;
   j["lock_own_stance"] = labels.lock_own_stance;
+  j["feet_follow_input"] = labels.feet_follow_input;
   j["detected_style"] = labels.detected.style;
   j["detected_content"] = labels.detected.content;
   j["detected_style_uncertain"] = labels.detected.style_uncertain;

@@ -41,6 +41,7 @@ const std::map<std::string, Args>& verbs() {
       {"smooth", Args::kOnOff},
       {"via-neutral", Args::kOnOff},
       {"own-stance", Args::kOnOff},
+      {"feet-follow", Args::kOnOff},
       {"input-detail", Args::kWord},
       {"display", Args::kWord},
       {"overlay", Args::kOnOff},

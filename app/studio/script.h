@@ -18,6 +18,7 @@
 //                           through neutral")
 //   own-stance on|off       the foot lock lets go where the stylized foot lifts ("Lock to the
 //                           stylized stance")
+//   feet-follow on|off      planted feet follow the input's feet ("Feet follow the input's")
 //   overlay on|off          follow on|off               loop on|off     speed X
 //   display mesh|mesh+bones|bones   how characters are drawn (a mesh where the file has one)
 //   reference-folder PATH   reference PATH (a clip for the Reference viewport)

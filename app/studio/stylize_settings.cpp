@@ -23,6 +23,7 @@ PipelineSettings pipeline_settings(const StyleSettings& s) {
   settings.input_residual = s.input_residual;
   settings.via_neutral = s.via_neutral;
   settings.lock_own_stance = s.lock_own_stance;
+  settings.feet_follow_input = s.feet_follow_input;
   return settings;
 }
 

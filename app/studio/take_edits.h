@@ -35,6 +35,8 @@ struct TakeEdits {
   bool via_neutral = StylizeOptions{}.via_neutral;
   // The foot lock lets go where the stylized foot lifts (StylizeOptions::lock_own_stance).
   bool lock_own_stance = StylizeOptions{}.lock_own_stance;
+  // Planted feet follow the input's feet (PipelineSettings::feet_follow_input).
+  bool feet_follow_input = PipelineSettings{}.feet_follow_input;
 };
 
 // Where a take's input labels came from: its file name, or the label detector's reading

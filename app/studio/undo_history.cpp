@@ -51,7 +51,7 @@ bool EditSnapshot::operator==(const EditSnapshot& o) const {
          foot_lock == o.foot_lock && follow_stride == o.follow_stride &&
          smooth_output == o.smooth_output && input_residual == o.input_residual &&
          via_neutral == o.via_neutral && lock_own_stance == o.lock_own_stance &&
-         joint_map == o.joint_map;
+         feet_follow_input == o.feet_follow_input && joint_map == o.joint_map;
 }
 
 std::string describe_change(const EditSnapshot& before, const EditSnapshot& after,
@@ -92,6 +92,9 @@ std::string describe_change(const EditSnapshot& before, const EditSnapshot& afte
   if (before.lock_own_stance != after.lock_own_stance)
     changes.push_back(after.lock_own_stance ? "lock to the stylized stance"
                                             : "lock to the input's contacts");
+  if (before.feet_follow_input != after.feet_follow_input)
+    changes.push_back(after.feet_follow_input ? "feet follow the input's"
+                                              : "feet held where they land");
   if (before.joint_map != after.joint_map) changes.push_back(describe_map_change(before, after));
   if (changes.empty()) return "edit";
   // Adding the first key also turns the curve on: one edit, named by the key.

@@ -162,7 +162,9 @@ struct StylizeOptions {
   // The foot lock holds a planted foot for the input's contact only while the output's own
   // foot is down too (limit_to_own_stance, foot_lock.h): a style that steps shorter or slower
   // is not dragged through the input's longer stance. Off: the whole of the input's contact.
-  bool lock_own_stance = false;
+  // On by default since 2026-12-25 (docs/RESULTS.md "What the user gets": with the feet held
+  // where they land, a held foot the body has walked away from is dragged otherwise).
+  bool lock_own_stance = true;
   // A foreign skeleton (a rig not on the model's own joints) is retargeted onto the model
   // skeleton posed as its training data stands (canonical_pose of the model file's
   // statistics) rather than onto the model's own rest pose: the rig's rest pose (standing, a

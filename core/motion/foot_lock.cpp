@@ -278,6 +278,12 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   }
   if (!keep_floor) {
     for (int side = 0; side < 2; ++side) floor_ankle[side] = -1e30f;
+  } else {
+    const float tolerance = std::max(0.0f, options.floor_tolerance_m);
+    for (int side = 0; side < 2; ++side) {
+      floor_ankle[side] -= tolerance;
+      for (float& h : floor_point[side]) h -= tolerance;
+    }
   }
   if (body >= 0) {
     for (int side = 0; side < 2; ++side) shift_planted(contacts, side, body_shift, ref_ankle[side]);

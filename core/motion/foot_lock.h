@@ -70,6 +70,11 @@ struct FootLockOptions {
   // reference's floor), the ankle by the leg IK, the others by turning the foot about the
   // ankle.
   bool keep_above_reference_floor = false;
+  // The reference's floor taken this much lower (metres): a foot within it of the floor is
+  // left as the clip has it, so the floor lifts a foot that goes through the ground, not one
+  // a few millimetres lower than the reference's lowest point (lifting those bends the knees
+  // in most frames of a stylized walk and costs its judged style: docs/RESULTS.md).
+  float floor_tolerance_m = 0.0f;
   // With a reference whose body travels another path than this clip's (StrideSpeed moved this
   // clip's root, stride_speed.h): the body joint (the source's hips). A followed foot then
   // takes the reference's foot motion shifted, on each planted stretch of that foot (heel or

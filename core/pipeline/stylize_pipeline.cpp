@@ -15,6 +15,10 @@ namespace styleerd {
 
 namespace {
 
+// How far under the input's floor a stylized foot may go before the lock lifts it
+// (FootLockOptions::floor_tolerance_m): 1 cm, half the 2 cm the feet report counts as under.
+constexpr float kFloorToleranceM = 0.01f;
+
 // Contacts of model frames at the input's rate: each input frame takes the nearest model
 // frame's.
 std::vector<float> at_input_rate(std::span<const float> model_contacts, const Clip& input,
@@ -335,7 +339,9 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   std::vector<float> held_contacts, held_source_contacts;
   const bool via = stylizer_.goes_via_neutral(settings.curve.target);
   went_via_neutral_ = via;
-  const bool own_stance = settings.foot_lock && settings.lock_own_stance;
+  // Feet that follow the input's follow them through its whole contacts.
+  const bool follow = settings.feet_follow_input && !via;
+  const bool own_stance = settings.foot_lock && settings.lock_own_stance && !follow;
   if (via || own_stance) {
     if (via) {
       Result<std::vector<float>> c = stylizer_.lock_contacts(settings.curve);
@@ -386,11 +392,16 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   if (settings.foot_lock && on_source) {
     FootLockOptions lock;
     lock.reference = p.input.get();
-    // Through neutral the held steps are the first stage's, not the input's: the feet hold
-    // their own places on them (the input gives the floor).
-    lock.follow_reference = !via;
+    // Held where the stylized feet land unless asked to follow the input's; through neutral
+    // the held steps are the first stage's, not the input's, so the feet hold their own
+    // places on them either way. The input gives the floor.
+    lock.follow_reference = follow;
     lock.keep_above_reference_floor = true;
-    lock.lower_hips_to_reach = true;
+    lock.floor_tolerance_m = kFloorToleranceM;
+    // Lowering the body to reach a followed foot keeps it on the input's; a held foot is let go
+    // where the stylized foot lifts instead (lock_own_stance), and a lowered body is read as
+    // another action (docs/RESULTS.md).
+    lock.lower_hips_to_reach = lock.follow_reference;
     lock.min_knee_bend_deg = settings.min_knee_bend_deg;
     // The root at the output's own pace: planted feet stay where its body put them.
     if (settings.follow_stride) lock.shift_with_body = retargeter().source_of(0);

@@ -122,6 +122,15 @@ struct PipelineSettings {
   // The lock lets a held foot go where the output's own stance ends
   // (StylizeOptions::lock_own_stance, limit_to_own_stance).
   bool lock_own_stance = StylizeOptions{}.lock_own_stance;
+  // On the input's own skeleton, planted feet follow the input's feet frame by frame (its
+  // foot positions and turns through each contact, shifted with the output's body; the body
+  // lowered where a held foot is out of reach), so the output's legs step exactly as the
+  // input's: its contacts, slide and foot heights, not the style's gait. Off (the default):
+  // a planted foot is held where the stylized foot lands, for the input's contact, and the
+  // legs keep the style's own motion (docs/RESULTS.md "What the user gets"). Followed feet
+  // follow the input's whole contacts (lock_own_stance does not apply); through the neutral
+  // style the held steps are not the input's, and feet are held where they land.
+  bool feet_follow_input = false;
   // The output's rotations through the 1-euro filter (one_euro.h) before they are posed.
   bool smooth_output = false;
   OneEuroOptions smoothing{};

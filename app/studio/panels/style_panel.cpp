@@ -165,6 +165,14 @@ void draw_style_panel(EditorState& state) {
       "Hold a planted foot only while the stylized foot is down too: a slower or\n"
       "shorter-stepping style keeps more of its gait, and the steps keep less of the\n"
       "input's timing. Off: held for the input's whole contact.");
+  ImGui::BeginDisabled(!s.foot_lock);
+  if (ImGui::Checkbox("Feet follow the input's", &s.feet_follow_input))
+    state.requests.restylize = true;
+  ImGui::EndDisabled();
+  tooltip(
+      "Planted feet follow the input's feet through each contact: the legs step exactly as\n"
+      "the input's (its contacts and foot heights) and lose most of the style's gait. Off: a\n"
+      "planted foot is held where the stylized foot lands.");
   if (ImGui::Checkbox("Pace from the stride", &s.follow_stride)) state.requests.reprepare = true;
   tooltip(
       "Move the character at the pace its stylized legs step at (an elderly walk is slower). "

@@ -97,3 +97,59 @@ TEST_CASE(
   CHECK(no_takes.exit_code == 1);
   CHECK_THAT(no_takes.output, Catch::Contains("/nonexistent/takes: not a folder"));
 }
+
+TEST_CASE(
+    "styleerd eval judges the transfers as `stylize` makes them, or by the stylizer's own path",
+    "[cli]") {
+  SKIP_WITHOUT_MODEL();
+  SKIP_WITHOUT_SHARED_DATA("bandai2/val");
+  namespace fs = std::filesystem;
+  const fs::path judges = styleerd::test::source_dir() / "assets/models/judges.model";
+  const fs::path motion = styleerd::test::source_dir() / "assets/models/motion_judges.txt";
+  if (!fs::is_regular_file(judges) || !fs::is_regular_file(motion)) {
+    WARN("skipped: no judges in assets/models");
+    return;
+  }
+  // Two neutral and two elderly val/ takes, copied to a folder of their own (not committed).
+  const fs::path dir = styleerd::test::temp_dir("cli-eval-paths");
+  const fs::path val = styleerd::test::shared_data() / "bandai2/val";
+  for (const char* name : {"dataset-2_walk_normal_008.bvh", "dataset-2_run_normal_008.bvh",
+                           "dataset-2_walk_elderly_008.bvh", "dataset-2_run_elderly_008.bvh"}) {
+    fs::copy_file(val / name, dir / name, fs::copy_options::overwrite_existing);
+  }
+  auto eval = [&](std::vector<std::string> flags) {
+    std::vector<std::string> args = {"eval",
+                                     "--data",
+                                     dir.string(),
+                                     "--model",
+                                     styleerd::test::model_for_tests(),
+                                     "--judges",
+                                     judges.string(),
+                                     "--motion-judges",
+                                     motion.string(),
+                                     "--quiet"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto run = run_styleerd(args);
+    INFO(run.output);
+    REQUIRE(run.exit_code == 0);
+    // The tables, without the line that names the command, or the sentences with the time
+    // the evaluation took.
+    const size_t tables = run.output.find("### Headline");
+    REQUIRE(tables != std::string::npos);
+    std::string rest = run.output.substr(tables);
+    for (size_t at = rest.find("Evaluation took"); at != std::string::npos;
+         at = rest.find("Evaluation took", at)) {
+      rest.erase(at, rest.find('.', at) - at);
+    }
+    return std::make_pair(run.output.substr(0, tables), rest);
+  };
+  const auto by_default = eval({});
+  const auto stylizer_path = eval({"--stylizer-path"});
+  const auto followed = eval({"--feet-follow-input"});
+  CHECK_THAT(by_default.first, Catch::Contains("on the input's skeleton (stylize's path)"));
+  CHECK_THAT(stylizer_path.first, Catch::Contains("on the model skeleton (the stylizer's path)"));
+  CHECK_THAT(followed.first, Catch::Contains("feet following the input's"));
+  CHECK(by_default.second != stylizer_path.second);
+  CHECK(by_default.second != followed.second);
+  CHECK(by_default.second == eval({}).second);
+}

@@ -15,6 +15,7 @@
 #include "tests/app/cli/test_model.h"
 #include "tests/core/io/joint_distance.h"
 #include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/core/motion/humanoid_rigs.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -31,6 +32,21 @@ std::string write_input(const std::filesystem::path& dir) {
   const std::string path = (dir / "walker.bvh").string();
   REQUIRE(write_motion(clip, path).ok());
   return path;
+}
+
+// `in` stylized to elderly as a neutral walk with `flags`, written to `out` and read back.
+Clip stylized_walk(const std::string& in, const std::string& out, const std::string& model,
+                   const std::vector<std::string>& flags) {
+  std::vector<std::string> args = {"stylize",       in,        "-o",        out,
+                                   "--style",       "elderly", "--model",   model,
+                                   "--input-style", "normal",  "--content", "walk"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  const auto run = run_styleerd(args);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  Result<Clip> clip = read_motion(out);
+  REQUIRE(clip.ok());
+  return *clip;
 }
 
 }  // namespace
@@ -199,18 +215,8 @@ TEST_CASE("styleerd stylize: --model-rest and --no-hinges give the old mapping o
   const auto dir = temp_dir("cli-stylize-mapping");
   const std::string in = write_input(dir);  // a CMU-like rig: not on the model's joints
   const std::string model = model_for_tests();
-  auto stylize = [&](const std::string& name, std::vector<std::string> flags) {
-    const std::string out = (dir / name).string();
-    std::vector<std::string> args = {"stylize",       in,        "-o",        out,
-                                     "--style",       "elderly", "--model",   model,
-                                     "--input-style", "normal",  "--content", "walk"};
-    args.insert(args.end(), flags.begin(), flags.end());
-    const auto run = run_styleerd(args);
-    INFO(run.output);
-    REQUIRE(run.exit_code == 0);
-    Result<Clip> clip = read_motion(out);
-    REQUIRE(clip.ok());
-    return *clip;
+  auto stylize = [&](const std::string& name, const std::vector<std::string>& flags) {
+    return stylized_walk(in, (dir / name).string(), model, flags);
   };
   const Clip by_default = stylize("default.bvh", {});
   const Clip model_rest = stylize("model_rest.bvh", {"--model-rest"});
@@ -220,6 +226,30 @@ TEST_CASE("styleerd stylize: --model-rest and --no-hinges give the old mapping o
   CHECK(test::max_joint_distance_m(by_default, model_rest) > 1e-3f);
   CHECK(test::max_joint_distance_m(by_default, no_hinges) > 1e-4f);
   CHECK(run_styleerd({"stylize", "--help"}).output.find("--model-rest") != std::string::npos);
+}
+
+TEST_CASE(
+    "styleerd stylize: --feet-follow-input and --lock-whole-contact change how feet are held") {
+  SKIP_WITHOUT_MODEL();
+  const auto dir = temp_dir("cli-stylize-feet");
+  // A walk that plants its feet, on a Mixamo rig.
+  Clip walk = test::walk_clip(test::build_rig(test::conventions().front().spec), 150);
+  const std::string in = (dir / "walk.bvh").string();
+  REQUIRE(write_motion(walk, in).ok());
+  const std::string model = model_for_tests();
+  auto stylize = [&](const std::string& name, const std::vector<std::string>& flags) {
+    return stylized_walk(in, (dir / name).string(), model, flags);
+  };
+  const Clip by_default = stylize("default.bvh", {});
+  const Clip own_stance = stylize("own_stance.bvh", {"--lock-own-stance"});  // the default
+  const Clip whole = stylize("whole.bvh", {"--lock-whole-contact"});
+  const Clip followed = stylize("followed.bvh", {"--feet-follow-input"});
+  CHECK(test::max_joint_distance_m(by_default, own_stance) < 1e-6f);
+  CHECK(test::max_joint_distance_m(by_default, whole) > 1e-4f);
+  CHECK(test::max_joint_distance_m(by_default, followed) > 1e-3f);
+  const std::string help = run_styleerd({"stylize", "--help"}).output;
+  CHECK_THAT(help,
+             Catch::Contains("--feet-follow-input") && Catch::Contains("--lock-whole-contact"));
 }
 
 TEST_CASE(

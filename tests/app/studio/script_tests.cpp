@@ -22,6 +22,8 @@ TEST_CASE("Scripts: every bad line is an error with file and line", "[script]") 
   CHECK(error_of("input-detail fade\n").empty());
   CHECK(error_of("via-neutral off\nvia-neutral on\n").empty());
   CHECK(error_of("own-stance on\n").empty());
+  CHECK(error_of("feet-follow on\nfeet-follow off\n").empty());
+  CHECK(error_of("feet-follow maybe\n").find("'on' or 'off'") != std::string::npos);
   CHECK(error_of("via-neutral\n").find("'on' or 'off'") != std::string::npos);
   CHECK(error_of("input-detail\n").find("t.script:1:") == 0);
   CHECK(error_of("play -3\n").find("count >= 0") != std::string::npos);

@@ -68,7 +68,8 @@ TEST_CASE("Editor stylize settings: the curve, the mode and the labels the user 
   CHECK_FALSE(p.smooth_output);
   CHECK(p.input_residual == StylizeOptions{}.input_residual);
   CHECK(p.via_neutral);
-  CHECK_FALSE(p.lock_own_stance);
+  CHECK(p.lock_own_stance);
+  CHECK_FALSE(p.feet_follow_input);
   // Curve keys only when the curve is on and has keys.
   s.curve_keys = {{0.0, 0.0f}, {2.0, 1.0f}};
   CHECK(pipeline_settings(s).curve.alpha_at(1.0) == 0.4f);
@@ -81,10 +82,12 @@ TEST_CASE("Editor stylize settings: the curve, the mode and the labels the user 
   s.smooth_output = true;
   s.input_residual = InputResidual::kOff;
   s.via_neutral = false;
-  s.lock_own_stance = true;
+  s.lock_own_stance = false;
+  s.feet_follow_input = true;
   p = pipeline_settings(s);
   CHECK_FALSE(p.via_neutral);
-  CHECK(p.lock_own_stance);
+  CHECK_FALSE(p.lock_own_stance);
+  CHECK(p.feet_follow_input);
   CHECK_FALSE(p.follow_stride);
   CHECK(p.smooth_output);
   CHECK(p.input_residual == InputResidual::kOff);

@@ -104,9 +104,23 @@ TEST_CASE("UndoHistory drops the redo steps when a new edit is made", "[undo]") 
   REQUIRE(h.observe(f, false, kStyles, kContents));
   CHECK(h.undo_label() == "style to style direct");
   EditSnapshot g = f;
-  g.lock_own_stance = true;
+  REQUIRE(g.lock_own_stance);  // the default
+  g.lock_own_stance = false;
   REQUIRE(h.observe(g, false, kStyles, kContents));
+  CHECK(h.undo_label() == "lock to the input's contacts");
+  EditSnapshot k = g;
+  k.lock_own_stance = true;
+  REQUIRE(h.observe(k, false, kStyles, kContents));
   CHECK(h.undo_label() == "lock to the stylized stance");
+  EditSnapshot m = k;
+  REQUIRE_FALSE(m.feet_follow_input);  // the default
+  m.feet_follow_input = true;
+  REQUIRE(h.observe(m, false, kStyles, kContents));
+  CHECK(h.undo_label() == "feet follow the input's");
+  EditSnapshot held = m;
+  held.feet_follow_input = false;
+  REQUIRE(h.observe(held, false, kStyles, kContents));
+  CHECK(h.undo_label() == "feet held where they land");
 }
 
 TEST_CASE("UndoHistory takes in the editor's own changes without a step", "[undo]") {

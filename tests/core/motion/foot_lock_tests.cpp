@@ -286,6 +286,50 @@ TEST_CASE("Not following the reference, planted feet hold their own places above
         0.3f);
 }
 
+TEST_CASE("The floor's tolerance lifts only a foot further under the reference's floor than it") {
+  // The reference stands still; the output sinks 8 cm over the clip, its feet with it.
+  Clip reference = sliding_clip();
+  for (int f = 0; f < reference.num_frames(); ++f)
+    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
+  Clip out = sliding_clip();
+  for (int f = 0; f < out.num_frames(); ++f) {
+    out.root_translations[f] = glm::vec3(0, 0.85f - 0.08f * f / 29.0f, 0);
+  }
+  const Legs legs = legs_of(out.skeleton);
+  const std::vector<float> free_feet(static_cast<size_t>(out.num_frames()) * 4, 0.0f);
+  FootLockOptions options;
+  options.reference = &reference;
+  options.follow_reference = false;
+  options.keep_above_reference_floor = true;
+  options.floor_tolerance_m = 0.05f;
+  Clip tolerant = out, exact = out;
+  REQUIRE(apply_foot_lock(tolerant, legs.left, legs.right, free_feet, options).ok());
+  options.floor_tolerance_m = 0.0f;
+  REQUIRE(apply_foot_lock(exact, legs.left, legs.right, free_feet, options).ok());
+  const float ankle_floor = joint_at(reference, 0, legs.right.ankle).y;
+  int lifted = 0;
+  for (int f = 0; f < out.num_frames(); ++f) {
+    INFO("frame " << f);
+    const float sunk = ankle_floor - joint_at(out, f, legs.right.ankle).y;
+    const float kept = joint_at(tolerant, f, legs.right.ankle).y;
+    // Never further under than the tolerance; left as it was while within it.
+    CHECK(kept >= ankle_floor - 0.05f - 1e-3f);
+    if (sunk < 0.045f) {
+      CHECK(tolerant.rotations(f)[legs.right.knee] == out.rotations(f)[legs.right.knee]);
+    } else {
+      ++lifted;
+    }
+    // Without it, lifted to the floor itself.
+    CHECK(joint_at(exact, f, legs.right.ankle).y >= ankle_floor - 1e-3f);
+  }
+  CHECK(lifted > 0);
+  // A negative tolerance is none.
+  Clip negative = out;
+  options.floor_tolerance_m = -1.0f;
+  REQUIRE(apply_foot_lock(negative, legs.left, legs.right, free_feet, options).ok());
+  CHECK(negative.local_rotations == exact.local_rotations);
+}
+
 TEST_CASE("limit_to_own_stance holds a foot only while the output's own foot is down") {
   constexpr int T = 60;
   auto channel = [](std::vector<float>& c, int point, int from, int to, float v = 1.0f) {

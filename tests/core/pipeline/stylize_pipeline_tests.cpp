@@ -598,9 +598,9 @@ TEST_CASE(
   const Clip via = run(true, via_feet);
   const Clip direct = run(false, direct_feet);
   CHECK(test::max_joint_distance_m(via, direct) > 1e-3f);
-  // The report measures the slide on the steps the lock was given. On the input's, planted
-  // feet move as the input's feet do on the same frames; on the first stage's (not the
-  // input's here: the input's feet move on them) they hold their places.
+  // The report measures the slide on the steps the lock was given: the input's (here its
+  // feet stand still on them, and so do the held ones), or the first stage's (not the
+  // input's: the input's feet move on them, the held ones hold their places).
   CHECK(direct_feet.slide_output_cm_s == Approx(direct_feet.slide_input_cm_s).margin(0.05));
   CHECK(std::abs(via_feet.slide_input_cm_s - direct_feet.slide_input_cm_s) > 1.0f);
   CHECK(via_feet.slide_input_cm_s > 10.0f);
@@ -615,6 +615,74 @@ TEST_CASE(
   REQUIRE(first_stage.ok());
   REQUIRE(own.ok());
   CHECK(*first_stage != *own);
+}
+
+TEST_CASE(
+    "StylizePipeline: a planted foot is held where the stylized foot lands, and with "
+    "feet_follow_input it follows the input's foot") {
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const test::Rig rig = test::build_rig(test::conventions().front().spec);
+  const Clip walk = test::walk_clip(rig, 150);
+  StylizePipeline pipeline(*stylizer);
+  REQUIRE(pipeline.prepare(walk, normal_walk(*stylizer)).ok());
+  const LegJoints legs[2] = {pipeline.source_left_leg(), pipeline.source_right_leg()};
+  REQUIRE(legs[0].valid());
+  REQUIRE(legs[1].valid());
+  const std::vector<float>& contacts = pipeline.source_contacts();
+  PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+  settings.follow_stride = false;    // the input's root path: its feet are in the body's reach
+  settings.lock_own_stance = false;  // the whole of the input's contacts
+  REQUIRE_FALSE(settings.feet_follow_input);
+  Result<Clip> held = pipeline.run(settings);
+  REQUIRE(held.ok());
+  settings.feet_follow_input = true;
+  Result<Clip> followed = pipeline.run(settings);
+  REQUIRE(followed.ok());
+  // Followed feet follow the input's whole contacts: the own-stance limit does not apply.
+  settings.lock_own_stance = true;
+  Result<Clip> followed_own_stance = pipeline.run(settings);
+  REQUIRE(followed_own_stance.ok());
+  CHECK(followed_own_stance->local_rotations == followed->local_rotations);
+  settings.lock_own_stance = false;
+  const int n = walk.num_joints(), frames = walk.num_frames();
+  const std::vector<glm::vec3> in = world_positions_all_frames(walk);
+  const std::vector<glm::vec3> out_held = world_positions_all_frames(*held);
+  const std::vector<glm::vec3> out_followed = world_positions_all_frames(*followed);
+  auto at = [n](const std::vector<glm::vec3>& p, int f, int j) {
+    return p[static_cast<size_t>(f) * n + j];
+  };
+  // Over the frames a contact point is planted in and in the frame before: how far the held
+  // point moves from frame to frame, how far each output's is from the input's.
+  float held_step = 0.0f, held_off = 0.0f, followed_off = 0.0f;
+  int planted = 0;
+  for (int side = 0; side < 2; ++side) {
+    const int points[2] = {legs[side].ankle,
+                           legs[side].toe >= 0 ? legs[side].toe : legs[side].ankle};
+    for (int c = 0; c < 2; ++c) {
+      const int k = 2 * side + c, j = points[c];
+      for (int f = 1; f < frames; ++f) {
+        if (contacts[f * 4 + k] <= 0.5f || contacts[(f - 1) * 4 + k] <= 0.5f) continue;
+        ++planted;
+        held_step = std::max(held_step, glm::length(at(out_held, f, j) - at(out_held, f - 1, j)));
+        held_off = std::max(held_off, glm::length(at(out_held, f, j) - at(in, f, j)));
+        followed_off = std::max(followed_off, glm::length(at(out_followed, f, j) - at(in, f, j)));
+      }
+    }
+  }
+  INFO("planted point-frames " << planted << ", held step " << held_step << " m, held off "
+                               << held_off << " m, followed off " << followed_off << " m");
+  REQUIRE(planted >= 10);
+  CHECK(held_step < 2e-3f);     // held still
+  CHECK(held_off > 0.02f);      // where the stylized foot landed, not the input's
+  CHECK(followed_off < 2e-3f);  // the input's foot
+  // Holding moves the legs only: the body is where it is without the lock (following may
+  // lower it where a followed foot is out of reach).
+  settings.feet_follow_input = false;
+  settings.foot_lock = false;
+  Result<Clip> free = pipeline.run(settings);
+  REQUIRE(free.ok());
+  CHECK(held->root_translations == free->root_translations);
 }
 
 TEST_CASE("StylizePipeline: without legs on the input's skeleton the model-skeleton lock holds") {
