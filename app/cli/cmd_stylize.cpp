@@ -366,9 +366,17 @@ int run_stylize(StylizeFlags& flags, const CliContext& context) {
               chosen_labels.content_source_text().c_str());
   print_feature_distance(distance, stylizer.model_skeleton());
   if (feet.on_source_skeleton) {
-    std::printf("foot slide while planted (cm/s): input %.2f, output %.2f%s\n",
-                feet.slide_input_cm_s, feet.slide_output_cm_s,
-                flags.foot_lock ? " (foot lock on)" : " (foot lock off)");
+    if (feet.held_frames > 0) {
+      std::printf("foot slide while planted (cm/s, %d of %d frames): input %.2f, output %.2f%s\n",
+                  feet.held_frames, result->num_frames(), feet.slide_input_cm_s,
+                  feet.slide_output_cm_s, flags.foot_lock ? " (foot lock on)" : " (foot lock off)");
+    } else if (flags.foot_lock && flags.lock_own_stance && !flags.feet_follow_input) {
+      std::printf(
+          "foot lock: no foot held (the stylized feet are never down with the input's; "
+          "--lock-whole-contact holds them through the input's contacts)\n");
+    } else {
+      std::printf("foot slide while planted: the input has no planted frames\n");
+    }
     std::printf(
         "feet (cm): lowest heel %.1f -> %.1f, lowest toe %.1f -> %.1f; frames with a joint more "
         "than 2 cm under the input's floor: %d -> %d; deepest knee bend (deg): %.0f -> %.0f\n",

@@ -245,6 +245,47 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       floor_ankle[side] = 1e30f;
     }
   }
+  if (keep_floor && options.raise_body_to_floor) {
+    // The floors first (the same as below), then each frame's depth of the higher foot.
+    float ankle_floor[2] = {1e30f, 1e30f};
+    std::vector<float> point_floor[2] = {floor_point[0], floor_point[1]};
+    for (int f = 0; f < frames; ++f) {
+      forward_kinematics(*ref, f, pos, rot);
+      for (int side = 0; side < 2; ++side) {
+        ankle_floor[side] = std::min(ankle_floor[side], height(pos[legs[side].ankle], up));
+        for (size_t i = 0; i < foot_points[side].size(); ++i) {
+          point_floor[side][i] =
+              std::min(point_floor[side][i], height(pos[foot_points[side][i]], up));
+        }
+      }
+    }
+    const float tolerance = std::max(0.0f, options.floor_tolerance_m);
+    std::vector<float> raise(frames, 0.0f);
+    for (int f = 0; f < frames; ++f) {
+      if (f % ProgressSteps::kCheckEvery == 0 && options.progress.cancelled()) {
+        return cancelled_error();
+      }
+      forward_kinematics(clip, f, pos, rot);
+      float depth[2];
+      for (int side = 0; side < 2; ++side) {
+        depth[side] = ankle_floor[side] - tolerance - height(pos[legs[side].ankle], up);
+        for (size_t i = 0; i < foot_points[side].size(); ++i) {
+          depth[side] = std::max(depth[side], point_floor[side][i] - tolerance -
+                                                  height(pos[foot_points[side][i]], up));
+        }
+      }
+      raise[f] = std::max(0.0f, std::min(depth[0], depth[1]));
+    }
+    std::vector<float> eased(frames, 0.0f);
+    for (int k = 0; k < frames; ++k) {
+      if (raise[k] <= 0.0f) continue;
+      for (int f = std::max(0, k - ramp); f <= std::min(frames - 1, k + ramp); ++f) {
+        const float x = 1.0f - static_cast<float>(std::abs(f - k)) / static_cast<float>(ramp + 1);
+        eased[f] = std::max(eased[f], raise[k] * x * x * (3.0f - 2.0f * x));
+      }
+    }
+    for (int f = 0; f < frames; ++f) clip.root_translations[f] += up * eased[f];
+  }
   // The two passes over the frames, half the part each.
   ProgressSteps paths(options.progress.sub(options.progress.units / 2), frames);
   ProgressSteps solve(options.progress.sub(options.progress.units - options.progress.units / 2),

@@ -75,6 +75,12 @@ struct FootLockOptions {
   // a few millimetres lower than the reference's lowest point (lifting those bends the knees
   // in most frames of a stylized walk and costs its judged style: docs/RESULTS.md).
   float floor_tolerance_m = 0.0f;
+  // With keep_above_reference_floor: where both feet are under the floor (past the
+  // tolerance), the body is first raised by the lesser of the two feet's depths, eased in and
+  // out over the ramp, so a stylized pose with straighter legs than the reference's stands
+  // taller instead of having its knees bent back; the IK then lifts what is left of the
+  // deeper foot.
+  bool raise_body_to_floor = false;
   // With a reference whose body travels another path than this clip's (StrideSpeed moved this
   // clip's root, stride_speed.h): the body joint (the source's hips). A followed foot then
   // takes the reference's foot motion shifted, on each planted stretch of that foot (heel or

@@ -398,6 +398,9 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     lock.follow_reference = follow;
     lock.keep_above_reference_floor = true;
     lock.floor_tolerance_m = kFloorToleranceM;
+    // A style that straightens the legs over the input's lower body stands up (docs/RESULTS.md:
+    // a styled input to neutral kept its bent knees otherwise).
+    lock.raise_body_to_floor = true;
     // Lowering the body to reach a followed foot keeps it on the input's; a held foot is let go
     // where the stylized foot lifts instead (lock_own_stance), and a lowered body is read as
     // another action (docs/RESULTS.md).
@@ -513,6 +516,10 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   if (last < 0 || last >= frames) last = frames - 1;
   up = glm::length(up) > 1e-6f ? glm::normalize(up) : glm::vec3(0.0f, 1.0f, 0.0f);
   r.slide_input_cm_s = 100.0f * mean_contact_slide_m_s(input, left, right, contacts, up);
+  for (int f = 0; f < frames && contacts.size() == static_cast<size_t>(frames) * 4; ++f) {
+    const float* c = contacts.data() + static_cast<size_t>(f) * 4;
+    r.held_frames += c[0] > 0.5f || c[1] > 0.5f || c[2] > 0.5f || c[3] > 0.5f ? 1 : 0;
+  }
   r.slide_output_cm_s = 100.0f * mean_contact_slide_m_s(output, left, right, contacts, up);
   // The body: `body_root` and below (parents come before their children).
   std::vector<char> body(static_cast<size_t>(n), body_root < 0 || body_root >= n ? 1 : 0);

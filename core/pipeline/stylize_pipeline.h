@@ -198,7 +198,8 @@ class StylizeStream {
 // How the output's feet compare with the input's, on the input's skeleton at its rate.
 // Heights are world y in cm; the floor is the lowest ankle or toe height of the input.
 struct FeetReport {
-  float slide_input_cm_s = 0.0f, slide_output_cm_s = 0.0f;          // while planted (DESIGN.md)
+  float slide_input_cm_s = 0.0f, slide_output_cm_s = 0.0f;  // while planted (DESIGN.md)
+  int held_frames = 0;  // frames with a contact point planted (held by the lock when it is on)
   float lowest_heel_input_cm = 0.0f, lowest_heel_output_cm = 0.0f;  // ankle joints
   float lowest_toe_input_cm = 0.0f, lowest_toe_output_cm = 0.0f;
   float floor_cm = 0.0f;  // the lowest the input's feet (ankles and below) reach

@@ -146,7 +146,9 @@ TEST_CASE(
   run = run_styleerd(
       {"stylize", a, "-o", single, "--style", "elderly", "--model", model_for_tests()});
   REQUIRE(run.exit_code == 0);
-  CHECK_THAT(run.output, Catch::Contains("foot slide"));
+  // The feet report: the slide on the held frames, or that no foot was held.
+  CHECK_THAT(run.output, Catch::Contains("foot slide while planted (cm/s, ") ||
+                             Catch::Contains("foot lock: no foot held"));
   std::ifstream x(single, std::ios::binary), y(dir / "out" / "a.bvh", std::ios::binary);
   const std::string bx((std::istreambuf_iterator<char>(x)), {}),
       by((std::istreambuf_iterator<char>(y)), {});

@@ -179,7 +179,9 @@ TEST_CASE("styleerd stylize writes the result on the input skeleton, and online 
   auto run = run_styleerd({"stylize", in, "-o", whole, "--style", "elderly", "--alpha", "0.8",
                            "--save-map", map, "--model", model});
   REQUIRE(run.exit_code == 0);
-  CHECK_THAT(run.output, Catch::Contains("foot slide"));
+  // The feet report: the slide on the held frames, or that no foot was held.
+  CHECK_THAT(run.output, Catch::Contains("foot slide while planted (cm/s, ") ||
+                             Catch::Contains("foot lock: no foot held"));
   run = run_styleerd({"stylize", in, "-o", online, "--style", "elderly", "--alpha", "0.8",
                       "--online", "--model", model});
   REQUIRE(run.exit_code == 0);
@@ -242,6 +244,12 @@ TEST_CASE(
   };
   const Clip by_default = stylize("default.bvh", {});
   const Clip own_stance = stylize("own_stance.bvh", {"--lock-own-stance"});  // the default
+  // The report counts the frames a foot was held in.
+  const auto report = run_styleerd({"stylize", in, "-o", (dir / "report.bvh").string(), "--style",
+                                    "elderly", "--model", model, "--lock-whole-contact"});
+  CHECK_THAT(report.output,
+             Catch::Matches("(.|\\n)*foot slide while planted \\(cm/s, [1-9][0-9]* of "
+                            "150 frames\\)(.|\\n)*"));
   const Clip whole = stylize("whole.bvh", {"--lock-whole-contact"});
   const Clip followed = stylize("followed.bvh", {"--feet-follow-input"});
   CHECK(test::max_joint_distance_m(by_default, own_stance) < 1e-6f);

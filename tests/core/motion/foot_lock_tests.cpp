@@ -330,6 +330,54 @@ TEST_CASE("The floor's tolerance lifts only a foot further under the reference's
   CHECK(negative.local_rotations == exact.local_rotations);
 }
 
+TEST_CASE("Raising the body to the floor: both feet under it stand the body up, one does not") {
+  // The reference stands still; the output sinks 8 cm over the clip with both feet.
+  Clip reference = sliding_clip();
+  for (int f = 0; f < reference.num_frames(); ++f)
+    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
+  Clip sunk = sliding_clip();
+  for (int f = 0; f < sunk.num_frames(); ++f) {
+    sunk.root_translations[f] = glm::vec3(0, 0.85f - 0.08f * f / 29.0f, 0);
+  }
+  const Legs legs = legs_of(sunk.skeleton);
+  const std::vector<float> free_feet(static_cast<size_t>(sunk.num_frames()) * 4, 0.0f);
+  FootLockOptions options;
+  options.reference = &reference;
+  options.follow_reference = false;
+  options.keep_above_reference_floor = true;
+  options.raise_body_to_floor = true;
+  const float floor_y = joint_at(reference, 0, legs.left.ankle).y;
+  Clip raised = sunk;
+  REQUIRE(apply_foot_lock(raised, legs.left, legs.right, free_feet, options).ok());
+  for (int f = 0; f < sunk.num_frames(); ++f) {
+    INFO("frame " << f);
+    // Raised at least as far as the feet sank, so the legs keep their shape above the floor.
+    const float sank = floor_y - joint_at(sunk, f, legs.left.ankle).y;
+    CHECK(raised.root_translations[f].y - sunk.root_translations[f].y >= sank - 1e-4f);
+    CHECK(raised.rotations(f)[legs.left.knee] == sunk.rotations(f)[legs.left.knee]);
+    CHECK(raised.rotations(f)[legs.right.knee] == sunk.rotations(f)[legs.right.knee]);
+    CHECK(joint_at(raised, f, legs.left.ankle).y >= floor_y - 1e-3f);
+  }
+  // The right foot lifted higher than the body sinks: only the left is under the floor, so
+  // the body stays where it is and the IK lifts the left foot.
+  Clip one_under = sunk;
+  for (int f = 0; f < one_under.num_frames(); ++f) {
+    one_under.rotations(f)[legs.right.knee] = glm::angleAxis(-1.4f, glm::vec3(0, 0, 1));
+  }
+  for (int f = 0; f < one_under.num_frames(); ++f) {
+    REQUIRE(joint_at(one_under, f, legs.right.ankle).y > floor_y + 0.01f);
+  }
+  Clip kept = one_under;
+  REQUIRE(apply_foot_lock(kept, legs.left, legs.right, free_feet, options).ok());
+  CHECK(kept.root_translations == one_under.root_translations);
+  CHECK(joint_at(kept, 29, legs.left.ankle).y >= floor_y - 1e-3f);
+  // Without the floor it does nothing.
+  options.keep_above_reference_floor = false;
+  Clip no_floor = sunk;
+  REQUIRE(apply_foot_lock(no_floor, legs.left, legs.right, free_feet, options).ok());
+  CHECK(no_floor.root_translations == sunk.root_translations);
+}
+
 TEST_CASE("limit_to_own_stance holds a foot only while the output's own foot is down") {
   constexpr int T = 60;
   auto channel = [](std::vector<float>& c, int point, int from, int to, float v = 1.0f) {
