@@ -43,6 +43,7 @@ curve-key 3 1
 pace off
 smooth on
 input-detail full
+feet-follow on
 online on
 play 25
 screenshot $work/studio.png
@@ -54,8 +55,9 @@ SCRIPT
   xvfb-run -a -s "-screen 0 1280x800x24" "$studio" --script "$work/main.script" \
     --status "$work/main.json"
   grep -q '"pace_from_stride": false' "$work/main.json" && grep -q '"smooth": true' "$work/main.json" &&
-    grep -q '"input_detail": "full"' "$work/main.json" ||
-    { echo "main: the pace, smoothing and input detail settings did not take"; cat "$work/main.json"; exit 1; }
+    grep -q '"input_detail": "full"' "$work/main.json" &&
+    grep -q '"feet_follow_input": true' "$work/main.json" ||
+    { echo "main: the pace, smoothing, input detail and feet settings did not take"; cat "$work/main.json"; exit 1; }
   "$checker" --status "$work/main.json" --screenshot "$work/studio.png" \
     --motion "$work/demo_stylized.bvh" --motion "$work/stylized.glb" \
     --motion "$work/stylized.gltf" --frames "$work/exr" exr 8
