@@ -329,6 +329,38 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
         "cpu %6.2f [%.2f]\n",
         name, b.median, b.min, bc.median, bc.min);
   }
+  {
+    // What `stylize` and the editor run on a slider change (StylizePipeline::run: the decode,
+    // the pace, the foot lock on the input's skeleton, back at the input's rate). Fast path.
+    if (!use_backend(true)) return 1;
+    StylizePipeline pipeline(s);
+    LabelRequest labels;
+    labels.style = input_style;
+    labels.content = content;
+    if (Status st = pipeline.prepare(base, labels); !st) {
+      std::fprintf(stderr, "styleerd bench: %s\n", st.error().c_str());
+      return 1;
+    }
+    std::vector<double> wall, cpu;
+    PipelineSettings settings;
+    for (int r = 0; r < repeats; ++r) {
+      settings.curve = StyleCurve::constant({control.style_a, 0.5f + 0.05f * r, -1, 0.0f});
+      const auto t0 = Clock::now();
+      const double c0 = thread_cpu_seconds();
+      Result<Clip> res = pipeline.run(settings);
+      if (!res) {
+        std::fprintf(stderr, "styleerd bench: %s\n", res.error().c_str());
+        return 1;
+      }
+      wall.push_back(seconds_since(t0) * 1e3);
+      cpu.push_back((thread_cpu_seconds() - c0) * 1e3);
+    }
+    const Stat a = stat_of(wall), c = stat_of(cpu);
+    std::printf(
+        "  %-9s the editor's and stylize's run (pace, foot lock on the input's skeleton, "
+        "its rate): %6.2f [%.2f]   cpu %6.2f [%.2f]\n",
+        backend_name(true), a.median, a.min, c.median, c.min);
+  }
 
   // Style to style (StylizeOptions::via_neutral): a styled input to another style goes through
   // the neutral style, two passes of the model. Fast path.

@@ -239,27 +239,36 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   for (int side = 0; side < 2; ++side) {
     ankle_path[side].resize(frames);
     toe_path[side].resize(frames);
-    if (ref) {
+    if (follow) {
       ref_ankle[side].resize(frames);
       ref_foot[side].resize(frames);
-      floor_ankle[side] = 1e30f;
     }
   }
-  if (keep_floor && options.raise_body_to_floor) {
-    // The floors first (the same as below), then each frame's depth of the higher foot.
-    float ankle_floor[2] = {1e30f, 1e30f};
-    std::vector<float> point_floor[2] = {floor_point[0], floor_point[1]};
+  // The reference's floors, a pass of their own (the reference is read again below only when
+  // its feet are followed), then lowered by the tolerance.
+  if (keep_floor) {
+    for (int side = 0; side < 2; ++side) floor_ankle[side] = 1e30f;
     for (int f = 0; f < frames; ++f) {
+      if (f % ProgressSteps::kCheckEvery == 0 && options.progress.cancelled()) {
+        return cancelled_error();
+      }
       forward_kinematics(*ref, f, pos, rot);
       for (int side = 0; side < 2; ++side) {
-        ankle_floor[side] = std::min(ankle_floor[side], height(pos[legs[side].ankle], up));
+        floor_ankle[side] = std::min(floor_ankle[side], height(pos[legs[side].ankle], up));
         for (size_t i = 0; i < foot_points[side].size(); ++i) {
-          point_floor[side][i] =
-              std::min(point_floor[side][i], height(pos[foot_points[side][i]], up));
+          floor_point[side][i] =
+              std::min(floor_point[side][i], height(pos[foot_points[side][i]], up));
         }
       }
     }
     const float tolerance = std::max(0.0f, options.floor_tolerance_m);
+    for (int side = 0; side < 2; ++side) {
+      floor_ankle[side] -= tolerance;
+      for (float& h : floor_point[side]) h -= tolerance;
+    }
+  }
+  if (keep_floor && options.raise_body_to_floor) {
+    // Each frame's depth of the higher foot under the floors.
     std::vector<float> raise(frames, 0.0f);
     for (int f = 0; f < frames; ++f) {
       if (f % ProgressSteps::kCheckEvery == 0 && options.progress.cancelled()) {
@@ -268,10 +277,10 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       forward_kinematics(clip, f, pos, rot);
       float depth[2];
       for (int side = 0; side < 2; ++side) {
-        depth[side] = ankle_floor[side] - tolerance - height(pos[legs[side].ankle], up);
+        depth[side] = floor_ankle[side] - height(pos[legs[side].ankle], up);
         for (size_t i = 0; i < foot_points[side].size(); ++i) {
-          depth[side] = std::max(depth[side], point_floor[side][i] - tolerance -
-                                                  height(pos[foot_points[side][i]], up));
+          depth[side] =
+              std::max(depth[side], floor_point[side][i] - height(pos[foot_points[side][i]], up));
         }
       }
       raise[f] = std::max(0.0f, std::min(depth[0], depth[1]));
@@ -300,7 +309,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       ankle_path[side][f] = pos[legs[side].ankle];
       toe_path[side][f] = pos[toe_of(legs[side])];
     }
-    if (!ref) continue;
+    if (!follow) continue;
     const glm::vec3 own_body = body >= 0 ? pos[body] : glm::vec3(0.0f);
     forward_kinematics(*ref, f, pos, rot);
     if (body >= 0) {
@@ -310,20 +319,6 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
     for (int side = 0; side < 2; ++side) {
       ref_ankle[side][f] = pos[legs[side].ankle];
       ref_foot[side][f] = rot[legs[side].ankle];
-      floor_ankle[side] = std::min(floor_ankle[side], height(ref_ankle[side][f], up));
-      for (size_t i = 0; i < foot_points[side].size(); ++i) {
-        floor_point[side][i] =
-            std::min(floor_point[side][i], height(pos[foot_points[side][i]], up));
-      }
-    }
-  }
-  if (!keep_floor) {
-    for (int side = 0; side < 2; ++side) floor_ankle[side] = -1e30f;
-  } else {
-    const float tolerance = std::max(0.0f, options.floor_tolerance_m);
-    for (int side = 0; side < 2; ++side) {
-      floor_ankle[side] -= tolerance;
-      for (float& h : floor_point[side]) h -= tolerance;
     }
   }
   if (body >= 0) {

@@ -31,10 +31,37 @@ void forward_kinematics(const Clip& clip, int frame, std::span<glm::vec3> world_
   assert(static_cast<int>(world_positions.size()) >= n);
   assert(static_cast<int>(world_rotations.size()) >= n);
   assert(frame >= 0 && frame < clip.num_frames());
-  std::vector<glm::vec3> scales(n);
+  const Skeleton& skeleton = clip.skeleton;
   const std::span<const glm::quat> local = clip.rotations(frame);
+  const size_t first = static_cast<size_t>(frame) * static_cast<size_t>(n);
+  const glm::vec3* offsets = clip.local_translations.empty()
+                                 ? skeleton.rest_offsets.data()
+                                 : clip.local_translations.data() + first;
+  const glm::vec3* scale =
+      clip.local_scales.empty() ? skeleton.rest_scales.data() : clip.local_scales.data() + first;
+  const bool unit_scales =
+      std::all_of(scale, scale + n, [](const glm::vec3& v) { return v == glm::vec3(1.0f); });
+  if (unit_scales) {
+    // The common case (every BVH, most glTF): no scale to carry, the same arithmetic as
+    // accumulate's with scales of 1, and no buffer for them. Called for every frame of every
+    // pass over a clip, so it allocates nothing.
+    for (int j = 0; j < n; ++j) {
+      const int parent = skeleton.parents[j];
+      const glm::vec3 translation = j == 0 ? clip.root_translations[frame] : offsets[j];
+      if (parent == kNoParent) {
+        world_positions[j] = translation;
+        world_rotations[j] = local[j];
+        continue;
+      }
+      world_positions[j] = world_positions[parent] + world_rotations[parent] * translation;
+      world_rotations[j] = glm::normalize(world_rotations[parent] * local[j]);
+    }
+    return;
+  }
+  thread_local std::vector<glm::vec3> scales;
+  scales.resize(static_cast<size_t>(n));
   for (int j = 0; j < n; ++j) {
-    accumulate(clip.skeleton, j, clip.translation(frame, j), local[j], clip.scale(frame, j),
+    accumulate(skeleton, j, j == 0 ? clip.root_translations[frame] : offsets[j], local[j], scale[j],
                world_positions, world_rotations, scales);
   }
 }

@@ -515,12 +515,15 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   }
   if (last < 0 || last >= frames) last = frames - 1;
   up = glm::length(up) > 1e-6f ? glm::normalize(up) : glm::vec3(0.0f, 1.0f, 0.0f);
-  r.slide_input_cm_s = 100.0f * mean_contact_slide_m_s(input, left, right, contacts, up);
-  for (int f = 0; f < frames && contacts.size() == static_cast<size_t>(frames) * 4; ++f) {
-    const float* c = contacts.data() + static_cast<size_t>(f) * 4;
-    r.held_frames += c[0] > 0.5f || c[1] > 0.5f || c[2] > 0.5f || c[3] > 0.5f ? 1 : 0;
-  }
-  r.slide_output_cm_s = 100.0f * mean_contact_slide_m_s(output, left, right, contacts, up);
+  // The slide while planted (mean_contact_slide_m_s's measure) of both clips, taken in the
+  // pass below: one forward-kinematics pass over each clip for the whole report.
+  constexpr int kNumContacts = FeatureLayout::kNumContacts;
+  const bool with_contacts = contacts.size() == static_cast<size_t>(frames) * kNumContacts;
+  const int points[kNumContacts] = {left.ankle, left.toe >= 0 ? left.toe : left.ankle, right.ankle,
+                                    right.toe >= 0 ? right.toe : right.ankle};
+  glm::vec3 point_in[kNumContacts], point_out[kNumContacts];
+  double slide_in = 0.0, slide_out = 0.0;
+  int slide_steps = 0;
   // The body: `body_root` and below (parents come before their children).
   std::vector<char> body(static_cast<size_t>(n), body_root < 0 || body_root >= n ? 1 : 0);
   for (int j = 0; j < n && body_root >= 0 && body_root < n; ++j) {
@@ -561,6 +564,24 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
     }
     last_in = pi[traveller];
     last_out = po[traveller];
+    if (with_contacts) {
+      const float* c = contacts.data() + static_cast<size_t>(f) * kNumContacts;
+      r.held_frames += c[0] > 0.5f || c[1] > 0.5f || c[2] > 0.5f || c[3] > 0.5f ? 1 : 0;
+      for (int k = 0; k < kNumContacts; ++k) {
+        const glm::vec3 now_in = pi[points[k]], now_out = po[points[k]];
+        if (f > 0 && c[k] > 0.5f && c[k - kNumContacts] > 0.5f) {
+          glm::vec3 d = now_in - point_in[k];
+          d -= up * glm::dot(d, up);
+          slide_in += glm::length(d) * input.fps;
+          d = now_out - point_out[k];
+          d -= up * glm::dot(d, up);
+          slide_out += glm::length(d) * output.fps;
+          ++slide_steps;
+        }
+        point_in[k] = now_in;
+        point_out[k] = now_out;
+      }
+    }
     in_heel = std::min({in_heel, h(pi[left.ankle]), h(pi[right.ankle])});
     out_heel = std::min({out_heel, h(po[left.ankle]), h(po[right.ankle])});
     in_toe = std::min({in_toe, h(pi[left_toe]), h(pi[right_toe])});
@@ -585,6 +606,10 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
       r.deepest_knee_output_deg =
           std::max({r.deepest_knee_output_deg, knee_bend_deg(po, left), knee_bend_deg(po, right)});
     }
+  }
+  if (slide_steps > 0) {
+    r.slide_input_cm_s = 100.0f * static_cast<float>(slide_in / slide_steps);
+    r.slide_output_cm_s = 100.0f * static_cast<float>(slide_out / slide_steps);
   }
   r.lowest_heel_input_cm = 100.0f * in_heel;
   r.lowest_heel_output_cm = 100.0f * out_heel;

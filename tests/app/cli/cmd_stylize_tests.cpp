@@ -128,6 +128,8 @@ TEST_CASE("styleerd bench runs on its synthetic clip with the default model") {
   CHECK_THAT(run.output, !Catch::Contains("not a humanoid biped"));
   CHECK_THAT(run.output, Catch::Contains("online, per frame (300-frame stream)"));
   CHECK_THAT(run.output, Catch::Contains("whole clip, ms"));
+  // The slider change as the editor runs it, not only the stylizer's own path.
+  CHECK_THAT(run.output, Catch::Contains("the editor's and stylize's run"));
   CHECK_THAT(run.output, Catch::Contains("peak memory"));
 }
 
