@@ -105,6 +105,9 @@ class Editor {
   // How far the prepared input is from the training data, into the panel; a message the first
   // time it is far (kFarFromTrainingData).
   void show_distance(const FeatureDistance& distance);
+  // The last run's held frames and the clip's (held_frames below), to the Style panel; warns
+  // once when a lock that lets go where the stylized foot lifts held nothing.
+  void show_held(std::pair<int, int> held);
   bool apply_detected_labels();  // "Use": true when they changed the input labels
   void request_prepare();
   void request_stylize();

@@ -344,6 +344,7 @@ void Editor::write_status_file() const {
   j["via_neutral"] = labels.via_neutral;
   j["lock_own_stance"] = labels.lock_own_stance;
   j["feet_follow_input"] = labels.feet_follow_input;
+  j["feet_held_frames"] = labels.feet_held_frames;
   j["detected_style"] = labels.detected.style;
   j["detected_content"] = labels.detected.content;
   j["detected_style_uncertain"] = labels.detected.style_uncertain;

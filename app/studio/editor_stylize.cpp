@@ -37,6 +37,14 @@ const std::vector<std::string> kDatasetContents = {"raise-up-both-hands",
                                                    "wave-left-hand",
                                                    "wave-right-hand"};
 
+// A run's held frames and its frames for the Style panel: -1 held when the lock was off or
+// ran on the model skeleton (the report measures the input's skeleton only).
+std::pair<int, int> held_frames(const PipelineSettings& settings, const FeetReport& feet,
+                                int frames) {
+  if (!settings.foot_lock || !feet.on_source_skeleton) return {-1, frames};
+  return {feet.held_frames, frames};
+}
+
 }  // namespace
 
 void Editor::apply_vocabulary(const std::vector<std::string>& styles,
@@ -244,6 +252,7 @@ void Editor::request_prepare() {
     Character result;
     double stylize_ms = 0.0;
     FeatureDistance distance;
+    std::pair<int, int> held{-1, 0};
     std::string error = status ? "" : status.error();
     if (status) {
       prepared = worker_pipeline_->prepared_input();
@@ -253,12 +262,13 @@ void Editor::request_prepare() {
       Result<Clip> out = worker_pipeline_->run(settings, job.get());
       stylize_ms = ms_since(t);
       if (out) {
+        held = held_frames(settings, worker_pipeline_->feet_report(), out->num_frames());
         result = make_character(std::move(out).value(), "");
       } else {
         error = out.error();
       }
     }
-    jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared, distance,
+    jobs_.post([this, generation, error, prepare_ms, stylize_ms, prepared, distance, held,
                 result = std::move(result)]() mutable {
       if (generation != prepare_generation_.load()) return;
       state_.model.preparing = false;
@@ -274,6 +284,7 @@ void Editor::request_prepare() {
       prepared_ = prepared;
       show_labels(prepared_->labels);
       show_distance(distance);
+      show_held(held);
       state_.stylized = std::move(result);
       reset_online();
       if (restylize_after_prepare_) {
@@ -307,6 +318,18 @@ void Editor::show_labels(const InputLabels& labels) {
     state_.info(line);
   }
   if (content_changed) rescan_references();
+}
+
+void Editor::show_held(std::pair<int, int> held) {
+  StyleSettings& s = state_.style;
+  const bool none_before = s.feet_held_frames == 0;
+  s.feet_held_frames = held.first;
+  s.feet_frames = held.second;
+  if (held.first == 0 && !none_before && s.lock_own_stance && !s.feet_follow_input) {
+    state_.warn(
+        "Foot lock: no foot held (the stylized feet are never down with the input's); turn off "
+        "'Lock to the stylized stance' to hold them through the input's contacts");
+  }
 }
 
 void Editor::show_distance(const FeatureDistance& distance) {
@@ -378,8 +401,12 @@ void Editor::request_stylize() {
     const double ms = ms_since(start);
     std::string error = out ? "" : out.error();
     Character c;
-    if (out) c = make_character(std::move(out).value(), "");
-    jobs_.post([this, generation, error, ms, c = std::move(c)]() mutable {
+    std::pair<int, int> held{-1, 0};
+    if (out) {
+      held = held_frames(settings, worker_pipeline_->feet_report(), out->num_frames());
+      c = make_character(std::move(out).value(), "");
+    }
+    jobs_.post([this, generation, error, ms, held, c = std::move(c)]() mutable {
       if (generation != stylize_generation_.load()) return;
       state_.model.stylizing = false;
       if (!error.empty()) {
@@ -389,6 +416,7 @@ void Editor::request_stylize() {
       }
       state_.model.error.clear();
       state_.model.last_stylize_ms = ms;
+      show_held(held);
       state_.stylized = std::move(c);
     });
   });

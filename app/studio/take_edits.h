@@ -50,6 +50,11 @@ struct LabelOrigin {
   // (feature_distance), and the name of its farthest joint ("" before a preparation).
   FeatureDistance on_model;
   std::string farthest_joint;
+  // The last run's foot lock on the input's skeleton (FeetReport::held_frames): frames a foot
+  // was held in, of the clip's; -1 before a run, with the lock off, or when the legs were not
+  // found on the input's skeleton.
+  int feet_held_frames = -1;
+  int feet_frames = 0;
 };
 
 }  // namespace styleerd::studio

@@ -173,6 +173,17 @@ void draw_style_panel(EditorState& state) {
       "Planted feet follow the input's feet through each contact: the legs step exactly as\n"
       "the input's (its contacts and foot heights) and lose most of the style's gait. Off: a\n"
       "planted foot is held where the stylized foot lands.");
+  if (s.foot_lock && s.feet_held_frames >= 0) {
+    if (s.feet_held_frames == 0 && s.lock_own_stance && !s.feet_follow_input) {
+      ImGui::PushTextWrapPos();
+      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f),
+                         "No foot held: the stylized feet are never down with the input's");
+      ImGui::PopTextWrapPos();
+      tooltip("Turn off 'Lock to the stylized stance' to hold them through the input's contacts.");
+    } else {
+      ImGui::TextDisabled("A foot held in %d of %d frames", s.feet_held_frames, s.feet_frames);
+    }
+  }
   if (ImGui::Checkbox("Pace from the stride", &s.follow_stride)) state.requests.reprepare = true;
   tooltip(
       "Move the character at the pace its stylized legs step at (an elderly walk is slower). "

@@ -56,8 +56,9 @@ SCRIPT
     --status "$work/main.json"
   grep -q '"pace_from_stride": false' "$work/main.json" && grep -q '"smooth": true' "$work/main.json" &&
     grep -q '"input_detail": "full"' "$work/main.json" &&
-    grep -q '"feet_follow_input": true' "$work/main.json" ||
-    { echo "main: the pace, smoothing, input detail and feet settings did not take"; cat "$work/main.json"; exit 1; }
+    grep -q '"feet_follow_input": true' "$work/main.json" &&
+    grep -q '"feet_held_frames": [1-9]' "$work/main.json" ||
+    { echo "main: the pace, smoothing, input detail and feet settings did not take, or no foot was held"; cat "$work/main.json"; exit 1; }
   "$checker" --status "$work/main.json" --screenshot "$work/studio.png" \
     --motion "$work/demo_stylized.bvh" --motion "$work/stylized.glb" \
     --motion "$work/stylized.gltf" --frames "$work/exr" exr 8
