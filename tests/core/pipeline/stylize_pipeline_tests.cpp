@@ -409,6 +409,11 @@ TEST_CASE(
   CHECK(r.lowest_heel_output_cm < r.lowest_heel_input_cm - 20.0f);
   CHECK(r.mean_joint_distance_cm == Approx(15.0f).margin(0.01));
   CHECK(r.slide_input_cm_s > 0.0f);
+  // The slide is the foot lock's own measure (taken in the report's single pass), and the
+  // held frames those with a planted contact.
+  CHECK(r.slide_input_cm_s == 100.0f * mean_contact_slide_m_s(input, left, right, contacts));
+  CHECK(r.slide_output_cm_s == 100.0f * mean_contact_slide_m_s(sunk, left, right, contacts));
+  CHECK(r.held_frames == 60);
 }
 
 TEST_CASE("measure_feet: heights along a Z up, the body below its root, toe ends in the floor") {
