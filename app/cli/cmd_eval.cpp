@@ -256,9 +256,9 @@ std::string command_line(const std::vector<std::string>& argv) {
 }
 
 // How the transfers are made: by default as `styleerd stylize` and the editor make them
-// (StylizePipeline: the pace and the foot lock on the input's own skeleton, planted feet
-// following the input's), else (--stylizer-path) by the stylizer's own whole-clip path, whose
-// foot lock holds each planted foot where it lands on the model skeleton.
+// (StylizePipeline: the pace, the foot lock on the input's own skeleton with the floor and
+// the settings of PipelineSettings), else (--stylizer-path) by the stylizer's own whole-clip
+// path, whose foot lock runs on the model skeleton without a floor.
 struct EvalStylizer {
   Stylizer* stylizer = nullptr;
   std::unique_ptr<StylizePipeline> pipeline;  // null: the stylizer's own path
@@ -266,9 +266,9 @@ struct EvalStylizer {
   std::string prepared;                       // the input the stylizer (or pipeline) holds
 };
 
-// Whole-clip mode: prepare each input once, then stylize for every target and alpha. Empty
-// without a stylizer. `prepared` names the input the stylizer holds; transfer functions on the
-// same stylizer share it.
+// Whole-clip mode: prepare each input once, then stylize for every target and alpha.
+// `run.prepared` names the input prepared last; the transfer functions of one EvalStylizer
+// share it.
 Result<Clip> stylize_input(EvalStylizer& run, const LabeledClip& input, const std::string& target,
                            const std::string& mix_with, float alpha, float mix) {
   Stylizer& stylizer = *run.stylizer;
