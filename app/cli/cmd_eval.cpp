@@ -116,7 +116,7 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
   app.add_option("--neutral", flags.eval_options.neutral_style, "the neutral style")
       ->type_name("STYLE")
       ->capture_default_str();
-  app.add_flag_callback(
+  CLI::Option* no_lock = app.add_flag_callback(
       "--no-foot-lock", [&flags] { flags.foot_lock = false; },
       "evaluate the stylizer without its foot lock");
   app.add_option("--smooth", flags.smooth,
@@ -132,13 +132,14 @@ void declare_flags(CLI::App& app, EvalFlags& flags) {
                       "the input's own detail in the output (fade, full, off: stylizer.h)");
   add_knee_option(app, flags.min_knee_bend_deg);
   add_direct_option(app, flags.via_neutral);
-  add_stance_option(app, flags.lock_own_stance);
-  add_follow_option(app, flags.feet_follow_input);
+  add_stance_option(app, flags.lock_own_stance, no_lock);
+  CLI::Option* follow = add_follow_option(app, flags.feet_follow_input)->excludes(no_lock);
   app.add_flag("--stylizer-path", flags.stylizer_path,
                "make the transfers by the stylizer's own whole-clip path (its foot lock holds\n"
-               "each planted foot where it lands, on the model skeleton) instead of the path of\n"
-               "`styleerd stylize` and the editor (the lock on the input's skeleton, planted feet\n"
-               "following the input's)");
+               "each planted foot where it lands, on the model skeleton, without a floor)\n"
+               "instead of the path of `styleerd stylize` and the editor (the lock on the\n"
+               "input's skeleton, above the input's floor)")
+      ->excludes(follow);
   app.add_option("--mix-share", flags.eval_options.mix_share,
                  "the second style's share in the mixing table's pairs")
       ->type_name("S")

@@ -114,7 +114,7 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
       ->type_name("C");
   app.add_flag("--online", flags.online,
                "run frame by frame (streaming) instead of the cached whole clip");
-  app.add_flag_callback(
+  CLI::Option* no_lock = app.add_flag_callback(
       "--no-foot-lock", [&flags] { flags.foot_lock = false; }, "do not hold planted feet in place");
   app.add_flag_callback(
       "--keep-pace", [&flags] { flags.follow_stride = false; },
@@ -122,8 +122,8 @@ void declare_stylize_flags(CLI::App& app, StylizeFlags& flags) {
       "the stylized legs step at: an elderly walk is slower)");
   add_knee_option(app, flags.min_knee_bend_deg);
   add_direct_option(app, flags.via_neutral);
-  add_stance_option(app, flags.lock_own_stance);
-  add_follow_option(app, flags.feet_follow_input);
+  add_stance_option(app, flags.lock_own_stance, no_lock);
+  add_follow_option(app, flags.feet_follow_input)->excludes(no_lock);
   add_residual_option(app, flags.input_residual,
                       "what the output keeps of the input's own detail: fade (alpha 0 is\n"
                       "the input, alpha 1 the network's output), full (the style's change\n"

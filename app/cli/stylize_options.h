@@ -89,12 +89,18 @@ inline CLI::Option* add_direct_option(CLI::App& app, bool& via_neutral) {
 }
 
 // --lock-whole-contact clears `on` (StylizeOptions::lock_own_stance, on by default);
-// --lock-own-stance, the default, sets it.
-inline CLI::Option* add_stance_option(CLI::App& app, bool& on) {
-  return app.add_flag("--lock-own-stance,!--lock-whole-contact", on,
-                      "the foot lock lets a held foot go where the output's own foot\n"
-                      "lifts (the default); --lock-whole-contact holds it for the input's\n"
-                      "whole contact");
+// --lock-own-stance, the default, sets it. Both are refused with `lock_off` (--no-foot-lock).
+inline void add_stance_option(CLI::App& app, bool& on, CLI::Option* lock_off) {
+  CLI::Option* own = app.add_flag_callback(
+      "--lock-own-stance", [&on] { on = true; },
+      "the foot lock lets a held foot go where the output's own foot lifts\n"
+      "(the default)");
+  CLI::Option* whole = app.add_flag_callback(
+      "--lock-whole-contact", [&on] { on = false; },
+      "the foot lock holds a planted foot for the input's whole contact");
+  whole->excludes(own);
+  own->excludes(lock_off);
+  whole->excludes(lock_off);
 }
 
 // --feet-follow-input: sets `on` (PipelineSettings::feet_follow_input).

@@ -42,7 +42,8 @@ struct TakeEdits {
 // Where a take's input labels came from: its file name, or the label detector's reading
 // (core/pipeline/label_detector.h), once per clip; empty names until it ran, or when
 // assets/models/motion_judges.txt is absent. Uncertain labels are guesses: shown as such, not
-// applied.
+// applied. Also what the take's last preparation and run measured of it, for the Style panel
+// (not edits: no undo step).
 struct LabelOrigin {
   bool labels_from_file_name = false;  // input_style / content came from the file name
   LabelReading detected;

@@ -244,16 +244,25 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       ref_foot[side].resize(frames);
     }
   }
-  // The reference's floors, a pass of their own (the reference is read again below only when
-  // its feet are followed), then lowered by the tolerance.
-  if (keep_floor) {
-    for (int side = 0; side < 2; ++side) floor_ankle[side] = 1e30f;
+  // The reference, read once before this clip's passes (the floors are needed by the raise):
+  // its floors, lowered by the tolerance, and for followed feet its ankles, their turns and its
+  // body (kept in body_shift until the paths pass makes the shift of it).
+  if (keep_floor || follow) {
+    if (keep_floor) {
+      for (int side = 0; side < 2; ++side) floor_ankle[side] = 1e30f;
+    }
     for (int f = 0; f < frames; ++f) {
       if (f % ProgressSteps::kCheckEvery == 0 && options.progress.cancelled()) {
         return cancelled_error();
       }
       forward_kinematics(*ref, f, pos, rot);
+      if (body >= 0) body_shift[f] = pos[body];
       for (int side = 0; side < 2; ++side) {
+        if (follow) {
+          ref_ankle[side][f] = pos[legs[side].ankle];
+          ref_foot[side][f] = rot[legs[side].ankle];
+        }
+        if (!keep_floor) continue;
         floor_ankle[side] = std::min(floor_ankle[side], height(pos[legs[side].ankle], up));
         for (size_t i = 0; i < foot_points[side].size(); ++i) {
           floor_point[side][i] =
@@ -261,6 +270,8 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
         }
       }
     }
+  }
+  if (keep_floor) {
     const float tolerance = std::max(0.0f, options.floor_tolerance_m);
     for (int side = 0; side < 2; ++side) {
       floor_ankle[side] -= tolerance;
@@ -309,18 +320,12 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       ankle_path[side][f] = pos[legs[side].ankle];
       toe_path[side][f] = pos[toe_of(legs[side])];
     }
-    if (!follow) continue;
-    const glm::vec3 own_body = body >= 0 ? pos[body] : glm::vec3(0.0f);
-    forward_kinematics(*ref, f, pos, rot);
     if (body >= 0) {
-      const glm::vec3 d = own_body - pos[body];
+      const glm::vec3 d = pos[body] - body_shift[f];  // the reference's body until now
       body_shift[f] = d - up * height(d, up);
     }
-    for (int side = 0; side < 2; ++side) {
-      ref_ankle[side][f] = pos[legs[side].ankle];
-      ref_foot[side][f] = rot[legs[side].ankle];
-    }
   }
+
   if (body >= 0) {
     for (int side = 0; side < 2; ++side) shift_planted(contacts, side, body_shift, ref_ankle[side]);
     std::vector<glm::vec3>().swap(body_shift);
@@ -508,40 +513,45 @@ std::vector<float> limit_to_own_stance(std::span<const float> held, std::span<co
   return out;
 }
 
+ContactSlide::ContactSlide(const LegJoints& left, const LegJoints& right, double fps, glm::vec3 up)
+    : points_{left.ankle, left.toe >= 0 ? left.toe : left.ankle, right.ankle,
+              right.toe >= 0 ? right.toe : right.ankle},
+      fps_(fps),
+      up_(glm::length(up) < 1e-6f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::normalize(up)) {}
+
+void ContactSlide::add(std::span<const glm::vec3> world_positions,
+                       std::span<const float> contacts) {
+  for (int c = 0; c < kNumContacts; ++c) {
+    const glm::vec3 now = world_positions[points_[c]];
+    if (started_ && contacts[c] > 0.5f && previous_contacts_[c] > 0.5f) {
+      glm::vec3 d = now - previous_[c];
+      d -= up_ * glm::dot(d, up_);
+      total_ += glm::length(d) * fps_;
+      ++count_;
+    }
+    previous_[c] = now;
+    previous_contacts_[c] = contacts[c];
+  }
+  started_ = true;
+}
+
+float ContactSlide::mean_m_s() const {
+  return count_ > 0 ? static_cast<float>(total_ / count_) : 0.0f;
+}
+
 float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJoints& right,
                              std::span<const float> contacts, glm::vec3 up) {
   const int frames = clip.num_frames();
-  const int n = clip.num_joints();
   if (frames < 2 || contacts.size() != static_cast<size_t>(frames) * kNumContacts) return 0.0f;
-  // Forward kinematics a frame at a time, keeping the previous frame's contact points.
-  std::vector<glm::vec3> pos(n);
-  std::vector<glm::quat> rot(n);
-  if (glm::length(up) < 1e-6f) up = glm::vec3(0.0f, 1.0f, 0.0f);
-  up = glm::normalize(up);
-  const int points[kNumContacts] = {left.ankle, left.toe >= 0 ? left.toe : left.ankle, right.ankle,
-                                    right.toe >= 0 ? right.toe : right.ankle};
-  glm::vec3 previous[kNumContacts];
-  forward_kinematics(clip, 0, pos, rot);
-  for (int c = 0; c < kNumContacts; ++c) previous[c] = pos[points[c]];
-  double total = 0.0;
-  int count = 0;
-  for (int f = 1; f < frames; ++f) {
+  // Forward kinematics a frame at a time.
+  std::vector<glm::vec3> pos(clip.num_joints());
+  std::vector<glm::quat> rot(clip.num_joints());
+  ContactSlide slide(left, right, clip.fps, up);
+  for (int f = 0; f < frames; ++f) {
     forward_kinematics(clip, f, pos, rot);
-    for (int c = 0; c < kNumContacts; ++c) {
-      const glm::vec3 now = pos[points[c]];
-      const glm::vec3 before = previous[c];
-      previous[c] = now;
-      if (contacts[static_cast<size_t>(f) * kNumContacts + c] <= 0.5f ||
-          contacts[static_cast<size_t>(f - 1) * kNumContacts + c] <= 0.5f) {
-        continue;
-      }
-      glm::vec3 d = now - before;
-      d -= up * glm::dot(d, up);
-      total += glm::length(d) * clip.fps;
-      ++count;
-    }
+    slide.add(pos, contacts.subspan(static_cast<size_t>(f) * kNumContacts, kNumContacts));
   }
-  return count > 0 ? static_cast<float>(total / count) : 0.0f;
+  return slide.mean_m_s();
 }
 
 }  // namespace styleerd

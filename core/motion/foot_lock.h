@@ -132,4 +132,26 @@ float mean_contact_slide_m_s(const Clip& clip, const LegJoints& left, const LegJ
                              std::span<const float> contacts,
                              glm::vec3 up = glm::vec3(0.0f, 1.0f, 0.0f));
 
+// The same measure taken a frame at a time, for a caller that already walks the frames with
+// forward kinematics (mean_contact_slide_m_s is one pass of it).
+class ContactSlide {
+ public:
+  ContactSlide(const LegJoints& left, const LegJoints& right, double fps,
+               glm::vec3 up = glm::vec3(0.0f, 1.0f, 0.0f));
+  // The next frame's world positions (every joint) and its 4 contacts; a step counts where a
+  // point is planted in this frame and the one before.
+  void add(std::span<const glm::vec3> world_positions, std::span<const float> contacts);
+  float mean_m_s() const;  // 0 when nothing was planted
+
+ private:
+  int points_[4];
+  double fps_;
+  glm::vec3 up_;
+  glm::vec3 previous_[4];
+  float previous_contacts_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  bool started_ = false;
+  double total_ = 0.0;
+  int count_ = 0;
+};
+
 }  // namespace styleerd

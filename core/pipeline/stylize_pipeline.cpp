@@ -519,11 +519,7 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   // pass below: one forward-kinematics pass over each clip for the whole report.
   constexpr int kNumContacts = FeatureLayout::kNumContacts;
   const bool with_contacts = contacts.size() == static_cast<size_t>(frames) * kNumContacts;
-  const int points[kNumContacts] = {left.ankle, left.toe >= 0 ? left.toe : left.ankle, right.ankle,
-                                    right.toe >= 0 ? right.toe : right.ankle};
-  glm::vec3 point_in[kNumContacts], point_out[kNumContacts];
-  double slide_in = 0.0, slide_out = 0.0;
-  int slide_steps = 0;
+  ContactSlide slide_in(left, right, input.fps, up), slide_out(left, right, output.fps, up);
   // The body: `body_root` and below (parents come before their children).
   std::vector<char> body(static_cast<size_t>(n), body_root < 0 || body_root >= n ? 1 : 0);
   for (int j = 0; j < n && body_root >= 0 && body_root < n; ++j) {
@@ -565,22 +561,11 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
     last_in = pi[traveller];
     last_out = po[traveller];
     if (with_contacts) {
-      const float* c = contacts.data() + static_cast<size_t>(f) * kNumContacts;
+      const std::span<const float> c =
+          contacts.subspan(static_cast<size_t>(f) * kNumContacts, kNumContacts);
       r.held_frames += c[0] > 0.5f || c[1] > 0.5f || c[2] > 0.5f || c[3] > 0.5f ? 1 : 0;
-      for (int k = 0; k < kNumContacts; ++k) {
-        const glm::vec3 now_in = pi[points[k]], now_out = po[points[k]];
-        if (f > 0 && c[k] > 0.5f && c[k - kNumContacts] > 0.5f) {
-          glm::vec3 d = now_in - point_in[k];
-          d -= up * glm::dot(d, up);
-          slide_in += glm::length(d) * input.fps;
-          d = now_out - point_out[k];
-          d -= up * glm::dot(d, up);
-          slide_out += glm::length(d) * output.fps;
-          ++slide_steps;
-        }
-        point_in[k] = now_in;
-        point_out[k] = now_out;
-      }
+      slide_in.add(pi, c);
+      slide_out.add(po, c);
     }
     in_heel = std::min({in_heel, h(pi[left.ankle]), h(pi[right.ankle])});
     out_heel = std::min({out_heel, h(po[left.ankle]), h(po[right.ankle])});
@@ -607,10 +592,8 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
           std::max({r.deepest_knee_output_deg, knee_bend_deg(po, left), knee_bend_deg(po, right)});
     }
   }
-  if (slide_steps > 0) {
-    r.slide_input_cm_s = 100.0f * static_cast<float>(slide_in / slide_steps);
-    r.slide_output_cm_s = 100.0f * static_cast<float>(slide_out / slide_steps);
-  }
+  r.slide_input_cm_s = 100.0f * slide_in.mean_m_s();
+  r.slide_output_cm_s = 100.0f * slide_out.mean_m_s();
   r.lowest_heel_input_cm = 100.0f * in_heel;
   r.lowest_heel_output_cm = 100.0f * out_heel;
   r.lowest_toe_input_cm = 100.0f * in_toe;

@@ -39,6 +39,11 @@ TEST_CASE("styleerd eval: usage errors exit 2 and name the flag and the value", 
           "styleerd eval: --residual: 'none' is not fade, full or off");
   refused({"eval", "--min-knee-bend", "-5"}, "styleerd eval: --min-knee-bend: -5 not in [0, 180]");
   refused({"eval", "--mix-share", "1"}, "styleerd eval: --mix-share: 1 not in (0, 1)");
+  // The stylizer's own path has no feet to follow; the lock's settings need the lock.
+  refused({"eval", "--stylizer-path", "--feet-follow-input"},
+          "styleerd eval: --feet-follow-input excludes --stylizer-path");
+  refused({"eval", "--no-foot-lock", "--feet-follow-input"}, "--no-foot-lock excludes");
+  refused({"eval", "--no-foot-lock", "--lock-whole-contact"}, "--no-foot-lock excludes");
 }
 
 TEST_CASE("styleerd eval --taught: its flags come together and are refused alone", "[cli]") {

@@ -94,6 +94,20 @@ TEST_CASE("styleerd stylize: usage errors exit 2 and say what is wrong") {
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --min-knee-bend: 200 not in [0, 180]"));
 
+  // The lock's settings without the lock, and the two holds at once, are refused.
+  for (const char* lock_flag :
+       {"--feet-follow-input", "--lock-whole-contact", "--lock-own-stance"}) {
+    run = run_styleerd(
+        {"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--no-foot-lock", lock_flag});
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --no-foot-lock excludes ") &&
+                               Catch::Contains(lock_flag));
+  }
+  run = run_styleerd({"stylize", "in.bvh", "-o", "out.bvh", "--style", "x", "--lock-own-stance",
+                      "--lock-whole-contact"});
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.output, Catch::Contains("--lock-own-stance excludes --lock-whole-contact"));
+
   run = run_styleerd({"stylize", "in.bvh", "-o"});
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.output, Catch::Contains("styleerd stylize: --output needs a value"));
