@@ -182,6 +182,23 @@ std::vector<float> frame_contacts(std::span<const float> frames, const FeatureLa
   return out;
 }
 
+std::vector<float> contact_heights(const ClipFeatures& features, const Skeleton& model_skeleton) {
+  constexpr int C = FeatureLayout::kNumContacts;
+  const FootJoints feet = find_foot_joints(model_skeleton);
+  if (!feet.valid()) return {};
+  const int joints[C] = {feet.left_heel, feet.left_toe, feet.right_heel, feet.right_toe};
+  const size_t dim = static_cast<size_t>(features.layout.frame_dim());
+  const size_t frames = static_cast<size_t>(features.num_frames);
+  std::vector<float> out(frames * C);
+  for (size_t k = 0; k < frames; ++k) {
+    // Positions are relative to the root, whose height the trajectory carries.
+    const float* positions = &features.frames[k * dim + features.layout.position_offset()];
+    const float root_height = features.trajectory[k * FeatureLayout::kTrajectoryDim + 3];
+    for (int c = 0; c < C; ++c) out[k * C + c] = positions[3 * joints[c] + 1] + root_height;
+  }
+  return out;
+}
+
 Clip features_to_clip(const ClipFeatures& features, const Skeleton& model_skeleton) {
   Clip clip;
   clip.skeleton = model_skeleton;

@@ -91,6 +91,11 @@ Result<ClipFeatures> extract_features(const Clip& model_clip, const ContactOptio
 // frame, in the frames' order.
 std::vector<float> frame_contacts(std::span<const float> frames, const FeatureLayout& layout);
 
+// The heights of the contact points (kNumContacts per frame, in the contacts' order, metres
+// above the model skeleton's origin) of `features`, extracted from a clip on
+// `model_skeleton`; empty when its feet are not found.
+std::vector<float> contact_heights(const ClipFeatures& features, const Skeleton& model_skeleton);
+
 // The inverse: rotations from the frame vectors (normalized again), root path integrated from
 // the trajectory starting at start_position / start_heading_rad. Positions and velocities in
 // the frames are not used (the skeleton's offsets define the bones).

@@ -977,7 +977,8 @@ Result<Clip> Stylizer::Impl::finish_clip(const StyleCurve& curve) {
     Result<ClipFeatures> own = extract_features(model_clip);
     if (!own) return Error{own.error()};
     const std::vector<float> own_contacts = frame_contacts(own->frames, m.file.layout);
-    contacts = limit_to_own_stance(contacts, own_contacts, {.fps = m.features.fps});
+    contacts = limit_to_own_stance(contacts, own_contacts, {.fps = m.features.fps},
+                                   contact_heights(*own, model_clip.skeleton));
   }
   if (m.options.foot_lock) {
     FootLockOptions lock;

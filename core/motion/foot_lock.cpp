@@ -472,7 +472,8 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
 }
 
 std::vector<float> limit_to_own_stance(std::span<const float> held, std::span<const float> own,
-                                       const StanceLimitOptions& options) {
+                                       const StanceLimitOptions& options,
+                                       std::span<const float> own_heights) {
   std::vector<float> out(held.begin(), held.end());
   if (own.size() != held.size() || held.size() % kNumContacts != 0) return out;
   const int frames = static_cast<int>(held.size() / kNumContacts);
@@ -492,6 +493,9 @@ std::vector<float> limit_to_own_stance(std::span<const float> held, std::span<co
       k = end;
     }
   };
+  const bool fallback = options.fallback_height_m > 0.0f && own_heights.size() == held.size();
+  const int fallback_min_run =
+      static_cast<int>(std::lround(options.fallback_min_run_seconds * options.fps));
   std::vector<char> down(frames), both(frames);
   for (int c = 0; c < kNumContacts; ++c) {
     for (int k = 0; k < frames; ++k)
@@ -508,6 +512,31 @@ std::vector<float> limit_to_own_stance(std::span<const float> held, std::span<co
     runs(both, 1, [&](int from, int to) {
       if (to - from < min_run) std::fill(&both[from], &both[to], 0);
     });
+    if (fallback) {
+      std::vector<char> input_down(frames);
+      for (int k = 0; k < frames; ++k)
+        input_down[k] = held[static_cast<size_t>(k) * kNumContacts + c] > 0.5f;
+      runs(input_down, 1, [&](int from, int to) {
+        if (to - from < fallback_min_run || std::find(&both[from], &both[to], 1) != &both[to])
+          return;
+        auto h = [&](int k) { return own_heights[static_cast<size_t>(k) * kNumContacts + c]; };
+        float lowest = h(from);
+        for (int k = from + 1; k < to; ++k) lowest = std::min(lowest, h(k));
+        // The longest stretch of the run near the lowest point.
+        int best_from = from, best_to = from;
+        for (int k = from; k < to;) {
+          if (h(k) > lowest + options.fallback_height_m) {
+            ++k;
+            continue;
+          }
+          int end = k;
+          while (end < to && h(end) <= lowest + options.fallback_height_m) ++end;
+          if (end - k > best_to - best_from) best_from = k, best_to = end;
+          k = end;
+        }
+        if (best_to - best_from >= min_run) std::fill(&both[best_from], &both[best_to], 1);
+      });
+    }
     for (int k = 0; k < frames; ++k) out[static_cast<size_t>(k) * kNumContacts + c] = both[k];
   }
   return out;

@@ -113,6 +113,14 @@ struct StanceLimitOptions {
   double max_gap_seconds = 0.1;   // gaps in the output's own contact this short are filled
   double min_run_seconds = 0.13;  // runs shorter than this are dropped (own, and the result)
   double fps = 30.0;              // of the contacts
+  // With the output's heights given: a held run at least fallback_min_run_seconds long of
+  // which the output's own stance keeps nothing (the stylized foot never slows down enough
+  // through the input's contact, as on files far from the training data) is held on its
+  // longest stretch where the output's contact point is within fallback_height_m of its lowest
+  // in the run (if that stretch is min_run_seconds or longer). Shorter runs (a run's steps) are
+  // let go: the lock's ramps would reshape the whole stride (docs/RESULTS.md). 0: let go.
+  float fallback_height_m = 0.02f;
+  double fallback_min_run_seconds = 0.2;
 };
 
 // The held contacts (4 per frame, the input's steps) cut to the output's own stance: a contact
@@ -121,9 +129,12 @@ struct StanceLimitOptions {
 // result shorter than min_run_seconds are dropped. A held foot is let go where the output's
 // foot would lift, so a slower or shorter-stepping style is not dragged through the input's
 // longer stance (docs/RESULTS.md, "The lock lets go where the output's stance ends"). Sizes
-// must match (else the held contacts are returned as they are).
+// must match (else the held contacts are returned as they are). `own_heights` (4 per frame,
+// the heights of the output's contact points, metres) turns on the fallback of
+// StanceLimitOptions; empty or of another size, it is off.
 std::vector<float> limit_to_own_stance(std::span<const float> held, std::span<const float> own,
-                                       const StanceLimitOptions& options = {});
+                                       const StanceLimitOptions& options = {},
+                                       std::span<const float> own_heights = {});
 
 // Mean horizontal speed (m/s, across `up`) of the contact points while planted according to
 // `contacts`, over both feet: the foot slide measure of DESIGN.md (a leg without a toe counts

@@ -36,10 +36,16 @@ std::vector<float> at_input_rate(std::span<const float> model_contacts, const Cl
 }
 
 // The contacts of a clip on the model skeleton, as extract_features finds them.
-Result<std::vector<float>> output_contacts(const Clip& model_clip) {
+// The output's own contacts as extract_features finds them, and the heights of its contact
+// points (4 a frame each, on the model skeleton).
+struct OwnStance {
+  std::vector<float> contacts, heights;
+};
+
+Result<OwnStance> output_stance(const Clip& model_clip) {
   Result<ClipFeatures> f = extract_features(model_clip);
   if (!f) return Error{f.error()};
-  return frame_contacts(f->frames, f->layout);
+  return OwnStance{frame_contacts(f->frames, f->layout), contact_heights(*f, model_clip.skeleton)};
 }
 
 glm::quat yaw(float radians) { return glm::angleAxis(radians, glm::vec3(0, 1, 0)); }
@@ -335,7 +341,8 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   if (Status s = decode(settings, model, decode_part); !s) return Error{s.error()};
   // The steps the lock holds: the input's, or for a transfer through the neutral style those
   // of its first stage (Stylizer::lock_contacts), on the model's frames and the input's.
-  // With lock_own_stance, cut to the output's own stance (limit_to_own_stance).
+  // With lock_own_stance, cut to the output's own stance (limit_to_own_stance), a walking
+  // step the output's stance misses held where the stylized foot is lowest.
   std::vector<float> held_contacts, held_source_contacts;
   const bool via = stylizer_.goes_via_neutral(settings.curve.target);
   went_via_neutral_ = via;
@@ -351,9 +358,10 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
       held_contacts = prepared_->contacts;
     }
     if (own_stance) {
-      Result<std::vector<float>> own = output_contacts(model);
+      Result<OwnStance> own = output_stance(model);
       if (!own) return Error{own.error()};
-      held_contacts = limit_to_own_stance(held_contacts, *own, {.fps = prepared_->model_fps()});
+      held_contacts = limit_to_own_stance(held_contacts, own->contacts,
+                                          {.fps = prepared_->model_fps()}, own->heights);
     }
     held_source_contacts = at_input_rate(held_contacts, *prepared_->input, prepared_->model_fps());
   }

@@ -113,6 +113,29 @@ TEST_CASE("Foot contacts follow a planted and a lifted foot", "[features]") {
   CHECK(std::count(contacts.begin(), contacts.end(), 1.0f) > 0);
 }
 
+TEST_CASE("contact_heights are the world heights of heel and toe joints", "[features]") {
+  // A walk that also rises and falls, so the root's height counts.
+  Clip clip = test::walking_fixture(20, 0.4f);
+  for (int f = 0; f < clip.num_frames(); ++f) clip.root_translations[f].y += 0.01f * f;
+  Result<ClipFeatures> features = extract_features(clip);
+  REQUIRE(features);
+  const std::vector<float> heights = contact_heights(*features, clip.skeleton);
+  REQUIRE(heights.size() == static_cast<size_t>(clip.num_frames()) * 4);
+  const std::vector<glm::vec3> world = world_positions_all_frames(clip);
+  const FootJoints feet = find_foot_joints(clip.skeleton);
+  const int joints[4] = {feet.left_heel, feet.left_toe, feet.right_heel, feet.right_toe};
+  const size_t n = static_cast<size_t>(clip.num_joints());
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    for (int c = 0; c < 4; ++c) {
+      CHECK(heights[f * 4 + c] == Approx(world[f * n + joints[c]].y).margin(1e-5));
+    }
+  }
+  // Not the model skeleton's feet: nothing.
+  Skeleton no_feet = clip.skeleton;
+  no_feet.names[static_cast<size_t>(feet.left_toe)] = "Something";
+  CHECK(contact_heights(*features, no_feet).empty());
+}
+
 TEST_CASE("Normalizer fits mean and std with a floor", "[features]") {
   const std::vector<float> rows = {1, 5, 3, 5, 5, 5};  // 3 rows of 2
   const Normalizer n = Normalizer::fit(rows, 2);

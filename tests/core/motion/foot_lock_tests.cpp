@@ -428,6 +428,62 @@ TEST_CASE("limit_to_own_stance holds a foot only while the output's own foot is 
   CHECK(limit_to_own_stance(held, std::vector<float>(8, 1.0f)) == held);
 }
 
+TEST_CASE(
+    "limit_to_own_stance holds a walking step the output's stance misses where the foot "
+    "is lowest") {
+  constexpr int T = 60;  // 30 fps: min run 4 frames, the fallback for held runs of 6 or more
+  auto channel = [](std::vector<float>& c, int point, int from, int to, float v = 1.0f) {
+    for (int f = from; f < to; ++f) c[static_cast<size_t>(f) * 4 + point] = v;
+  };
+  auto held_frames = [](const std::vector<float>& c, int point) {
+    std::vector<int> out;
+    for (int f = 0; f < T; ++f) {
+      if (c[static_cast<size_t>(f) * 4 + point] > 0.5f) out.push_back(f);
+    }
+    return out;
+  };
+  auto range = [](int from, int to) {
+    std::vector<int> r;
+    for (int f = from; f < to; ++f) r.push_back(f);
+    return r;
+  };
+  std::vector<float> held(T * 4, 0.0f), own(T * 4, 0.0f), heights(T * 4, 0.20f);
+  // Left heel: a walking step 5-20 that the output's stance misses; its heel is within 2 cm of
+  // its lowest (4 cm at frame 11) at 6-8 and again, longer, at 9-15.
+  channel(held, 0, 5, 20);
+  channel(heights, 0, 6, 8, 0.055f);
+  channel(heights, 0, 9, 15, 0.05f);
+  channel(heights, 0, 11, 12, 0.04f);
+  // Left toe: a run's step, 5 frames (under 0.2 s), the toe low throughout: let go.
+  channel(held, 1, 30, 35);
+  channel(heights, 1, 0, T, 0.03f);
+  // Right heel: the output's stance keeps part of the step: that part only, no fallback.
+  channel(held, 2, 30, 50);
+  channel(own, 2, 35, 45);
+  channel(heights, 2, 30, 50, 0.03f);
+  // Right toe: a walking step, the toe near its lowest for 3 frames only: too short to hold.
+  channel(held, 3, 5, 20);
+  channel(heights, 3, 10, 13, 0.05f);
+  const std::vector<float> out = limit_to_own_stance(held, own, {}, heights);
+  CHECK(held_frames(out, 0) == range(9, 15));
+  CHECK(held_frames(out, 1).empty());
+  CHECK(held_frames(out, 2) == range(35, 45));
+  CHECK(held_frames(out, 3).empty());
+  // The step longer than the fallback's shortest run: held once it is 6 frames.
+  std::vector<float> held_run = held, heights_run = heights;
+  channel(held_run, 1, 30, 36);
+  CHECK(held_frames(limit_to_own_stance(held_run, own, {}, heights_run), 1) == range(30, 36));
+  // Without heights, heights of another size, or the fallback off: the steps are let go.
+  const std::vector<float> without = limit_to_own_stance(held, own);
+  CHECK(held_frames(without, 0).empty());
+  CHECK(held_frames(without, 2) == range(35, 45));
+  CHECK(limit_to_own_stance(held, own, {}, std::vector<float>(8, 0.0f)) == without);
+  CHECK(limit_to_own_stance(held, own, {.fallback_height_m = 0.0f}, heights) == without);
+  // Within 5 mm of the lowest, the heel is near it for one frame only: let go.
+  CHECK(held_frames(limit_to_own_stance(held, own, {.fallback_height_m = 0.005f}, heights), 0)
+            .empty());
+}
+
 TEST_CASE("is_leg_chain takes segmented legs and legs without a toe, nothing else") {
   const Rig rigify = build_rig(rigify_spec());
   const LegJoints segmented = rig_leg(rigify, 0);

@@ -938,6 +938,28 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("StylizePipeline holds the CMU walk's stylized steps and keeps it above the floor") {
+  // On CMU 131_01 the stylized feet never slow down enough for the contact detector, so the
+  // let-go alone held 0 of 994 frames to active (the feet slid 73 cm/s unlocked); the fallback
+  // of limit_to_own_stance holds each step where the foot is lowest. Active and youthful put
+  // both feet under the floor in 16 and 7 frames before the body was raised to it.
+  SKIP_WITHOUT_MODEL();
+  SKIP_WITHOUT_SHARED_DATA("interchange");
+  Result<Clip> input = read_motion((test::shared_data() / "interchange/131_01.bvh").string());
+  REQUIRE(input);
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  REQUIRE(pipeline.prepare(*input, {}).ok());
+  for (const char* style : {"active", "youthful"}) {
+    INFO(style);
+    REQUIRE(pipeline.run(settings_for(*stylizer, style, 1.0f)).ok());
+    const FeetReport& r = pipeline.feet_report();
+    CHECK(r.held_frames > input->num_frames() / 3);
+    CHECK(r.slide_output_cm_s < r.slide_input_cm_s);
+    CHECK(r.frames_under_output == 0);
+  }
+}
+
 TEST_CASE("StylizePipeline with the committed label detector on other tools' neutral walks") {
   // Issue 13 item 4: on the interchange neutral walks (Xia, CMU, m21, CesiumMan; their names
   // are not read) the detector asserts no wrong label above 80% confidence: a label it gets
