@@ -247,6 +247,9 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
   // The reference, read once before this clip's passes (the floors are needed by the raise):
   // its floors, lowered by the tolerance, and for followed feet its ankles, their turns and its
   // body (kept in body_shift until the paths pass makes the shift of it).
+  // Its world positions as the caller keeps them, where rotations are not needed.
+  const bool cached_ref =
+      !follow && options.reference_positions.size() == static_cast<size_t>(frames) * n;
   if (keep_floor || follow) {
     if (keep_floor) {
       for (int side = 0; side < 2; ++side) floor_ankle[side] = 1e30f;
@@ -255,7 +258,11 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       if (f % ProgressSteps::kCheckEvery == 0 && options.progress.cancelled()) {
         return cancelled_error();
       }
-      forward_kinematics(*ref, f, pos, rot);
+      if (cached_ref) {
+        std::copy_n(&options.reference_positions[static_cast<size_t>(f) * n], n, pos.begin());
+      } else {
+        forward_kinematics(*ref, f, pos, rot);
+      }
       if (body >= 0) body_shift[f] = pos[body];
       for (int side = 0; side < 2; ++side) {
         if (follow) {

@@ -59,6 +59,11 @@ struct FootLockOptions {
   // weight: a foot passing from one run's ramp to the next never jumps (held run frames' targets
   // would differ where the reference's foot rolls between runs).
   const Clip* reference = nullptr;
+  // The reference's world positions, frames * joints (world_positions_all_frames), when the
+  // caller keeps them for many locks against one reference: read instead of forward
+  // kinematics where the reference's feet are not followed (the same to the bit). Empty or of
+  // another size: not used.
+  std::span<const glm::vec3> reference_positions;
   // With a reference, false: planted feet hold their own positions from each run's first
   // frame, as without one, and the reference gives only its floor (keep_above_reference_floor).
   // For contacts that are not the reference's own steps (a transfer through the neutral style

@@ -509,7 +509,44 @@ Result<Clip> Retargeter::to_model(const Clip& source_clip) const {
   return out;
 }
 
+Retargeter::InputPoses Retargeter::input_poses(const Clip& source_input) const {
+  const int ns = source_.num_joints(), nm = model_.num_joints();
+  InputPoses poses;
+  if (source_input.num_joints() != ns || source_input.skeleton.names != source_.names) {
+    return poses;
+  }
+  const size_t frames = static_cast<size_t>(source_input.num_frames());
+  poses.num_frames = source_input.num_frames();
+  poses.model_world.resize(frames * nm);
+  poses.source_world.resize(frames * ns);
+  std::vector<glm::vec3> s_pos(ns), m_pos(nm);
+  std::vector<glm::quat> local(nm), source_world(ns);
+  glm::vec3 root;
+  for (size_t f = 0; f < frames; ++f) {
+    const std::span<glm::quat> world(poses.model_world.data() + f * nm, nm);
+    model_pose(source_input, static_cast<int>(f), s_pos, source_world, m_pos, world, local, root);
+    for (int s = 0; s < ns; ++s) poses.source_world[f * ns + s] = up_ * source_world[s];
+  }
+  return poses;
+}
+
 Result<Clip> Retargeter::to_source(const Clip& model_clip, const Clip& source_input) const {
+  return to_source_impl(model_clip, source_input, nullptr);
+}
+
+Result<Clip> Retargeter::to_source(const Clip& model_clip, const Clip& source_input,
+                                   const InputPoses& poses) const {
+  const size_t frames = static_cast<size_t>(source_input.num_frames());
+  if (poses.num_frames != source_input.num_frames() ||
+      poses.model_world.size() != frames * model_.num_joints() ||
+      poses.source_world.size() != frames * source_.num_joints()) {
+    return Error{"retarget: the input poses are not those of '" + source_input.name + "'"};
+  }
+  return to_source_impl(model_clip, source_input, &poses);
+}
+
+Result<Clip> Retargeter::to_source_impl(const Clip& model_clip, const Clip& source_input,
+                                        const InputPoses* poses) const {
   const int ns = source_.num_joints(), nm = model_.num_joints();
   if (model_clip.num_joints() != nm || model_clip.skeleton.names != model_.names) {
     return Error{"retarget: the clip '" + model_clip.name + "' is not on the model skeleton"};
@@ -531,8 +568,13 @@ Result<Clip> Retargeter::to_source(const Clip& model_clip, const Clip& source_in
   const glm::vec3 floor(0, source_floor_y_m_, 0);
   const glm::quat down = glm::conjugate(up_);
   for (int f = 0; f < model_clip.num_frames(); ++f) {
-    model_pose(source_input, f, s_pos, in_source, m_pos, in_world, in_local, in_root);
-    for (glm::quat& q : in_source) q = up_ * q;
+    if (poses) {
+      std::copy_n(&poses->model_world[static_cast<size_t>(f) * nm], nm, in_world.begin());
+      std::copy_n(&poses->source_world[static_cast<size_t>(f) * ns], ns, in_source.begin());
+    } else {
+      model_pose(source_input, f, s_pos, in_source, m_pos, in_world, in_local, in_root);
+      for (glm::quat& q : in_source) q = up_ * q;
+    }
     forward_kinematics(model_clip, f, m_pos, m_rot);
     std::span<glm::quat> local = out.rotations(f);
     for (int s = 0; s < ns; ++s) {

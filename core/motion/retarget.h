@@ -78,6 +78,21 @@ class Retargeter {
   // (retargeted again here, frame by frame), and undriven source joints keep its animation.
   Result<Clip> to_source(const Clip& model_clip, const Clip& source_input) const;
 
+  // What to_source() retargets of `source_input` every call, per frame: its model world
+  // rotations (to_model's) and its source world rotations (in the Y-up frame). Kept by a
+  // caller that writes many clips back onto one input (the editor's slider), so each
+  // to_source() is a third cheaper; the result is the same to the bit.
+  struct InputPoses {
+    int num_frames = 0;
+    std::vector<glm::quat> model_world;   // num_frames * model joints
+    std::vector<glm::quat> source_world;  // num_frames * source joints
+  };
+  InputPoses input_poses(const Clip& source_input) const;
+  // to_source() with `poses` = input_poses(source_input) (refused when they do not match its
+  // frames and joints).
+  Result<Clip> to_source(const Clip& model_clip, const Clip& source_input,
+                         const InputPoses& poses) const;
+
   // Hinge joints: per model joint, the unit axis in its local frame about which the training
   // data turns it alone, or zero where it is not a hinge (hinge_axes() of core/model/features.h
   // finds them in a model file's statistics). Then to_model() turns each hinge about its axis
@@ -119,6 +134,8 @@ class Retargeter {
     glm::vec3 axis{0};
   };
   std::vector<Hinge> hinges_;
+  Result<Clip> to_source_impl(const Clip& model_clip, const Clip& source_input,
+                              const InputPoses* poses) const;
   // One frame of to_model(): the model's world and local rotations and its root translation.
   // `s_pos`, `s_rot` (source joints) and `m_pos` (model joints) are scratch.
   void model_pose(const Clip& source_clip, int frame, std::vector<glm::vec3>& s_pos,

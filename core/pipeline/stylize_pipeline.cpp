@@ -224,6 +224,7 @@ Status StylizePipeline::prepare(std::shared_ptr<const Clip> input, const LabelRe
   prepared_.reset();
   labels_ = InputLabels{};
   model_result_ = Clip{};
+  input_cache_ = InputCache{};
   Status s = choose_labels(input, request, map, progress);
   if (!s) {
     prepared_.reset();
@@ -392,7 +393,18 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   // Every input frame, at the input's rate (the model runs at its own).
   Clip at_input_rate = resample(model, p.input->fps, p.input->num_frames());
   if (settings.last_run) model = Clip{};
-  Result<Clip> back = retargeter().to_source(at_input_rate, *p.input);
+  // A run that others will follow (the editor's slider) keeps what the rest of it reads of
+  // the input, which no setting changes: its world positions and its own retarget.
+  if (!settings.last_run && input_cache_.num_frames != p.input->num_frames() &&
+      static_cast<int64_t>(p.input->num_frames()) * p.input->num_joints() <=
+          kInputCacheJointFrames) {
+    input_cache_.positions = world_positions_all_frames(*p.input);
+    input_cache_.poses = retargeter().input_poses(*p.input);
+    input_cache_.num_frames = p.input->num_frames();
+  }
+  const bool cached = input_cache_.num_frames == p.input->num_frames();
+  Result<Clip> back = cached ? retargeter().to_source(at_input_rate, *p.input, input_cache_.poses)
+                             : retargeter().to_source(at_input_rate, *p.input);
   at_input_rate = Clip{};  // before the foot lock and the report
   if (!back) return Error{back.error()};
   Clip out = std::move(back).value();
@@ -400,6 +412,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   if (settings.foot_lock && on_source) {
     FootLockOptions lock;
     lock.reference = p.input.get();
+    if (cached) lock.reference_positions = input_cache_.positions;
     // Held where the stylized feet land unless asked to follow the input's; through neutral
     // the held steps are the first stage's, not the input's, so the feet hold their own
     // places on them either way. The input gives the floor.
@@ -424,12 +437,15 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
   if (progress && progress->cancelled()) return cancelled_error();
   model_result_ = std::move(model);
   if (on_source) {
-    feet_ = measure_feet(*p.input, out, source_left_, source_right_, held_source, 0, -1,
-                         source_up(), retargeter().source_of(0));
+    feet_ = measure_feet(
+        *p.input, out, source_left_, source_right_, held_source, 0, -1, source_up(),
+        retargeter().source_of(0),
+        cached ? std::span<const glm::vec3>(input_cache_.positions) : std::span<const glm::vec3>());
   } else {
     feet_ = FeetReport{};
     feet_.on_source_skeleton = false;
   }
+  if (settings.last_run) input_cache_ = InputCache{};
   retarget_back.finish();
   return out;
 }
@@ -509,12 +525,14 @@ void StylizePipeline::release() {
   std::vector<float>().swap(source_contacts_);
   feet_ = FeetReport{};
   went_via_neutral_ = false;
+  input_cache_ = InputCache{};
   stylizer_.release_prepared();
 }
 
 FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& left,
                         const LegJoints& right, std::span<const float> contacts, int first,
-                        int last, glm::vec3 up, int body_root) {
+                        int last, glm::vec3 up, int body_root,
+                        std::span<const glm::vec3> input_positions) {
   FeetReport r;
   const int frames = input.num_frames(), n = input.num_joints();
   if (frames == 0 || output.num_frames() != frames || !is_leg_chain(input.skeleton, left) ||
@@ -559,8 +577,13 @@ FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& 
   const int traveller = body_root >= 0 && body_root < n ? body_root : 0;
   glm::vec3 last_in(0.0f), last_out(0.0f);
   auto across = [&](glm::vec3 v) { return glm::length(v - up * h(v)); };
+  const bool cached_input = input_positions.size() == static_cast<size_t>(frames) * n;
   for (int f = 0; f < frames; ++f) {
-    forward_kinematics(input, f, pi, ri);
+    if (cached_input) {
+      std::copy_n(&input_positions[static_cast<size_t>(f) * n], n, pi.begin());
+    } else {
+      forward_kinematics(input, f, pi, ri);
+    }
     forward_kinematics(output, f, po, ro);
     if (f > 0) {
       travel_in += across(pi[traveller] - last_in);

@@ -222,10 +222,12 @@ struct FeetReport {
 // below, not a root or reference joint above the hips such as bandai2's joint_Root on the
 // floor, nor IK helpers beside them (-1: every joint); a leg without a toe counts its ankle
 // for the toe.
+// `input_positions`: the input's world positions, frames * joints, where the caller keeps
+// them (read instead of forward kinematics; empty or of another size: not used).
 FeetReport measure_feet(const Clip& input, const Clip& output, const LegJoints& left,
                         const LegJoints& right, std::span<const float> contacts, int first = 0,
                         int last = -1, glm::vec3 up = glm::vec3(0.0f, 1.0f, 0.0f),
-                        int body_root = -1);
+                        int body_root = -1, std::span<const glm::vec3> input_positions = {});
 
 class StylizePipeline {
  public:
@@ -293,6 +295,15 @@ class StylizePipeline {
   std::vector<float> source_contacts_;
   FeetReport feet_;
   bool went_via_neutral_ = false;
+  // What every run reads of the input, kept from the first run that is not a last run for
+  // inputs up to kInputCacheJointFrames joints times frames (about 40 bytes each): its world
+  // positions and Retargeter::input_poses. num_frames 0: none kept.
+  static constexpr int64_t kInputCacheJointFrames = int64_t{1} << 19;
+  struct InputCache {
+    int num_frames = 0;
+    std::vector<glm::vec3> positions;
+    Retargeter::InputPoses poses;
+  } input_cache_;
 };
 
 }  // namespace styleerd

@@ -378,6 +378,50 @@ TEST_CASE("Raising the body to the floor: both feet under it stand the body up, 
   CHECK(no_floor.root_translations == sunk.root_translations);
 }
 
+TEST_CASE("The reference's world positions kept by the caller lock as its forward kinematics") {
+  Clip reference = sliding_clip();
+  for (int f = 0; f < reference.num_frames(); ++f)
+    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
+  Clip sunk = sliding_clip();
+  for (int f = 0; f < sunk.num_frames(); ++f) {
+    sunk.root_translations[f] = glm::vec3(0.01f * f, 0.85f - 0.08f * f / 29.0f, 0);
+  }
+  const Legs legs = legs_of(sunk.skeleton);
+  std::vector<float> contacts(static_cast<size_t>(sunk.num_frames()) * 4, 0.0f);
+  for (int f = 5; f < 20; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;  // left heel
+  FootLockOptions options;
+  options.reference = &reference;
+  options.follow_reference = false;
+  options.keep_above_reference_floor = true;
+  options.raise_body_to_floor = true;
+  auto locked = [&](const FootLockOptions& o) {
+    Clip c = sunk;
+    REQUIRE(apply_foot_lock(c, legs.left, legs.right, contacts, o).ok());
+    return c;
+  };
+  const Clip expected = locked(options);
+  REQUIRE(expected.local_rotations != sunk.local_rotations);
+  const std::vector<glm::vec3> positions = world_positions_all_frames(reference);
+  options.reference_positions = positions;
+  const Clip kept = locked(options);
+  CHECK(kept.local_rotations == expected.local_rotations);
+  CHECK(kept.root_translations == expected.root_translations);
+  // They are what is read: positions 5 cm higher raise the floor.
+  std::vector<glm::vec3> higher = positions;
+  for (glm::vec3& p : higher) p.y += 0.05f;
+  options.reference_positions = higher;
+  CHECK(locked(options).root_translations != expected.root_translations);
+  // Of another size they are not used; following the reference's feet (which needs its
+  // rotations too) does not use them either.
+  options.reference_positions = std::span(higher).first(higher.size() - 1);
+  CHECK(locked(options).local_rotations == expected.local_rotations);
+  options.follow_reference = true;
+  options.reference_positions = {};
+  const Clip followed = locked(options);
+  options.reference_positions = higher;
+  CHECK(locked(options).local_rotations == followed.local_rotations);
+}
+
 TEST_CASE("limit_to_own_stance holds a foot only while the output's own foot is down") {
   constexpr int T = 60;
   auto channel = [](std::vector<float>& c, int point, int from, int to, float v = 1.0f) {

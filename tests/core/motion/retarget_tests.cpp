@@ -115,6 +115,15 @@ TEST_CASE("Retargeter rejects clips on another skeleton and frame count mismatch
   REQUIRE_FALSE(back.ok());
   CHECK_THAT(back.error(), Catch::Contains("frames"));
   CHECK_FALSE(rt.to_source(input, input).ok());
+  // Kept input poses must be the input's: another frame count or skeleton is refused.
+  const Retargeter::InputPoses of_shorter = rt.input_poses(shorter);
+  CHECK(of_shorter.num_frames == 4);
+  Result<Clip> mismatched = rt.to_source(*on_model, input, of_shorter);
+  REQUIRE_FALSE(mismatched.ok());
+  CHECK_THAT(mismatched.error(), Catch::Contains("input poses"));
+  CHECK(rt.input_poses(other).num_frames == 0);
+  CHECK_FALSE(rt.to_source(*on_model, input, rt.input_poses(other)).ok());
+  CHECK(rt.to_source(*on_model, input, rt.input_poses(input)).ok());
 }
 
 TEST_CASE("match_joints finds Mixamo, CMU and generic names") {
@@ -392,6 +401,12 @@ TEST_CASE("Every rig convention walks on the model and comes back within 1 cm") 
     Result<Clip> back = rt->to_source(*on_model, walk);
     REQUIRE(back.ok());
     CHECK(max_joint_distance(walk, *back) < 0.01f);
+    // With the input's poses kept (the editor's slider), the same to the bit, Z-up rigs too.
+    Result<Clip> kept = rt->to_source(*on_model, walk, rt->input_poses(walk));
+    REQUIRE(kept.ok());
+    CHECK(kept->local_rotations == back->local_rotations);
+    CHECK(kept->root_translations == back->root_translations);
+    CHECK(kept->local_translations == back->local_translations);
   }
 }
 
@@ -570,6 +585,11 @@ TEST_CASE(
     }
     Result<Clip> bent_back = hinged.to_source(bent, walk);
     REQUIRE(bent_back.ok());
+    // With the input's poses kept (the editor's slider), the same to the bit.
+    Result<Clip> kept = hinged.to_source(bent, walk, hinged.input_poses(walk));
+    REQUIRE(kept.ok());
+    CHECK(kept->local_rotations == bent_back->local_rotations);
+    CHECK(kept->root_translations == bent_back->root_translations);
     // The source's shin (through a segmented one's undriven half too) turns by the same 20 degrees.
     const int s_knee = hinged.source_of(knee_l), s_ankle = hinged.source_of(model.find("Foot_L"));
     REQUIRE(s_knee >= 0);

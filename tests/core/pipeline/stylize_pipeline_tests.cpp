@@ -326,6 +326,47 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("StylizePipeline keeps what it reads of the input for one input only") {
+  // Runs after the first read the input's world positions and own retarget from a cache
+  // (the editor's slider); a new input of the same length must not reuse it.
+  SKIP_WITHOUT_MODEL();
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  const Clip first = walker(60, 30.0);
+  Clip second = first;
+  for (int f = 0; f < second.num_frames(); ++f) {
+    second.root_translations[f] += glm::vec3(0.3f, 0.05f, 0.02f * f);
+    for (glm::quat& q : second.rotations(f)) {
+      q = glm::normalize(q * glm::angleAxis(0.05f, glm::vec3(1, 0, 0)));
+    }
+  }
+  second.name = "second";
+  const PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+  PipelineSettings last = settings;
+  last.last_run = true;
+  auto fresh = [&](const Clip& input) {
+    StylizePipeline p(*stylizer);
+    REQUIRE(p.prepare(input, {}).ok());
+    Result<Clip> out = p.run(last);  // a last run keeps nothing
+    REQUIRE(out.ok());
+    return std::make_pair(*out, p.feet_report());
+  };
+  const auto [expected, expected_feet] = fresh(second);
+  StylizePipeline pipeline(*stylizer);
+  REQUIRE(pipeline.prepare(first, {}).ok());
+  REQUIRE(pipeline.run(settings).ok());
+  REQUIRE(pipeline.run(settings).ok());
+  REQUIRE(pipeline.prepare(second, {}).ok());
+  for (int run = 0; run < 2; ++run) {
+    INFO(run);
+    Result<Clip> out = pipeline.run(settings);
+    REQUIRE(out.ok());
+    CHECK(out->local_rotations == expected.local_rotations);
+    CHECK(out->root_translations == expected.root_translations);
+    CHECK(pipeline.feet_report().mean_joint_distance_cm == expected_feet.mean_joint_distance_cm);
+    CHECK(pipeline.feet_report().floor_cm == expected_feet.floor_cm);
+  }
+}
+
 TEST_CASE("StylizePipeline: online equals whole clip, undriven joints keep the input animation") {
   SKIP_WITHOUT_MODEL();
   std::unique_ptr<Stylizer> stylizer = load_model();
