@@ -18,6 +18,11 @@ namespace {
 // How far under the input's floor a stylized foot may go before the lock lifts it
 // (FootLockOptions::floor_tolerance_m): 1 cm, half the 2 cm the feet report counts as under.
 constexpr float kFloorToleranceM = 0.01f;
+// The ramp of a foot held where it lands (FootLockOptions::blend_seconds; a followed foot keeps
+// the default 0.15 s): 2 frames at 30 fps. The ramps at either side of a held step reshaped
+// the stylized gait around it, and shorter ones keep more of it: content 92.6% -> 93.8% on
+// `val/`, style the same (docs/RESULTS.md, "Shorter ramps for held feet").
+constexpr float kHeldBlendSeconds = 0.07f;
 
 // Contacts of model frames at the input's rate: each input frame takes the nearest model
 // frame's.
@@ -417,6 +422,7 @@ Result<Clip> StylizePipeline::run(const PipelineSettings& settings, JobProgress*
     // the held steps are the first stage's, not the input's, so the feet hold their own
     // places on them either way. The input gives the floor.
     lock.follow_reference = follow;
+    if (!follow) lock.blend_seconds = kHeldBlendSeconds;
     lock.keep_above_reference_floor = true;
     lock.floor_tolerance_m = kFloorToleranceM;
     // A style that straightens the legs over the input's lower body stands up (docs/RESULTS.md:

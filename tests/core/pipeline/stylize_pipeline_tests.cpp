@@ -581,9 +581,10 @@ TEST_CASE(
     REQUIRE(out.ok());
     return *out;
   };
-  // With the lock, letting the knees open fully moves the legs; without it the limit is moot.
-  CHECK(test::max_joint_distance_m(run(true, 0.0f), run(true, 30.0f)) > 1e-4f);
-  CHECK(test::max_joint_distance_m(run(false, 0.0f), run(false, 30.0f)) == 0.0f);
+  // With the lock, keeping the knees bent at least 60 degrees moves the legs (the held feet's
+  // 2-frame ramps reach them on this walk within 30); without it the limit is moot.
+  CHECK(test::max_joint_distance_m(run(true, 0.0f), run(true, 60.0f)) > 1e-4f);
+  CHECK(test::max_joint_distance_m(run(false, 0.0f), run(false, 60.0f)) == 0.0f);
   // Letting go where the output's own stance ends moves the legs with the lock, not without.
   CHECK(test::max_joint_distance_m(run(true, 30.0f, true), run(true, 30.0f)) > 1e-4f);
   CHECK(test::max_joint_distance_m(run(false, 30.0f, true), run(false, 30.0f)) == 0.0f);
@@ -977,6 +978,48 @@ TEST_CASE(
       CHECK(test::max_joint_distance_m(*rig_walk, *back) < 0.005f);
     }
   }
+}
+
+TEST_CASE("StylizePipeline: a held foot's leg is changed only near the foot's steps") {
+  // Feet held where they land ramp in and out over 2 frames at 30 fps (kHeldBlendSeconds):
+  // a leg the lock turns is within 2 frames of one of its foot's contacts, or lifted off the
+  // floor. The 0.15 s ramps (5 frames) of followed feet reshaped most of each swing.
+  SKIP_WITHOUT_MODEL();
+  SKIP_WITHOUT_SHARED_DATA("bandai2/val");
+  Result<Clip> walk =
+      read_motion((test::shared_data() / "bandai2/val/dataset-2_walk_normal_008.bvh").string());
+  REQUIRE(walk.ok());
+  REQUIRE(walk->fps == Approx(30.0));
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  StylizePipeline pipeline(*stylizer);
+  REQUIRE(pipeline.prepare(*walk, {}).ok());
+  PipelineSettings settings = settings_for(*stylizer, "elderly", 1.0f);
+  Result<Clip> locked = pipeline.run(settings);
+  REQUIRE(locked.ok());
+  const int held = pipeline.feet_report().held_frames;
+  settings.foot_lock = false;
+  Result<Clip> free_feet = pipeline.run(settings);
+  REQUIRE(free_feet.ok());
+  const std::vector<float>& contacts = pipeline.source_contacts();
+  const int frames = walk->num_frames();
+  int changed = 0, far_changed = 0;
+  for (int side = 0; side < 2; ++side) {
+    const LegJoints& leg = side == 0 ? pipeline.source_left_leg() : pipeline.source_right_leg();
+    for (int f = 0; f < frames; ++f) {
+      if (locked->rotations(f)[leg.knee] == free_feet->rotations(f)[leg.knee]) continue;
+      ++changed;
+      bool near = false;
+      for (int g = std::max(0, f - 2); g <= std::min(frames - 1, f + 2) && !near; ++g) {
+        near = contacts[g * 4 + 2 * side] > 0.5f || contacts[g * 4 + 2 * side + 1] > 0.5f;
+      }
+      if (!near) ++far_changed;
+    }
+  }
+  INFO("held " << held << ", knee frames changed " << changed << ", far from a step "
+               << far_changed);
+  CHECK(held > frames / 4);
+  CHECK(changed > held / 2);
+  CHECK(far_changed <= frames / 20);
 }
 
 TEST_CASE("StylizePipeline holds the CMU walk's stylized steps and keeps it above the floor") {
