@@ -391,8 +391,8 @@ int run_bench(const BenchFlags& flags, const CliContext& context) {
     }
     s.set_options({});
     // On the cached 300-frame clip: a new alpha makes the first stage again (its decoder, the
-    // second pass's encoder and branches); a new style at the same alpha decodes the second
-    // pass only.
+    // second pass's encoder, neutral branch and the target's branch); a new style at the same
+    // alpha runs that style's branch the first time and decodes the second pass.
     std::vector<float> buffer(static_cast<size_t>(s.prepared_num_frames()) * F);
     std::vector<double> new_alpha, new_style;
     for (int r = 0; r < repeats; ++r) {

@@ -155,11 +155,15 @@ struct Stylizer::Impl {
   std::shared_ptr<std::vector<float>> frames;  // raw frame vectors, T * frame_dim
   std::vector<float> neutral_out;              // T * latent
   std::vector<float> branches_out;             // branch * T * latent
-  std::vector<float> frame_weights;            // T * num_styles, scratch
-  std::vector<float> residual_weights;         // T, scratch
-  std::vector<float> stylized;                 // T * frame_dim, scratch
-  std::vector<float> stylized_z_prime;         // T * latent, scratch
-  std::vector<float> stylized_z_prime_rec;     // T * latent, scratch: the reconstruction's
+  // Branches computed on demand (run_cached_branches with every_branch false, the second
+  // stage through neutral): the encoder's output kept, and which branches_out are filled.
+  std::vector<float> encoded;               // T * latent, empty when every branch was run
+  std::vector<char> branch_ready;           // per branch
+  std::vector<float> frame_weights;         // T * num_styles, scratch
+  std::vector<float> residual_weights;      // T, scratch
+  std::vector<float> stylized;              // T * frame_dim, scratch
+  std::vector<float> stylized_z_prime;      // T * latent, scratch
+  std::vector<float> stylized_z_prime_rec;  // T * latent, scratch: the reconstruction's
   // With cached branches: every frame's reconstruction (rotations 4J, then normalized
   // velocities 3J), decoded once by the first stylization that needs it; it depends on the
   // prepared clip alone, so slider changes only compose it. Empty until then.
@@ -310,8 +314,13 @@ struct Stylizer::Impl {
     std::copy_n(input_raw + contact_offset, FeatureLayout::kNumContacts, out + contact_offset);
   }
 
-  // The encoder and every branch over `frames`, kept in neutral_out and branches_out.
-  Status run_cached_branches(ProgressPart branches_part);
+  // The encoder, the neutral branch and every branch over `frames`, kept in neutral_out and
+  // branches_out; with every_branch false the style branches are left for ensure_branch()
+  // (the encoder's output kept in `encoded`).
+  Status run_cached_branches(ProgressPart branches_part, bool every_branch = true);
+  // Branch b's outputs over the frames from `encoded`, if not yet run (the same floats as
+  // run_cached_branches makes: the branch reads the encoder's output only).
+  void ensure_branch(int b);
 
   // Frames [first, first + out.size() / frame_dim) of the prepared clip into `out`: through
   // the neutral style when the curve's target asks for it (goes_via_neutral), else direct.
@@ -602,16 +611,19 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
 
 // The encoder, the neutral branch and every style branch over the prepared frames, once; their
 // outputs kept for stylize().
-Status Stylizer::Impl::run_cached_branches(ProgressPart branches_part) {
+Status Stylizer::Impl::run_cached_branches(ProgressPart branches_part, bool every_branch) {
   const int T = features.num_frames, F = frame_dim, L = latent;
   const std::vector<float>& raw = *frames;
   neutral_out.assign(static_cast<size_t>(T) * L, 0.0f);
   branches_out.assign(static_cast<size_t>(num_branches) * T * L, 0.0f);
+  branch_ready.assign(static_cast<size_t>(num_branches), every_branch ? 1 : 0);
+  std::vector<float>().swap(encoded);
   GeneratorBackend& g = *generator;
   std::vector<float> z(static_cast<size_t>(T) * L);
   g.set_labels(input_style, content);
   // The encoder, the neutral branch and every style branch: T steps each.
-  ProgressSteps steps(branches_part, static_cast<int64_t>(2 + num_branches) * T);
+  const int run_branches = every_branch ? num_branches : 0;
+  ProgressSteps steps(branches_part, static_cast<int64_t>(2 + run_branches) * T);
   int64_t step = 0;
   // False once the job is cancelled (the stream's labels put back first).
   auto go_on = [&] {
@@ -632,7 +644,7 @@ Status Stylizer::Impl::run_cached_branches(ProgressPart branches_part) {
     g.branch_step(-1, &z[f * L], state, &neutral_out[static_cast<size_t>(f) * L]);
     if (!go_on()) return cancelled_error();
   }
-  for (int b = 0; b < num_branches; ++b) {
+  for (int b = 0; b < run_branches; ++b) {
     g.init_state(b, 0, state);
     float* out = &branches_out[static_cast<size_t>(b) * T * L];
     for (int f = 0; f < T; ++f) {
@@ -640,9 +652,20 @@ Status Stylizer::Impl::run_cached_branches(ProgressPart branches_part) {
       if (!go_on()) return cancelled_error();
     }
   }
+  if (!every_branch) encoded = std::move(z);
   // The encoder's labels belong to the stream, if one runs.
   if (stream_ready) g.set_labels(stream_style, stream_content);
   return Status::Ok();
+}
+
+void Stylizer::Impl::ensure_branch(int b) {
+  if (b < 0 || b >= static_cast<int>(branch_ready.size()) || branch_ready[b]) return;
+  const int T = features.num_frames, L = latent;
+  BranchState state;
+  generator->init_state(b, 0, state);
+  float* out = &branches_out[static_cast<size_t>(b) * T * L];
+  for (int f = 0; f < T; ++f) generator->branch_step(b, &encoded[f * L], state, out + f * L);
+  branch_ready[b] = 1;
 }
 
 void Stylizer::Impl::run_uncached_branches(int first, size_t count, std::vector<float>& zp,
@@ -695,6 +718,7 @@ void Stylizer::Impl::decode_reconstruction() {
     const size_t at = static_cast<size_t>(f) * L;
     std::copy_n(&neutral_out[at], L, z_prime_rec.begin());
     if (b >= 0) {
+      ensure_branch(b);
       const float* o = &branches_out[static_cast<size_t>(b) * T * L + at];
       for (int k = 0; k < L; ++k) z_prime_rec[k] += o[k];
     }
@@ -743,9 +767,10 @@ void Stylizer::Impl::release_frames() {
   std::vector<BranchState>().swap(m.uncached_states);
   for (std::vector<float>* v :
        {&m.neutral_out, &m.branches_out, &m.frame_weights, &m.residual_weights, &m.stylized,
-        &m.stylized_z_prime, &m.stylized_z_prime_rec, &m.reconstruction}) {
+        &m.stylized_z_prime, &m.stylized_z_prime_rec, &m.reconstruction, &m.encoded}) {
     std::vector<float>().swap(*v);
   }
+  std::vector<char>().swap(m.branch_ready);
 }
 
 Status Stylizer::Impl::run_stylize_features(const StyleCurve& curve, std::span<float> out,
@@ -812,7 +837,9 @@ Status Stylizer::Impl::fill_first_stage(const StyleCurve& curve, int need) {
                            f > 0 ? &stage[at - F] : nullptr, &stage[at]);
   }
   pivot_filled = need;
-  if (branches_cached) return p.run_cached_branches({});
+  // The second stage's branches as its targets need them: a new alpha runs the encoder, the
+  // neutral branch and the target's branch, not all seven (docs/PERFORMANCE.md).
+  if (branches_cached) return p.run_cached_branches({}, false);
   return Status::Ok();
 }
 
@@ -853,6 +880,7 @@ Status Stylizer::Impl::run_direct(const StyleCurve& curve, std::span<float> out,
       for (size_t i = 0; i < count; ++i) {
         const float w = frame_weights[i * S + s];
         if (w == 0.0f) continue;
+        ensure_branch(b);
         for (int k = 0; k < L; ++k) zp[i * L + k] += w * o[i * L + k];
       }
     }
