@@ -94,7 +94,8 @@ inline void add_stance_option(CLI::App& app, bool& on, CLI::Option* lock_off) {
   CLI::Option* own = app.add_flag_callback(
       "--lock-own-stance", [&on] { on = true; },
       "the foot lock lets a held foot go where the output's own foot lifts\n"
-      "(the default)");
+      "(the default; a walking step the output's foot never stops in is held\n"
+      "where that foot is lowest)");
   CLI::Option* whole = app.add_flag_callback(
       "--lock-whole-contact", [&on] { on = false; },
       "the foot lock holds a planted foot for the input's whole contact");

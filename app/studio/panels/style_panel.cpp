@@ -164,7 +164,8 @@ void draw_style_panel(EditorState& state) {
   tooltip(
       "Hold a planted foot only while the stylized foot is down too: a slower or\n"
       "shorter-stepping style keeps more of its gait, and the steps keep less of the\n"
-      "input's timing. Off: held for the input's whole contact.");
+      "input's timing. A walking step the stylized foot never stops in is held where\n"
+      "that foot is lowest. Off: held for the input's whole contact.");
   ImGui::BeginDisabled(!s.foot_lock);
   if (ImGui::Checkbox("Feet follow the input's", &s.feet_follow_input))
     state.requests.restylize = true;
