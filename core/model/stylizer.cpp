@@ -616,7 +616,9 @@ Status Stylizer::Impl::run_cached_branches(ProgressPart branches_part, bool ever
   const std::vector<float>& raw = *frames;
   neutral_out.assign(static_cast<size_t>(T) * L, 0.0f);
   branches_out.assign(static_cast<size_t>(num_branches) * T * L, 0.0f);
-  branch_ready.assign(static_cast<size_t>(num_branches), every_branch ? 1 : 0);
+  // Ready (zeros) until the encoder's output is kept below: a cancelled run leaves nothing
+  // for ensure_branch() to read.
+  branch_ready.assign(static_cast<size_t>(num_branches), 1);
   std::vector<float>().swap(encoded);
   GeneratorBackend& g = *generator;
   std::vector<float> z(static_cast<size_t>(T) * L);
@@ -652,7 +654,10 @@ Status Stylizer::Impl::run_cached_branches(ProgressPart branches_part, bool ever
       if (!go_on()) return cancelled_error();
     }
   }
-  if (!every_branch) encoded = std::move(z);
+  if (!every_branch) {
+    encoded = std::move(z);
+    branch_ready.assign(static_cast<size_t>(num_branches), 0);
+  }
   // The encoder's labels belong to the stream, if one runs.
   if (stream_ready) g.set_labels(stream_style, stream_content);
   return Status::Ok();
