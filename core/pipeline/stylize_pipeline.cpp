@@ -40,7 +40,6 @@ std::vector<float> at_input_rate(std::span<const float> model_contacts, const Cl
   return out;
 }
 
-// The contacts of a clip on the model skeleton, as extract_features finds them.
 // The output's own contacts as extract_features finds them, and the heights of its contact
 // points (4 a frame each, on the model skeleton).
 struct OwnStance {
