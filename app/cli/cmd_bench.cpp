@@ -37,10 +37,11 @@ void declare_flags(CLI::App& app, BenchFlags& flags) {
       "branches only, and all at alpha 0.5 where the input residual decodes twice; the fast path, "
       "and\n"
       "LibTorch with --torch), whole-clip time for 60, 90, 120 and 300 frames (prepare =\n"
-      "retarget, features, encoder and every branch; stylize = weighted sum, decoder, clip\n"
-      "rebuild, foot lock, retarget back), the time to re-stylize a cached 300-frame clip after\n"
-      "a slider change, with --torch the largest difference between the two backends, style\n"
-      "to style through the neutral style (online, and a slider change), and peak memory.\n"
+      "retarget, features, encoder and neutral branch; stylize = the target's branch the first\n"
+      "time, weighted sum, decoder, clip rebuild, foot lock, retarget back), the time to\n"
+      "re-stylize a cached 300-frame clip after a slider change, with --torch the largest\n"
+      "difference between the two backends, style to style through the neutral style (online,\n"
+      "and a slider change), and peak memory.\n"
       "Times are wall-clock medians over the repeats (the minimum in brackets), and the\n"
       "thread's CPU time (what one free core would take on a loaded machine).");
   add_model_flag(app, flags.model_path);

@@ -604,7 +604,8 @@ Status Stylizer::prepare(std::shared_ptr<const Clip> shared_input, int input_sty
     m.prepared = true;
     return Status::Ok();
   }
-  if (Status s = m.run_cached_branches(branches_part); !s) return s;
+  // The style branches as stylizations weight them (ensure_branch).
+  if (Status s = m.run_cached_branches(branches_part, false); !s) return s;
   m.prepared = true;
   return Status::Ok();
 }

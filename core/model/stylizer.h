@@ -140,13 +140,14 @@ struct StylizeOptions {
   // initial state at that frame instead of having run from the stream's start, so the
   // result differs from the whole-clip one after a style switch. Off by default.
   bool online_active_branches_only = false;
-  // Whole clip: prepare() runs the encoder and every branch over the clip once and keeps
-  // their outputs (about 0.9 KB a frame), so that a new style, alpha or curve re-runs only
-  // the weighted sum and the decoder (the editor's slider). Off (one stylization of a long
-  // clip: the CLI), prepare() keeps no branch outputs and stylize_features() runs the
-  // branches itself, piece after piece in frame order (a piece that does not follow the
-  // last one restarts them from the first frame); the result is the same to the bit. Read
-  // by prepare().
+  // Whole clip: prepare() runs the encoder and the neutral branch over the clip once and
+  // keeps their outputs, and each style branch is run over the clip the first time a
+  // stylization weights it and kept too (about 1.2 KB a frame in all), so that a new alpha
+  // or curve re-runs only the weighted sum and the decoder (the editor's slider). Off (one
+  // stylization of a long clip: the CLI), prepare() keeps no branch outputs and
+  // stylize_features() runs the branches itself, piece after piece in frame order (a piece
+  // that does not follow the last one restarts them from the first frame); the result is the
+  // same to the bit. Read by prepare().
   bool cache_branches = true;
   // Style to style: a styled input (not the neutral style) whose target is other styles
   // (neither the input's own nor the neutral one) goes through the neutral style, in two
