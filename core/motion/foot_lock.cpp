@@ -161,6 +161,21 @@ float drop_to_reach(glm::vec3 hip, glm::vec3 target, float reach, glm::vec3 up, 
   return std::clamp(d, 0.0f, most);
 }
 
+// Per frame the most of `amount` at any frame within `ramp` frames, eased (smoothstep) down to
+// 0 beyond them, so a body moved by it never jumps from one frame to the next.
+std::vector<float> eased_over_ramp(const std::vector<float>& amount, int ramp) {
+  const int frames = static_cast<int>(amount.size());
+  std::vector<float> eased(amount.size(), 0.0f);
+  for (int k = 0; k < frames; ++k) {
+    if (amount[k] <= 0.0f) continue;
+    for (int f = std::max(0, k - ramp); f <= std::min(frames - 1, k + ramp); ++f) {
+      const float x = 1.0f - static_cast<float>(std::abs(f - k)) / static_cast<float>(ramp + 1);
+      eased[f] = std::max(eased[f], amount[k] * x * x * (3.0f - 2.0f * x));
+    }
+  }
+  return eased;
+}
+
 // plan_lock's `follow` for a lock that holds each run's first position.
 const std::vector<glm::vec3> kHold;
 
@@ -303,14 +318,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
       }
       raise[f] = std::max(0.0f, std::min(depth[0], depth[1]));
     }
-    std::vector<float> eased(frames, 0.0f);
-    for (int k = 0; k < frames; ++k) {
-      if (raise[k] <= 0.0f) continue;
-      for (int f = std::max(0, k - ramp); f <= std::min(frames - 1, k + ramp); ++f) {
-        const float x = 1.0f - static_cast<float>(std::abs(f - k)) / static_cast<float>(ramp + 1);
-        eased[f] = std::max(eased[f], raise[k] * x * x * (3.0f - 2.0f * x));
-      }
-    }
+    const std::vector<float> eased = eased_over_ramp(raise, ramp);
     for (int f = 0; f < frames; ++f) clip.root_translations[f] += up * eased[f];
   }
   // The two passes over the frames, half the part each.
@@ -391,14 +399,7 @@ Status apply_foot_lock(Clip& clip, const LegJoints& left, const LegJoints& right
             drop[f], w * drop_to_reach(pos[leg.hip], target, reach, up, 0.1f * (thigh + shin)));
       }
     }
-    std::vector<float> eased(frames, 0.0f);
-    for (int k = 0; k < frames; ++k) {
-      if (drop[k] <= 0.0f) continue;
-      for (int f = std::max(0, k - ramp); f <= std::min(frames - 1, k + ramp); ++f) {
-        const float x = 1.0f - static_cast<float>(std::abs(f - k)) / static_cast<float>(ramp + 1);
-        eased[f] = std::max(eased[f], drop[k] * x * x * (3.0f - 2.0f * x));
-      }
-    }
+    const std::vector<float> eased = eased_over_ramp(drop, ramp);
     for (int f = 0; f < frames; ++f) clip.root_translations[f] -= up * eased[f];
   }
 

@@ -286,15 +286,26 @@ TEST_CASE("Not following the reference, planted feet hold their own places above
         0.3f);
 }
 
+// The floor tests' clips: one standing still at hip height 0.85 m, and one sinking 8 cm over
+// its 30 frames (moving forward by `forward` a frame), its feet with it.
+Clip standing_clip() {
+  Clip c = sliding_clip();
+  for (int f = 0; f < c.num_frames(); ++f) c.root_translations[f] = glm::vec3(0, 0.85f, 0);
+  return c;
+}
+
+Clip sinking_clip(float forward = 0.0f) {
+  Clip c = sliding_clip();
+  for (int f = 0; f < c.num_frames(); ++f) {
+    c.root_translations[f] = glm::vec3(forward * f, 0.85f - 0.08f * f / 29.0f, 0);
+  }
+  return c;
+}
+
 TEST_CASE("The floor's tolerance lifts only a foot further under the reference's floor than it") {
   // The reference stands still; the output sinks 8 cm over the clip, its feet with it.
-  Clip reference = sliding_clip();
-  for (int f = 0; f < reference.num_frames(); ++f)
-    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
-  Clip out = sliding_clip();
-  for (int f = 0; f < out.num_frames(); ++f) {
-    out.root_translations[f] = glm::vec3(0, 0.85f - 0.08f * f / 29.0f, 0);
-  }
+  const Clip reference = standing_clip();
+  const Clip out = sinking_clip();
   const Legs legs = legs_of(out.skeleton);
   const std::vector<float> free_feet(static_cast<size_t>(out.num_frames()) * 4, 0.0f);
   FootLockOptions options;
@@ -332,13 +343,8 @@ TEST_CASE("The floor's tolerance lifts only a foot further under the reference's
 
 TEST_CASE("Raising the body to the floor: both feet under it stand the body up, one does not") {
   // The reference stands still; the output sinks 8 cm over the clip with both feet.
-  Clip reference = sliding_clip();
-  for (int f = 0; f < reference.num_frames(); ++f)
-    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
-  Clip sunk = sliding_clip();
-  for (int f = 0; f < sunk.num_frames(); ++f) {
-    sunk.root_translations[f] = glm::vec3(0, 0.85f - 0.08f * f / 29.0f, 0);
-  }
+  const Clip reference = standing_clip();
+  const Clip sunk = sinking_clip();
   const Legs legs = legs_of(sunk.skeleton);
   const std::vector<float> free_feet(static_cast<size_t>(sunk.num_frames()) * 4, 0.0f);
   FootLockOptions options;
@@ -379,13 +385,8 @@ TEST_CASE("Raising the body to the floor: both feet under it stand the body up, 
 }
 
 TEST_CASE("The reference's world positions kept by the caller lock as its forward kinematics") {
-  Clip reference = sliding_clip();
-  for (int f = 0; f < reference.num_frames(); ++f)
-    reference.root_translations[f] = glm::vec3(0, 0.85f, 0);
-  Clip sunk = sliding_clip();
-  for (int f = 0; f < sunk.num_frames(); ++f) {
-    sunk.root_translations[f] = glm::vec3(0.01f * f, 0.85f - 0.08f * f / 29.0f, 0);
-  }
+  const Clip reference = standing_clip();
+  const Clip sunk = sinking_clip(0.01f);
   const Legs legs = legs_of(sunk.skeleton);
   std::vector<float> contacts(static_cast<size_t>(sunk.num_frames()) * 4, 0.0f);
   for (int f = 5; f < 20; ++f) contacts[static_cast<size_t>(f) * 4] = 1.0f;  // left heel
