@@ -1044,6 +1044,41 @@ TEST_CASE("StylizePipeline holds the CMU walk's stylized steps and keeps it abov
   }
 }
 
+TEST_CASE("The stylizer's own path holds the CMU walk's stylized steps as the pipeline does") {
+  // Stylizer::stylize (eval --stylizer-path) passes the output's contact heights to the
+  // let-go too: without them it held nothing of this walk to active, and the feet slid where
+  // they were lowest.
+  SKIP_WITHOUT_MODEL();
+  SKIP_WITHOUT_SHARED_DATA("interchange");
+  Result<Clip> input = read_motion((test::shared_data() / "interchange/131_01.bvh").string());
+  REQUIRE(input);
+  std::unique_ptr<Stylizer> stylizer = load_model();
+  REQUIRE(stylizer->options().foot_lock);
+  REQUIRE(stylizer->options().lock_own_stance);
+  const LabelRequest labels = normal_walk(*stylizer);
+  REQUIRE(stylizer->prepare(*input, labels.style, labels.content).ok());
+  StyleControl control;
+  control.style_a = stylizer->find_style("active");
+  control.alpha = 1.0f;
+  REQUIRE(stylizer->stylize(control).ok());
+  const Clip& out = stylizer->last_model_clip();
+  // Frames where a heel or a toe stands still (under 2 cm/s): held by the lock (155 of 996
+  // point-frames at 30 fps; without the heights, 0).
+  const Skeleton& skeleton = out.skeleton;
+  const std::vector<glm::vec3> w = world_positions_all_frames(out);
+  const int n = out.num_joints();
+  int still = 0;
+  for (const char* name : {"Foot_L", "Toes_L", "Foot_R", "Toes_R"}) {
+    const int j = skeleton.find(name);
+    REQUIRE(j >= 0);
+    for (int f = 1; f < out.num_frames(); ++f) {
+      still += glm::length(w[f * n + j] - w[(f - 1) * n + j]) * out.fps < 0.02f ? 1 : 0;
+    }
+  }
+  INFO("heel and toe frames standing still: " << still << " of " << 4 * out.num_frames());
+  CHECK(still > out.num_frames() / 3);
+}
+
 TEST_CASE("StylizePipeline with the committed label detector on other tools' neutral walks") {
   // Issue 13 item 4: on the interchange neutral walks (Xia, CMU, m21, CesiumMan; their names
   // are not read) the detector asserts no wrong label above 80% confidence: a label it gets
