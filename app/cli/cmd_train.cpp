@@ -51,6 +51,9 @@ void declare_flags(CLI::App& app, TrainFlags& flags) {
                           {0, 1e6});
   flags::add_whole_number(app, "--stride", o.dataset.stride_frames,
                           "frames between window starts (windows are 24)", {1, 1e4});
+  app.add_flag("--mirror", o.dataset.mirror,
+               "also train on every take mirrored left for right, its content's left and\n"
+               "right swapped (raise-up-left-hand <-> raise-up-right-hand)");
   app.add_option("--neutral", o.dataset.neutral_style, "the neutral style")
       ->type_name("STYLE")
       ->capture_default_str();

@@ -12,4 +12,5 @@ target_sources(styleerd_core PRIVATE
   stride_speed.cpp
   one_euro.cpp
   skinned_mesh.cpp
+  mirror.cpp
 )

@@ -8,6 +8,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/motion_file.h"
+#include "core/motion/mirror.h"
 #include "core/motion/resample.h"
 #include "core/train/labels.h"
 
@@ -168,25 +169,20 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
   data.neutral_index = static_cast<int>(neutral - data.styles.begin());
 
   const int dim = data.layout.frame_dim();
-  for (size_t i = 0; i < loaded.size(); ++i) {
-    LoadedFile& f = loaded[i];
-    if (!same_skeleton(f.clip.skeleton, data.skeleton)) {
-      return Error{paths[i] + ": its skeleton differs from " + paths[0] + "'s"};
-    }
-    if (std::abs(f.clip.fps - data.fps) > 1e-6) f.clip = resample(f.clip, data.fps);
-    if (f.clip.num_frames() < options.window_frames) {
-      ++data.skipped;
-      continue;
-    }
-    Result<ClipFeatures> features = extract_features(f.clip);
+  auto index_of = [](const std::vector<std::string>& vocabulary, const std::string& label) {
+    return static_cast<int>(std::find(vocabulary.begin(), vocabulary.end(), label) -
+                            vocabulary.begin());
+  };
+  // Appends a clip's features and windows.
+  auto add_clip = [&](const Clip& motion, const std::string& path, int style, int content,
+                      bool mirrored) -> std::optional<Error> {
+    Result<ClipFeatures> features = extract_features(motion);
     if (!features) return Error{features.error()};
     DatasetClip clip;
-    clip.path = paths[i];
-    clip.style = static_cast<int>(
-        std::find(data.styles.begin(), data.styles.end(), f.labels.style) - data.styles.begin());
-    clip.content =
-        static_cast<int>(std::find(data.contents.begin(), data.contents.end(), f.labels.content) -
-                         data.contents.begin());
+    clip.path = path;
+    clip.style = style;
+    clip.content = content;
+    clip.mirrored = mirrored;
     clip.first_frame = data.num_frames();
     clip.num_frames = features->num_frames;
     data.frames.insert(data.frames.end(), features->frames.begin(), features->frames.end());
@@ -200,11 +196,61 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
       data.windows.push_back({clip_index, clip.first_frame + last_start});
     }
     data.clips.push_back(clip);
-    f.clip = Clip{};  // free the motion as we go
+    return std::nullopt;
+  };
+  std::vector<size_t> kept_files;  // of `loaded`, per clip, while mirroring follows
+  for (size_t i = 0; i < loaded.size(); ++i) {
+    LoadedFile& f = loaded[i];
+    if (!same_skeleton(f.clip.skeleton, data.skeleton)) {
+      return Error{paths[i] + ": its skeleton differs from " + paths[0] + "'s"};
+    }
+    if (std::abs(f.clip.fps - data.fps) > 1e-6) f.clip = resample(f.clip, data.fps);
+    if (f.clip.num_frames() < options.window_frames) {
+      ++data.skipped;
+      continue;
+    }
+    if (std::optional<Error> error =
+            add_clip(f.clip, paths[i], index_of(data.styles, f.labels.style),
+                     index_of(data.contents, f.labels.content), false)) {
+      return *error;
+    }
+    if (options.mirror) {
+      kept_files.push_back(i);
+    } else {
+      f.clip = Clip{};  // free the motion as we go
+    }
   }
   if (data.clips.empty()) {
     return Error{folder + ": every clip is shorter than a window of " +
                  std::to_string(options.window_frames) + " frames"};
+  }
+  if (options.mirror) {
+    // The reference pose: the data's mean pose, as the model file's canonical_pose.
+    const int rotation_dims = 4 * data.layout.num_joints;
+    std::vector<double> sum(static_cast<size_t>(rotation_dims), 0.0);
+    for (int k = 0; k < data.num_frames(); ++k) {
+      const float* row = data.frames.data() + static_cast<size_t>(k) * dim;
+      for (int d = 0; d < rotation_dims; ++d) sum[d] += row[d];
+    }
+    std::vector<float> mean(static_cast<size_t>(rotation_dims));
+    for (int d = 0; d < rotation_dims; ++d) {
+      mean[d] = static_cast<float>(sum[d] / data.num_frames());
+    }
+    Result<MirrorMap> map = mirror_map(data.skeleton, canonical_pose(mean, data.layout.num_joints));
+    if (!map) return Error{folder + ": --mirror: " + map.error()};
+    const size_t originals = data.clips.size();
+    for (size_t c = 0; c < originals; ++c) {
+      LoadedFile& f = loaded[kept_files[c]];
+      const int content = index_of(data.contents, mirrored_label(f.labels.content));
+      if (content == static_cast<int>(data.contents.size())) {
+        ++data.unmirrored;  // its mirror's content is not among the data's labels
+      } else if (std::optional<Error> error =
+                     add_clip(mirror_clip(f.clip, *map), data.clips[c].path, data.clips[c].style,
+                              content, true)) {
+        return Error{data.clips[c].path + " (mirrored): " + error->message};
+      }
+      f.clip = Clip{};
+    }
   }
   data.normalizer =
       options.fixed_normalizer ? *options.fixed_normalizer : Normalizer::fit(data.frames, dim);

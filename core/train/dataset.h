@@ -41,6 +41,11 @@ struct DatasetOptions {
   // and only_style), so a subset keeps every content of a folder named by content.
   int spread_files = 0;
   std::optional<Normalizer> fixed_normalizer;
+  // Every clip also mirrored left for right (core/motion/mirror.h, from the data's mean pose),
+  // its content label's "left" and "right" swapped; a clip whose swapped content is not among
+  // the data's labels is not mirrored (Dataset::unmirrored). The vocabularies are those of
+  // the files, so a checkpoint trained without mirroring continues with it.
+  bool mirror = false;
 };
 
 struct DatasetClip {
@@ -49,6 +54,7 @@ struct DatasetClip {
   int content = 0;      // index into Dataset::contents
   int first_frame = 0;  // row of its first frame in Dataset::frames
   int num_frames = 0;
+  bool mirrored = false;  // the mirror of the file at `path` (DatasetOptions::mirror)
 };
 
 struct DatasetWindow {
@@ -69,7 +75,8 @@ struct Dataset {
   std::vector<float> frames;  // every clip's feature rows, raw (not normalized), frame_dim each
   std::vector<DatasetWindow> windows;
   Normalizer normalizer;
-  int skipped = 0;  // clips shorter than a window
+  int skipped = 0;     // clips shorter than a window
+  int unmirrored = 0;  // clips not mirrored: their mirror's content is not among the labels
 
   int num_frames() const {
     return layout.frame_dim() == 0 ? 0 : static_cast<int>(frames.size() / layout.frame_dim());

@@ -142,6 +142,15 @@ ModelFile model_metadata(const Dataset& data, const TrainOptions& options) {
 constexpr uint64_t kGeneratorStage = 0, kEvaluationStage = 9;
 constexpr uint64_t kPermutationDraw = ~uint64_t{0};
 
+// " (N of them mirrored, M not)" when the data holds mirrored clips, else nothing.
+std::string mirrored_note(const Dataset& data) {
+  const auto mirrored = std::count_if(data.clips.begin(), data.clips.end(),
+                                      [](const DatasetClip& c) { return c.mirrored; });
+  if (mirrored == 0 && data.unmirrored == 0) return {};
+  return " (" + std::to_string(mirrored) + " of them mirrored, " + std::to_string(data.unmirrored) +
+         " not mirrorable by their labels)";
+}
+
 bool same_normalizer(const Normalizer& a, const Normalizer& b) {
   return a.mean == b.mean && a.std == b.std;
 }
@@ -260,9 +269,9 @@ Result<RunStart> prepare_run(const TrainOptions& options, const Dataset* given,
   if (options.progress) {
     std::fprintf(
         stderr,
-        "data: %zu clips, %d frames, %zu windows of %d, %zu styles, %zu contents (%.1f s)\n",
-        data.clips.size(), data.num_frames(), data.windows.size(), data.window_frames,
-        data.styles.size(), data.contents.size(), seconds_since(run_start));
+        "data: %zu clips%s, %d frames, %zu windows of %d, %zu styles, %zu contents (%.1f s)\n",
+        data.clips.size(), mirrored_note(data).c_str(), data.num_frames(), data.windows.size(),
+        data.window_frames, data.styles.size(), data.contents.size(), seconds_since(run_start));
   }
   start.csv_path = options.csv_path.empty() ? options.out_path + ".csv" : options.csv_path;
   start.ckpt_dir =

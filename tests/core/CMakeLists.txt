@@ -14,6 +14,7 @@ styleerd_add_test(core_motion_tests
     motion/one_euro_tests.cpp
     motion/skinned_mesh_tests.cpp
     motion/job_progress_tests.cpp
+    motion/mirror_tests.cpp
   LIBS styleerd_core)
 
 add_subdirectory(io)

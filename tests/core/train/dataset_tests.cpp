@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/io/motion_file.h"
+#include "core/motion/mirror.h"
 #include "tests/core/model/model_skeleton_fixture.h"
 #include "tests/test_paths.h"
 
@@ -15,13 +16,25 @@ namespace {
 namespace fs = std::filesystem;
 
 // Writes fixture walks as BVH files named like bandai2 takes: {content}_{style} pairs.
+// With `symmetric`, both knees and both arms swing alike (the fixture bends the left knee
+// only), so that the data's mean pose stands symmetric, as real data does.
 fs::path write_takes(const std::string& tag,
-                     const std::vector<std::pair<std::string, std::string>>& takes,
-                     int frames = 40) {
+                     const std::vector<std::pair<std::string, std::string>>& takes, int frames = 40,
+                     bool symmetric = false) {
   const fs::path dir = test::temp_dir(tag);
   int id = 1;
   for (const auto& [content, style] : takes) {
     Clip clip = test::walking_fixture(frames, 0.2f * id);
+    if (symmetric) {
+      const Skeleton& s = clip.skeleton;
+      for (int f = 0; f < frames; ++f) {
+        const std::span<glm::quat> q = clip.rotations(f);
+        const float t = f / 30.0f;
+        q[s.find("LowerLeg_L")] = glm::angleAxis(0.3f + 0.3f * std::cos(t * 6), glm::vec3(1, 0, 0));
+        q[s.find("LowerLeg_R")] = glm::angleAxis(0.3f - 0.3f * std::cos(t * 6), glm::vec3(1, 0, 0));
+        q[s.find("UpperArm_R")] = glm::angleAxis(0.5f * std::sin(t * 6), glm::vec3(1, 0, 0));
+      }
+    }
     char name[128];
     std::snprintf(name, sizeof(name), "dataset-2_%s_%s_%03d.bvh", content.c_str(), style.c_str(),
                   id++);
@@ -181,6 +194,123 @@ TEST_CASE("Dataset: the shared bandai2 train split loads") {
   CHECK(data->skeleton.names[0] == "Hips");
   CHECK(data->fps == Approx(30.0).margin(1e-3));
   CHECK(data->windows.size() > data->clips.size());
+}
+
+// Every mirrored clip's joint positions (root-relative, heading frame) and velocities are the
+// reflection (x -> -x) of its original's partner joints', and its contacts are the other
+// foot's; the worst difference over all of them, metres or metres per second.
+float worst_mirror_mismatch(const Dataset& data, std::vector<int> partners) {
+  const FeatureLayout& l = data.layout;
+  const int dim = l.frame_dim();
+  float worst = 0.0f;
+  for (const DatasetClip& mirrored : data.clips) {
+    if (!mirrored.mirrored) continue;
+    const auto original =
+        std::find_if(data.clips.begin(), data.clips.end(),
+                     [&](const DatasetClip& c) { return !c.mirrored && c.path == mirrored.path; });
+    REQUIRE(original != data.clips.end());
+    REQUIRE(original->num_frames == mirrored.num_frames);
+    for (int k = 0; k < mirrored.num_frames; ++k) {
+      const float* a = data.frames.data() + static_cast<size_t>(original->first_frame + k) * dim;
+      const float* b = data.frames.data() + static_cast<size_t>(mirrored.first_frame + k) * dim;
+      for (int j = 0; j < l.num_joints; ++j) {
+        for (const int offset : {l.position_offset(), l.velocity_offset()}) {
+          const float* from = a + offset + 3 * partners[j];
+          const float* to = b + offset + 3 * j;
+          worst = std::max({worst, std::abs(to[0] + from[0]), std::abs(to[1] - from[1]),
+                            std::abs(to[2] - from[2])});
+        }
+      }
+      const float* ca = a + l.contact_offset();
+      const float* cb = b + l.contact_offset();
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(cb[c] - ca[(c + 2) % 4]));
+    }
+  }
+  return worst;
+}
+
+TEST_CASE("Dataset: mirror adds every take mirrored, its left and right swapped") {
+  const fs::path dir = write_takes("dataset-mirror",
+                                   {{"walk-turn-left", "normal"},
+                                    {"walk-turn-right", "normal"},
+                                    {"walk", "proud"},
+                                    {"raise-up-left-hand", "proud"}},
+                                   40, true);
+  Result<Dataset> plain = load_dataset(dir.string());
+  REQUIRE(plain.ok());
+  DatasetOptions options;
+  options.mirror = true;
+  Result<Dataset> data = load_dataset(dir.string(), options);
+  INFO((data.ok() ? std::string() : data.error()));
+  REQUIRE(data.ok());
+  CHECK(data->contents == plain->contents);
+  CHECK(data->styles == plain->styles);
+  // raise-up-left-hand has no raise-up-right-hand among the labels: not mirrored.
+  CHECK(data->unmirrored == 1);
+  REQUIRE(data->clips.size() == 7);
+  CHECK(data->windows.size() == plain->windows.size() * 7 / 4);
+  // Files in name order: raise-up-left-hand (not mirrored), walk-turn-left, walk-turn-right,
+  // walk; then the three mirrors in the same order.
+  auto content = [&](const DatasetClip& c) { return data->contents[c.content]; };
+  for (size_t c = 0; c < 4; ++c) CHECK_FALSE(data->clips[c].mirrored);
+  for (size_t c = 4; c < 7; ++c) {
+    CHECK(data->clips[c].mirrored);
+    CHECK(data->clips[c].path == data->clips[c - 3].path);
+    CHECK(data->clips[c].style == data->clips[c - 3].style);
+  }
+  CHECK(content(data->clips[1]) == "walk-turn-left");
+  CHECK(content(data->clips[4]) == "walk-turn-right");
+  CHECK(content(data->clips[5]) == "walk-turn-left");
+  CHECK(content(data->clips[6]) == "walk");
+  Result<std::vector<int>> partners = mirror_partners(data->skeleton);
+  REQUIRE(partners.ok());
+  CHECK(worst_mirror_mismatch(*data, *partners) < 1e-4f);
+  // The mirror is in the statistics.
+  CHECK(data->normalizer.mean != plain->normalizer.mean);
+}
+
+TEST_CASE("Dataset: bandai2 takes mirror in the data's own joint frames") {
+  SKIP_WITHOUT_SHARED_DATA("bandai2/train");
+  DatasetOptions options;
+  options.name_filters = {"_walk-turn-left_normal_00", "_walk-turn-right_normal_00",
+                          "_raise-up-left-hand_elderly_00", "_raise-up-right-hand_elderly_00"};
+  options.mirror = true;
+  Result<Dataset> data = load_dataset((test::shared_data() / "bandai2/train").string(), options);
+  REQUIRE(data.ok());
+  CHECK(data->unmirrored == 0);
+  REQUIRE(data->clips.size() >= 8);
+  Result<std::vector<int>> partners = mirror_partners(data->skeleton);
+  REQUIRE(partners.ok());
+  // Its two sides differ by up to 0.4 mm a bone (its offsets), so by a few mm at the hands.
+  CHECK(worst_mirror_mismatch(*data, *partners) < 5e-3f);
+  // The mirrored rotations lie where the originals' do: their mean distance from the
+  // originals' statistics (|z| per rotation value) is close to the originals' own. A joint
+  // frame mirrored half a turn off would put them several deviations away.
+  DatasetOptions plain_options = options;
+  plain_options.mirror = false;
+  Result<Dataset> plain =
+      load_dataset((test::shared_data() / "bandai2/train").string(), plain_options);
+  REQUIRE(plain.ok());
+  const FeatureLayout& l = data->layout;
+  const int dim = l.frame_dim();
+  auto mean_z = [&](bool mirrored) {
+    double total = 0.0;
+    long count = 0;
+    for (const DatasetClip& c : data->clips) {
+      if (c.mirrored != mirrored) continue;
+      for (int k = 0; k < c.num_frames; ++k) {
+        const float* row = data->frames.data() + static_cast<size_t>(c.first_frame + k) * dim;
+        for (int d = l.rotation_offset(); d < l.rotation_offset() + 4 * l.num_joints; ++d) {
+          total += std::abs(row[d] - plain->normalizer.mean[d]) / plain->normalizer.std[d];
+          ++count;
+        }
+      }
+    }
+    return total / static_cast<double>(count);
+  };
+  const double own = mean_z(false), mirrored = mean_z(true);
+  INFO("mean |z| of rotations: originals " << own << ", mirrored " << mirrored);
+  CHECK(mirrored < 1.3 * own);
 }
 
 }  // namespace
