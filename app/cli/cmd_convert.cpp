@@ -1,4 +1,4 @@
-// styleerd convert IN OUT: BVH <-> glTF/GLB, formats chosen by extension.
+// styleerd convert IN OUT: BVH <-> glTF/GLB, formats chosen by extension; --mirror.
 #include <cstdio>
 #include <memory>
 
@@ -6,6 +6,10 @@
 #include "app/cli/motion_options.h"
 #include "core/io/input_limits.h"
 #include "core/io/motion_file.h"
+#include "core/model/features.h"
+#include "core/model/model_file.h"
+#include "core/model/stylizer.h"
+#include "core/motion/mirror.h"
 #include "core/motion/resample.h"
 
 namespace styleerd::cli {
@@ -15,8 +19,41 @@ namespace {
 struct ConvertFlags {
   std::string in, out;
   double fps = 0.0;  // 0: the input's
+  bool mirror = false;
+  std::string model_path = default_model_path();
   ReadOptions read_options;
 };
+
+// The clip mirrored left for right: from its rest pose (a rig's T-pose), else, for a skeleton
+// with the model's joints (bandai2's, which lies on its side at rest), from the pose the
+// model's training data stands in. `how` says which.
+Result<Clip> mirrored(const Clip& clip, const std::string& model_path, std::string* how) {
+  Result<MirrorMap> map = mirror_map(clip.skeleton, clip.skeleton.rest_rotations);
+  if (map) {
+    *how = "mirrored from its rest pose";
+    return mirror_clip(clip, *map);
+  }
+  Result<ModelFile> model = read_model_file(model_path);
+  if (model) {
+    const std::vector<glm::quat> canonical =
+        canonical_pose(model->normalizer.mean, model->skeleton.num_joints());
+    std::vector<glm::quat> reference(static_cast<size_t>(clip.num_joints()), glm::quat(1, 0, 0, 0));
+    int found = 0;
+    for (int j = 0; j < model->skeleton.num_joints(); ++j) {
+      const int k = clip.skeleton.find(model->skeleton.names[j]);
+      if (k < 0) break;
+      reference[k] = canonical[j];
+      ++found;
+    }
+    if (found == model->skeleton.num_joints()) {
+      if (Result<MirrorMap> m = mirror_map(clip.skeleton, reference)) {
+        *how = "mirrored from the model's standing pose";
+        return mirror_clip(clip, *m);
+      }
+    }
+  }
+  return Error{map.error()};
+}
 
 void declare_flags(CLI::App& app, ConvertFlags& flags) {
   app.footer(
@@ -28,6 +65,11 @@ void declare_flags(CLI::App& app, ConvertFlags& flags) {
   add_fps_flag(app, flags.fps,
                "output frame rate (default: the input's; glTF input at the rate a\n"
                "StyleERD export stored in it, otherwise 30)");
+  app.add_flag("--mirror", flags.mirror,
+               "mirror the motion left for right: each left joint plays its right partner's\n"
+               "motion and the other way round (partners by name: _L/_R, Left/Right ...), the\n"
+               "world reflected across the character's left-right axis at rest");
+  add_model_flag(app, flags.model_path);
   add_read_flags(app, flags.read_options);
 }
 
@@ -45,6 +87,16 @@ int run_convert(ConvertFlags& flags) {
     return 1;
   }
   print_read_warnings(warnings, "convert");
+  std::string mirror_note;
+  if (flags.mirror) {
+    Result<Clip> m = mirrored(*clip, flags.model_path, &mirror_note);
+    if (!m) {
+      std::fprintf(stderr, "styleerd convert: %s: %s\n", in.c_str(), m.error().c_str());
+      return 1;
+    }
+    *clip = std::move(m).value();
+    mirror_note = ", " + mirror_note;
+  }
   if (fps > 0.0 && fps != clip->fps) {
     if (clip->duration_seconds() * fps + 1.0 > static_cast<double>(kMaxFrames)) {
       std::fprintf(stderr, "styleerd convert: %s: %.0f s at %g fps is more than %lld frames\n",
@@ -57,8 +109,8 @@ int run_convert(ConvertFlags& flags) {
     std::fprintf(stderr, "styleerd convert: %s\n", status.error().c_str());
     return 1;
   }
-  std::printf("%s -> %s (%d joints, %d frames at %g fps)\n", in.c_str(), out.c_str(),
-              clip->num_joints(), clip->num_frames(), clip->fps);
+  std::printf("%s -> %s (%d joints, %d frames at %g fps%s)\n", in.c_str(), out.c_str(),
+              clip->num_joints(), clip->num_frames(), clip->fps, mirror_note.c_str());
   return 0;
 }
 

@@ -11,10 +11,17 @@ namespace styleerd {
 
 namespace {
 
-// The rotation of the world reflected through x = 0: M R M with M = diag(-1, 1, 1).
-glm::quat reflected(const glm::quat& q) { return glm::quat(q.w, q.x, -q.y, -q.z); }
+// The rotation of the world reflected through the plane normal to `axis`: M R M with M the
+// identity but -1 on that axis. The rotation's component about the axis is kept, the others
+// turn the other way.
+glm::quat reflected(const glm::quat& q, int axis) {
+  return glm::quat(q.w, axis == 0 ? q.x : -q.x, axis == 1 ? q.y : -q.y, axis == 2 ? q.z : -q.z);
+}
 
-glm::vec3 reflected(const glm::vec3& v) { return glm::vec3(-v.x, v.y, v.z); }
+glm::vec3 reflected(glm::vec3 v, int axis) {
+  v[axis] = -v[axis];
+  return v;
+}
 
 // The 24 rotations that take the axes onto the axes (signed permutations of determinant 1).
 std::vector<glm::quat> quarter_turn_rotations() {
@@ -110,18 +117,18 @@ Result<std::vector<int>> mirror_partners(const Skeleton& skeleton) {
   for (const std::string& name : skeleton.names) parsed.push_back(parse_joint_name(name));
   std::vector<int> partners(static_cast<size_t>(n), -1);
   for (int j = 0; j < n; ++j) {
-    if (parsed[j].side == JointSide::kNone) {
-      partners[j] = j;
-      continue;
-    }
-    const JointSide other =
-        parsed[j].side == JointSide::kLeft ? JointSide::kRight : JointSide::kLeft;
+    // A side the parser does not read ("lhand" of CMU's "rhand") still pairs by the words.
+    const JointSide side = parsed[j].side;
+    const JointSide other = side == JointSide::kLeft    ? JointSide::kRight
+                            : side == JointSide::kRight ? JointSide::kLeft
+                                                        : JointSide::kNone;
     for (int k = 0; k < n; ++k) {
-      if (parsed[k].side == other && other_side_of(parsed[j], parsed[k])) {
+      if (k != j && parsed[k].side == other && other_side_of(parsed[j], parsed[k])) {
         partners[j] = k;
         break;
       }
     }
+    if (partners[j] < 0 && side == JointSide::kNone) partners[j] = j;
     if (partners[j] < 0) {
       return Error{"joint '" + skeleton.names[j] + "' has a side but no joint of the other side"};
     }
@@ -157,19 +164,30 @@ Result<MirrorMap> mirror_map(const Skeleton& skeleton, std::span<const glm::quat
     const glm::quat local = glm::normalize(reference_pose[j]);
     world[j] = parent == kNoParent ? local : glm::normalize(world[parent] * local);
   }
+  // The body's left-right axis: the world axis along which the partners stand apart most.
+  std::vector<glm::vec3> positions(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    const int parent = skeleton.parents[j];
+    positions[j] = parent == kNoParent
+                       ? glm::vec3(0.0f)
+                       : positions[parent] + world[parent] * skeleton.rest_offsets[j];
+  }
+  glm::vec3 apart(0.0f);
+  for (int j = 0; j < n; ++j) apart += glm::abs(positions[j] - positions[map.partners[j]]);
+  map.axis = apart.x >= apart.y && apart.x >= apart.z ? 0 : (apart.y >= apart.z ? 1 : 2);
   map.corrections.resize(static_cast<size_t>(n));
   for (int j = 0; j < n; ++j) {
-    map.corrections[j] =
-        snapped(glm::normalize(glm::conjugate(reflected(world[map.partners[j]])) * world[j]));
+    map.corrections[j] = snapped(
+        glm::normalize(glm::conjugate(reflected(world[map.partners[j]], map.axis)) * world[j]));
   }
   // The offsets must mirror: r_parent * o_j = M * o_partner(j).
   for (int j = 0; j < n; ++j) {
     const int parent = skeleton.parents[j];
     if (parent == kNoParent) continue;
     const glm::vec3 own = map.corrections[parent] * skeleton.rest_offsets[j];
-    const glm::vec3 other = reflected(skeleton.rest_offsets[map.partners[j]]);
+    const glm::vec3 other = reflected(skeleton.rest_offsets[map.partners[j]], map.axis);
     const float bone = std::max(glm::length(own), glm::length(other));
-    if (glm::length(own - other) > 0.005f + 0.05f * bone) {
+    if (glm::length(own - other) > 0.01f + 0.15f * bone) {
       return Error{"cannot mirror: the offset of '" + skeleton.names[j] +
                    "' is not the mirror of '" + skeleton.names[map.partners[j]] +
                    "''s in the reference pose"};
@@ -187,17 +205,17 @@ Clip mirror_clip(const Clip& clip, const MirrorMap& map) {
     const std::span<glm::quat> q = out.rotations(f);
     for (int j = 0; j < n; ++j) {
       const int parent = skeleton.parents[j];
-      const glm::quat played = reflected(in[map.partners[j]]) * map.corrections[j];
+      const glm::quat played = reflected(in[map.partners[j]], map.axis) * map.corrections[j];
       q[j] = glm::normalize(parent == kNoParent ? played
                                                 : glm::conjugate(map.corrections[parent]) * played);
     }
-    out.root_translations[f] = reflected(clip.root_translations[f]);
+    out.root_translations[f] = reflected(clip.root_translations[f], map.axis);
     const size_t first = static_cast<size_t>(f) * static_cast<size_t>(n);
     for (int j = 0; j < n; ++j) {
       const int parent = skeleton.parents[j];
       const size_t from = first + static_cast<size_t>(map.partners[j]);
       if (clip.has_local_translations()) {
-        const glm::vec3 t = reflected(clip.local_translations[from]);
+        const glm::vec3 t = reflected(clip.local_translations[from], map.axis);
         out.local_translations[first + j] =
             parent == kNoParent ? t : glm::conjugate(map.corrections[parent]) * t;
       }

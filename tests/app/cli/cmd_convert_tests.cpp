@@ -6,8 +6,12 @@
 #include <sstream>
 
 #include "core/io/bvh_reader.h"
+#include "core/io/motion_file.h"
 #include "core/motion/forward_kinematics.h"
+#include "core/motion/mirror.h"
 #include "tests/app/cli/run_cli.h"
+#include "tests/app/cli/test_model.h"
+#include "tests/core/motion/humanoid_fixtures.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -51,7 +55,95 @@ void check_bvh_round_trip(const std::string& in, const std::string& tag) {
   CHECK(max_distance_units(*original, *converted) < 1e-3f);
 }
 
+// Largest distance (metres) of a mirrored clip's joints from the reflection (x -> -x) of its
+// source's partner joints (partners by mirror_partners).
+float mirror_error_m(const Clip& source, const Clip& mirrored) {
+  REQUIRE(source.num_frames() == mirrored.num_frames());
+  Result<std::vector<int>> partners = mirror_partners(source.skeleton);
+  REQUIRE(partners.ok());
+  const std::vector<glm::vec3> a = world_positions_all_frames(source);
+  const std::vector<glm::vec3> b = world_positions_all_frames(mirrored);
+  const int n = source.num_joints();
+  float worst = 0.0f;
+  for (int f = 0; f < source.num_frames(); ++f) {
+    for (int j = 0; j < n; ++j) {
+      glm::vec3 want = a[static_cast<size_t>(f) * n + (*partners)[j]];
+      want.x = -want.x;
+      worst = std::max(worst, glm::length(b[static_cast<size_t>(f) * n + j] - want));
+    }
+  }
+  return worst;
+}
+
+// convert --mirror IN OUT, then OUT read back and its error against IN, metres.
+float mirrored_by_cli(const std::string& in, const std::string& tag, const std::string& says) {
+  const std::filesystem::path out = temp_dir(tag) / "mirrored.bvh";
+  const auto run = run_styleerd({"convert", "--mirror", in, out.string()});
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains(says));
+  Result<Clip> source = read_motion(in);
+  Result<Clip> mirrored = read_motion(out.string());
+  REQUIRE(source.ok());
+  REQUIRE(mirrored.ok());
+  CHECK(mirrored->fps == source->fps);
+  return mirror_error_m(*source, *mirrored);
+}
+
 }  // namespace
+
+TEST_CASE("styleerd convert --mirror: a rig's motion, left for right", "[cli]") {
+  const std::filesystem::path dir = temp_dir("cli-convert-mirror");
+  const std::string in = (dir / "mixamo.bvh").string();
+  REQUIRE(write_motion(test::swinging_clip(test::mixamo_like_skeleton(), 20), in).ok());
+  CHECK(mirrored_by_cli(in, "cli-convert-mirror-out", "mirrored from its rest pose") < 1e-3f);
+  // Twice is the input again.
+  const std::string once = (dir / "once.bvh").string(), twice = (dir / "twice.bvh").string();
+  REQUIRE(run_styleerd({"convert", "--mirror", in, once}).exit_code == 0);
+  REQUIRE(run_styleerd({"convert", "--mirror", once, twice}).exit_code == 0);
+  Result<Clip> a = read_motion(in), b = read_motion(twice);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  CHECK(max_distance_units(*a, *b) < 1e-3f);
+}
+
+TEST_CASE("styleerd convert --mirror: a skeleton without two sides is refused", "[cli]") {
+  const std::filesystem::path out = temp_dir("cli-convert-mirror-bad") / "out.bvh";
+  std::ofstream(out) << "precious";
+  const std::string in = test_data("bvh/six_channels.bvh");
+  const auto run = run_styleerd({"convert", "--mirror", in, out.string()});
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains(in) && Catch::Contains("cannot mirror") &&
+                             Catch::Contains("no joint has a left or right partner"));
+  std::ifstream kept(out);
+  std::string text;
+  std::getline(kept, text);
+  CHECK(text == "precious");
+}
+
+TEST_CASE("styleerd convert --mirror: other tools' rigs and the model's own", "[cli][shared]") {
+  SKIP_WITHOUT_SHARED_DATA("interchange");
+  // Real rigs are a little lopsided (CMU's hips, Xia's head a few mm to one side), so their
+  // mirrors land within a few cm of the exact reflection.
+  for (const char* file : {"131_01.bvh", "neutral_01_000.bvh", "m21_walk.bvh"}) {
+    INFO(file);
+    CHECK(mirrored_by_cli((shared_data() / "interchange" / file).string(), "cli-mirror-shared",
+                          "mirrored from its rest pose") < 0.04f);
+  }
+  const auto cesium =
+      run_styleerd({"convert", "--mirror", (shared_data() / "interchange/CesiumMan.gltf").string(),
+                    (temp_dir("cli-mirror-cesium") / "out.glb").string()});
+  CHECK(cesium.exit_code == 1);
+  CHECK_THAT(cesium.output, Catch::Contains("CesiumMan.gltf") &&
+                                Catch::Contains("Skeleton_arm_joint_R") &&
+                                Catch::Contains("no joint of the other side"));
+  // bandai2 lies on its side at rest: mirrored from the pose its data stands in.
+  SKIP_WITHOUT_SHARED_DATA("bandai2");
+  if (!std::filesystem::is_regular_file(test::model_for_tests())) return;
+  CHECK(mirrored_by_cli(
+            (shared_data() / "bandai2/train/dataset-2_raise-up-left-hand_normal_001.bvh").string(),
+            "cli-mirror-bandai2", "mirrored from the model's standing pose") < 5e-3f);
+}
 
 TEST_CASE("styleerd convert: a failed convert leaves an existing OUT untouched", "[cli]") {
   const std::filesystem::path dir = temp_dir("cli-convert-fail");

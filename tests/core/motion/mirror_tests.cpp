@@ -101,6 +101,17 @@ TEST_CASE("Mirror: left and right partners come from the joints' names") {
   Result<std::vector<int>> m = mirror_partners(mixamo);
   REQUIRE(m.ok());
   CHECK(*m == std::vector<int>{0, 3, 4, 1, 2});
+
+  // CMU's hands: "lhand" and "rhand", a side glued to the word.
+  Skeleton cmu;
+  const int root = cmu.add_joint("Hips", kNoParent, {0, 1, 0});
+  const int lw = cmu.add_joint("LeftWrist", root, {0.5f, 0, 0});
+  cmu.add_joint("lhand", lw, {0.1f, 0, 0});
+  const int rw = cmu.add_joint("RightWrist", root, {-0.5f, 0, 0});
+  cmu.add_joint("rhand", rw, {-0.1f, 0, 0});
+  Result<std::vector<int>> c = mirror_partners(cmu);
+  REQUIRE(c.ok());
+  CHECK(*c == std::vector<int>{0, 3, 4, 1, 2});
 }
 
 TEST_CASE("Mirror: a side without its partner, or hung elsewhere, is named") {
@@ -217,6 +228,35 @@ TEST_CASE("Mirror: sides built unlike, or a pose of the wrong size, are refused"
       mirror_map(r.skeleton, std::vector<glm::quat>(r.reference.size(), glm::quat(1, 0, 0, 0)));
   REQUIRE_FALSE(c.ok());
   CHECK_THAT(c.error(), Catch::Contains("cannot mirror"));
+}
+
+TEST_CASE("Mirror: a rig facing +x at rest is mirrored across its own left and right") {
+  const glm::quat turn = glm::angleAxis(glm::half_pi<float>(), glm::vec3(0, 1, 0));
+  const Clip facing_z = lopsided_walk();
+  Clip clip = facing_z;
+  for (glm::vec3& o : clip.skeleton.rest_offsets) o = turn * o;
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    clip.root_translations[f] = turn * facing_z.root_translations[f];
+    for (int j = 0; j < clip.num_joints(); ++j) {
+      clip.rotations(f)[j] = turn * facing_z.rotations(f)[j] * glm::conjugate(turn);
+    }
+  }
+  Result<MirrorMap> map =
+      mirror_map(clip.skeleton, std::vector<glm::quat>(clip.num_joints(), glm::quat(1, 0, 0, 0)));
+  REQUIRE(map.ok());
+  CHECK(map->axis == 2);
+  const std::vector<glm::vec3> before = world_positions_all_frames(clip);
+  const std::vector<glm::vec3> after = world_positions_all_frames(mirror_clip(clip, *map));
+  const int n = clip.num_joints();
+  float worst = 0.0f;
+  for (int f = 0; f < clip.num_frames(); ++f) {
+    for (int j = 0; j < n; ++j) {
+      glm::vec3 want = before[static_cast<size_t>(f) * n + map->partners[j]];
+      want.z = -want.z;
+      worst = std::max(worst, glm::length(after[static_cast<size_t>(f) * n + j] - want));
+    }
+  }
+  CHECK(worst < 1e-5f);
 }
 
 TEST_CASE("Mirror: labels swap left and right as words") {
