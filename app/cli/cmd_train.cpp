@@ -51,6 +51,14 @@ void declare_flags(CLI::App& app, TrainFlags& flags) {
                           {0, 1e6});
   flags::add_whole_number(app, "--stride", o.dataset.stride_frames,
                           "frames between window starts (windows are 24)", {1, 1e4});
+  app.add_flag("--balance-styles", o.balance_styles,
+               "the generator sees each style's windows as often as any other's (drawn with\n"
+               "replacement, weighted by 1 / the style's window count)");
+  app.add_option("--speeds", o.dataset.speeds,
+                 "also train on every take played at these speeds, e.g. 0.9,1.1 (each in\n"
+                 "[0.5, 2], not 1; the labels unchanged)")
+      ->delimiter(',')
+      ->type_name("K,...");
   app.add_flag("--mirror", o.dataset.mirror,
                "also train on every take mirrored left for right, its content's left and\n"
                "right swapped (raise-up-left-hand <-> raise-up-right-hand)");

@@ -71,6 +71,12 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
   if (options.window_frames < 2 || options.stride_frames < 1) {
     return Error{folder + ": window must be at least 2 frames and stride at least 1"};
   }
+  for (const double k : options.speeds) {
+    if (!(k >= 0.5 && k <= 2.0) || k == 1.0) {
+      return Error{folder + ": a speed copy's speed must be in [0.5, 2] and not 1 (was " +
+                   std::to_string(k) + ")"};
+    }
+  }
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) return Error{folder + ": not a folder"};
 
@@ -175,7 +181,7 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
   };
   // Appends a clip's features and windows.
   auto add_clip = [&](const Clip& motion, const std::string& path, int style, int content,
-                      bool mirrored) -> std::optional<Error> {
+                      bool mirrored, double speed = 1.0) -> std::optional<Error> {
     Result<ClipFeatures> features = extract_features(motion);
     if (!features) return Error{features.error()};
     DatasetClip clip;
@@ -183,6 +189,7 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
     clip.style = style;
     clip.content = content;
     clip.mirrored = mirrored;
+    clip.speed = speed;
     clip.first_frame = data.num_frames();
     clip.num_frames = features->num_frames;
     data.frames.insert(data.frames.end(), features->frames.begin(), features->frames.end());
@@ -214,10 +221,26 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
                      index_of(data.contents, f.labels.content), false)) {
       return *error;
     }
-    if (options.mirror) {
+    if (options.mirror || !options.speeds.empty()) {
       kept_files.push_back(i);
     } else {
       f.clip = Clip{};  // free the motion as we go
+    }
+  }
+  const size_t originals = data.clips.size();
+  for (const double k : options.speeds) {
+    for (size_t c = 0; c < originals; ++c) {
+      Clip faster = loaded[kept_files[c]].clip;
+      faster.fps = data.fps * k;  // the same frames, k times as quick
+      faster = resample(faster, data.fps);
+      if (faster.num_frames() < options.window_frames) {
+        ++data.skipped;
+        continue;
+      }
+      if (std::optional<Error> error = add_clip(faster, data.clips[c].path, data.clips[c].style,
+                                                data.clips[c].content, false, k)) {
+        return Error{data.clips[c].path + " (at " + std::to_string(k) + "x): " + error->message};
+      }
     }
   }
   if (data.clips.empty()) {
@@ -238,7 +261,6 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
     }
     Result<MirrorMap> map = mirror_map(data.skeleton, canonical_pose(mean, data.layout.num_joints));
     if (!map) return Error{folder + ": --mirror: " + map.error()};
-    const size_t originals = data.clips.size();
     for (size_t c = 0; c < originals; ++c) {
       LoadedFile& f = loaded[kept_files[c]];
       const int content = index_of(data.contents, mirrored_label(f.labels.content));

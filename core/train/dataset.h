@@ -46,6 +46,9 @@ struct DatasetOptions {
   // the data's labels is not mirrored (Dataset::unmirrored). The vocabularies are those of
   // the files, so a checkpoint trained without mirroring continues with it.
   bool mirror = false;
+  // For each value k, every take is also added played k times as fast (resampled back to the
+  // data's rate; its labels unchanged), e.g. {0.9, 1.1}. Values in [0.5, 2], not 1.
+  std::vector<double> speeds;
 };
 
 struct DatasetClip {
@@ -55,6 +58,7 @@ struct DatasetClip {
   int first_frame = 0;  // row of its first frame in Dataset::frames
   int num_frames = 0;
   bool mirrored = false;  // the mirror of the file at `path` (DatasetOptions::mirror)
+  double speed = 1.0;     // played this many times as fast as the file (DatasetOptions::speeds)
 };
 
 struct DatasetWindow {

@@ -142,13 +142,19 @@ ModelFile model_metadata(const Dataset& data, const TrainOptions& options) {
 constexpr uint64_t kGeneratorStage = 0, kEvaluationStage = 9;
 constexpr uint64_t kPermutationDraw = ~uint64_t{0};
 
-// " (N of them mirrored, M not)" when the data holds mirrored clips, else nothing.
-std::string mirrored_note(const Dataset& data) {
+// " (N of them mirrored, M not; K at other speeds)" when the data holds such copies.
+std::string copies_note(const Dataset& data) {
   const auto mirrored = std::count_if(data.clips.begin(), data.clips.end(),
                                       [](const DatasetClip& c) { return c.mirrored; });
-  if (mirrored == 0 && data.unmirrored == 0) return {};
-  return " (" + std::to_string(mirrored) + " of them mirrored, " + std::to_string(data.unmirrored) +
-         " not mirrorable by their labels)";
+  const auto sped = std::count_if(data.clips.begin(), data.clips.end(),
+                                  [](const DatasetClip& c) { return c.speed != 1.0; });
+  std::string note;
+  if (mirrored > 0 || data.unmirrored > 0) {
+    note = std::to_string(mirrored) + " of them mirrored, " + std::to_string(data.unmirrored) +
+           " not mirrorable by their labels";
+  }
+  if (sped > 0) note += (note.empty() ? "" : "; ") + std::to_string(sped) + " at other speeds";
+  return note.empty() ? note : " (" + note + ")";
 }
 
 bool same_normalizer(const Normalizer& a, const Normalizer& b) {
@@ -270,7 +276,7 @@ Result<RunStart> prepare_run(const TrainOptions& options, const Dataset* given,
     std::fprintf(
         stderr,
         "data: %zu clips%s, %d frames, %zu windows of %d, %zu styles, %zu contents (%.1f s)\n",
-        data.clips.size(), mirrored_note(data).c_str(), data.num_frames(), data.windows.size(),
+        data.clips.size(), copies_note(data).c_str(), data.num_frames(), data.windows.size(),
         data.window_frames, data.styles.size(), data.contents.size(), seconds_since(run_start));
   }
   start.csv_path = options.csv_path.empty() ? options.out_path + ".csv" : options.csv_path;
@@ -415,7 +421,8 @@ class TrainingRun {
   }
   torch::Tensor window_order(uint64_t stage, uint64_t epoch) const {
     torch::manual_seed(stream_seed(options_.seed, stage, epoch, kPermutationDraw));
-    return torch::randperm(num_windows_, torch::kInt64);
+    return stage == kGeneratorStage ? epoch_window_order(t_, options_.balance_styles)
+                                    : torch::randperm(num_windows_, torch::kInt64);
   }
   Batch batch(const torch::Tensor& order, int64_t k) const {
     return make_batch(t_, order.slice(0, k * batch_size_, (k + 1) * batch_size_));

@@ -122,6 +122,9 @@ struct TrainOptions {
   // uniformly among the non-neutral styles other than their own) instead of the neutral
   // style: style-to-style transfer, which the paper's objective never trains (0: off).
   double styled_to_styled = 0.0;
+  // The generator's epochs draw each style's windows as often as any other's
+  // (train_parts::epoch_window_order); the classifiers' epochs stay permutations.
+  bool balance_styles = false;
 
   // Ablations (paper Table 1).
   bool adversarial = true;             // --no-adv

@@ -67,6 +67,15 @@ torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style,
   return torch::where(style == t.neutral, other, torch::where(use, styled, neutral));
 }
 
+torch::Tensor epoch_window_order(const Tensors& t, bool balance_styles) {
+  const int64_t windows = t.window_style.size(0);
+  if (!balance_styles) return torch::randperm(windows, torch::kInt64);
+  const torch::Tensor counts = torch::bincount(t.window_style, {}, t.nS).to(torch::kFloat64);
+  const torch::Tensor weights =
+      (1.0 / counts.clamp_min(1.0)).index_select(0, t.window_style).to(torch::kFloat64);
+  return torch::multinomial(weights, windows, /*replacement=*/true);
+}
+
 Batch make_batch(const Tensors& t, const torch::Tensor& window_indices) {
   Batch b;
   const int64_t batch = window_indices.size(0);

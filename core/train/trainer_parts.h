@@ -54,6 +54,12 @@ Batch make_batch(const Tensors& t, const torch::Tensor& window_indices);
 torch::Tensor transfer_targets(const Tensors& t, const torch::Tensor& style,
                                double styled_to_styled = 0.0);
 
+// An epoch's window order [W] int64 from LibTorch's generator: a permutation of the windows,
+// or with `balance_styles` W windows drawn with replacement, each style's windows as likely
+// in all as any other style's (weight 1 / that style's window count), so that a style with
+// fewer takes is seen as often as one with more.
+torch::Tensor epoch_window_order(const Tensors& t, bool balance_styles);
+
 // Slices of normalized frame vectors [..., F].
 torch::Tensor rotations_part(const Tensors& t, const torch::Tensor& x);
 torch::Tensor positions_part(const Tensors& t, const torch::Tensor& x);

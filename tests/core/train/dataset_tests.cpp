@@ -269,6 +269,53 @@ TEST_CASE("Dataset: mirror adds every take mirrored, its left and right swapped"
   CHECK(data->normalizer.mean != plain->normalizer.mean);
 }
 
+TEST_CASE("Dataset: speeds add every take played faster and slower") {
+  const fs::path dir = write_takes("dataset-speeds", {{"walk", "normal"}, {"run", "proud"}}, 40);
+  Result<Dataset> plain = load_dataset(dir.string());
+  REQUIRE(plain.ok());
+  DatasetOptions options;
+  options.speeds = {0.8, 1.25};
+  Result<Dataset> data = load_dataset(dir.string(), options);
+  REQUIRE(data.ok());
+  REQUIRE(data->clips.size() == 6);
+  CHECK(data->styles == plain->styles);
+  const FeatureLayout& l = data->layout;
+  const int dim = l.frame_dim();
+  // Mean root-relative hand speed over a clip, m/s (velocities are world, in the heading frame).
+  auto mean_speed = [&](const DatasetClip& c) {
+    double total = 0.0;
+    for (int k = 0; k < c.num_frames; ++k) {
+      const float* v =
+          data->frames.data() + static_cast<size_t>(c.first_frame + k) * dim + l.velocity_offset();
+      total += std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);  // the root's
+    }
+    return total / c.num_frames;
+  };
+  for (size_t c = 0; c < 2; ++c) {
+    const DatasetClip& original = data->clips[c];
+    const DatasetClip& slower = data->clips[2 + c];
+    const DatasetClip& faster = data->clips[4 + c];
+    CHECK(original.speed == 1.0);
+    CHECK(slower.speed == 0.8);
+    CHECK(faster.speed == 1.25);
+    CHECK(slower.path == original.path);
+    CHECK(slower.style == original.style);
+    CHECK(faster.content == original.content);
+    // 40 frames over 1.3 s: 1.625 s at 0.8x, 1.04 s at 1.25x.
+    CHECK(slower.num_frames == 49);
+    CHECK(faster.num_frames == 32);
+    CHECK(mean_speed(slower) / mean_speed(original) == Approx(0.8).epsilon(0.05));
+    CHECK(mean_speed(faster) / mean_speed(original) == Approx(1.25).epsilon(0.05));
+  }
+  for (const double bad : {1.0, 0.3, 2.5}) {
+    DatasetOptions wrong;
+    wrong.speeds = {bad};
+    Result<Dataset> refused = load_dataset(dir.string(), wrong);
+    REQUIRE_FALSE(refused.ok());
+    CHECK_THAT(refused.error(), Catch::Contains("speed"));
+  }
+}
+
 TEST_CASE("Dataset: bandai2 takes mirror in the data's own joint frames") {
   SKIP_WITHOUT_SHARED_DATA("bandai2/train");
   DatasetOptions options;

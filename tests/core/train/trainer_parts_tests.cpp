@@ -89,3 +89,28 @@ TEST_CASE("Transfer targets: a share of styled inputs goes to another styled tar
     }
   }
 }
+
+TEST_CASE("Epoch order: a permutation, or each style drawn as often as another") {
+  // 900 windows of style 0, 100 of style 1, none of style 2.
+  Tensors t;
+  t.nS = 3;
+  t.window_style =
+      torch::cat({torch::zeros({900}, torch::kInt64), torch::ones({100}, torch::kInt64)});
+  torch::manual_seed(7);
+  const torch::Tensor plain = epoch_window_order(t, false);
+  REQUIRE(plain.size(0) == 1000);
+  CHECK(torch::equal(std::get<0>(plain.sort()), torch::arange(1000, torch::kInt64)));
+  torch::manual_seed(7);
+  const torch::Tensor balanced = epoch_window_order(t, true);
+  REQUIRE(balanced.size(0) == 1000);
+  const torch::Tensor styles = t.window_style.index_select(0, balanced);
+  const int64_t second = styles.sum().item<int64_t>();
+  INFO("windows of the smaller style drawn: " << second);
+  CHECK(second > 430);
+  CHECK(second < 570);
+  CHECK(balanced.min().item<int64_t>() >= 0);
+  CHECK(balanced.max().item<int64_t>() < 1000);
+  // The same seed draws the same order.
+  torch::manual_seed(7);
+  CHECK(torch::equal(epoch_window_order(t, true), balanced));
+}
