@@ -95,6 +95,8 @@ void declare_flags(CLI::App& app, TeachOptions& o) {
                     weight, "W");
   flags::add_whole_number(app, "--stats-batch", o.stats_batch,
                           "neutral windows per content per step for --w-stats", {2, 1e6});
+  app.add_flag("--mirror", o.mirror,
+               "also teach from each clip mirrored left for right (twice the clips)");
   app.add_flag("--stats-alphas", o.stats_alphas,
                "with --w-stats, also match at a random intensity: alpha of the\n"
                "way from the untouched transfer's statistics to the clips'");

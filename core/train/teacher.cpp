@@ -10,10 +10,12 @@
 #include <optional>
 
 #include "core/io/motion_file.h"
+#include "core/model/features.h"
 #include "core/model/model_weights.h"
 #include "core/model/networks.h"
 #include "core/model/stylizer.h"
 #include "core/model/torch_util.h"
+#include "core/motion/mirror.h"
 #include "core/train/content_classifier.h"
 #include "core/train/dataset.h"
 #include "core/train/discriminator.h"
@@ -183,6 +185,33 @@ Result<Dataset> load_clips(const TeachOptions& o, const ModelFile& old_file,
   data.fps = new_file.fps;
   data.window_frames = kWindowFrames;
   data.normalizer = new_file.normalizer;
+  std::optional<MirrorMap> mirror;
+  if (o.mirror) {
+    Result<MirrorMap> map =
+        mirror_map(new_file.skeleton,
+                   canonical_pose(new_file.normalizer.mean, new_file.skeleton.num_joints()));
+    if (!map) return Error{"teach --mirror: the model's skeleton: " + map.error()};
+    mirror = std::move(map).value();
+  }
+  auto add_clip = [&](const std::string& path, std::span<const float> features, int frames,
+                      bool mirrored) {
+    DatasetClip c;
+    c.path = path;
+    c.style = style;
+    c.content = 0;
+    c.mirrored = mirrored;
+    c.first_frame = data.num_frames();
+    c.num_frames = frames;
+    data.frames.insert(data.frames.end(), features.begin(), features.end());
+    data.clips.push_back(c);
+    const size_t before = data.windows.size();
+    add_windows(data, static_cast<int>(data.clips.size()) - 1, o.clip_stride_frames);
+    TeachClip t;
+    t.path = mirrored ? path + " (mirrored)" : path;
+    t.frames = frames;
+    t.windows = static_cast<int>(data.windows.size() - before);
+    info.push_back(t);
+  };
   for (const std::string& path : o.clip_paths) {
     Result<Clip> clip = read_motion(path);
     if (!clip) return Error{clip.error()};
@@ -197,22 +226,13 @@ Result<Dataset> load_clips(const TeachOptions& o, const ModelFile& old_file,
       return Error{path + ": " + std::to_string(frames) + " frames at the model's " + buf +
                    " fps; a clip to teach from needs at least " + std::to_string(kWindowFrames)};
     }
-    const std::span<const float> features = stylizer.prepared_features();
-    DatasetClip c;
-    c.path = path;
-    c.style = style;
-    c.content = 0;
-    c.first_frame = data.num_frames();
-    c.num_frames = frames;
-    data.frames.insert(data.frames.end(), features.begin(), features.end());
-    data.clips.push_back(c);
-    const size_t before = data.windows.size();
-    add_windows(data, static_cast<int>(data.clips.size()) - 1, o.clip_stride_frames);
-    TeachClip t;
-    t.path = path;
-    t.frames = frames;
-    t.windows = static_cast<int>(data.windows.size() - before);
-    info.push_back(t);
+    add_clip(path, stylizer.prepared_features(), frames, false);
+    if (mirror) {
+      Result<ClipFeatures> mirrored =
+          extract_features(mirror_clip(stylizer.prepared_model_clip(), *mirror));
+      if (!mirrored) return Error{path + " (mirrored): " + mirrored.error()};
+      add_clip(path, mirrored->frames, mirrored->num_frames, true);
+    }
   }
   return data;
 }
@@ -480,7 +500,9 @@ Result<TeachSummary> teach_style(const TeachOptions& o) {
       DatasetClip& c = clip_data.clips[i];
       TeachClip& t = summary.clips[i];
       const std::optional<ClipLabels> named = labels_from_file_name(c.path);
-      const int known = named ? old_file.content_index(named->content) : -1;
+      const int known = named ? old_file.content_index(c.mirrored ? mirrored_label(named->content)
+                                                                  : named->content)
+                              : -1;
       if (known >= 0) {
         c.content = known;
         t.content = old_file.contents[known];

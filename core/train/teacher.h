@@ -79,10 +79,13 @@ inline constexpr int kMinTeachBatchSize = 2;
 inline constexpr double kMaxTeachLossWeight = 1000.0;
 
 struct TeachOptions {
-  std::string model_path;                // the trained model
-  std::string checkpoint_dir;            // "" : beside the model (see the header comment)
-  bool use_checkpoint = true;            // false: train D_C and a fresh critic
-  std::vector<std::string> clip_paths;   // 1 to 20 motion files (BVH, glTF, GLB)
+  std::string model_path;               // the trained model
+  std::string checkpoint_dir;           // "" : beside the model (see the header comment)
+  bool use_checkpoint = true;           // false: train D_C and a fresh critic
+  std::vector<std::string> clip_paths;  // 1 to 20 motion files (BVH, glTF, GLB)
+  // Each clip also taught mirrored left for right (core/motion/mirror.h, on the model
+  // skeleton from the model's standing pose), its content's left and right swapped.
+  bool mirror = false;
   std::string name;                      // the new style
   std::string neutral_dir;               // folder of neutral takes (labelled as for training)
   std::string neutral_style = "normal";  // their style label in that folder

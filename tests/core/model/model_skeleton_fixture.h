@@ -69,6 +69,22 @@ inline Clip walking_fixture(int frames = 48, float turn_rad_per_s = 0.5f) {
   return clip;
 }
 
+// The walking fixture with both knees and both arms swinging alike (the fixture bends the
+// left knee only), so that the data's mean pose stands symmetric, as real data does (the
+// mirror, core/motion/mirror.h, needs that).
+inline Clip symmetric_walking_fixture(int frames = 48, float turn_rad_per_s = 0.5f) {
+  Clip clip = walking_fixture(frames, turn_rad_per_s);
+  const Skeleton& s = clip.skeleton;
+  for (int f = 0; f < frames; ++f) {
+    const std::span<glm::quat> q = clip.rotations(f);
+    const float t = f / 30.0f;
+    q[s.find("LowerLeg_L")] = glm::angleAxis(0.3f + 0.3f * std::cos(t * 6), glm::vec3(1, 0, 0));
+    q[s.find("LowerLeg_R")] = glm::angleAxis(0.3f - 0.3f * std::cos(t * 6), glm::vec3(1, 0, 0));
+    q[s.find("UpperArm_R")] = glm::angleAxis(0.5f * std::sin(t * 6), glm::vec3(1, 0, 0));
+  }
+  return clip;
+}
+
 // Standing for a second (the feet planted), then the walking fixture's legs on the spot (the
 // root still): a clip whose contacts are not all zero, as the walking fixture's are.
 inline Clip standing_then_stepping_fixture(int frames = 60) {

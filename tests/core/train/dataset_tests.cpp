@@ -16,25 +16,15 @@ namespace {
 namespace fs = std::filesystem;
 
 // Writes fixture walks as BVH files named like bandai2 takes: {content}_{style} pairs.
-// With `symmetric`, both knees and both arms swing alike (the fixture bends the left knee
-// only), so that the data's mean pose stands symmetric, as real data does.
+// With `symmetric`, test::symmetric_walking_fixture.
 fs::path write_takes(const std::string& tag,
                      const std::vector<std::pair<std::string, std::string>>& takes, int frames = 40,
                      bool symmetric = false) {
   const fs::path dir = test::temp_dir(tag);
   int id = 1;
   for (const auto& [content, style] : takes) {
-    Clip clip = test::walking_fixture(frames, 0.2f * id);
-    if (symmetric) {
-      const Skeleton& s = clip.skeleton;
-      for (int f = 0; f < frames; ++f) {
-        const std::span<glm::quat> q = clip.rotations(f);
-        const float t = f / 30.0f;
-        q[s.find("LowerLeg_L")] = glm::angleAxis(0.3f + 0.3f * std::cos(t * 6), glm::vec3(1, 0, 0));
-        q[s.find("LowerLeg_R")] = glm::angleAxis(0.3f - 0.3f * std::cos(t * 6), glm::vec3(1, 0, 0));
-        q[s.find("UpperArm_R")] = glm::angleAxis(0.5f * std::sin(t * 6), glm::vec3(1, 0, 0));
-      }
-    }
+    Clip clip = symmetric ? test::symmetric_walking_fixture(frames, 0.2f * id)
+                          : test::walking_fixture(frames, 0.2f * id);
     char name[128];
     std::snprintf(name, sizeof(name), "dataset-2_%s_%s_%03d.bvh", content.c_str(), style.c_str(),
                   id++);

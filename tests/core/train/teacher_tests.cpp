@@ -171,8 +171,9 @@ struct TinySetup {
   std::vector<std::string> clips;
 };
 
-Clip leaning_walk(int frames, float turn, float lean) {
-  Clip clip = test::walking_fixture(frames, turn);
+Clip leaning_walk(int frames, float turn, float lean, bool symmetric = false) {
+  Clip clip = symmetric ? test::symmetric_walking_fixture(frames, turn)
+                        : test::walking_fixture(frames, turn);
   const int spine = clip.skeleton.find("Spine");
   for (int f = 0; f < clip.num_frames(); ++f) {
     glm::quat& q = clip.rotations(f)[spine];
@@ -181,14 +182,15 @@ Clip leaning_walk(int frames, float turn, float lean) {
   return clip;
 }
 
-// Folders named after `tag`, so tests run at the same time do not share them.
-TinySetup tiny_setup(const std::string& tag) {
+// Folders named after `tag`, so tests run at the same time do not share them. With
+// `symmetric`, the walks swing both legs and both arms alike (mirrorable data).
+TinySetup tiny_setup(const std::string& tag, bool symmetric = false) {
   TinySetup setup;
   setup.neutral_dir = test::temp_dir(tag + "-neutral");
   int id = 1;
   for (const std::string style : {"normal", "proud"}) {
     for (const std::string content : {"walk", "run"}) {
-      const Clip clip = leaning_walk(48, 0.15f * id, style == "proud" ? -0.5f : 0.0f);
+      const Clip clip = leaning_walk(48, 0.15f * id, style == "proud" ? -0.5f : 0.0f, symmetric);
       const std::string name = "dataset-2_" + content + "_" + style + "_00" + std::to_string(id++);
       REQUIRE(write_motion(clip, (setup.neutral_dir / (name + ".bvh")).string()).ok());
     }
@@ -207,8 +209,8 @@ TinySetup tiny_setup(const std::string& tag) {
   // A content the model knows (by name) and one it does not (no labels in the name).
   setup.clips = {(clips / "dataset-1_walk_sneaky_001.bvh").string(),
                  (clips / "my_sneaky_take.bvh").string()};
-  REQUIRE(write_motion(leaning_walk(40, 0.1f, 0.7f), setup.clips[0]).ok());
-  REQUIRE(write_motion(leaning_walk(36, 0.4f, 0.7f), setup.clips[1]).ok());
+  REQUIRE(write_motion(leaning_walk(40, 0.1f, 0.7f, symmetric), setup.clips[0]).ok());
+  REQUIRE(write_motion(leaning_walk(36, 0.4f, 0.7f, symmetric), setup.clips[1]).ok());
   return setup;
 }
 
@@ -299,6 +301,37 @@ TEST_CASE("teach_style: trains only the new style and keeps every old one") {
     REQUIRE(stylizer.ok());
     CHECK((*stylizer)->find_style("sneaky") == 2);
   }
+}
+
+TEST_CASE("teach_style: mirror teaches from each clip and its mirror image") {
+  const TinySetup setup = tiny_setup("teacher-mirror", true);
+  const fs::path out = test::temp_dir("teacher-mirror-out") / "taught.model";
+  TeachOptions o = tiny_options(setup, out);
+  o.mirror = true;
+  Result<TeachSummary> summary = teach_style(o);
+  INFO((summary.ok() ? std::string() : summary.error()));
+  REQUIRE(summary.ok());
+  REQUIRE(summary->clips.size() == 4);
+  CHECK(summary->clips[0].path == setup.clips[0]);
+  CHECK(summary->clips[1].path == setup.clips[0] + " (mirrored)");
+  CHECK(summary->clips[1].frames == summary->clips[0].frames);
+  CHECK(summary->clips[1].windows == summary->clips[0].windows);
+  CHECK(summary->clips[1].content == "walk");
+  CHECK(summary->clips[1].content_source == "file name");
+  CHECK(summary->clips[3].path == setup.clips[1] + " (mirrored)");
+  CHECK(fs::exists(out));
+
+  // A model whose data does not stand symmetric (the fixture bends one knee only) cannot
+  // mirror: a clear error, and nothing written.
+  const TinySetup lopsided = tiny_setup("teacher-mirror-lopsided");
+  const fs::path not_written = test::temp_dir("teacher-mirror-lopsided-out") / "taught.model";
+  TeachOptions bad = tiny_options(lopsided, not_written);
+  bad.mirror = true;
+  Result<TeachSummary> refused = teach_style(bad);
+  REQUIRE_FALSE(refused.ok());
+  CHECK_THAT(refused.error(),
+             Catch::Contains("teach --mirror") && Catch::Contains("cannot mirror"));
+  CHECK_FALSE(fs::exists(not_written));
 }
 
 TEST_CASE("teach_style: the statistics term matches the clips per content and keeps old styles") {
