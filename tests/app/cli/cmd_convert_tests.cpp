@@ -12,6 +12,7 @@
 #include "tests/app/cli/run_cli.h"
 #include "tests/app/cli/test_model.h"
 #include "tests/core/motion/humanoid_fixtures.h"
+#include "tests/core/motion/mirror_check.h"
 #include "tests/test_paths.h"
 
 using namespace styleerd;
@@ -61,18 +62,7 @@ float mirror_error_m(const Clip& source, const Clip& mirrored) {
   REQUIRE(source.num_frames() == mirrored.num_frames());
   Result<std::vector<int>> partners = mirror_partners(source.skeleton);
   REQUIRE(partners.ok());
-  const std::vector<glm::vec3> a = world_positions_all_frames(source);
-  const std::vector<glm::vec3> b = world_positions_all_frames(mirrored);
-  const int n = source.num_joints();
-  float worst = 0.0f;
-  for (int f = 0; f < source.num_frames(); ++f) {
-    for (int j = 0; j < n; ++j) {
-      glm::vec3 want = a[static_cast<size_t>(f) * n + (*partners)[j]];
-      want.x = -want.x;
-      worst = std::max(worst, glm::length(b[static_cast<size_t>(f) * n + j] - want));
-    }
-  }
-  return worst;
+  return test::worst_mirror_error(source, mirrored, *partners);
 }
 
 // convert --mirror IN OUT, then OUT read back and its error against IN, metres.

@@ -6,11 +6,10 @@
 
 #include "core/motion/forward_kinematics.h"
 #include "tests/core/model/model_skeleton_fixture.h"
+#include "tests/core/motion/mirror_check.h"
 
 namespace styleerd {
 namespace {
-
-glm::vec3 reflect_x(glm::vec3 v) { return {-v.x, v.y, v.z}; }
 
 float rotation_distance(const glm::quat& a, const glm::quat& b) {
   return 1.0f - std::abs(glm::dot(glm::normalize(a), glm::normalize(b)));
@@ -148,18 +147,10 @@ TEST_CASE("Mirror: every joint lands on the reflection of its partner, in any jo
   const Clip clip = r.convert(lopsided_walk());
   const Clip mirrored = mirror_clip(clip, *map);
   REQUIRE(mirrored.num_frames() == clip.num_frames());
+  CHECK(test::worst_mirror_error(clip, mirrored, map->partners) < 1e-5f);
+  // The motion did change: the raised arm is now the right one.
   const std::vector<glm::vec3> before = world_positions_all_frames(clip);
   const std::vector<glm::vec3> after = world_positions_all_frames(mirrored);
-  const int n = clip.num_joints();
-  float worst = 0.0f;
-  for (int f = 0; f < clip.num_frames(); ++f) {
-    for (int j = 0; j < n; ++j) {
-      const glm::vec3 want = reflect_x(before[static_cast<size_t>(f) * n + map->partners[j]]);
-      worst = std::max(worst, glm::length(after[static_cast<size_t>(f) * n + j] - want));
-    }
-  }
-  CHECK(worst < 1e-5f);
-  // The motion did change: the raised arm is now the right one.
   const int left_hand = clip.skeleton.find("Hand_L");
   CHECK(glm::length(after[left_hand] - before[left_hand]) > 0.1f);
 }
@@ -245,18 +236,7 @@ TEST_CASE("Mirror: a rig facing +x at rest is mirrored across its own left and r
       mirror_map(clip.skeleton, std::vector<glm::quat>(clip.num_joints(), glm::quat(1, 0, 0, 0)));
   REQUIRE(map.ok());
   CHECK(map->axis == 2);
-  const std::vector<glm::vec3> before = world_positions_all_frames(clip);
-  const std::vector<glm::vec3> after = world_positions_all_frames(mirror_clip(clip, *map));
-  const int n = clip.num_joints();
-  float worst = 0.0f;
-  for (int f = 0; f < clip.num_frames(); ++f) {
-    for (int j = 0; j < n; ++j) {
-      glm::vec3 want = before[static_cast<size_t>(f) * n + map->partners[j]];
-      want.z = -want.z;
-      worst = std::max(worst, glm::length(after[static_cast<size_t>(f) * n + j] - want));
-    }
-  }
-  CHECK(worst < 1e-5f);
+  CHECK(test::worst_mirror_error(clip, mirror_clip(clip, *map), map->partners, 2) < 1e-5f);
 }
 
 TEST_CASE("Mirror: labels swap left and right as words") {
