@@ -205,7 +205,7 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
     data.clips.push_back(clip);
     return std::nullopt;
   };
-  std::vector<size_t> kept_files;  // of `loaded`, per clip, while mirroring follows
+  std::vector<size_t> kept_files;  // of `loaded`, per clip, while copies of it follow
   for (size_t i = 0; i < loaded.size(); ++i) {
     LoadedFile& f = loaded[i];
     if (!same_skeleton(f.clip.skeleton, data.skeleton)) {
@@ -242,6 +242,9 @@ Result<Dataset> load_dataset(const std::string& folder, const DatasetOptions& op
         return Error{data.clips[c].path + " (at " + std::to_string(k) + "x): " + error->message};
       }
     }
+  }
+  if (!options.mirror) {
+    for (const size_t i : kept_files) loaded[i].clip = Clip{};
   }
   if (data.clips.empty()) {
     return Error{folder + ": every clip is shorter than a window of " +
