@@ -6,11 +6,9 @@
 #include "app/cli/motion_options.h"
 #include "core/io/input_limits.h"
 #include "core/io/motion_file.h"
-#include "core/model/features.h"
-#include "core/model/model_file.h"
 #include "core/model/stylizer.h"
-#include "core/motion/mirror.h"
 #include "core/motion/resample.h"
+#include "core/pipeline/mirror_take.h"
 
 namespace styleerd::cli {
 
@@ -23,37 +21,6 @@ struct ConvertFlags {
   std::string model_path = default_model_path();
   ReadOptions read_options;
 };
-
-// The clip mirrored left for right: from its rest pose (a rig's T-pose), else, for a skeleton
-// with the model's joints (bandai2's, which lies on its side at rest), from the pose the
-// model's training data stands in. `how` says which.
-Result<Clip> mirrored(const Clip& clip, const std::string& model_path, std::string* how) {
-  Result<MirrorMap> map = mirror_map(clip.skeleton, clip.skeleton.rest_rotations);
-  if (map) {
-    *how = "mirrored from its rest pose";
-    return mirror_clip(clip, *map);
-  }
-  Result<ModelFile> model = read_model_file(model_path);
-  if (model) {
-    const std::vector<glm::quat> canonical =
-        canonical_pose(model->normalizer.mean, model->skeleton.num_joints());
-    std::vector<glm::quat> reference(static_cast<size_t>(clip.num_joints()), glm::quat(1, 0, 0, 0));
-    int found = 0;
-    for (int j = 0; j < model->skeleton.num_joints(); ++j) {
-      const int k = clip.skeleton.find(model->skeleton.names[j]);
-      if (k < 0) break;
-      reference[k] = canonical[j];
-      ++found;
-    }
-    if (found == model->skeleton.num_joints()) {
-      if (Result<MirrorMap> m = mirror_map(clip.skeleton, reference)) {
-        *how = "mirrored from the model's standing pose";
-        return mirror_clip(clip, *m);
-      }
-    }
-  }
-  return Error{map.error()};
-}
 
 void declare_flags(CLI::App& app, ConvertFlags& flags) {
   app.footer(
@@ -89,13 +56,13 @@ int run_convert(ConvertFlags& flags) {
   print_read_warnings(warnings, "convert");
   std::string mirror_note;
   if (flags.mirror) {
-    Result<Clip> m = mirrored(*clip, flags.model_path, &mirror_note);
+    Result<MirroredClip> m = mirror_for_user(*clip, flags.model_path);
     if (!m) {
       std::fprintf(stderr, "styleerd convert: %s: %s\n", in.c_str(), m.error().c_str());
       return 1;
     }
-    *clip = std::move(m).value();
-    mirror_note = ", " + mirror_note;
+    *clip = std::move(m->clip);
+    mirror_note = ", " + m->how;
   }
   if (fps > 0.0 && fps != clip->fps) {
     if (clip->duration_seconds() * fps + 1.0 > static_cast<double>(kMaxFrames)) {

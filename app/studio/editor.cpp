@@ -9,6 +9,7 @@
 #include "core/io/motion_file.h"
 #include "core/model/clip_labels.h"
 #include "core/pipeline/batch_plan.h"
+#include "core/pipeline/mirror_take.h"
 #include "render/shader_program.h"
 
 namespace styleerd::studio {
@@ -234,6 +235,7 @@ void Editor::process_requests() {
     state_.requests.screenshot = r.screenshot;  // taken in end_frame, after ImGui drew
   }
   if (r.frame_camera) frame_camera();
+  if (r.mirror_take) mirror_take();
   if (r.select_take >= 0) switch_take(r.select_take);
   if (r.remove_take >= 0) remove_take(r.remove_take);
   if (r.export_all_dir) export_all(*r.export_all_dir, r.export_all_extension);
@@ -341,6 +343,57 @@ void Editor::open_file(const std::string& path) {
       state_.info("Opened " + path +
                   (has_mesh ? " (skinned mesh, " + std::to_string(triangles) + " triangles)" : ""));
       if (!problem.empty()) state_.warn("Drawing bones only: " + problem);
+    });
+  });
+}
+
+void Editor::mirror_take() {
+  if (state_.input.empty()) {
+    state_.error("Mirror take: no take is open");
+    ++script_failures_;
+    return;
+  }
+  const std::string dir = config_dir();
+  if (dir.empty()) {
+    state_.error("Mirror take: no folder to write the mirrored take to (no config folder)");
+    ++script_failures_;
+    return;
+  }
+  const std::string source = state_.input.path.empty() ? state_.input_name : state_.input.path;
+  // glTF takes keep their document (mesh, skin) in a .glb; a BVH stays a BVH.
+  std::string name = mirrored_file_name(state_.input.path.empty() ? state_.input_name + ".bvh"
+                                                                  : state_.input.path);
+  if (fs::path(name).extension() == ".gltf") name = fs::path(name).replace_extension(".glb");
+  const std::string model = state_.model.loaded ? state_.model.path : state_.default_model_path;
+  state_.loading = true;
+  ++pending_jobs_;
+  jobs_.submit([this, clip = state_.input.clip, source, name, model, dir] {
+    Result<MirroredClip> mirrored = mirror_for_user(clip, model);
+    std::string path, error;
+    if (!mirrored) {
+      error = source + ": " + mirrored.error();
+    } else {
+      std::error_code ec;
+      const fs::path folder = fs::path(dir) / "mirrored";
+      fs::create_directories(folder, ec);
+      // A new name: a file already there (an earlier mirror) is never written over.
+      const fs::path stem = fs::path(name).stem(), ext = fs::path(name).extension();
+      fs::path target = folder / name;
+      for (int k = 2; fs::exists(target, ec); ++k) {
+        target = folder / (stem.string() + "_" + std::to_string(k) + ext.string());
+      }
+      path = target.string();
+      if (Status s = write_motion(mirrored->clip, path); !s) error = s.error();
+    }
+    jobs_.post([this, path, error, source, how = mirrored ? mirrored->how : std::string()] {
+      state_.loading = false;
+      if (!error.empty()) {
+        state_.error("Cannot mirror " + error);
+        ++script_failures_;
+        return;
+      }
+      state_.info("Mirrored " + source + " left for right (" + how + "): " + path);
+      open_file(path);
     });
   });
 }

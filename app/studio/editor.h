@@ -78,6 +78,9 @@ class Editor {
   // Files and references (editor.cpp).
   void open_file(const std::string& path);
   void open_demo();
+  // The current take mirrored left for right (mirror_take.h), written under the editor's
+  // config folder (mirrored/, a new name, never over a file) and opened as a new take.
+  void mirror_take();
   void restore_session();  // the last session's styles, alpha, mix, speed, display, camera
   void set_input(Character input, const std::string& name);
   void rescan_references();

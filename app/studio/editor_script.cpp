@@ -261,6 +261,8 @@ void Editor::step_script() {
     state_.requests.select_take = index;
   } else if (c.verb == "remove-take") {
     state_.requests.remove_take = state_.bin.current();
+  } else if (c.verb == "mirror-take") {
+    state_.requests.mirror_take = true;
   } else if (c.verb == "export-frames") {
     state_.requests.export_frames_dir = arg;
     state_.requests.export_frames_format = c.args[1];

@@ -42,8 +42,9 @@ struct Requests {
   int export_frames_count = 0;               // 0: every frame, else the first N
   std::optional<std::string> screenshot;     // .png of the whole window
   bool frame_camera = false;
-  bool undo = false;  // Ctrl+Z, Edit > Undo
-  bool redo = false;  // Ctrl+Shift+Z, Ctrl+Y, Edit > Redo
+  bool mirror_take = false;  // Edit > Mirror take: the current take left for right, a new take
+  bool undo = false;         // Ctrl+Z, Edit > Undo
+  bool redo = false;         // Ctrl+Shift+Z, Ctrl+Y, Edit > Redo
   bool online_changed = false;
   bool cancel_export = false;  // stop a frame export or Export all (what is written stays)
   int select_take = -1;        // the clip bin's take to make current

@@ -59,6 +59,7 @@ const std::map<std::string, Args>& verbs() {
       {"export-all", Args::kPath},
       {"take", Args::kPath},
       {"remove-take", Args::kNone},
+      {"mirror-take", Args::kNone},
       {"export-frames", Args::kPathAndWord},
       {"export-range", Args::kTwoNumbers},
       {"export-view", Args::kWord},

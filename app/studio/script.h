@@ -28,6 +28,7 @@
 //   export PATH             the stylized clip on its source skeleton (.bvh, .gltf, .glb)
 //   take N|NAME             make a take of the clip bin current (N from 1, or its name)
 //   remove-take             take the current take out of the bin
+//   mirror-take             add the current take mirrored left for right (Edit > Mirror take)
 //   export-all DIR          every take with its own settings into DIR (waits until written)
 //   export-frames DIR png|exr [N]   frames of the viewports as images in DIR (all, or the
 //                           first N)

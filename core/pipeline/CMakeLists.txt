@@ -3,6 +3,6 @@
 # core/judge), and batches of files (batch_plan: inputs and outputs; batch_runner: a thread pool).
 # Runtime: no LibTorch, never core/train.
 add_library(styleerd_pipeline STATIC
-  label_detector.cpp stylize_pipeline.cpp batch_plan.cpp batch_runner.cpp)
+  label_detector.cpp stylize_pipeline.cpp batch_plan.cpp batch_runner.cpp mirror_take.cpp)
 target_include_directories(styleerd_pipeline PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(styleerd_pipeline PUBLIC styleerd_model styleerd_judge Threads::Threads PRIVATE styleerd_warnings)

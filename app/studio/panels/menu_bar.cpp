@@ -45,6 +45,12 @@ void draw_menu_bar(EditorState& state) {
     if (ImGui::MenuItem(redo.c_str(), "Ctrl+Shift+Z", false, !state.redo_label.empty()))
       state.requests.redo = true;
     tooltip("Do the undone edit again (also Ctrl+Y)");
+    ImGui::Separator();
+    if (ImGui::MenuItem("Mirror take", nullptr, false, !state.input.empty() && !state.loading))
+      state.requests.mirror_take = true;
+    tooltip(
+        "A new take: the current one mirrored left for right (a raised left hand becomes a "
+        "raised right hand; joints paired by name), saved in the editor's folder");
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Style")) {

@@ -176,6 +176,41 @@ else
     { echo "bin: Export all without a model must say so"; cat "$work/bin.json"; exit 1; }
 fi
 
+# Edit > Mirror take: the demo walk mirrored, written under the config folder and opened as a
+# take (in the demo's place, as any opened file); a second run mirrors it under a new name,
+# never over the first; a rig without left and right joints is refused with a message.
+cat >"$work/mirror.script" <<SCRIPT
+mirror-take
+wait
+open $(cd "$(dirname "$0")/../../data/bvh" && pwd)/six_channels.bvh
+mirror-take
+wait
+quit
+SCRIPT
+rc=0
+STYLEERD_STUDIO_CONFIG_DIR=$work/config_mirror xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+  --script "$work/mirror.script" --status "$work/mirror.json" || rc=$?
+test "$rc" = 1 || { echo "mirror script: exit code $rc, expected 1 (one refused)"; cat "$work/mirror.json"; exit 1; }
+grep -q '"script_failures": 1' "$work/mirror.json" || { echo "mirror: expected one failure"; cat "$work/mirror.json"; exit 1; }
+grep -q '"last_error": "Cannot mirror .*six_channels.bvh: cannot mirror: no joint has a left or right partner' "$work/mirror.json" ||
+  { echo "mirror: the refusal does not name the file and the problem"; cat "$work/mirror.json"; exit 1; }
+grep -q '"takes": \[\s*"demo_walk_normal_mirrored",\s*"six_channels"\s*\]' <(tr -d '\n' <"$work/mirror.json") ||
+  { echo "mirror: expected the mirrored demo and the refused rig as takes"; cat "$work/mirror.json"; exit 1; }
+cat >"$work/mirror_again.script" <<SCRIPT
+mirror-take
+wait
+quit
+SCRIPT
+STYLEERD_STUDIO_CONFIG_DIR=$work/config_mirror xvfb-run -a -s "-screen 0 1280x800x24" "$studio" \
+  --script "$work/mirror_again.script" --status "$work/mirror_again.json"
+test -f "$work/config_mirror/mirrored/demo_walk_normal_mirrored.bvh" &&
+  test -f "$work/config_mirror/mirrored/demo_walk_normal_mirrored_2.bvh" ||
+  { echo "mirror: expected two mirrored files"; ls -la "$work/config_mirror/mirrored" || true; exit 1; }
+test "$(ls "$work/config_mirror/mirrored" | wc -l)" = 2 || { echo "mirror: extra files"; ls -la "$work/config_mirror/mirrored"; exit 1; }
+grep -q '"input_name": "demo_walk_normal_mirrored_2"' "$work/mirror_again.json" ||
+  { echo "mirror again: the new take is not current"; cat "$work/mirror_again.json"; exit 1; }
+"$checker" --motion "$work/config_mirror/mirrored/demo_walk_normal_mirrored.bvh"
+
 # Cancel inside a take: Export all of a short take and a long one (the demo export's motion
 # repeated to 12,000 frames) into a folder that holds both from a first export; cancelled at
 # 35% of the frames, i.e. inside the long take. The long take's earlier file must be as it was,
