@@ -4,4 +4,5 @@ styleerd_add_test(core_pipeline_tests
     batch_runner_tests.cpp
     label_detector_tests.cpp
     stylize_pipeline_tests.cpp
+    mirror_take_tests.cpp
   LIBS styleerd_pipeline)
