@@ -116,28 +116,52 @@ Result<std::vector<int>> mirror_partners(const Skeleton& skeleton) {
   parsed.reserve(static_cast<size_t>(n));
   for (const std::string& name : skeleton.names) parsed.push_back(parse_joint_name(name));
   std::vector<int> partners(static_cast<size_t>(n), -1);
+  // Parents come before children, so a joint's parent is paired when the joint is.
+  auto hangs_right = [&](int j, int k) {
+    const int parent = skeleton.parents[j];
+    return skeleton.parents[k] == (parent == kNoParent ? kNoParent : partners[parent]);
+  };
   for (int j = 0; j < n; ++j) {
-    // A side the parser does not read ("lhand" of CMU's "rhand") still pairs by the words.
+    if (partners[j] >= 0) continue;  // paired from its partner
+    // By name; a side the parser does not read ("lhand" of CMU's "rhand") pairs by the words.
     const JointSide side = parsed[j].side;
     const JointSide other = side == JointSide::kLeft    ? JointSide::kRight
                             : side == JointSide::kRight ? JointSide::kLeft
                                                         : JointSide::kNone;
-    for (int k = 0; k < n; ++k) {
-      if (k != j && parsed[k].side == other && other_side_of(parsed[j], parsed[k])) {
-        partners[j] = k;
-        break;
+    int found = -1;
+    for (int k = 0; k < n && found < 0; ++k) {
+      if (k != j && partners[k] < 0 && parsed[k].side == other &&
+          other_side_of(parsed[j], parsed[k]) && hangs_right(j, k)) {
+        found = k;
       }
     }
-    if (partners[j] < 0 && side == JointSide::kNone) partners[j] = j;
-    if (partners[j] < 0) {
+    // Else by where it hangs, for sides the names do not pair (CesiumMan's arm chains are
+    // numbered up one side and down the other: "arm_joint_R", "arm_joint_R__2_" against
+    // "arm_joint_L__4_", "arm_joint_L__3_"): the one unpaired joint of the other side that
+    // hangs from the parent's partner.
+    const int parent = skeleton.parents[j];
+    if (found < 0 && side != JointSide::kNone && parent != kNoParent && partners[parent] >= 0) {
+      int candidates = 0;
+      for (int k = 0; k < n; ++k) {
+        if (k != j && partners[k] < 0 && parsed[k].side == other &&
+            skeleton.parents[k] == partners[parent]) {
+          found = k;
+          ++candidates;
+        }
+      }
+      if (candidates != 1) found = -1;
+    }
+    if (found >= 0) {
+      partners[j] = found;
+      partners[found] = j;
+    } else if (side == JointSide::kNone) {
+      partners[j] = j;
+    } else {
       return Error{"joint '" + skeleton.names[j] + "' has a side but no joint of the other side"};
     }
   }
   for (int j = 0; j < n; ++j) {
-    const int parent = skeleton.parents[j];
-    const int partner_parent = skeleton.parents[partners[j]];
-    const int expected = parent == kNoParent ? kNoParent : partners[parent];
-    if (partner_parent != expected) {
+    if (!hangs_right(j, partners[j])) {
       return Error{"joint '" + skeleton.names[j] + "' and its partner '" +
                    skeleton.names[partners[j]] + "' hang from joints that are not partners"};
     }

@@ -37,7 +37,9 @@ struct MirrorMap {
 };
 
 // Left/right partners by name (parse_joint_name: the same words but for the side, which is
-// the other: "UpperArm_L"/"UpperArm_R", "LeftHand"/"RightHand", "lhand"/"rhand"), or an error
+// the other: "UpperArm_L"/"UpperArm_R", "LeftHand"/"RightHand", "lhand"/"rhand"); a sided
+// joint the names do not pair takes the one unpaired joint of the other side that hangs from
+// its parent's partner (chains numbered differently on the two sides), or an error
 // naming the skeleton's joint that has a side but no partner, or whose partner's parent is not
 // its parent's partner.
 Result<std::vector<int>> mirror_partners(const Skeleton& skeleton);

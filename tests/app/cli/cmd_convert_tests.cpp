@@ -120,13 +120,16 @@ TEST_CASE("styleerd convert --mirror: other tools' rigs and the model's own", "[
     CHECK(mirrored_by_cli((shared_data() / "interchange" / file).string(), "cli-mirror-shared",
                           "mirrored from its rest pose") < 0.04f);
   }
-  const auto cesium =
-      run_styleerd({"convert", "--mirror", (shared_data() / "interchange/CesiumMan.gltf").string(),
-                    (temp_dir("cli-mirror-cesium") / "out.glb").string()});
-  CHECK(cesium.exit_code == 1);
-  CHECK_THAT(cesium.output, Catch::Contains("CesiumMan.gltf") &&
-                                Catch::Contains("Skeleton_arm_joint_R") &&
-                                Catch::Contains("no joint of the other side"));
+  // CesiumMan's arm joints are numbered differently on each side: paired by where they hang.
+  const std::string cesium = (shared_data() / "interchange/CesiumMan.gltf").string();
+  const std::string cesium_out = (temp_dir("cli-mirror-cesium") / "out.glb").string();
+  const auto run = run_styleerd({"convert", "--mirror", cesium, cesium_out});
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  Result<Clip> cesium_in = read_motion(cesium), cesium_mirrored = read_motion(cesium_out);
+  REQUIRE(cesium_in.ok());
+  REQUIRE(cesium_mirrored.ok());
+  CHECK(mirror_error_m(*cesium_in, *cesium_mirrored) < 1e-3f);
   // bandai2 lies on its side at rest: mirrored from the pose its data stands in.
   SKIP_WITHOUT_SHARED_DATA("bandai2");
   if (!std::filesystem::is_regular_file(test::model_for_tests())) return;

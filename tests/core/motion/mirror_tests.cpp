@@ -108,9 +108,25 @@ TEST_CASE("Mirror: left and right partners come from the joints' names") {
   cmu.add_joint("lhand", lw, {0.1f, 0, 0});
   const int rw = cmu.add_joint("RightWrist", root, {-0.5f, 0, 0});
   cmu.add_joint("rhand", rw, {-0.1f, 0, 0});
-  Result<std::vector<int>> c = mirror_partners(cmu);
-  REQUIRE(c.ok());
-  CHECK(*c == std::vector<int>{0, 3, 4, 1, 2});
+  Result<std::vector<int>> hands = mirror_partners(cmu);
+  REQUIRE(hands.ok());
+  CHECK(*hands == std::vector<int>{0, 3, 4, 1, 2});
+
+  // CesiumMan's arms: numbered up one side and down the other, paired by where they hang.
+  Skeleton cesium;
+  const int torso = cesium.add_joint("torso_joint_3", kNoParent, {0, 1, 0});
+  const int r1 = cesium.add_joint("Skeleton_arm_joint_R", torso, {-0.2f, 0, 0});
+  cesium.add_joint("Skeleton_arm_joint_R__2_", r1, {-0.3f, 0, 0});
+  const int l4 = cesium.add_joint("Skeleton_arm_joint_L__4_", torso, {0.2f, 0, 0});
+  cesium.add_joint("Skeleton_arm_joint_L__3_", l4, {0.3f, 0, 0});
+  Result<std::vector<int>> numbered = mirror_partners(cesium);
+  REQUIRE(numbered.ok());
+  CHECK(*numbered == std::vector<int>{0, 3, 4, 1, 2});
+  // Two candidates hanging from the same joint: no guess, an error.
+  cesium.add_joint("Skeleton_arm_joint_L__9_", torso, {0.2f, 0.1f, 0});
+  Result<std::vector<int>> ambiguous = mirror_partners(cesium);
+  REQUIRE_FALSE(ambiguous.ok());
+  CHECK_THAT(ambiguous.error(), Catch::Contains("no joint of the other side"));
 }
 
 TEST_CASE("Mirror: a side without its partner, or hung elsewhere, is named") {
@@ -127,9 +143,20 @@ TEST_CASE("Mirror: a side without its partner, or hung elsewhere, is named") {
   crooked.add_joint("Arm_R", root, {-0.2f, 0, 0});
   crooked.add_joint("Hand_L", arm, {0.3f, 0, 0});
   crooked.add_joint("Hand_R", root, {-0.5f, 0, 0});
+  // Hand_R's name pairs it with Hand_L, but it hangs from the hips, not from Arm_R.
   Result<std::vector<int>> b = mirror_partners(crooked);
   REQUIRE_FALSE(b.ok());
-  CHECK_THAT(b.error(), Catch::Contains("not partners"));
+  CHECK_THAT(b.error(), Catch::Contains("'Hand_L'") && Catch::Contains("no joint of the other"));
+
+  // A joint of no side (a prop) under one side's hand has no mirror image.
+  Skeleton prop;
+  const int p_root = prop.add_joint("Hips", kNoParent, {0, 1, 0});
+  const int p_left = prop.add_joint("Hand_L", p_root, {0.3f, 0, 0});
+  prop.add_joint("Hand_R", p_root, {-0.3f, 0, 0});
+  prop.add_joint("Sword", p_left, {0.1f, 0, 0});
+  Result<std::vector<int>> sword = mirror_partners(prop);
+  REQUIRE_FALSE(sword.ok());
+  CHECK_THAT(sword.error(), Catch::Contains("'Sword'") && Catch::Contains("not partners"));
 
   Skeleton spine;
   spine.add_joint("Hips", kNoParent, {0, 1, 0});
