@@ -34,8 +34,9 @@ void declare_flags(CLI::App& app, ConvertFlags& flags) {
                "StyleERD export stored in it, otherwise 30)");
   app.add_flag("--mirror", flags.mirror,
                "mirror the motion left for right: each left joint plays its right partner's\n"
-               "motion and the other way round (partners by name: _L/_R, Left/Right ...), the\n"
-               "world reflected across the character's left-right axis at rest");
+               "motion and the other way round (partners by name: _L/_R, Left/Right ..., else\n"
+               "by where they hang), the world reflected across the character's left-right\n"
+               "axis at rest");
   add_model_flag(app, flags.model_path);
   add_read_flags(app, flags.read_options);
 }

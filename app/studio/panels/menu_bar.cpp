@@ -50,7 +50,8 @@ void draw_menu_bar(EditorState& state) {
       state.requests.mirror_take = true;
     tooltip(
         "A new take: the current one mirrored left for right (a raised left hand becomes a "
-        "raised right hand; joints paired by name), saved in the editor's folder");
+        "raised right hand; joints paired by name, else by where they hang), saved in the "
+        "editor's folder");
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Style")) {
