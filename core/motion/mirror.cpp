@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/motion/joint_names.h"
+#include "core/motion/lower_case.h"
 
 namespace styleerd {
 
@@ -55,14 +56,6 @@ glm::quat snapped(const glm::quat& q) {
 }
 
 bool is_word_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }
-
-bool equals_ignoring_case(const std::string& text, size_t at, std::string_view word) {
-  if (at + word.size() > text.size()) return false;
-  for (size_t i = 0; i < word.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(text[at + i])) != word[i]) return false;
-  }
-  return true;
-}
 
 // `word` (lower case) written in the case of `like`: "LEFT" -> "RIGHT", "Left" -> "Right".
 std::string in_case_of(std::string_view word, std::string_view like) {
@@ -128,11 +121,11 @@ Result<std::vector<int>> mirror_partners(const Skeleton& skeleton) {
     const JointSide other = side == JointSide::kLeft    ? JointSide::kRight
                             : side == JointSide::kRight ? JointSide::kLeft
                                                         : JointSide::kNone;
-    int found = -1;
+    int found = -1, named = -1;  // named: the name's partner, hanging elsewhere
     for (int k = 0; k < n && found < 0; ++k) {
       if (k != j && partners[k] < 0 && parsed[k].side == other &&
-          other_side_of(parsed[j], parsed[k]) && hangs_right(j, k)) {
-        found = k;
+          other_side_of(parsed[j], parsed[k])) {
+        (hangs_right(j, k) ? found : named) = k;
       }
     }
     // Else by where it hangs, for sides the names do not pair (CesiumMan's arm chains are
@@ -156,6 +149,12 @@ Result<std::vector<int>> mirror_partners(const Skeleton& skeleton) {
       partners[found] = j;
     } else if (side == JointSide::kNone) {
       partners[j] = j;
+    } else if (named >= 0) {
+      const int from = skeleton.parents[named];
+      return Error{"joint '" + skeleton.names[j] + "' has a side but no joint of the other side " +
+                   "where its mirror would hang ('" + skeleton.names[named] + "' hangs from " +
+                   (from == kNoParent ? std::string("nothing") : "'" + skeleton.names[from] + "'") +
+                   ")"};
     } else {
       return Error{"joint '" + skeleton.names[j] + "' has a side but no joint of the other side"};
     }
@@ -260,7 +259,7 @@ std::string mirrored_label(const std::string& label) {
       for (const auto& [from, to] :
            {std::pair<std::string_view, std::string_view>{"left", "right"}, {"right", "left"}}) {
         const size_t end = i + from.size();
-        if (equals_ignoring_case(label, i, from) &&
+        if (lower_case(std::string_view(label).substr(i, from.size())) == from &&
             (end == label.size() || !is_word_char(label[end]))) {
           out += in_case_of(to, std::string_view(label).substr(i, from.size()));
           i = end;

@@ -71,8 +71,7 @@ torch::Tensor epoch_window_order(const Tensors& t, bool balance_styles) {
   const int64_t windows = t.window_style.size(0);
   if (!balance_styles) return torch::randperm(windows, torch::kInt64);
   const torch::Tensor counts = torch::bincount(t.window_style, {}, t.nS).to(torch::kFloat64);
-  const torch::Tensor weights =
-      (1.0 / counts.clamp_min(1.0)).index_select(0, t.window_style).to(torch::kFloat64);
+  const torch::Tensor weights = (1.0 / counts.clamp_min(1.0)).index_select(0, t.window_style);
   return torch::multinomial(weights, windows, /*replacement=*/true);
 }
 

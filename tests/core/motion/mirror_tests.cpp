@@ -146,7 +146,8 @@ TEST_CASE("Mirror: a side without its partner, or hung elsewhere, is named") {
   // Hand_R's name pairs it with Hand_L, but it hangs from the hips, not from Arm_R.
   Result<std::vector<int>> b = mirror_partners(crooked);
   REQUIRE_FALSE(b.ok());
-  CHECK_THAT(b.error(), Catch::Contains("'Hand_L'") && Catch::Contains("no joint of the other"));
+  CHECK_THAT(b.error(), Catch::Contains("'Hand_L'") && Catch::Contains("no joint of the other") &&
+                            Catch::Contains("'Hand_R' hangs from 'Hips'"));
 
   // A joint of no side (a prop) under one side's hand has no mirror image.
   Skeleton prop;
